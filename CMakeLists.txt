@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.22)
+project(twin VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the closed loop and the vision pipeline are timed.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(TWIN_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
+option(TWIN_BUILD_TESTS "Build the GoogleTest suites" ON)
+
+add_library(twin_warnings INTERFACE)
+target_compile_options(twin_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(TWIN_WERROR)
+  target_compile_options(twin_warnings INTERFACE -Werror)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# dependencies point one way: engine -> {control, network}
+add_subdirectory(control)
+
+
+
+if(TWIN_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

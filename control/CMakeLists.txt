@@ -1,0 +1,14 @@
+# control: the paper's mathematics on Eigen (discretization, extended system (10),
+# predictor (13), gains, Riccati/Lyapunov solvers, Theorem 1 bounds). Eigen only.
+add_library(twin_control
+  discretize.cpp
+  extended_system.cpp
+  lyapunov.cpp
+  pole_placement.cpp
+  riccati.cpp
+  stability_bounds.cpp
+  reduced_design.cpp
+  design.cpp
+)
+target_include_directories(twin_control PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(twin_control PUBLIC Eigen3::Eigen PRIVATE twin_warnings)

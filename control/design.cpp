@@ -1,0 +1,83 @@
+#include "control/design.h"
+
+#include <Eigen/Eigenvalues>
+#include <string>
+
+#include "control/reduced_design.h"
+#include "control/riccati.h"
+
+namespace twin::control {
+
+Design DesignController(const DesignSpec& spec) {
+  const SamplingSpec& s = spec.sampling;
+  Design out;
+  out.disc = Discretize(spec.plant.A, spec.plant.B, s.period_s, s.tau_ca_nominal_s, s.N2);
+  out.ext = BuildExtendedSystem(out.disc, s.N1, s.N2, s.short_tail);
+
+  // Assumption 1: (Abar, Abar^{-N2+1} B1 + Abar^{-N2} B2) = (Abar, Abar Bbar) controllable
+  const Matrix Bbar = ReducedInputMatrix(out.disc, s.N2);
+  out.controllable = IsControllable(out.disc.Abar, out.disc.Abar * Bbar);
+  if (!out.controllable) {
+    throw DesignError("Assumption 1 fails: the pair (Abar, Abar^{-N2+1} B1 + Abar^{-N2} B2) is not controllable, "
+                      "so no gain can stabilize the extended system (10)");
+  }
+
+  const int dim = out.ext.dim();
+  const ControllerSpec& c = spec.controller;
+  switch (c.method) {
+    case GainMethod::kPoles:
+      if (static_cast<int>(c.poles.size()) != dim) {
+        throw DesignError("controller.poles: the extended state has dimension " + std::to_string(dim) +
+                          " (n = " + std::to_string(out.ext.n) + " plus " + std::to_string(out.ext.history) +
+                          " inputs), so " + std::to_string(dim) + " poles are needed, got " + std::to_string(c.poles.size()));
+      }
+      out.K = PlacePoles(out.ext.A, out.ext.B, c.poles);
+      break;
+    case GainMethod::kGain:
+      if (c.gain.rows() != out.ext.m || c.gain.cols() != dim) {
+        throw DesignError("controller.gain must be " + std::to_string(out.ext.m) + "×" + std::to_string(dim) +
+                          " (inputs × extended state), got " + std::to_string(c.gain.rows()) + "×" +
+                          std::to_string(c.gain.cols()));
+      }
+      out.K = c.gain;
+      break;
+    case GainMethod::kDlqr:
+      if (c.Q.rows() != dim || c.R.rows() != out.ext.m) {
+        throw DesignError("controller.Q must be " + std::to_string(dim) + "×" + std::to_string(dim) +
+                          " and controller.R " + std::to_string(out.ext.m) + "×" + std::to_string(out.ext.m));
+      }
+      out.K = DiscreteLqr(out.ext.A, out.ext.B, c.Q, c.R).K;
+      break;
+    case GainMethod::kReduced:
+      if (static_cast<int>(c.poles.size()) != out.ext.n) {
+        throw DesignError("controller.poles: the reduced design (Remark 4) needs " + std::to_string(out.ext.n) +
+                          " poles, got " + std::to_string(c.poles.size()));
+      }
+      out.Kz = PlacePoles(out.disc.Abar, Bbar, c.poles);
+      out.K = ReducedToExtendedGain(out.disc, out.ext, out.Kz);
+      break;
+  }
+
+  for (int d = 0; d <= s.N1; ++d) out.K_d.push_back(DStepGain(out.disc, out.ext, out.K, d));
+  out.closed_loop_eigenvalues = Eigen::ComplexEigenSolver<Matrix>(out.ext.A + out.ext.B * out.K, false).eigenvalues();
+
+  if (spec.baseline.enabled) {
+    const PlantModel& model = spec.baseline.model;
+    out.K_lqr = spec.baseline.gain.size() > 0 ? spec.baseline.gain : ContinuousLqr(model.A, model.B, spec.baseline.Q, spec.baseline.R).K;
+    if (out.K_lqr.rows() != spec.plant.B.cols() || out.K_lqr.cols() != spec.plant.A.rows()) {
+      throw DesignError("baseline.gain must be " + std::to_string(spec.plant.B.cols()) + "×" + std::to_string(spec.plant.A.rows()));
+    }
+    out.lqr_closed_loop_eigenvalues =
+        Eigen::ComplexEigenSolver<Matrix>(model.A + model.B * out.K_lqr, false).eigenvalues();
+  }
+
+  try {
+    out.bounds = ComputeTheorem1(spec.plant.A, spec.plant.B, out.disc, out.ext, out.K, s.period_s, s.N1,
+                                 spec.analysis.epsilon, spec.analysis.gamma);
+  } catch (const DesignError& e) {
+    out.bounds_error = e.what();
+  }
+  return out;
+}
+
+}  // namespace twin::control

@@ -1,0 +1,22 @@
+// Common types of the control library: dynamic-size Eigen matrices and the one
+// exception type for design problems a user can act on (an uncontrollable pair, a
+// delay outside its interval, a solver that found no stabilizing solution).
+#pragma once
+
+#include <Eigen/Dense>
+#include <stdexcept>
+#include <string>
+
+namespace twin::control {
+
+using Matrix = Eigen::MatrixXd;
+using Vector = Eigen::VectorXd;
+using MatrixRef = Eigen::Ref<const Matrix>;
+using VectorRef = Eigen::Ref<const Vector>;
+
+class DesignError : public std::runtime_error {
+ public:
+  explicit DesignError(const std::string& what) : std::runtime_error(what) {}
+};
+
+}  // namespace twin::control

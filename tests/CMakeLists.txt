@@ -1,0 +1,17 @@
+include(GoogleTest)
+
+function(twin_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main twin_warnings ${TWIN_TEST_LIBS})
+  target_compile_definitions(${name} PRIVATE TWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+set(TWIN_TEST_LIBS twin_control)
+twin_test(control_tests
+  control/discretize_test.cpp
+  control/extended_system_test.cpp
+  control/pole_placement_test.cpp
+  control/riccati_test.cpp
+  control/paper_gains_test.cpp
+)
