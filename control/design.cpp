@@ -11,15 +11,20 @@ namespace twin::control {
 Design DesignController(const DesignSpec& spec) {
   const SamplingSpec& s = spec.sampling;
   Design out;
-  out.disc = Discretize(spec.plant.A, spec.plant.B, s.period_s, s.tau_ca_nominal_s, s.N2);
-  out.ext = BuildExtendedSystem(out.disc, s.N1, s.N2, s.short_tail);
+  try {
+    out.disc = Discretize(spec.plant.A, spec.plant.B, s.period_s, s.tau_ca_nominal_s, s.N2);
+    out.ext = BuildExtendedSystem(out.disc, s.N1, s.N2, s.short_tail);
+  } catch (const DesignError& e) {
+    throw DesignError(e.what(), DesignError::Part::kSampling);
+  }
 
   // Assumption 1: (Abar, Abar^{-N2+1} B1 + Abar^{-N2} B2) = (Abar, Abar Bbar) controllable
   const Matrix Bbar = ReducedInputMatrix(out.disc, s.N2);
   out.controllable = IsControllable(out.disc.Abar, out.disc.Abar * Bbar);
   if (!out.controllable) {
     throw DesignError("Assumption 1 fails: the pair (Abar, Abar^{-N2+1} B1 + Abar^{-N2} B2) is not controllable, "
-                      "so no gain can stabilize the extended system (10)");
+                      "so no gain can stabilize the extended system (10)",
+                      DesignError::Part::kPlant);
   }
 
   const int dim = out.ext.dim();
@@ -63,9 +68,16 @@ Design DesignController(const DesignSpec& spec) {
 
   if (spec.baseline.enabled) {
     const PlantModel& model = spec.baseline.model;
-    out.K_lqr = spec.baseline.gain.size() > 0 ? spec.baseline.gain : ContinuousLqr(model.A, model.B, spec.baseline.Q, spec.baseline.R).K;
+    try {
+      out.K_lqr = spec.baseline.gain.size() > 0 ? spec.baseline.gain
+                                                : ContinuousLqr(model.A, model.B, spec.baseline.Q, spec.baseline.R).K;
+    } catch (const DesignError& e) {
+      throw DesignError(e.what(), DesignError::Part::kBaseline);
+    }
     if (out.K_lqr.rows() != spec.plant.B.cols() || out.K_lqr.cols() != spec.plant.A.rows()) {
-      throw DesignError("baseline.gain must be " + std::to_string(spec.plant.B.cols()) + "×" + std::to_string(spec.plant.A.rows()));
+      throw DesignError("the baseline gain must be " + std::to_string(spec.plant.B.cols()) + "×" +
+                            std::to_string(spec.plant.A.rows()),
+                        DesignError::Part::kBaseline);
     }
     out.lqr_closed_loop_eigenvalues =
         Eigen::ComplexEigenSolver<Matrix>(model.A + model.B * out.K_lqr, false).eigenvalues();
@@ -75,6 +87,7 @@ Design DesignController(const DesignSpec& spec) {
     out.bounds = ComputeTheorem1(spec.plant.A, spec.plant.B, out.disc, out.ext, out.K, s.period_s, s.N1,
                                  spec.analysis.epsilon, spec.analysis.gamma);
   } catch (const DesignError& e) {
+    if (e.part() == DesignError::Part::kAnalysis) throw;
     out.bounds_error = e.what();
   }
   return out;

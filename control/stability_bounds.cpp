@@ -25,7 +25,7 @@ double Theta(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Abar, doub
 Theorem1Bounds ComputeTheorem1(const MatrixRef& A, const MatrixRef& B, const Discretization& disc,
                                const ExtendedSystem& ext, const MatrixRef& K, double period_s, int N1,
                                double epsilon, double gamma) {
-  if (!(epsilon > 0.0)) throw DesignError("analysis.epsilon must be > 0");
+  if (!(epsilon > 0.0)) throw DesignError("analysis.epsilon must be > 0", DesignError::Part::kAnalysis);
   Theorem1Bounds out;
   const Matrix BK = ext.B * K;
   const Matrix F = ext.A + BK;
@@ -37,7 +37,7 @@ Theorem1Bounds ComputeTheorem1(const MatrixRef& A, const MatrixRef& B, const Dis
     std::ostringstream why;
     why << "analysis.gamma = " << gamma << " must lie in (0, min{λmax(P), ε}) = (0, "
         << std::min(out.lambda_max_P, epsilon) << ")";
-    throw DesignError(why.str());
+    throw DesignError(why.str(), DesignError::Part::kAnalysis);
   }
   const double g = std::exp(Norm2(A) * period_s) * Norm2(B);  // e^{‖A‖Δ}‖B‖
   const double nBK = Norm2(BK), nF = Norm2(F), nP = out.lambda_max_P;

@@ -16,7 +16,14 @@ using VectorRef = Eigen::Ref<const Vector>;
 
 class DesignError : public std::runtime_error {
  public:
-  explicit DesignError(const std::string& what) : std::runtime_error(what) {}
+  // which part of a design specification the problem lies in, for error locations
+  enum class Part { kPlant, kSampling, kController, kBaseline, kAnalysis };
+  explicit DesignError(const std::string& what, Part part = Part::kController)
+      : std::runtime_error(what), part_(part) {}
+  Part part() const { return part_; }
+
+ private:
+  Part part_;
 };
 
 }  // namespace twin::control

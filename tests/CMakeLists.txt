@@ -15,3 +15,11 @@ twin_test(control_tests
   control/riccati_test.cpp
   control/paper_gains_test.cpp
 )
+
+set(TWIN_TEST_LIBS twin_engine)
+twin_test(engine_tests
+  engine/scene_test.cpp
+  engine/cli_test.cpp
+)
+target_compile_definitions(engine_tests PRIVATE TWIN_BINARY="$<TARGET_FILE:twin>")
+add_dependencies(engine_tests twin)

@@ -1,0 +1,15 @@
+# engine: scenes, the closed loop and the `twin` command line. Uses control (and,
+# as they arrive, network and vision); nothing below it includes engine.
+add_library(twin_engine
+  scene_yaml.cpp
+  scene.cpp
+  design_report.cpp
+)
+target_include_directories(twin_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(twin_engine
+  PUBLIC twin_control yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE twin_warnings)
+
+add_executable(twin twin_main.cpp)
+target_link_libraries(twin PRIVATE twin_engine CLI11::CLI11 twin_warnings)
+set_target_properties(twin PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

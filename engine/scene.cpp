@@ -1,0 +1,279 @@
+#include "engine/scene.h"
+
+#include <cmath>
+#include <complex>
+
+#include "engine/design_report.h"
+
+namespace twin::engine {
+namespace {
+
+using control::Matrix;
+
+control::PlantModel LinearPendulum(double lmg_over_J, double ml_over_J) {
+  control::PlantModel p;
+  p.A = Matrix::Zero(4, 4);
+  p.A(0, 2) = 1;
+  p.A(1, 3) = 1;
+  p.A(3, 1) = lmg_over_J;
+  p.B = Matrix::Zero(4, 1);
+  p.B(2, 0) = 1;
+  p.B(3, 0) = ml_over_J;
+  return p;
+}
+
+CartPendulumParams ReadCartPendulum(const SceneNode& n) {
+  n.AllowKeys({"type", "pendulum_mass_kg", "com_length_m", "inertia_pivot_kgm2", "gravity_mps2", "cart_mass_kg",
+               "rail_half_length_m", "pivot_friction_Nms_per_rad"});
+  CartPendulumParams p;
+  p.pendulum_mass_kg = n.PositiveDouble("pendulum_mass_kg", p.pendulum_mass_kg);
+  p.com_length_m = n.PositiveDouble("com_length_m", p.com_length_m);
+  p.inertia_pivot_kgm2 = n.PositiveDouble("inertia_pivot_kgm2", p.inertia_pivot_kgm2);
+  p.gravity_mps2 = n.PositiveDouble("gravity_mps2", p.gravity_mps2);
+  p.cart_mass_kg = n.PositiveDouble("cart_mass_kg", p.cart_mass_kg);
+  p.rail_half_length_m = n.PositiveDouble("rail_half_length_m", p.rail_half_length_m);
+  p.pivot_friction_Nms_per_rad = n.NonNegativeDouble("pivot_friction_Nms_per_rad", p.pivot_friction_Nms_per_rad);
+  const double ml2 = p.pendulum_mass_kg * p.com_length_m * p.com_length_m;
+  if (p.inertia_pivot_kgm2 < ml2) {
+    n.Child("inertia_pivot_kgm2").Fail("J about the pivot must be at least m l² = " + std::to_string(ml2) + " kg m²");
+  }
+  return p;
+}
+
+control::PlantModel ReadLti(const SceneNode& n) {
+  n.AllowKeys({"type", "A", "B", "D"});
+  control::PlantModel p;
+  p.A = n.Child("A").AsMatrix();
+  if (p.A.rows() != p.A.cols()) n.Child("A").Fail("A must be square");
+  p.B = n.Child("B").AsMatrix();
+  if (p.B.rows() != p.A.rows()) n.Child("B").Fail("B must have as many rows as A (" + std::to_string(p.A.rows()) + ")");
+  if (auto d = n.Optional("D")) {
+    p.D = d->AsMatrix();
+    if (p.D.rows() != p.A.rows()) d->Fail("D must have as many rows as A");
+  }
+  return p;
+}
+
+// a square matrix from either a full matrix or the list of its diagonal
+Matrix ReadWeight(const SceneNode& n, Eigen::Index size) {
+  Matrix M = n.AsMatrix();
+  if (M.rows() == 1 && M.cols() == size && size > 1) return Matrix(M.row(0).transpose().asDiagonal());
+  if (M.rows() == 1 && M.cols() == 1 && size == 1) return M;
+  if (M.rows() != size || M.cols() != size) {
+    n.Fail("expected a " + std::to_string(size) + "×" + std::to_string(size) + " matrix or a list of its " +
+           std::to_string(size) + " diagonal entries");
+  }
+  return M;
+}
+
+control::Poles ReadPoles(const SceneNode& n, bool continuous, double period_s) {
+  if (!n.IsSequence()) n.Fail("expected a list of poles");
+  control::Poles poles;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const SceneNode e = n.At(i);
+    std::complex<double> p;
+    if (e.IsSequence()) {
+      const auto v = e.AsDoubleList();
+      if (v.size() != 2) e.Fail("a complex pole is written [real, imag]");
+      p = {v[0], v[1]};
+    } else {
+      p = e.AsDouble();
+    }
+    if (continuous) p = std::exp(p * period_s);
+    if (!(std::abs(p) < 1.0)) e.Fail("a discrete-time pole must lie inside the unit circle (|z| < 1)");
+    poles.push_back(p);
+  }
+  return poles;
+}
+
+void ReadController(const SceneNode& n, control::DesignSpec* spec) {
+  n.AllowKeys({"design", "poles", "poles_s", "gain", "Q", "R"});
+  control::ControllerSpec& c = spec->controller;
+  const std::string design = n.Enum("design", {"poles", "gain", "dlqr", "reduced"});
+  const double period_s = spec->sampling.period_s;
+  auto read_poles = [&]() {
+    if (n.Has("poles") == n.Has("poles_s")) n.Fail("give exactly one of 'poles' (z-plane) or 'poles_s' (s-plane, mapped by e^{sΔ})");
+    c.poles = n.Has("poles") ? ReadPoles(n.Child("poles"), false, period_s) : ReadPoles(n.Child("poles_s"), true, period_s);
+  };
+  if (design == "poles") {
+    c.method = control::GainMethod::kPoles;
+    read_poles();
+  } else if (design == "reduced") {
+    c.method = control::GainMethod::kReduced;
+    read_poles();
+  } else if (design == "gain") {
+    c.method = control::GainMethod::kGain;
+    c.gain = n.Child("gain").AsMatrix();
+  } else {
+    c.method = control::GainMethod::kDlqr;
+    const Eigen::Index m = spec->plant.B.cols();
+    const Eigen::Index dim = spec->plant.A.rows() + m * control::HistoryLength(spec->sampling.N1, spec->sampling.N2, spec->sampling.short_tail);
+    c.Q = ReadWeight(n.Child("Q"), dim);
+    c.R = ReadWeight(n.Child("R"), m);
+  }
+}
+
+void ReadBaseline(const SceneNode& n, const PlantConfig& plant, control::DesignSpec* spec) {
+  n.AllowKeys({"type", "model", "Q", "R", "gain"});
+  const std::string type = n.Enum("type", {"lqr", "none"}, "lqr");
+  control::BaselineSpec& b = spec->baseline;
+  b.enabled = type == "lqr";
+  if (!b.enabled) return;
+  b.model = spec->plant;
+  if (auto model = n.Optional("model")) {
+    if (plant.kind == PlantConfig::Kind::kCartPendulum) {
+      model->AllowKeys({"lmg_over_J", "ml_over_J"});
+      b.model = LinearPendulum(model->PositiveDouble("lmg_over_J"), model->PositiveDouble("ml_over_J"));
+    } else {
+      b.model = ReadLti(*model);
+    }
+  }
+  const Eigen::Index n_x = spec->plant.A.rows(), m = spec->plant.B.cols();
+  if (auto gain = n.Optional("gain")) {
+    b.gain = gain->AsMatrix();
+    if (b.gain.rows() != m || b.gain.cols() != n_x) gain->Fail("expected a " + std::to_string(m) + "×" + std::to_string(n_x) + " gain");
+    if (n.Has("Q") || n.Has("R")) n.Fail("give either 'gain' or the weights 'Q' and 'R', not both");
+    return;
+  }
+  b.Q = ReadWeight(n.Child("Q"), n_x);
+  b.R = ReadWeight(n.Child("R"), m);
+}
+
+}  // namespace
+
+control::PlantModel CartPendulumParams::Linearized() const {
+  const double J = inertia_pivot_kgm2;
+  return LinearPendulum(com_length_m * pendulum_mass_kg * gravity_mps2 / J, pendulum_mass_kg * com_length_m / J);
+}
+
+Scene LoadScene(const std::string& file, const std::vector<std::string>& overrides) {
+  const SceneNode root = LoadSceneYaml(file, overrides);
+  root.AllowKeys({"plant", "sampling", "controller", "baseline", "analysis", "simulation"});
+  Scene scene;
+  scene.file = file;
+
+  const SceneNode plant = root.Child("plant");
+  const std::string type = plant.Enum("type", {"cart_pendulum", "lti"});
+  if (type == "cart_pendulum") {
+    scene.plant.kind = PlantConfig::Kind::kCartPendulum;
+    scene.plant.pendulum = ReadCartPendulum(plant);
+    scene.plant.linearized = scene.plant.pendulum.Linearized();
+  } else {
+    scene.plant.kind = PlantConfig::Kind::kLti;
+    scene.plant.lti = ReadLti(plant);
+  }
+  control::DesignSpec& spec = scene.design;
+  spec.plant = scene.plant.Model();
+
+  const SceneNode sampling = root.Child("sampling");
+  sampling.AllowKeys({"period_s", "N1", "N2", "tau_ca_nominal_s", "short_tail"});
+  spec.sampling.period_s = sampling.PositiveDouble("period_s");
+  spec.sampling.N1 = static_cast<int>(sampling.IntIn("N1", 1, 50));
+  spec.sampling.N2 = static_cast<int>(sampling.IntIn("N2", 1, 50));
+  spec.sampling.tau_ca_nominal_s = sampling.NonNegativeDouble("tau_ca_nominal_s");
+  spec.sampling.short_tail = sampling.Bool("short_tail", false);
+  if (const std::string why = control::CheckNominalDelay(spec.sampling.period_s, spec.sampling.tau_ca_nominal_s, spec.sampling.N2);
+      !why.empty()) {
+    sampling.Child("tau_ca_nominal_s").Fail(why);
+  }
+
+  ReadController(root.Child("controller"), &spec);
+  if (auto baseline = root.Optional("baseline")) ReadBaseline(*baseline, scene.plant, &spec);
+
+  if (auto analysis = root.Optional("analysis")) {
+    analysis->AllowKeys({"epsilon", "gamma"});
+    spec.analysis.epsilon = analysis->PositiveDouble("epsilon", spec.analysis.epsilon);
+    spec.analysis.gamma = analysis->PositiveDouble("gamma", spec.analysis.gamma);
+  }
+
+  if (auto sim = root.Optional("simulation")) {
+    sim->AllowKeys({"duration_s", "seed", "initial_state", "physics_rate_hz"});
+    SimulationConfig& s = scene.simulation;
+    s.duration_s = sim->PositiveDouble("duration_s", s.duration_s);
+    s.seed = static_cast<std::uint64_t>(sim->IntIn("seed", 0, (1LL << 62), 1));
+    s.physics_rate_hz = sim->PositiveDouble("physics_rate_hz", s.physics_rate_hz);
+    if (auto x0 = sim->Optional("initial_state")) {
+      s.initial_state = x0->AsDoubleList();
+      if (static_cast<Eigen::Index>(s.initial_state.size()) != spec.plant.A.rows()) {
+        x0->Fail("expected " + std::to_string(spec.plant.A.rows()) + " values, one per plant state");
+      }
+    }
+  }
+  if (scene.simulation.initial_state.empty()) scene.simulation.initial_state.assign(spec.plant.A.rows(), 0.0);
+
+  // a scene that loads can be designed: report design errors at the section that causes them
+  try {
+    control::DesignController(spec);
+  } catch (const control::DesignError& e) {
+    using Part = control::DesignError::Part;
+    switch (e.part()) {
+      case Part::kPlant: plant.Fail(e.what());
+      case Part::kSampling: sampling.Fail(e.what());
+      case Part::kBaseline: root.Child("baseline").Fail(e.what());
+      case Part::kAnalysis: root.Child("analysis").Fail(e.what());
+      case Part::kController: root.Child("controller").Fail(e.what());
+    }
+  }
+  return scene;
+}
+
+}  // namespace twin::engine
+
+namespace twin::engine {
+
+nlohmann::json SceneToJson(const Scene& scene) {
+  nlohmann::json j;
+  const control::DesignSpec& d = scene.design;
+  nlohmann::json& plant = j["plant"];
+  if (scene.plant.kind == PlantConfig::Kind::kCartPendulum) {
+    const CartPendulumParams& p = scene.plant.pendulum;
+    plant = {{"type", "cart_pendulum"},
+             {"pendulum_mass_kg", p.pendulum_mass_kg},
+             {"com_length_m", p.com_length_m},
+             {"inertia_pivot_kgm2", p.inertia_pivot_kgm2},
+             {"gravity_mps2", p.gravity_mps2},
+             {"cart_mass_kg", p.cart_mass_kg},
+             {"rail_half_length_m", p.rail_half_length_m},
+             {"pivot_friction_Nms_per_rad", p.pivot_friction_Nms_per_rad}};
+  } else {
+    plant = {{"type", "lti"}};
+  }
+  plant["A"] = MatrixToJson(d.plant.A);
+  plant["B"] = MatrixToJson(d.plant.B);
+  if (d.plant.D.size() > 0) plant["D"] = MatrixToJson(d.plant.D);
+  j["sampling"] = {{"period_s", d.sampling.period_s},
+                   {"N1", d.sampling.N1},
+                   {"N2", d.sampling.N2},
+                   {"tau_ca_nominal_s", d.sampling.tau_ca_nominal_s},
+                   {"short_tail", d.sampling.short_tail}};
+  static const char* kMethods[] = {"poles", "gain", "dlqr", "reduced"};
+  nlohmann::json& c = j["controller"];
+  c["design"] = kMethods[static_cast<int>(d.controller.method)];
+  if (!d.controller.poles.empty()) {
+    nlohmann::json poles = nlohmann::json::array();
+    for (const auto& p : d.controller.poles) poles.push_back({p.real(), p.imag()});
+    c["poles"] = poles;
+  }
+  if (d.controller.gain.size() > 0) c["gain"] = MatrixToJson(d.controller.gain);
+  if (d.controller.Q.size() > 0) c["Q"] = MatrixToJson(d.controller.Q);
+  if (d.controller.R.size() > 0) c["R"] = MatrixToJson(d.controller.R);
+  if (d.baseline.enabled) {
+    j["baseline"] = {{"type", "lqr"}, {"model", {{"A", MatrixToJson(d.baseline.model.A)}, {"B", MatrixToJson(d.baseline.model.B)}}}};
+    if (d.baseline.gain.size() > 0) {
+      j["baseline"]["gain"] = MatrixToJson(d.baseline.gain);
+    } else {
+      j["baseline"]["Q"] = MatrixToJson(d.baseline.Q);
+      j["baseline"]["R"] = MatrixToJson(d.baseline.R);
+    }
+  } else {
+    j["baseline"] = {{"type", "none"}};
+  }
+  j["analysis"] = {{"epsilon", d.analysis.epsilon}, {"gamma", d.analysis.gamma}};
+  j["simulation"] = {{"duration_s", scene.simulation.duration_s},
+                     {"seed", scene.simulation.seed},
+                     {"initial_state", scene.simulation.initial_state},
+                     {"physics_rate_hz", scene.simulation.physics_rate_hz}};
+  return j;
+}
+
+}  // namespace twin::engine

@@ -1,0 +1,81 @@
+// The `twin` command line. Every subcommand takes a scene and `--set key.path=value`
+// overrides. Exit codes: 0 done, 2 a user's mistake (bad scene, bad option), with
+// nothing written; 1 an internal failure.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "engine/design_report.h"
+#include "engine/scene.h"
+
+namespace {
+
+using twin::engine::Scene;
+
+struct SceneArgs {
+  std::string file;
+  std::vector<std::string> overrides;
+};
+
+void AddSceneArgs(CLI::App* cmd, SceneArgs* args) {
+  cmd->add_option("scene", args->file, "Scene file (YAML)")->required();
+  cmd->add_option("--set", args->overrides, "Override a scene value: key.path=value (repeatable)");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"twin: digital twin of a networked visual-servo inverted pendulum"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "twin 0.1.0");
+
+  SceneArgs validate_args;
+  CLI::App* validate = app.add_subcommand("validate", "Check a scene and print the resolved configuration");
+  AddSceneArgs(validate, &validate_args);
+
+  SceneArgs design_args;
+  bool design_json = false;
+  CLI::App* design = app.add_subcommand("design", "Compute the controller, the LQR baseline and Theorem 1's bounds");
+  AddSceneArgs(design, &design_args);
+  design->add_flag("--json", design_json, "Print one JSON object instead of text");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+
+  try {
+    if (*validate) {
+      const Scene scene = twin::engine::LoadScene(validate_args.file, validate_args.overrides);
+      std::cout << twin::engine::SceneToJson(scene).dump(2) << "\n";
+      std::cerr << validate_args.file << ": valid\n";
+    } else if (*design) {
+      const Scene scene = twin::engine::LoadScene(design_args.file, design_args.overrides);
+      const twin::control::Design d = twin::control::DesignController(scene.design);
+      if (design_json) {
+        std::cout << twin::engine::DesignToJson(scene, d).dump(2) << "\n";
+      } else {
+        std::cout << twin::engine::DesignToText(scene, d);
+      }
+    }
+  } catch (const twin::engine::SceneError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const twin::control::DesignError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

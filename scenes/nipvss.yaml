@@ -1,0 +1,43 @@
+# The networked inverted pendulum visual servo system of Section VII: the bench's
+# pendulum (Table I), Δ = 0.02 s, N1 = 2, N2 = 1, τ̄ca = 0 (Section VII-B), the
+# closed-loop poles listed before (93), and the continuous LQR (96) as baseline.
+plant:
+  type: cart_pendulum
+  # Table I; the predictor is designed on (90) built from these values
+  # (lmg/J = 29.43, ml/J = 3.0001), which reproduces (93)-(94)
+  pendulum_mass_kg: 0.109
+  com_length_m: 0.25
+  inertia_pivot_kgm2: 0.009083
+  gravity_mps2: 9.81
+  cart_mass_kg: 1.0
+  rail_half_length_m: 0.5
+
+sampling:
+  period_s: 0.02
+  N1: 2
+  N2: 1
+  tau_ca_nominal_s: 0.0
+  short_tail: true   # Remark 9: z_k = [x; u_k .. u_{k-3}] as (92)
+
+controller:
+  design: poles
+  # {e^{-1.6Δ}, e^{-1.7Δ}, e^{-3Δ}, e^{-19Δ}, e^{-35Δ}, e^{-36Δ}, e^{-37Δ}, e^{-38Δ}}
+  poles_s: [-1.6, -1.7, -3, -19, -35, -36, -37, -38]
+
+baseline:
+  type: lqr
+  # (96) comes from [37], designed on the Googol model θ'' = 29.4 θ + 3 u: with these
+  # rounded coefficients the CARE gain matches (96) to its 4 printed decimals
+  model: {lmg_over_J: 29.4, ml_over_J: 3.0}
+  Q: [50, 230, 0, 0]
+  R: [50]
+
+analysis:
+  epsilon: 1.0
+  gamma: 0.05
+
+simulation:
+  duration_s: 30
+  seed: 1
+  initial_state: [0, 0.05, 0, 0]
+  physics_rate_hz: 1000
