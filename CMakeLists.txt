@@ -27,6 +27,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 # dependencies point one way: engine -> {control, network}
 add_subdirectory(control)
+add_subdirectory(network)
 add_subdirectory(engine)
 
 

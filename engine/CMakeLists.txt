@@ -3,11 +3,14 @@
 add_library(twin_engine
   scene_yaml.cpp
   scene.cpp
+  scene_network.cpp
   design_report.cpp
+  atomic_file.cpp
+  network_report.cpp
 )
 target_include_directories(twin_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(twin_engine
-  PUBLIC twin_control yaml-cpp nlohmann_json::nlohmann_json
+  PUBLIC twin_control twin_network yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE twin_warnings)
 
 add_executable(twin twin_main.cpp)

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <complex>
+#include <filesystem>
 
 #include "engine/design_report.h"
 
@@ -148,7 +149,7 @@ control::PlantModel CartPendulumParams::Linearized() const {
 
 Scene LoadScene(const std::string& file, const std::vector<std::string>& overrides) {
   const SceneNode root = LoadSceneYaml(file, overrides);
-  root.AllowKeys({"plant", "sampling", "controller", "baseline", "analysis", "simulation"});
+  root.AllowKeys({"plant", "sampling", "controller", "baseline", "analysis", "network", "simulation"});
   Scene scene;
   scene.file = file;
 
@@ -185,6 +186,9 @@ Scene LoadScene(const std::string& file, const std::vector<std::string>& overrid
     spec.analysis.epsilon = analysis->PositiveDouble("epsilon", spec.analysis.epsilon);
     spec.analysis.gamma = analysis->PositiveDouble("gamma", spec.analysis.gamma);
   }
+
+  const std::string scene_dir = std::filesystem::path(file).parent_path().string();
+  if (auto net = root.Optional("network")) scene.network = ReadNetwork(*net, scene_dir);
 
   if (auto sim = root.Optional("simulation")) {
     sim->AllowKeys({"duration_s", "seed", "initial_state", "physics_rate_hz"});
@@ -269,6 +273,7 @@ nlohmann::json SceneToJson(const Scene& scene) {
     j["baseline"] = {{"type", "none"}};
   }
   j["analysis"] = {{"epsilon", d.analysis.epsilon}, {"gamma", d.analysis.gamma}};
+  j["network"] = NetworkToJson(scene.network);
   j["simulation"] = {{"duration_s", scene.simulation.duration_s},
                      {"seed", scene.simulation.seed},
                      {"initial_state", scene.simulation.initial_state},

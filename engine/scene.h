@@ -3,7 +3,7 @@
 // checks ranges where it reads them and runs the control design once, so a scene
 // that loads is a scene that can be designed and run.
 //
-// Sections: plant, sampling, controller, baseline, analysis, simulation.
+// Sections: plant, sampling, controller, baseline, analysis, network, simulation.
 #pragma once
 
 #include <cstdint>
@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "control/design.h"
+#include "engine/scene_network.h"
 #include "engine/scene_yaml.h"
 
 namespace twin::engine {
@@ -51,6 +52,7 @@ struct Scene {
   std::string file;
   PlantConfig plant;
   control::DesignSpec design;  // plant model, sampling, controller, baseline, analysis
+  NetworkConfig network;
   SimulationConfig simulation;
 };
 

@@ -6,7 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "engine/atomic_file.h"
 #include "engine/design_report.h"
+#include "engine/network_report.h"
 #include "engine/scene.h"
 
 namespace {
@@ -40,6 +42,18 @@ int main(int argc, char** argv) {
   AddSceneArgs(design, &design_args);
   design->add_flag("--json", design_json, "Print one JSON object instead of text");
 
+  SceneArgs network_args;
+  long long network_samples = 1000;
+  std::string network_out;
+  bool network_json = false;
+  CLI::App* network = app.add_subcommand("network", "Exercise both network channels and summarize their delays");
+  AddSceneArgs(network, &network_args);
+  network->add_option("--samples", network_samples, "Packets per channel, sent at s_k = kΔ")
+      ->check(CLI::Range(1LL, 100000000LL))
+      ->capture_default_str();
+  network->add_option("--out", network_out, "Write the realized trace (CSV, replayable)");
+  network->add_flag("--json", network_json, "Print one JSON object instead of a table");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -66,11 +80,22 @@ int main(int argc, char** argv) {
       } else {
         std::cout << twin::engine::DesignToText(scene, d);
       }
+    } else if (*network) {
+      const Scene scene = twin::engine::LoadScene(network_args.file, network_args.overrides);
+      const twin::engine::NetworkReport r = twin::engine::ExerciseNetwork(scene, network_samples);
+      if (!network_out.empty()) twin::engine::WriteFileAtomically(network_out, r.trace_csv);
+      std::cout << (network_json ? twin::engine::NetworkReportToJson(r).dump(2) + "\n" : twin::engine::NetworkReportToText(r));
     }
   } catch (const twin::engine::SceneError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
   } catch (const twin::control::DesignError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const twin::engine::OutputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const twin::network::NetworkError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

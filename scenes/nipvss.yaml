@@ -32,6 +32,16 @@ baseline:
   Q: [50, 230, 0, 0]
   R: [50]
 
+network:
+  # Section VII-B: both transmissions bounded in (0, 0.007] s; the 15-16 ms of image
+  # processing are added by the sensing side
+  sensor_to_controller:
+    delay: {model: uniform, min_s: 0.0, max_s: 0.007}
+    receiver: reject_stale
+  controller_to_actuator:
+    delay: {model: uniform, min_s: 0.0, max_s: 0.007}
+    ordering: reject_stale
+
 analysis:
   epsilon: 1.0
   gamma: 0.05

@@ -20,6 +20,17 @@ controller:
 baseline:
   type: none
 
+network:
+  # (85): τsc(k) = 0.5, 2.0, 1.0, 0.7 s for k = 4m, 4m+1, 4m+2, 4m+3; x(s_{4m+1})
+  # arrives after x(s_{4m+2}) and is rejected
+  sensor_to_controller:
+    delay: {model: pattern, values_s: [0.5, 2.0, 1.0, 0.7]}
+    receiver: reject_stale
+  # 1.56 s ≤ τca(k) ≤ 1.64 s: τ̄ca = 1.56 s and Δτ(k) in (0, 0.08] s
+  controller_to_actuator:
+    delay: {model: uniform, min_s: 1.56, max_s: 1.64}
+    ordering: reject_stale
+
 analysis:
   epsilon: 1.0
   gamma: 0.05

@@ -23,3 +23,9 @@ twin_test(engine_tests
 )
 target_compile_definitions(engine_tests PRIVATE TWIN_BINARY="$<TARGET_FILE:twin>")
 add_dependencies(engine_tests twin)
+
+set(TWIN_TEST_LIBS twin_network)
+twin_test(network_tests
+  network/delay_model_test.cpp
+  network/channel_test.cpp
+)

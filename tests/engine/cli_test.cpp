@@ -76,3 +76,71 @@ TEST(Cli, UnknownOptionAndMissingFileExitTwo) {
 
 }  // namespace
 }  // namespace twin
+
+namespace twin {
+namespace {
+
+TEST(CliNetwork, Section6PatternRejectsOneInFour) {
+  const auto r = testing::RunCommand(kTwin + " network " + testing::SourcePath("scenes/paper_section6.yaml") +
+                                         " --samples 400 --json", false);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output)["sensor_to_controller"];
+  EXPECT_EQ(j["rejected"].get<int>(), 100);
+  EXPECT_DOUBLE_EQ(j["rejection_rate"].get<double>(), 0.25);
+  EXPECT_DOUBLE_EQ(j["delay_max_s"].get<double>(), 2.0);
+}
+
+TEST(CliNetwork, WrittenTraceReplaysToTheSameTrace) {
+  testing::TempDir dir;
+  const std::string scene = testing::SourcePath("scenes/nipvss.yaml");
+  const std::string first = (dir.path() / "first.csv").string();
+  const std::string second = (dir.path() / "second.csv").string();
+  ASSERT_EQ(testing::RunCommand(kTwin + " network " + scene + " --samples 300 --set network.sensor_to_controller.loss_probability=0.1 --out " + first).exit_code, 0);
+  const auto r = testing::RunCommand(kTwin + " network " + scene + " --samples 300 --out " + second +
+                                     " --set 'network.sensor_to_controller={delay: {model: replay, file: " + first + "}}'" +
+                                     " --set 'network.controller_to_actuator={delay: {model: replay, file: " + first + "}}'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string a = testing::ReadFile(first), b = testing::ReadFile(second);
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_NE(a.find("lost"), std::string::npos);
+  EXPECT_EQ(a, b);
+}
+
+TEST(CliNetwork, BadNetworkParametersExitTwoWithLocation) {
+  testing::TempDir dir;
+  const std::string good = testing::ReadFile(testing::SourcePath("scenes/paper_section6.yaml"));
+  struct Case {
+    std::string from, to, expect;
+  };
+  const std::vector<Case> cases = {
+      {"values_s: [0.5, 2.0, 1.0, 0.7]", "values_s: [0.5, -2.0]", "network.sensor_to_controller.delay.values_s[1]: a delay must be ≥ 0"},
+      {"min_s: 1.56, max_s: 1.64", "min_s: 1.64, max_s: 1.56", "network.controller_to_actuator.delay.max_s: must be ≥ min_s"},
+      {"    receiver: reject_stale\n", "    receiver: reject_stale\n    loss_probability: 1.5\n",
+       "network.sensor_to_controller.loss_probability: must lie in [0, 1]"},
+      {"ordering: reject_stale", "ordering: lifo", "is not one of: reject_stale, fifo"},
+  };
+  for (const Case& c : cases) {
+    std::string text = good;
+    ASSERT_NE(text.find(c.from), std::string::npos) << c.from;
+    text.replace(text.find(c.from), c.from.size(), c.to);
+    const std::string file = dir.Write("bad.yaml", text);
+    const auto r = testing::RunCommand(kTwin + " network " + file);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(file + ":"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << r.output;
+  }
+  // a malformed trace is reported with its own line number
+  const std::string trace = dir.Write("bad.csv", "k,delay_s\n0,0.1\n1,soon\n");
+  const auto r = testing::RunCommand(kTwin + " network " + testing::SourcePath("scenes/nipvss.yaml") +
+                                     " --set 'network.sensor_to_controller.delay={model: replay, file: " + trace + "}'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find(trace + ":3: delay_s must be"), std::string::npos) << r.output;
+}
+
+TEST(CliNetwork, UnwritableOutputExitsTwo) {
+  const auto r = testing::RunCommand(kTwin + " network " + testing::SourcePath("scenes/nipvss.yaml") + " --out /nonexistent/dir/t.csv");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+}
+
+}  // namespace
+}  // namespace twin

@@ -1,0 +1,19 @@
+// Output files appear whole or not at all: written to a temporary file in the same
+// directory, then renamed over the target.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace twin::engine {
+
+// An output path that cannot be written: a user's mistake (exit code 2).
+class OutputError : public std::runtime_error {
+ public:
+  explicit OutputError(const std::string& what) : std::runtime_error(what) {}
+};
+
+// Throws OutputError naming the path when it cannot be written.
+void WriteFileAtomically(const std::string& path, const std::string& content);
+
+}  // namespace twin::engine

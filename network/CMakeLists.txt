@@ -1,0 +1,10 @@
+# network: packets, delay models, channels with reordering/rejection/loss, traces.
+# Standard library only.
+add_library(twin_network
+  delay_model.cpp
+  channel.cpp
+  channel_stats.cpp
+  trace_io.cpp
+)
+target_include_directories(twin_network PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(twin_network PRIVATE twin_warnings)

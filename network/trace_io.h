@@ -1,0 +1,31 @@
+// CSV traces of per-packet network delays, written from a run and read back by the
+// replay model. Format (header required):
+//   channel,k,delay_s
+//   sensor_to_controller,0,0.004213577
+//   sensor_to_controller,1,lost
+// Delays are written with 9 decimals (whole nanoseconds), so a replay reproduces
+// the recorded deliveries exactly. The `channel` column may be left out of a file
+// with a single channel (header `k,delay_s`).
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "network/delay_model.h"
+
+namespace twin::network {
+
+struct NamedTrace {
+  std::string channel;
+  const Trace* trace;
+};
+
+void WriteTraceCsv(std::ostream& out, const std::vector<NamedTrace>& traces);
+
+// Reads the rows of `channel` (all rows when the file has no channel column).
+// Throws NetworkError "file:line: what" for malformed rows, negative delays,
+// duplicate k, or a file without rows for the channel.
+Trace ReadTraceCsv(const std::string& path, const std::string& channel);
+
+}  // namespace twin::network

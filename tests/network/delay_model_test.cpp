@@ -1,0 +1,161 @@
+#include "network/delay_model.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "network/trace_io.h"
+
+namespace twin::network {
+namespace {
+
+struct Moments {
+  double mean = 0, var = 0;
+};
+
+Moments Sample(const DelayModelConfig& c, int n = 100000) {
+  auto model = MakeDelayModel(c);
+  Rng rng(2024);
+  double sum = 0, sum2 = 0;
+  for (int k = 0; k < n; ++k) {
+    const double x = model->Draw(k, rng).delay_s;
+    sum += x;
+    sum2 += x * x;
+  }
+  const double mean = sum / n;
+  return {mean, sum2 / n - mean * mean};
+}
+
+// |sample - truth| within 5 standard errors; the variance's standard error uses
+// the fourth moment bound var * sqrt(2/n) * kurtosis_factor
+void ExpectMoments(const Moments& got, double mean, double var, double kurtosis_factor = 3.0, int n = 100000) {
+  EXPECT_NEAR(got.mean, mean, 5 * std::sqrt(var / n));
+  EXPECT_NEAR(got.var, var, 5 * var * std::sqrt(2.0 / n) * kurtosis_factor);
+}
+
+TEST(DelayModel, UniformMoments) {
+  DelayModelConfig c;
+  c.kind = DelayModelConfig::Kind::kUniform;
+  c.min_s = 0.002;
+  c.max_s = 0.009;
+  ExpectMoments(Sample(c), 0.0055, 0.007 * 0.007 / 12, 1.0);
+}
+
+TEST(DelayModel, TruncatedNormalMoments) {
+  DelayModelConfig c;
+  c.kind = DelayModelConfig::Kind::kTruncatedNormal;
+  c.mean_s = 0.004;
+  c.std_s = 0.003;
+  c.min_s = 0.0;
+  c.max_s = 0.007;
+  const double mean = TruncatedNormalMean(0.004, 0.003, 0.0, 0.007);
+  const double var = TruncatedNormalVariance(0.004, 0.003, 0.0, 0.007);
+  EXPECT_LT(mean, 0.004);  // the lower cut is closer than the upper one
+  ExpectMoments(Sample(c), mean, var, 1.0);
+}
+
+TEST(DelayModel, LogNormalMoments) {
+  DelayModelConfig c;
+  c.kind = DelayModelConfig::Kind::kLogNormal;
+  c.mean_s = 0.01;
+  c.std_s = 0.004;
+  ExpectMoments(Sample(c), 0.01, 0.004 * 0.004, 4.0);
+}
+
+TEST(DelayModel, PatternRepeatsByK) {
+  DelayModelConfig c;
+  c.kind = DelayModelConfig::Kind::kPattern;
+  c.values_s = {0.5, 2.0, 1.0, 0.7};
+  auto m = MakeDelayModel(c);
+  Rng rng(1);
+  EXPECT_EQ(m->Draw(5, rng).delay_s, 2.0);
+  EXPECT_EQ(m->Draw(8, rng).delay_s, 0.5);
+  EXPECT_EQ(m->Bounds().max_s, 2.0);
+}
+
+TEST(DelayModel, HistogramStaysInItsBinsWithTheirWeights) {
+  DelayModelConfig c;
+  c.kind = DelayModelConfig::Kind::kHistogram;
+  c.edges_s = {0.0, 0.001, 0.005};
+  c.weights = {3, 1};
+  auto m = MakeDelayModel(c);
+  Rng rng(3);
+  int first = 0;
+  const int n = 40000;
+  for (int k = 0; k < n; ++k) {
+    const double x = m->Draw(k, rng).delay_s;
+    ASSERT_GE(x, 0.0);
+    ASSERT_LE(x, 0.005);
+    first += x < 0.001;
+  }
+  EXPECT_NEAR(static_cast<double>(first) / n, 0.75, 5 * std::sqrt(0.75 * 0.25 / n));
+}
+
+TEST(DelayModel, BadParametersAreErrors) {
+  DelayModelConfig c;
+  c.kind = DelayModelConfig::Kind::kHistogram;
+  c.edges_s = {0.0, 0.001};
+  c.weights = {0};
+  EXPECT_THROW(MakeDelayModel(c), NetworkError);
+  c.kind = DelayModelConfig::Kind::kPattern;
+  c.values_s = {0.1, -0.2};
+  EXPECT_THROW(MakeDelayModel(c), NetworkError);
+  c.kind = DelayModelConfig::Kind::kTruncatedNormal;
+  c.mean_s = 0.0;
+  c.std_s = 0.0;
+  c.max_s = 1;
+  EXPECT_THROW(MakeDelayModel(c), NetworkError);
+}
+
+TEST(TraceIo, MalformedRowsNameTheirLine) {
+  const auto path = (std::filesystem::temp_directory_path() / "twin-bad-trace.csv").string();
+  auto error_for = [&](const std::string& text) {
+    std::ofstream(path) << text;
+    try {
+      ReadTraceCsv(path, "sc");
+    } catch (const NetworkError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error_for("k,delay_s\n0,0.1\n1,abc\n").find(path + ":3: delay_s must be"), std::string::npos);
+  EXPECT_NE(error_for("k,delay_s\n0,0.1\nx,0.2\n").find(path + ":3: k must be an integer"), std::string::npos);
+  EXPECT_NE(error_for("k,delay_s\n0,-0.1\n").find(path + ":2: delay_s must be ≥ 0"), std::string::npos);
+  EXPECT_NE(error_for("k,delay_s\n0,0.1\n0,0.2\n").find(path + ":3: packet k = 0 appears twice"), std::string::npos);
+  EXPECT_NE(error_for("k,delay_s\n0,0.1,7\n").find(path + ":2: expected 2 columns"), std::string::npos);
+  EXPECT_NE(error_for("time,delay\n").find(path + ":1: expected the header"), std::string::npos);
+  EXPECT_NE(error_for("channel,k,delay_s\nca,0,0.1\n").find("no rows for channel 'sc'"), std::string::npos);
+  const Trace ok = [&] {
+    std::ofstream(path) << "k,delay_s\n0,0.000000001\n1,lost\n";
+    return ReadTraceCsv(path, "sc");
+  }();
+  EXPECT_EQ(ok.at(0).delay_ns, 1);
+  EXPECT_TRUE(ok.at(1).lost);
+  std::filesystem::remove(path);
+}
+
+// network/ is built on the standard library alone
+TEST(NetworkLibrary, IncludesOnlyTheStandardLibraryAndItself) {
+  const std::filesystem::path dir = std::filesystem::path(TWIN_SOURCE_DIR) / "network";
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const auto ext = entry.path().extension();
+    if (ext != ".h" && ext != ".cpp") continue;
+    ++files;
+    std::ifstream in(entry.path());
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.rfind("#include", 0) != 0) continue;
+      const bool own = line.find("\"network/") != std::string::npos;
+      const bool std_header = line.find('<') != std::string::npos && line.find('/') == std::string::npos &&
+                              line.find(".h>") == std::string::npos;
+      EXPECT_TRUE(own || std_header) << entry.path() << ": " << line;
+    }
+  }
+  EXPECT_GT(files, 4);
+}
+
+}  // namespace
+}  // namespace twin::network
