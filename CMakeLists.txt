@@ -24,6 +24,15 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# Bullet in double precision: Debian ships the -float64 build beside the float one
+find_path(BULLET_INCLUDE_DIR btBulletDynamicsCommon.h PATH_SUFFIXES bullet REQUIRED)
+add_library(twin_bullet INTERFACE)
+foreach(lib BulletDynamics BulletCollision LinearMath)
+  find_library(BULLET_${lib}_F64 NAMES ${lib}-float64 REQUIRED)
+  target_link_libraries(twin_bullet INTERFACE ${BULLET_${lib}_F64})
+endforeach()
+target_include_directories(twin_bullet SYSTEM INTERFACE ${BULLET_INCLUDE_DIR})
+target_compile_definitions(twin_bullet INTERFACE BT_USE_DOUBLE_PRECISION)
 
 # dependencies point one way: engine -> {control, network}
 add_subdirectory(control)

@@ -9,6 +9,7 @@ add_library(twin_control
   stability_bounds.cpp
   reduced_design.cpp
   design.cpp
+  sampled_controller.cpp
 )
 target_include_directories(twin_control PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(twin_control PUBLIC Eigen3::Eigen PRIVATE twin_warnings)

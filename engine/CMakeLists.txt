@@ -7,11 +7,16 @@ add_library(twin_engine
   design_report.cpp
   atomic_file.cpp
   network_report.cpp
+  plant.cpp
+  actuator.cpp
+  bullet_plant.cpp
+  linear_plant.cpp
+  closed_loop.cpp
 )
 target_include_directories(twin_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(twin_engine
   PUBLIC twin_control twin_network yaml-cpp nlohmann_json::nlohmann_json
-  PRIVATE twin_warnings)
+  PRIVATE twin_warnings twin_bullet)
 
 add_executable(twin twin_main.cpp)
 target_link_libraries(twin PRIVATE twin_engine CLI11::CLI11 twin_warnings)

@@ -140,7 +140,58 @@ void ReadBaseline(const SceneNode& n, const PlantConfig& plant, control::DesignS
   b.R = ReadWeight(n.Child("R"), m);
 }
 
+void ReadDisturbance(const SceneNode& n, Scene& scene, bool pendulum) {
+  n.AllowKeys({"impulses", "force", "w"});
+  DisturbanceConfig& d = scene.disturbance;
+  if (auto imp = n.Optional("impulses")) {
+    if (!imp->IsSequence()) imp->Fail("expected a list of {time_s, angular_impulse_Nms}");
+    for (size_t i = 0; i < imp->size(); ++i) {
+      const SceneNode e = imp->At(i);
+      e.AllowKeys({"time_s", "angular_impulse_Nms"});
+      d.impulses.push_back({e.NonNegativeDouble("time_s"), e.Double("angular_impulse_Nms")});
+    }
+    if (!pendulum && !d.impulses.empty()) imp->Fail("impulses act on the cart-pendulum plant only");
+  }
+  if (auto f = n.Optional("force")) {
+    if (!pendulum) f->Fail("a force disturbance acts on the cart-pendulum plant only");
+    f->AllowKeys({"type", "amplitude_N", "frequency_rad_s", "phase_rad", "hold_s"});
+    const std::string type = f->Enum("type", {"none", "sine", "random"});
+    ForceDisturbanceConfig& c = d.force;
+    c.kind = type == "sine" ? ForceDisturbanceConfig::Kind::kSine
+             : type == "random" ? ForceDisturbanceConfig::Kind::kRandom
+                                : ForceDisturbanceConfig::Kind::kNone;
+    c.amplitude_N = f->NonNegativeDouble("amplitude_N", 0.0);
+    c.frequency_rad_s = f->NonNegativeDouble("frequency_rad_s", 0.0);
+    c.phase_rad = f->Double("phase_rad", 0.0);
+    c.hold_s = f->PositiveDouble("hold_s", c.hold_s);
+  }
+  if (auto w = n.Optional("w")) {
+    if (pendulum) w->Fail("w(t) enters through D of an LTI plant; use 'force' for the cart-pendulum");
+    if (scene.design.plant.D.size() == 0) w->Fail("w(t) needs the plant's disturbance matrix D");
+    w->AllowKeys({"type", "amplitude", "frequency_rad_s", "phase_rad"});
+    w->Enum("type", {"sine"}, "sine");
+    SineDisturbanceConfig& c = d.w;
+    c.enabled = true;
+    const SceneNode amp = w->Child("amplitude");
+    c.amplitude = amp.IsSequence() ? amp.AsDoubleList() : std::vector<double>{amp.AsDouble()};
+    if (amp.IsSequence() && static_cast<Eigen::Index>(c.amplitude.size()) != scene.design.plant.D.cols()) {
+      amp.Fail("expected one amplitude per column of D");
+    }
+    c.frequency_rad_s = w->NonNegativeDouble("frequency_rad_s");
+    c.phase_rad = w->Double("phase_rad", 0.0);
+  }
+}
+
 }  // namespace
+
+const char* ToString(ControllerKind c) {
+  switch (c) {
+    case ControllerKind::kPredictor: return "predictor";
+    case ControllerKind::kLqr: return "lqr";
+    case ControllerKind::kNonPredictive: return "nonpredictive";
+  }
+  return "unknown";
+}
 
 control::PlantModel CartPendulumParams::Linearized() const {
   const double J = inertia_pivot_kgm2;
@@ -149,7 +200,8 @@ control::PlantModel CartPendulumParams::Linearized() const {
 
 Scene LoadScene(const std::string& file, const std::vector<std::string>& overrides) {
   const SceneNode root = LoadSceneYaml(file, overrides);
-  root.AllowKeys({"plant", "sampling", "controller", "baseline", "analysis", "network", "simulation"});
+  root.AllowKeys({"plant", "sampling", "controller", "baseline", "analysis", "network", "actuator", "sensing",
+                  "disturbance", "simulation"});
   Scene scene;
   scene.file = file;
 
@@ -190,12 +242,46 @@ Scene LoadScene(const std::string& file, const std::vector<std::string>& overrid
   const std::string scene_dir = std::filesystem::path(file).parent_path().string();
   if (auto net = root.Optional("network")) scene.network = ReadNetwork(*net, scene_dir);
 
+  const bool pendulum = scene.plant.kind == PlantConfig::Kind::kCartPendulum;
+  if (auto act = root.Optional("actuator")) {
+    if (!pendulum) act->Fail("the actuator section applies to the cart-pendulum plant only");
+    act->AllowKeys({"lag_s", "max_accel_mps2", "max_speed_mps"});
+    scene.actuator.lag_s = act->NonNegativeDouble("lag_s", scene.actuator.lag_s);
+    scene.actuator.max_accel_mps2 = act->PositiveDouble("max_accel_mps2", scene.actuator.max_accel_mps2);
+    scene.actuator.max_speed_mps = act->PositiveDouble("max_speed_mps", scene.actuator.max_speed_mps);
+  }
+
+  if (auto sensing = root.Optional("sensing")) {
+    sensing->AllowKeys({"source", "processing_delay", "noise_std"});
+    sensing->Enum("source", {"ground_truth"}, "ground_truth");
+    if (auto d = sensing->Optional("processing_delay")) scene.sensing.processing_delay = ReadDelayModel(*d, scene_dir, "processing");
+    if (auto noise = sensing->Optional("noise_std")) {
+      scene.sensing.noise_std = noise->AsDoubleList();
+      if (static_cast<Eigen::Index>(scene.sensing.noise_std.size()) != spec.plant.A.rows()) {
+        noise->Fail("expected " + std::to_string(spec.plant.A.rows()) + " values, one per plant state");
+      }
+      for (size_t i = 0; i < scene.sensing.noise_std.size(); ++i)
+        if (scene.sensing.noise_std[i] < 0) noise->At(i).Fail("a standard deviation must be ≥ 0");
+    }
+  }
+
+  if (auto dist = root.Optional("disturbance")) ReadDisturbance(*dist, scene, pendulum);
+
   if (auto sim = root.Optional("simulation")) {
-    sim->AllowKeys({"duration_s", "seed", "initial_state", "physics_rate_hz"});
+    sim->AllowKeys({"duration_s", "seed", "initial_state", "physics_rate_hz", "controller", "fall_angle_rad", "divergence_norm"});
     SimulationConfig& s = scene.simulation;
     s.duration_s = sim->PositiveDouble("duration_s", s.duration_s);
     s.seed = static_cast<std::uint64_t>(sim->IntIn("seed", 0, (1LL << 62), 1));
-    s.physics_rate_hz = sim->PositiveDouble("physics_rate_hz", s.physics_rate_hz);
+    s.physics_rate_hz = sim->DoubleIn("physics_rate_hz", 10.0, 1e6, s.physics_rate_hz);
+    const std::string controller = sim->Enum("controller", {"predictor", "lqr", "nonpredictive"}, "predictor");
+    s.controller = controller == "lqr" ? ControllerKind::kLqr
+                   : controller == "nonpredictive" ? ControllerKind::kNonPredictive
+                                                   : ControllerKind::kPredictor;
+    if (s.controller == ControllerKind::kLqr && !spec.baseline.enabled) {
+      sim->Child("controller").Fail("the LQR baseline needs a 'baseline' section of type lqr");
+    }
+    s.fall_angle_rad = sim->DoubleIn("fall_angle_rad", 0.01, 3.2, s.fall_angle_rad);
+    s.divergence_norm = sim->PositiveDouble("divergence_norm", s.divergence_norm);
     if (auto x0 = sim->Optional("initial_state")) {
       s.initial_state = x0->AsDoubleList();
       if (static_cast<Eigen::Index>(s.initial_state.size()) != spec.plant.A.rows()) {
@@ -274,10 +360,30 @@ nlohmann::json SceneToJson(const Scene& scene) {
   }
   j["analysis"] = {{"epsilon", d.analysis.epsilon}, {"gamma", d.analysis.gamma}};
   j["network"] = NetworkToJson(scene.network);
+  if (scene.plant.kind == PlantConfig::Kind::kCartPendulum) {
+    j["actuator"] = {{"lag_s", scene.actuator.lag_s}, {"max_accel_mps2", scene.actuator.max_accel_mps2},
+                     {"max_speed_mps", scene.actuator.max_speed_mps}};
+  }
+  j["sensing"] = {{"source", "ground_truth"}, {"processing_delay", DelayModelToJson(scene.sensing.processing_delay)},
+                  {"noise_std", scene.sensing.noise_std}};
+  nlohmann::json& dist = j["disturbance"];
+  dist["impulses"] = nlohmann::json::array();
+  for (const auto& i : scene.disturbance.impulses) dist["impulses"].push_back({{"time_s", i.time_s}, {"angular_impulse_Nms", i.angular_impulse_Nms}});
+  static const char* kForce[] = {"none", "sine", "random"};
+  const auto& f = scene.disturbance.force;
+  dist["force"] = {{"type", kForce[static_cast<int>(f.kind)]}, {"amplitude_N", f.amplitude_N},
+                   {"frequency_rad_s", f.frequency_rad_s}, {"phase_rad", f.phase_rad}, {"hold_s", f.hold_s}};
+  if (scene.disturbance.w.enabled) {
+    const auto& w = scene.disturbance.w;
+    dist["w"] = {{"type", "sine"}, {"amplitude", w.amplitude}, {"frequency_rad_s", w.frequency_rad_s}, {"phase_rad", w.phase_rad}};
+  }
   j["simulation"] = {{"duration_s", scene.simulation.duration_s},
                      {"seed", scene.simulation.seed},
                      {"initial_state", scene.simulation.initial_state},
-                     {"physics_rate_hz", scene.simulation.physics_rate_hz}};
+                     {"physics_rate_hz", scene.simulation.physics_rate_hz},
+                     {"controller", ToString(scene.simulation.controller)},
+                     {"fall_angle_rad", scene.simulation.fall_angle_rad},
+                     {"divergence_norm", scene.simulation.divergence_norm}};
   return j;
 }
 

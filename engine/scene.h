@@ -3,7 +3,8 @@
 // checks ranges where it reads them and runs the control design once, so a scene
 // that loads is a scene that can be designed and run.
 //
-// Sections: plant, sampling, controller, baseline, analysis, network, simulation.
+// Sections: plant, sampling, controller, baseline, analysis, network, actuator,
+// sensing, disturbance, simulation.
 #pragma once
 
 #include <cstdint>
@@ -13,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "control/design.h"
+#include "engine/actuator.h"
 #include "engine/scene_network.h"
 #include "engine/scene_yaml.h"
 
@@ -41,11 +43,58 @@ struct PlantConfig {
   control::PlantModel linearized;  // filled by LoadScene for the cart-pendulum
 };
 
+// w(t) = amplitude ⊙ sin(ω t + φ) through D of (73)/(84); LTI plants only
+struct SineDisturbanceConfig {
+  bool enabled = false;
+  std::vector<double> amplitude;  // one per column of D (a single value is used for all)
+  double frequency_rad_s = 0.0;
+  double phase_rad = 0.0;
+};
+
+// a horizontal force on the pendulum's centre of mass; cart-pendulum only
+struct ForceDisturbanceConfig {
+  enum class Kind { kNone, kSine, kRandom };
+  Kind kind = Kind::kNone;
+  double amplitude_N = 0.0;  // sine amplitude, or the standard deviation of the random force
+  double frequency_rad_s = 0.0;
+  double phase_rad = 0.0;
+  double hold_s = 0.01;  // the random force is redrawn every hold_s
+};
+
+struct ImpulseConfig {
+  double time_s = 0.0;
+  double angular_impulse_Nms = 0.0;  // on the pendulum
+};
+
+struct DisturbanceConfig {
+  std::vector<ImpulseConfig> impulses;
+  ForceDisturbanceConfig force;
+  SineDisturbanceConfig w;
+};
+
+// How the sensor at s_k obtains x(s_k) and how long it takes before transmission.
+struct SensingConfig {
+  enum class Source { kGroundTruth };
+  Source source = Source::kGroundTruth;
+  network::DelayModelConfig processing_delay;  // image processing D(t); constant 0 by default
+  std::vector<double> noise_std;               // added Gaussian noise per state (empty: none)
+};
+
+enum class ControllerKind {
+  kPredictor,      // (13) + (42)
+  kLqr,            // u = K_lqr · newest measurement (96), emulated
+  kNonPredictive,  // (42) with the newest measurement in place of x̂(s_k)
+};
+const char* ToString(ControllerKind c);
+
 struct SimulationConfig {
   double duration_s = 30.0;
   std::uint64_t seed = 1;
   std::vector<double> initial_state;  // x(0), size n; zeros when absent
   double physics_rate_hz = 1000.0;
+  ControllerKind controller = ControllerKind::kPredictor;
+  double fall_angle_rad = 0.8;     // cart-pendulum: |θ| beyond this ends the run as `fell`
+  double divergence_norm = 1e6;    // LTI: ‖x‖ beyond this ends the run as `diverged`
 };
 
 struct Scene {
@@ -53,6 +102,9 @@ struct Scene {
   PlantConfig plant;
   control::DesignSpec design;  // plant model, sampling, controller, baseline, analysis
   NetworkConfig network;
+  ActuatorConfig actuator;
+  SensingConfig sensing;
+  DisturbanceConfig disturbance;
   SimulationConfig simulation;
 };
 

@@ -1,12 +1,17 @@
 // The `twin` command line. Every subcommand takes a scene and `--set key.path=value`
 // overrides. Exit codes: 0 done, 2 a user's mistake (bad scene, bad option), with
 // nothing written; 1 an internal failure.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "engine/atomic_file.h"
+#include "engine/closed_loop.h"
 #include "engine/design_report.h"
 #include "engine/network_report.h"
 #include "engine/scene.h"
@@ -23,6 +28,35 @@ struct SceneArgs {
 void AddSceneArgs(CLI::App* cmd, SceneArgs* args) {
   cmd->add_option("scene", args->file, "Scene file (YAML)")->required();
   cmd->add_option("--set", args->overrides, "Override a scene value: key.path=value (repeatable)");
+}
+
+// progress on a terminal only, so logs and pipes stay clean
+void ShowProgress(double fraction) {
+  static int last = -1;
+  const int percent = static_cast<int>(fraction * 100);
+  if (percent == last) return;
+  last = percent;
+  std::fprintf(stderr, "\r  %3d%%", percent);
+  if (percent >= 100) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+}
+
+void RunAndWrite(const Scene& scene, const std::string& out_dir) {
+  twin::engine::RunOptions options;
+  options.controller = scene.simulation.controller;
+  if (::isatty(STDERR_FILENO)) options.progress = ShowProgress;
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw twin::engine::OutputError(out_dir + ": cannot create the output directory: " + ec.message());
+  const twin::engine::RunResult r = twin::engine::RunClosedLoop(scene, options);
+  for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
+  twin::engine::WriteFileAtomically(out_dir + "/samples.csv", twin::engine::SamplesCsv(scene, r));
+  twin::engine::WriteFileAtomically(out_dir + "/summary.json", twin::engine::SummaryJson(scene, r, options.controller));
+  std::cout << "status " << twin::engine::ToString(r.status) << " at t = " << r.end_time_s << " s ("
+            << twin::engine::ToString(options.controller) << ", seed " << scene.simulation.seed << "); max |θ| = "
+            << r.metrics.max_abs_theta_rad << ", SCP = " << r.metrics.SCP_m << ", SPA = " << r.metrics.SPA_rad
+            << "; " << r.simulated_s / std::max(r.wall_s, 1e-9) << "× real time\n"
+            << "wrote " << out_dir << "/samples.csv and " << out_dir << "/summary.json\n";
 }
 
 }  // namespace
@@ -54,6 +88,15 @@ int main(int argc, char** argv) {
   network->add_option("--out", network_out, "Write the realized trace (CSV, replayable)");
   network->add_flag("--json", network_json, "Print one JSON object instead of a table");
 
+  SceneArgs run_args;
+  std::string run_out = "out";
+  std::string run_controller;
+  CLI::App* run = app.add_subcommand("run", "Simulate the closed loop and write samples.csv and summary.json");
+  AddSceneArgs(run, &run_args);
+  run->add_option("--out", run_out, "Output directory (created if missing)")->capture_default_str();
+  run->add_option("--controller", run_controller, "Controller: predictor, lqr or nonpredictive (default: the scene's)")
+      ->check(CLI::IsMember({"predictor", "lqr", "nonpredictive"}));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -80,6 +123,11 @@ int main(int argc, char** argv) {
       } else {
         std::cout << twin::engine::DesignToText(scene, d);
       }
+    } else if (*run) {
+      std::vector<std::string> overrides = run_args.overrides;
+      if (!run_controller.empty()) overrides.push_back("simulation.controller=" + run_controller);
+      const Scene scene = twin::engine::LoadScene(run_args.file, overrides);
+      RunAndWrite(scene, run_out);
     } else if (*network) {
       const Scene scene = twin::engine::LoadScene(network_args.file, network_args.overrides);
       const twin::engine::NetworkReport r = twin::engine::ExerciseNetwork(scene, network_samples);

@@ -42,6 +42,16 @@ network:
     delay: {model: uniform, min_s: 0.0, max_s: 0.007}
     ordering: reject_stale
 
+actuator:
+  lag_s: 0.0           # the servo follows the commanded acceleration at once
+  max_accel_mps2: 30
+  max_speed_mps: 3.0
+
+sensing:
+  source: ground_truth
+  # the bench's image processing takes D(t) in [0.015, 0.016] s (Section VII-B)
+  processing_delay: {model: uniform, min_s: 0.015, max_s: 0.016}
+
 analysis:
   epsilon: 1.0
   gamma: 0.05

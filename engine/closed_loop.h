@@ -1,0 +1,82 @@
+// The closed loop of Fig. 1, driven by one event queue:
+//
+//   s_k = kΔ        sensor: x(s_k) (+ noise) captured; processing time D_k drawn;
+//                   sent on the sensor→controller channel with D_k as the sender's delay
+//   ξ_k = s_k + τsc(k), τsc = D_k + transmission    the controller's receiver accepts
+//                   or rejects it (stale, Fig. 2)
+//   s_k             controller: u_k from the newest accepted measurement (13)+(42),
+//                   or the LQR/non-predictive laws; sent on controller→actuator
+//   t_k = s_k + τca(k)   actuator: u_k applied from t_k on (event-driven), unless stale
+//
+// The plant is advanced to each event's time before the event acts. Nothing reads
+// the wall clock except the run's total wall time in the summary.
+#pragma once
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "engine/plant.h"
+#include "engine/scene.h"
+
+namespace twin::engine {
+
+struct SampleRecord {
+  std::int64_t k = 0;
+  double t_s = 0;
+  Eigen::VectorXd x_true;      // x(s_k)
+  Eigen::VectorXd x_measured;  // what the sensor sent at s_k
+  std::int64_t used_k = -1;    // j: newest accepted measurement at s_k (-1: none)
+  Eigen::VectorXd x_used;      // x(s_j) as received; empty when none
+  Eigen::VectorXd x_gain;      // the state the gain acted on (x̂(s_{k-1}) for the predictor)
+  Eigen::VectorXd u;           // u_k
+  int d = -1;
+  double processing_s = 0;     // D_k
+  double tau_sc_s = -1;        // ξ_k - s_k; -1 when lost
+  double tau_ca_s = -1;        // t_k - s_k; -1 when lost
+  bool sc_lost = false, sc_rejected = false, ca_lost = false, ca_rejected = false, beyond_N1 = false;
+};
+
+struct LinkCounters {
+  std::int64_t sent = 0, lost = 0, accepted = 0, rejected = 0, overtaking = 0;
+};
+
+struct RunMetrics {
+  // Section VII indices over the samples: mean/std of cart position and pendulum angle
+  double MCP_m = 0, SCP_m = 0, MPA_rad = 0, SPA_rad = 0;
+  double rms_theta_rad = 0, max_abs_theta_rad = 0, rms_alpha_m = 0;
+  double control_effort_rms = 0;  // RMS of u over the samples
+  double final_state_norm = 0;
+};
+
+struct RunResult {
+  RunStatus status = RunStatus::kOk;
+  double end_time_s = 0;     // when the run stopped (duration, or the failure time)
+  double simulated_s = 0;
+  double wall_s = 0;
+  std::vector<SampleRecord> samples;
+  LinkCounters sensor_to_controller, controller_to_actuator;
+  std::int64_t updates_beyond_N1 = 0, updates_without_measurement = 0;
+  RunMetrics metrics;
+  std::vector<std::string> warnings;
+};
+
+struct RunOptions {
+  ControllerKind controller = ControllerKind::kPredictor;
+  // called now and then with the fraction done; may be empty
+  std::function<void(double)> progress;
+};
+
+// Throws SceneError-free: every problem of the simulation itself ends in a status.
+RunResult RunClosedLoop(const Scene& scene, const RunOptions& options);
+
+RunMetrics ComputeMetrics(const std::vector<SampleRecord>& samples);
+
+// samples.csv (header of named columns) and summary.json; deterministic for a
+// scene and seed except `wall_s` and `realtime_factor` in the summary.
+std::string SamplesCsv(const Scene& scene, const RunResult& r);
+std::string SummaryJson(const Scene& scene, const RunResult& r, ControllerKind controller);
+
+}  // namespace twin::engine
