@@ -20,7 +20,10 @@ set(TWIN_TEST_LIBS twin_engine)
 twin_test(engine_tests
   engine/scene_test.cpp
   engine/cli_test.cpp
+  engine/bullet_plant_test.cpp
+  engine/closed_loop_test.cpp
 )
+target_link_libraries(engine_tests PRIVATE twin_bullet)
 target_compile_definitions(engine_tests PRIVATE TWIN_BINARY="$<TARGET_FILE:twin>")
 add_dependencies(engine_tests twin)
 

@@ -1,6 +1,8 @@
 // The `twin` binary as a user runs it: exit codes, error messages, JSON output.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "scene_test_util.h"
@@ -140,6 +142,52 @@ TEST(CliNetwork, BadNetworkParametersExitTwoWithLocation) {
 TEST(CliNetwork, UnwritableOutputExitsTwo) {
   const auto r = testing::RunCommand(kTwin + " network " + testing::SourcePath("scenes/nipvss.yaml") + " --out /nonexistent/dir/t.csv");
   EXPECT_EQ(r.exit_code, 2) << r.output;
+}
+
+}  // namespace
+}  // namespace twin
+
+namespace twin {
+namespace {
+
+TEST(CliRun, WritesSamplesAndSummaryDeterministically) {
+  testing::TempDir dir;
+  const std::string scene = testing::SourcePath("scenes/nipvss.yaml");
+  const std::string a = (dir.path() / "a").string(), b = (dir.path() / "b").string();
+  for (const std::string& out : {a, b}) {
+    const auto r = testing::RunCommand(kTwin + " run " + scene + " --set simulation.duration_s=2 --out " + out);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  const std::string csv = testing::ReadFile(a + "/samples.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')).substr(0, 40), "k,t_s,alpha_m,theta_rad,alpha_dot_mps,th");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 102);  // header + s_0 .. s_100
+  EXPECT_EQ(csv, testing::ReadFile(b + "/samples.csv"));
+  const auto summary = nlohmann::json::parse(testing::ReadFile(a + "/summary.json"));
+  EXPECT_EQ(summary["status"], "ok");
+  for (const char* key : {"MCP_m", "SCP_m", "MPA_rad", "SPA_rad", "rms_theta_rad", "max_abs_theta_rad", "control_effort_rms"}) {
+    EXPECT_TRUE(summary["metrics"].contains(key)) << key;
+  }
+  EXPECT_GT(summary["wall_s"].get<double>(), 0.0);
+}
+
+TEST(CliRun, AFallIsAStatusAndExitsZero) {
+  testing::TempDir dir;
+  const auto r = testing::RunCommand(kTwin + " run " + testing::SourcePath("scenes/nipvss.yaml") +
+                                     " --controller lqr --set 'baseline={type: lqr, gain: [[0, 0, 0, 0]]}' --out " + dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto summary = nlohmann::json::parse(testing::ReadFile(dir.path().string() + "/summary.json"));
+  EXPECT_EQ(summary["status"], "fell");
+  EXPECT_EQ(summary["controller"], "lqr");
+}
+
+TEST(CliRun, BadSceneWritesNothing) {
+  testing::TempDir dir;
+  const std::string out = (dir.path() / "never").string();
+  const auto r = testing::RunCommand(kTwin + " run " + testing::SourcePath("scenes/nipvss.yaml") +
+                                     " --set sampling.N1=0 --out " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--set sampling.N1"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 }  // namespace

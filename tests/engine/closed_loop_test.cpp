@@ -1,0 +1,129 @@
+// The closed loop end to end: the paper's Section VI on the exact plant, the bench
+// on the Bullet plant, determinism, failure statuses and the timing contract.
+#include "engine/closed_loop.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "scene_test_util.h"
+
+namespace twin::engine {
+namespace {
+
+using twin::testing::SourcePath;
+
+RunResult RunScene(const std::string& scene_file, const std::vector<std::string>& overrides, ControllerKind c = ControllerKind::kPredictor) {
+  const Scene scene = LoadScene(SourcePath(scene_file), overrides);
+  RunOptions o;
+  o.controller = c;
+  return RunClosedLoop(scene, o);
+}
+
+TEST(ClosedLoop, Section6UnperturbedConvergesAndRejects4mPlus1) {
+  const RunResult r = RunScene("scenes/paper_section6.yaml", {});
+  ASSERT_EQ(r.status, RunStatus::kOk);
+  ASSERT_EQ(r.samples.size(), 51u);  // s_k = 0.8 k up to 40 s
+  EXPECT_LT(r.samples.back().x_true.norm(), 1e-3);
+  // every x(s_{4m+1}) that arrived is rejected, nothing else is
+  for (const SampleRecord& s : r.samples) {
+    const double arrival = s.t_s + s.tau_sc_s;
+    if (arrival > 40.0) continue;  // still in flight at the end
+    EXPECT_EQ(s.sc_rejected, s.k % 4 == 1) << "k = " << s.k;
+  }
+  EXPECT_EQ(r.sensor_to_controller.rejected, 12);
+}
+
+TEST(ClosedLoop, Section6PerturbedStaysInABand) {
+  const RunResult r = RunScene("scenes/paper_section6.yaml", {"disturbance.w={amplitude: 0.2, frequency_rad_s: 2}"});
+  ASSERT_EQ(r.status, RunStatus::kOk);
+  double late_max = 0;
+  for (const SampleRecord& s : r.samples)
+    if (s.t_s >= 20) late_max = std::max(late_max, s.x_true.cwiseAbs().maxCoeff());
+  EXPECT_GT(late_max, 1e-3);  // the disturbance is felt
+  EXPECT_LT(late_max, 0.6);   // but the state stays near the origin (x(0) = [3, -5])
+}
+
+// Remark 3: with a constant τca = τ̄ca the prediction (13) is exact
+TEST(ClosedLoop, PredictionIsExactWithConstantActuatorDelay) {
+  const RunResult r = RunScene("scenes/paper_section6.yaml",
+                          {"network.controller_to_actuator.delay={model: constant, value_s: 1.56}"});
+  int checked = 0;
+  for (size_t k = 1; k < r.samples.size(); ++k) {
+    const SampleRecord& s = r.samples[k];
+    if (s.d < 1) continue;
+    EXPECT_LT((s.x_gain - r.samples[k - 1].x_true).norm(), 1e-9 * (1 + r.samples[k - 1].x_true.norm())) << "k = " << k;
+    ++checked;
+  }
+  EXPECT_GT(checked, 20);
+}
+
+TEST(ClosedLoop, BenchBalancesWithGroundTruthForPredictorAndLqr) {
+  for (ControllerKind c : {ControllerKind::kPredictor, ControllerKind::kLqr}) {
+    const RunResult r = RunScene("scenes/nipvss.yaml", {"sensing.source=ground_truth"}, c);
+    EXPECT_EQ(r.status, RunStatus::kOk) << ToString(c) << " at " << r.end_time_s;
+    EXPECT_NEAR(r.end_time_s, 30.0, 1e-9);
+    EXPECT_LT(r.metrics.max_abs_theta_rad, 0.06);
+    // the bench's delays: τsc in (0.015, 0.023], τca in [0, 0.007]
+    for (const SampleRecord& s : r.samples) {
+      if (s.tau_sc_s >= 0) {
+        EXPECT_GT(s.tau_sc_s, 0.015);
+        EXPECT_LE(s.tau_sc_s, 0.023 + 1e-9);
+      }
+      if (s.tau_ca_s >= 0) {
+        EXPECT_LE(s.tau_ca_s, 0.007 + 1e-9);
+      }
+    }
+  }
+}
+
+TEST(ClosedLoop, SameSeedGivesByteIdenticalSamples) {
+  const Scene scene = LoadScene(SourcePath("scenes/nipvss.yaml"), {"simulation.duration_s=3", "sensing.noise_std=[0.001, 0.002, 0, 0]"});
+  const std::string a = SamplesCsv(scene, RunClosedLoop(scene, {}));
+  const std::string b = SamplesCsv(scene, RunClosedLoop(scene, {}));
+  EXPECT_EQ(a, b);
+  const Scene other = LoadScene(SourcePath("scenes/nipvss.yaml"),
+                                {"simulation.duration_s=3", "sensing.noise_std=[0.001, 0.002, 0, 0]", "simulation.seed=2"});
+  EXPECT_NE(a, SamplesCsv(other, RunClosedLoop(other, {})));
+}
+
+TEST(ClosedLoop, FailuresEndTheRunWithAStatus) {
+  // a pendulum kicked hard enough falls; the run reports it
+  const RunResult fell = RunScene("scenes/nipvss.yaml", {"disturbance.impulses=[{time_s: 1.0, angular_impulse_Nms: 0.2}]"});
+  EXPECT_EQ(fell.status, RunStatus::kFell);
+  EXPECT_GT(fell.end_time_s, 1.0);
+  EXPECT_LT(fell.end_time_s, 3.0);
+  // a short rail is hit
+  const RunResult rail = RunScene("scenes/nipvss.yaml", {"plant.rail_half_length_m=0.005"});
+  EXPECT_EQ(rail.status, RunStatus::kRailLimit);
+  // an unstable LTI loop diverges
+  const RunResult div = RunScene("scenes/paper_section6.yaml", {"controller.gain=[[0, 0, 0, 0, 0, 0, 0, 0, 0]]",
+                                                           "plant.A=[[0.5, 1], [0, 0.5]]", "simulation.divergence_norm=100"});
+  EXPECT_EQ(div.status, RunStatus::kDiverged);
+}
+
+TEST(ClosedLoop, LostMeasurementsAreCountedAndPredictedAcross) {
+  const RunResult r = RunScene("scenes/nipvss.yaml", {"simulation.duration_s=10", "network.sensor_to_controller.loss_probability=0.2"});
+  EXPECT_EQ(r.status, RunStatus::kOk);
+  EXPECT_GT(r.sensor_to_controller.lost, 50);
+  EXPECT_GT(r.updates_beyond_N1, 0);  // runs of losses push d past N1 - 1
+}
+
+TEST(ClosedLoop, MetricsOnAKnownSignal) {
+  std::vector<SampleRecord> s(4);
+  const double alpha[] = {0.0, 0.2, 0.0, 0.2}, theta[] = {0.1, -0.1, 0.1, -0.1};
+  for (int i = 0; i < 4; ++i) {
+    s[i].x_true = Eigen::Vector4d(alpha[i], theta[i], 0, 0);
+    s[i].u = Eigen::VectorXd::Constant(1, i % 2 ? 2.0 : -2.0);
+  }
+  const RunMetrics m = ComputeMetrics(s);
+  EXPECT_DOUBLE_EQ(m.MCP_m, 0.1);
+  EXPECT_DOUBLE_EQ(m.SCP_m, 0.1);
+  EXPECT_DOUBLE_EQ(m.MPA_rad, 0.0);
+  EXPECT_DOUBLE_EQ(m.SPA_rad, 0.1);
+  EXPECT_DOUBLE_EQ(m.max_abs_theta_rad, 0.1);
+  EXPECT_DOUBLE_EQ(m.control_effort_rms, 2.0);
+}
+
+}  // namespace
+}  // namespace twin::engine
