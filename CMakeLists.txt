@@ -37,6 +37,7 @@ target_compile_definitions(twin_bullet INTERFACE BT_USE_DOUBLE_PRECISION)
 # dependencies point one way: engine -> {control, network}
 add_subdirectory(control)
 add_subdirectory(network)
+add_subdirectory(vision)
 add_subdirectory(engine)
 
 

@@ -12,10 +12,12 @@ add_library(twin_engine
   bullet_plant.cpp
   linear_plant.cpp
   closed_loop.cpp
+  vision_pipeline.cpp
+  overlay.cpp
 )
 target_include_directories(twin_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(twin_engine
-  PUBLIC twin_control twin_network yaml-cpp nlohmann_json::nlohmann_json
+  PUBLIC twin_control twin_network twin_vision yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE twin_warnings twin_bullet)
 
 add_executable(twin twin_main.cpp)

@@ -87,7 +87,7 @@ Eigen::VectorXd BulletCartPendulum::State() const {
   return x;
 }
 
-PoseSnapshot BulletCartPendulum::Pose() const {
+vision::BenchPose BulletCartPendulum::Pose() const {
   const btMultiBody& b = *world_->body;
   return {b.getJointPos(kCart), b.getJointPos(kPendulum)};
 }

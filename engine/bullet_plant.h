@@ -46,7 +46,7 @@ class BulletCartPendulum : public Plant {
   Tick now() const override { return now_; }
   RunStatus status() const override { return status_; }
   Tick status_time() const override { return status_time_; }
-  PoseSnapshot Pose() const override;
+  vision::BenchPose Pose() const override;
   void ApplyPendulumImpulse(double angular_impulse_Nms) override;
 
   // mechanical energy of the pendulum in the cart frame, J (for tests)

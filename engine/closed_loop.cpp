@@ -1,5 +1,6 @@
 #include "engine/closed_loop.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include "engine/event_queue.h"
 #include "engine/linear_plant.h"
 #include "engine/network_report.h"
+#include "engine/vision_pipeline.h"
 #include "network/channel.h"
 #include "network/random.h"
 
@@ -67,8 +69,25 @@ RunResult RunClosedLoop(const Scene& scene, const RunOptions& options) {
   network::Rng processing_rng(seed, "sensing/processing");
   network::Rng noise_rng(seed, "sensing/noise");
 
+  const bool vision_sensing = scene.sensing.source == SensingConfig::Source::kVision;
+  std::unique_ptr<VisionPipeline> camera;
+  if (vision_sensing || (options.frame_sink && scene.plant.kind == PlantConfig::Kind::kCartPendulum)) {
+    camera = std::make_unique<VisionPipeline>(scene, seed);
+  }
+  const ComputeTimeConfig& compute = scene.vision.compute_time;
+  std::unique_ptr<network::DelayModel> compute_model;
+  if (compute.mode == ComputeTimeConfig::Mode::kModel) compute_model = network::MakeDelayModel(compute.model);
+  network::Rng compute_rng(seed, "vision/compute");
+  const std::vector<double> subframes = camera ? camera->SubframeOffsets() : std::vector<double>{};
+  std::vector<vision::BenchPose> exposure_poses;
+  CapturedFrame pending_frame;  // ground truth: rendered at s_k, shown after the update
+
   RunResult r;
-  r.warnings = CheckDelayBounds(scene, sc.Bounds(), ca.Bounds(), processing->Bounds().max_s);
+  double sc_extra_max_s = processing->Bounds().max_s;
+  if (vision_sensing) {
+    sc_extra_max_s = camera->camera_latency_s() + (compute_model ? compute_model->Bounds().max_s : 0.0);
+  }
+  r.warnings = CheckDelayBounds(scene, sc.Bounds(), ca.Bounds(), sc_extra_max_s);
 
   EventQueue queue;
   queue.Push(0, EventType::kSample, 0);
@@ -86,6 +105,35 @@ RunResult RunClosedLoop(const Scene& scene, const RunOptions& options) {
   const std::int64_t progress_every = std::max<std::int64_t>(1, total_samples / 100);
   auto record = [&](std::int64_t k) -> SampleRecord& { return r.samples[static_cast<size_t>(k)]; };
 
+  // the sensor's packet for sample s: on the channel at sent_ns with the sender's delay
+  auto send_measurement = [&](SampleRecord& s, Tick sent_ns, Tick extra_ns, bool lost_before) {
+    const network::Transmission t = sc.Send(s.k, sent_ns, extra_ns);
+    ++r.sensor_to_controller.sent;
+    if (t.lost || lost_before) {
+      s.sc_lost = true;
+      ++r.sensor_to_controller.lost;
+      return;
+    }
+    s.tau_sc_s = TicksToSeconds(t.arrival_ns()) - s.t_s;
+    r.sensor_to_controller.overtaking += t.overtook;
+    in_flight_measurements[s.k] = s.x_measured;
+    queue.Push(t.arrival_ns(), EventType::kMeasurementArrival, s.k);
+  };
+  auto emit_frame = [&](const SampleRecord& s, const CapturedFrame& frame) {
+    if (!options.frame_sink || s.u.size() == 0) return;
+    FrameView v;
+    v.k = s.k;
+    v.t_s = s.t_s;
+    v.image = &frame.image;
+    v.detection = &frame.detection;
+    v.x_true = s.x_true;
+    v.u = s.u;
+    v.tau_sc_s = s.tau_sc_s;
+    v.tau_ca_s = s.tau_ca_s;
+    v.d = s.d;
+    options.frame_sink(v);
+  };
+
   bool done = false;
   while (!queue.empty() && !done) {
     const Event e = queue.Pop();
@@ -97,22 +145,25 @@ RunResult RunClosedLoop(const Scene& scene, const RunOptions& options) {
         s.k = e.index;
         s.t_s = TicksToSeconds(e.time_ns);
         s.x_true = plant->State();
-        s.x_measured = s.x_true;
-        for (size_t i = 0; i < scene.sensing.noise_std.size(); ++i) {
-          if (scene.sensing.noise_std[i] > 0) s.x_measured(static_cast<Eigen::Index>(i)) += noise_rng.Normal(0.0, scene.sensing.noise_std[i]);
-        }
-        const network::DelayDraw p = processing->Draw(e.index, processing_rng);
-        s.processing_s = p.delay_s;
-        const network::Transmission t = sc.Send(e.index, e.time_ns, SecondsToTicks(p.delay_s));
-        ++r.sensor_to_controller.sent;
-        if (t.lost || p.lost) {
-          s.sc_lost = true;
-          ++r.sensor_to_controller.lost;
+        if (vision_sensing) {
+          exposure_poses.clear();
+          for (size_t i = 0; i < subframes.size(); ++i) {
+            queue.Push(e.time_ns + SecondsToTicks(subframes[i]), EventType::kExposure, e.index);
+          }
         } else {
-          s.tau_sc_s = TicksToSeconds(t.arrival_ns() - e.time_ns);
-          r.sensor_to_controller.overtaking += t.overtook;
-          in_flight_measurements[e.index] = s.x_measured;
-          queue.Push(t.arrival_ns(), EventType::kMeasurementArrival, e.index);
+          s.x_measured = s.x_true;
+          for (size_t i = 0; i < scene.sensing.noise_std.size(); ++i) {
+            if (scene.sensing.noise_std[i] > 0) s.x_measured(static_cast<Eigen::Index>(i)) += noise_rng.Normal(0.0, scene.sensing.noise_std[i]);
+          }
+          const network::DelayDraw p = processing->Draw(e.index, processing_rng);
+          s.processing_s = p.delay_s;
+          send_measurement(s, e.time_ns, SecondsToTicks(p.delay_s), p.lost);
+          if (camera) {
+            // poses over the exposure extrapolated from x(s_k): no extra plant events
+            std::vector<vision::BenchPose> poses;
+            for (double dt : subframes) poses.push_back({s.x_true(0) + s.x_true(2) * dt, s.x_true(1) + s.x_true(3) * dt});
+            pending_frame = camera->Capture(poses, s.t_s);
+          }
         }
         r.samples.push_back(std::move(s));
         if (options.progress && e.index % progress_every == 0) options.progress(static_cast<double>(e.index) / total_samples);
@@ -121,6 +172,37 @@ RunResult RunClosedLoop(const Scene& scene, const RunOptions& options) {
           queue.Push(next, EventType::kSample, e.index + 1);
           queue.Push(next, EventType::kControl, e.index + 1);
         }
+        break;
+      }
+      case EventType::kExposure: {
+        exposure_poses.push_back(plant->Pose());
+        if (exposure_poses.size() < subframes.size()) break;
+        SampleRecord& s = record(e.index);
+        CapturedFrame frame = camera->Capture(exposure_poses, s.t_s);
+        ++r.frames;
+        r.measured_compute_s.push_back(frame.compute_s);
+        double compute_s = frame.compute_s * compute.scale;
+        if (compute.mode == ComputeTimeConfig::Mode::kModel) {
+          compute_s = compute_model->Draw(e.index, compute_rng).delay_s;
+        } else if (compute.mode == ComputeTimeConfig::Mode::kReplay) {
+          const auto it = compute.replay->find(e.index);
+          if (it == compute.replay->end()) {
+            throw network::NetworkError("the replayed compute-time trace has no row for frame k = " + std::to_string(e.index));
+          }
+          compute_s = TicksToSeconds(it->second.delay_ns);
+        }
+        s.processing_s = compute_s;
+        r.compute_trace[e.index] = network::TraceEntry{false, SecondsToTicks(compute_s)};
+        const Tick sent_ns = SecondsToTicks(s.t_s + camera->camera_latency_s());
+        if (frame.state) {
+          s.x_measured = Eigen::Vector4d(frame.state->alpha_m, frame.state->theta_rad, frame.state->alpha_dot_mps,
+                                         frame.state->theta_dot_radps);
+          send_measurement(s, sent_ns, SecondsToTicks(compute_s), false);
+        } else {
+          s.detected = false;
+          ++r.frames_without_detection;
+        }
+        emit_frame(s, frame);
         break;
       }
       case EventType::kControl: {
@@ -145,6 +227,7 @@ RunResult RunClosedLoop(const Scene& scene, const RunOptions& options) {
           in_flight_commands[e.index] = upd.u;
           queue.Push(t.arrival_ns(), EventType::kCommandArrival, e.index);
         }
+        if (camera && !vision_sensing) emit_frame(s, pending_frame);
         break;
       }
       case EventType::kMeasurementArrival: {
@@ -277,6 +360,22 @@ std::string SamplesCsv(const Scene& scene, const RunResult& r) {
   return out;
 }
 
+nlohmann::json VisionSummary(const Scene& scene, const RunResult& r) {
+  if (scene.sensing.source != SensingConfig::Source::kVision) return nullptr;
+  static const char* kModes[] = {"measured", "model", "replay"};
+  nlohmann::json j = {{"frames", r.frames},
+                      {"frames_without_detection", r.frames_without_detection},
+                      {"camera_latency_s", scene.camera.latency_s()},
+                      {"compute_time_mode", kModes[static_cast<int>(scene.vision.compute_time.mode)]}};
+  std::vector<double> c = r.measured_compute_s;
+  if (!c.empty()) {
+    std::sort(c.begin(), c.end());
+    auto q = [&](double f) { return c[static_cast<size_t>(f * (c.size() - 1))]; };
+    j["measured_compute_s"] = {{"min", c.front()}, {"median", q(0.5)}, {"p90", q(0.9)}, {"p99", q(0.99)}, {"max", c.back()}};
+  }
+  return j;
+}
+
 std::string SummaryJson(const Scene& scene, const RunResult& r, ControllerKind controller) {
   auto link = [](const LinkCounters& c) {
     return nlohmann::json{{"sent", c.sent}, {"lost", c.lost}, {"accepted", c.accepted}, {"rejected", c.rejected}, {"overtaking", c.overtaking}};
@@ -299,6 +398,7 @@ std::string SummaryJson(const Scene& scene, const RunResult& r, ControllerKind c
         {"control_effort_rms", m.control_effort_rms}, {"final_state_norm", m.final_state_norm}}},
       {"network", {{kSensorToController, link(r.sensor_to_controller)}, {kControllerToActuator, link(r.controller_to_actuator)}}},
       {"updates_beyond_N1", r.updates_beyond_N1},
+      {"vision", VisionSummary(scene, r)},
       {"updates_without_measurement", r.updates_without_measurement},
       {"warnings", r.warnings},
   };

@@ -1,7 +1,11 @@
 // The closed loop of Fig. 1, driven by one event queue:
 //
-//   s_k = kΔ        sensor: x(s_k) (+ noise) captured; processing time D_k drawn;
+//   s_k = kΔ        ground truth: x(s_k) (+ noise) captured; processing time D_k drawn;
 //                   sent on the sensor→controller channel with D_k as the sender's delay
+//   s_k + offsets   vision: the camera's sub-frame poses over the exposure; after the
+//                   last one the frame is formed and the estimator runs. The packet
+//                   leaves at s_k + camera latency (exposure, readout, GigE transfer)
+//                   with the compute time (measured, model or replay) as sender's delay
 //   ξ_k = s_k + τsc(k), τsc = D_k + transmission    the controller's receiver accepts
 //                   or rejects it (stale, Fig. 2)
 //   s_k             controller: u_k from the newest accepted measurement (13)+(42),
@@ -20,6 +24,12 @@
 
 #include "engine/plant.h"
 #include "engine/scene.h"
+#include "network/delay_model.h"
+#include "vision/estimator.h"
+
+namespace cv {
+class Mat;
+}
 
 namespace twin::engine {
 
@@ -33,7 +43,8 @@ struct SampleRecord {
   Eigen::VectorXd x_gain;      // the state the gain acted on (x̂(s_{k-1}) for the predictor)
   Eigen::VectorXd u;           // u_k
   int d = -1;
-  double processing_s = 0;     // D_k
+  double processing_s = 0;     // D_k, or the vision compute time that entered τsc
+  bool detected = true;        // vision: the frame gave an estimate
   double tau_sc_s = -1;        // ξ_k - s_k; -1 when lost
   double tau_ca_s = -1;        // t_k - s_k; -1 when lost
   bool sc_lost = false, sc_rejected = false, ca_lost = false, ca_rejected = false, beyond_N1 = false;
@@ -59,17 +70,36 @@ struct RunResult {
   std::vector<SampleRecord> samples;
   LinkCounters sensor_to_controller, controller_to_actuator;
   std::int64_t updates_beyond_N1 = 0, updates_without_measurement = 0;
+  std::int64_t frames = 0, frames_without_detection = 0;
+  std::vector<double> measured_compute_s;  // vision: the estimator's steady-clock times
+  network::Trace compute_trace;            // vision: the compute times used, replayable
   RunMetrics metrics;
   std::vector<std::string> warnings;
 };
 
+// What a frame consumer (video, `twin frame`) sees of one camera frame. With
+// ground-truth sensing frames are rendered for it from poses extrapolated over the
+// exposure from x(s_k), so watching never changes the simulation.
+struct FrameView {
+  std::int64_t k = 0;
+  double t_s = 0;
+  const cv::Mat* image = nullptr;
+  const std::optional<vision::Detection>* detection = nullptr;
+  Eigen::VectorXd x_true;  // x(s_k)
+  Eigen::VectorXd u;       // u_k
+  double tau_sc_s = -1, tau_ca_s = -1;
+  int d = -1;
+};
+
 struct RunOptions {
   ControllerKind controller = ControllerKind::kPredictor;
+  std::function<void(const FrameView&)> frame_sink;  // may be empty
   // called now and then with the fraction done; may be empty
   std::function<void(double)> progress;
 };
 
-// Throws SceneError-free: every problem of the simulation itself ends in a status.
+// Every problem of the simulation itself ends in a status; a replayed trace that
+// runs out throws network::NetworkError.
 RunResult RunClosedLoop(const Scene& scene, const RunOptions& options);
 
 RunMetrics ComputeMetrics(const std::vector<SampleRecord>& samples);

@@ -17,9 +17,10 @@ enum class EventType : int {
   kMeasurementArrival = 0,  // ξ_k: x(s_k) reaches the controller
   kCommandArrival = 1,      // t_k: u_k reaches the actuator
   kImpulse = 2,             // a disturbance impulse
-  kSample = 3,              // s_k: camera trigger / sensor
-  kControl = 4,             // s_k: controller update
-  kEnd = 5,
+  kExposure = 3,            // a sub-frame instant of the exposure after s_k
+  kSample = 4,              // s_k: camera trigger / sensor
+  kControl = 5,             // s_k: controller update
+  kEnd = 6,
 };
 
 struct Event {

@@ -40,7 +40,7 @@ void LinearPlant::AdvanceTo(Tick t_ns) {
   }
 }
 
-PoseSnapshot LinearPlant::Pose() const {
+vision::BenchPose LinearPlant::Pose() const {
   // for a cart-pendulum model the first two states are α and θ
   return {n_ > 0 ? xi_(0) : 0.0, n_ > 1 ? xi_(1) : 0.0};
 }

@@ -22,7 +22,7 @@ class LinearPlant : public Plant {
   Tick now() const override { return now_; }
   RunStatus status() const override { return status_; }
   Tick status_time() const override { return status_time_; }
-  PoseSnapshot Pose() const override;
+  vision::BenchPose Pose() const override;
   void ApplyPendulumImpulse(double) override {}
 
  private:

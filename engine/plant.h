@@ -7,6 +7,7 @@
 #include <string>
 
 #include "network/tick.h"
+#include "vision/bench_pose.h"
 
 namespace twin::engine {
 
@@ -14,12 +15,6 @@ using network::Tick;
 
 enum class RunStatus { kOk, kFell, kRailLimit, kDiverged };
 const char* ToString(RunStatus s);
-
-// The bodies' poses for rendering (vision sees this, never the physics world).
-struct PoseSnapshot {
-  double cart_position_m = 0;  // α, along the rail (+x)
-  double pendulum_angle_rad = 0;  // θ, counter-clockwise from upright, seen from +z
-};
 
 class Plant {
  public:
@@ -32,7 +27,8 @@ class Plant {
   // kOk until the plant leaves its valid range; then the first failure and its time
   virtual RunStatus status() const = 0;
   virtual Tick status_time() const = 0;
-  virtual PoseSnapshot Pose() const = 0;
+  // the bodies' poses for rendering (vision sees this, never the physics world)
+  virtual vision::BenchPose Pose() const = 0;
   // an angular impulse on the pendulum (N m s); ignored by plants without one
   virtual void ApplyPendulumImpulse(double angular_impulse_Nms) = 0;
 };

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "engine/design_report.h"
+#include "network/trace_io.h"
 
 namespace twin::engine {
 namespace {
@@ -140,6 +141,66 @@ void ReadBaseline(const SceneNode& n, const PlantConfig& plant, control::DesignS
   b.R = ReadWeight(n.Child("R"), m);
 }
 
+std::array<double, 3> ReadPoint(const SceneNode& n) {
+  const std::vector<double> v = n.AsDoubleList();
+  if (v.size() != 3) n.Fail("expected [x, y, z] in metres");
+  return {v[0], v[1], v[2]};
+}
+
+void ReadCamera(const SceneNode& n, vision::CameraConfig* c) {
+  n.AllowKeys({"model", "focal_length_mm", "position_m", "look_at_m", "exposure_s", "subframes", "motion_blur", "readout_s",
+               "link_rate_bps", "illumination", "noise"});
+  n.Enum("model", {"acA640-120gm"}, "acA640-120gm");
+  c->focal_length_m = n.DoubleIn("focal_length_mm", 1.0, 100.0, c->focal_length_m * 1e3) * 1e-3;
+  if (auto p = n.Optional("position_m")) c->position_m = ReadPoint(*p);
+  if (auto p = n.Optional("look_at_m")) c->look_at_m = ReadPoint(*p);
+  c->exposure_s = n.DoubleIn("exposure_s", 1e-5, 0.1, c->exposure_s);
+  c->subframes = static_cast<int>(n.IntIn("subframes", 1, 32, c->subframes));
+  c->motion_blur = n.Bool("motion_blur", c->motion_blur);
+  c->readout_s = n.NonNegativeDouble("readout_s", c->readout_s);
+  c->link_rate_bps = n.PositiveDouble("link_rate_bps", c->link_rate_bps);
+  c->illumination = n.DoubleIn("illumination", 0.05, 1.0, c->illumination);
+  if (auto noise = n.Optional("noise")) {
+    noise->AllowKeys({"enabled", "full_well_e", "read_noise_e", "dark_offset_dn"});
+    c->noise.enabled = noise->Bool("enabled", c->noise.enabled);
+    c->noise.full_well_e = noise->PositiveDouble("full_well_e", c->noise.full_well_e);
+    c->noise.read_noise_e = noise->NonNegativeDouble("read_noise_e", c->noise.read_noise_e);
+    c->noise.dark_offset_dn = noise->DoubleIn("dark_offset_dn", 0.0, 64.0, c->noise.dark_offset_dn);
+  }
+}
+
+void ReadVision(const SceneNode& n, const std::string& scene_dir, VisionConfig* v) {
+  n.AllowKeys({"canny_low", "canny_high", "hough_threshold", "min_segment_px", "roi_margin_rad", "compute_time"});
+  vision::EstimatorConfig& e = v->estimator;
+  e.canny_low = n.DoubleIn("canny_low", 1.0, 1000.0, e.canny_low);
+  e.canny_high = n.DoubleIn("canny_high", 1.0, 1000.0, e.canny_high);
+  if (e.canny_high < e.canny_low) n.Child("canny_high").Fail("must be ≥ canny_low");
+  e.hough_threshold = static_cast<int>(n.IntIn("hough_threshold", 1, 1000, e.hough_threshold));
+  e.min_segment_px = n.DoubleIn("min_segment_px", 5.0, 1000.0, e.min_segment_px);
+  e.roi_margin_rad = n.DoubleIn("roi_margin_rad", 0.02, 1.5, e.roi_margin_rad);
+  if (auto ct = n.Optional("compute_time")) {
+    ct->AllowKeys({"mode", "scale", "delay", "file"});
+    ComputeTimeConfig& c = v->compute_time;
+    const std::string mode = ct->Enum("mode", {"measured", "model", "replay"}, "measured");
+    if (mode == "measured") {
+      c.mode = ComputeTimeConfig::Mode::kMeasured;
+      c.scale = ct->DoubleIn("scale", 0.0, 1000.0, 1.0);
+    } else if (mode == "model") {
+      c.mode = ComputeTimeConfig::Mode::kModel;
+      c.model = ReadDelayModel(ct->Child("delay"), scene_dir, kVisionCompute);
+    } else {
+      c.mode = ComputeTimeConfig::Mode::kReplay;
+      std::filesystem::path file = ct->Child("file").AsString();
+      if (file.is_relative() && !scene_dir.empty()) file = std::filesystem::path(scene_dir) / file;
+      try {
+        c.replay = std::make_shared<network::Trace>(network::ReadTraceCsv(file.string(), kVisionCompute));
+      } catch (const network::NetworkError& err) {
+        ct->Child("file").Fail(err.what());
+      }
+    }
+  }
+}
+
 void ReadDisturbance(const SceneNode& n, Scene& scene, bool pendulum) {
   n.AllowKeys({"impulses", "force", "w"});
   DisturbanceConfig& d = scene.disturbance;
@@ -201,7 +262,7 @@ control::PlantModel CartPendulumParams::Linearized() const {
 Scene LoadScene(const std::string& file, const std::vector<std::string>& overrides) {
   const SceneNode root = LoadSceneYaml(file, overrides);
   root.AllowKeys({"plant", "sampling", "controller", "baseline", "analysis", "network", "actuator", "sensing",
-                  "disturbance", "simulation"});
+                  "camera", "vision", "disturbance", "simulation"});
   Scene scene;
   scene.file = file;
 
@@ -253,7 +314,11 @@ Scene LoadScene(const std::string& file, const std::vector<std::string>& overrid
 
   if (auto sensing = root.Optional("sensing")) {
     sensing->AllowKeys({"source", "processing_delay", "noise_std"});
-    sensing->Enum("source", {"ground_truth"}, "ground_truth");
+    const std::string source = sensing->Enum("source", {"ground_truth", "vision"}, "ground_truth");
+    scene.sensing.source = source == "vision" ? SensingConfig::Source::kVision : SensingConfig::Source::kGroundTruth;
+    if (scene.sensing.source == SensingConfig::Source::kVision && !pendulum) {
+      sensing->Child("source").Fail("vision sensing needs the cart-pendulum plant (the camera films a bench)");
+    }
     if (auto d = sensing->Optional("processing_delay")) scene.sensing.processing_delay = ReadDelayModel(*d, scene_dir, "processing");
     if (auto noise = sensing->Optional("noise_std")) {
       scene.sensing.noise_std = noise->AsDoubleList();
@@ -263,6 +328,16 @@ Scene LoadScene(const std::string& file, const std::vector<std::string>& overrid
       for (size_t i = 0; i < scene.sensing.noise_std.size(); ++i)
         if (scene.sensing.noise_std[i] < 0) noise->At(i).Fail("a standard deviation must be ≥ 0");
     }
+  }
+
+  if (auto cam = root.Optional("camera")) ReadCamera(*cam, &scene.camera);
+  if (auto vis = root.Optional("vision")) ReadVision(*vis, scene_dir, &scene.vision);
+  scene.vision.geometry.rail_half_length_m = scene.plant.pendulum.rail_half_length_m + 0.05;
+  scene.vision.geometry.rod_length_m = 2 * scene.plant.pendulum.com_length_m;
+  try {
+    vision::LookAt(scene.camera);
+  } catch (const std::invalid_argument& e) {
+    root.Child("camera").Fail(e.what());
   }
 
   if (auto dist = root.Optional("disturbance")) ReadDisturbance(*dist, scene, pendulum);
@@ -364,8 +439,26 @@ nlohmann::json SceneToJson(const Scene& scene) {
     j["actuator"] = {{"lag_s", scene.actuator.lag_s}, {"max_accel_mps2", scene.actuator.max_accel_mps2},
                      {"max_speed_mps", scene.actuator.max_speed_mps}};
   }
-  j["sensing"] = {{"source", "ground_truth"}, {"processing_delay", DelayModelToJson(scene.sensing.processing_delay)},
+  const bool vision_sensing = scene.sensing.source == SensingConfig::Source::kVision;
+  j["sensing"] = {{"source", vision_sensing ? "vision" : "ground_truth"},
+                  {"processing_delay", DelayModelToJson(scene.sensing.processing_delay)},
                   {"noise_std", scene.sensing.noise_std}};
+  const vision::CameraConfig& cam = scene.camera;
+  j["camera"] = {{"model", "acA640-120gm"}, {"width_px", vision::CameraConfig::kWidthPx},
+                 {"height_px", vision::CameraConfig::kHeightPx}, {"pixel_size_m", vision::CameraConfig::kPixelSizeM},
+                 {"focal_length_mm", cam.focal_length_m * 1e3}, {"position_m", cam.position_m}, {"look_at_m", cam.look_at_m},
+                 {"exposure_s", cam.exposure_s}, {"subframes", cam.subframes}, {"motion_blur", cam.motion_blur},
+                 {"readout_s", cam.readout_s}, {"link_rate_bps", cam.link_rate_bps}, {"latency_s", cam.latency_s()},
+                 {"illumination", cam.illumination},
+                 {"noise", {{"enabled", cam.noise.enabled}, {"full_well_e", cam.noise.full_well_e},
+                            {"read_noise_e", cam.noise.read_noise_e}, {"dark_offset_dn", cam.noise.dark_offset_dn}}}};
+  const vision::EstimatorConfig& e = scene.vision.estimator;
+  static const char* kModes[] = {"measured", "model", "replay"};
+  const ComputeTimeConfig& ct = scene.vision.compute_time;
+  j["vision"] = {{"canny_low", e.canny_low}, {"canny_high", e.canny_high}, {"hough_threshold", e.hough_threshold},
+                 {"min_segment_px", e.min_segment_px}, {"roi_margin_rad", e.roi_margin_rad},
+                 {"compute_time", {{"mode", kModes[static_cast<int>(ct.mode)]}, {"scale", ct.scale}}}};
+  if (ct.mode == ComputeTimeConfig::Mode::kModel) j["vision"]["compute_time"]["delay"] = DelayModelToJson(ct.model);
   nlohmann::json& dist = j["disturbance"];
   dist["impulses"] = nlohmann::json::array();
   for (const auto& i : scene.disturbance.impulses) dist["impulses"].push_back({{"time_s", i.time_s}, {"angular_impulse_Nms", i.angular_impulse_Nms}});

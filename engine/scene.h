@@ -4,7 +4,7 @@
 // that loads is a scene that can be designed and run.
 //
 // Sections: plant, sampling, controller, baseline, analysis, network, actuator,
-// sensing, disturbance, simulation.
+// sensing, camera, vision, disturbance, simulation.
 #pragma once
 
 #include <cstdint>
@@ -17,6 +17,8 @@
 #include "engine/actuator.h"
 #include "engine/scene_network.h"
 #include "engine/scene_yaml.h"
+#include "vision/camera_model.h"
+#include "vision/estimator.h"
 
 namespace twin::engine {
 
@@ -74,10 +76,25 @@ struct DisturbanceConfig {
 
 // How the sensor at s_k obtains x(s_k) and how long it takes before transmission.
 struct SensingConfig {
-  enum class Source { kGroundTruth };
+  enum class Source { kGroundTruth, kVision };
   Source source = Source::kGroundTruth;
-  network::DelayModelConfig processing_delay;  // image processing D(t); constant 0 by default
-  std::vector<double> noise_std;               // added Gaussian noise per state (empty: none)
+  network::DelayModelConfig processing_delay;  // ground truth: the processing D(t) it stands for
+  std::vector<double> noise_std;               // ground truth: added Gaussian noise per state
+};
+
+// The vision pipeline's compute time, which becomes part of τsc.
+struct ComputeTimeConfig {
+  enum class Mode { kMeasured, kModel, kReplay };
+  Mode mode = Mode::kMeasured;
+  double scale = 1.0;                // measured: multiplies the steady-clock time (emulates slower hardware)
+  network::DelayModelConfig model;   // model: drawn per frame (deterministic)
+  std::shared_ptr<const network::Trace> replay;  // replay: per-frame times recorded by a measured run
+};
+
+struct VisionConfig {
+  vision::EstimatorConfig estimator;
+  vision::BenchGeometry geometry;
+  ComputeTimeConfig compute_time;
 };
 
 enum class ControllerKind {
@@ -104,6 +121,8 @@ struct Scene {
   NetworkConfig network;
   ActuatorConfig actuator;
   SensingConfig sensing;
+  vision::CameraConfig camera;
+  VisionConfig vision;
   DisturbanceConfig disturbance;
   SimulationConfig simulation;
 };

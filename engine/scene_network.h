@@ -36,6 +36,7 @@ struct NetworkConfig {
 
 inline constexpr const char* kSensorToController = "sensor_to_controller";
 inline constexpr const char* kControllerToActuator = "controller_to_actuator";
+inline constexpr const char* kVisionCompute = "vision_compute";  // trace channel of compute times
 
 network::DelayModelConfig ReadDelayModel(const SceneNode& n, const std::string& scene_dir, const std::string& default_channel);
 

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,9 @@
 #include "engine/closed_loop.h"
 #include "engine/design_report.h"
 #include "engine/network_report.h"
+#include "engine/overlay.h"
+#include <opencv2/imgcodecs.hpp>
+#include "network/trace_io.h"
 #include "engine/scene.h"
 
 namespace {
@@ -52,11 +56,48 @@ void RunAndWrite(const Scene& scene, const std::string& out_dir) {
   for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
   twin::engine::WriteFileAtomically(out_dir + "/samples.csv", twin::engine::SamplesCsv(scene, r));
   twin::engine::WriteFileAtomically(out_dir + "/summary.json", twin::engine::SummaryJson(scene, r, options.controller));
+  if (!r.compute_trace.empty()) {
+    // the compute times this run used, replayable with vision.compute_time={mode: replay, file: ...}
+    std::ostringstream csv;
+    twin::network::WriteTraceCsv(csv, {{twin::engine::kVisionCompute, &r.compute_trace}});
+    twin::engine::WriteFileAtomically(out_dir + "/compute_times.csv", csv.str());
+  }
   std::cout << "status " << twin::engine::ToString(r.status) << " at t = " << r.end_time_s << " s ("
             << twin::engine::ToString(options.controller) << ", seed " << scene.simulation.seed << "); max |θ| = "
             << r.metrics.max_abs_theta_rad << ", SCP = " << r.metrics.SCP_m << ", SPA = " << r.metrics.SPA_rad
             << "; " << r.simulated_s / std::max(r.wall_s, 1e-9) << "× real time\n"
             << "wrote " << out_dir << "/samples.csv and " << out_dir << "/summary.json\n";
+  if (r.frames > 0) {
+    std::cout << r.frames << " frames, " << r.frames_without_detection << " without a detection\n";
+  }
+}
+
+void WriteFrame(const SceneArgs& args, double t_s, const std::string& out) {
+  const Scene probe = twin::engine::LoadScene(args.file, args.overrides);
+  if (probe.plant.kind != twin::engine::PlantConfig::Kind::kCartPendulum) {
+    throw twin::engine::SceneError(args.file + ": plant: `twin frame` films the cart-pendulum; this scene has an LTI plant");
+  }
+  const double period_s = probe.design.sampling.period_s;
+  const long long k = std::llround(t_s / period_s);
+  std::vector<std::string> overrides = args.overrides;
+  overrides.push_back("simulation.duration_s=" + std::to_string((k + 1) * period_s));
+  const Scene scene = twin::engine::LoadScene(args.file, overrides);
+  cv::Mat image;
+  twin::engine::RunOptions options;
+  options.controller = scene.simulation.controller;
+  options.frame_sink = [&](const twin::engine::FrameView& f) {
+    if (f.k == k) image = twin::engine::DrawOverlay(f, std::string("twin frame: ") + twin::engine::ToString(options.controller));
+  };
+  const twin::engine::RunResult r = twin::engine::RunClosedLoop(scene, options);
+  if (image.empty()) {
+    std::cerr << "error: the run ended (" << twin::engine::ToString(r.status) << " at t = " << r.end_time_s
+              << " s) before the frame at t = " << k * period_s << " s\n";
+    std::exit(2);
+  }
+  std::vector<unsigned char> png;
+  cv::imencode(".png", image, png);
+  twin::engine::WriteFileAtomically(out, std::string(png.begin(), png.end()));
+  std::cout << "wrote " << out << " (t = " << k * period_s << " s, status " << twin::engine::ToString(r.status) << ")\n";
 }
 
 }  // namespace
@@ -97,6 +138,15 @@ int main(int argc, char** argv) {
   run->add_option("--controller", run_controller, "Controller: predictor, lqr or nonpredictive (default: the scene's)")
       ->check(CLI::IsMember({"predictor", "lqr", "nonpredictive"}));
 
+  SceneArgs frame_args;
+  double frame_t_s = 1.0;
+  std::string frame_out = "frame.png";
+  CLI::App* frame = app.add_subcommand("frame", "Simulate to time t and write that camera frame with the detection drawn");
+  AddSceneArgs(frame, &frame_args);
+  frame->add_option("--t", frame_t_s, "Time of the frame, s (rounded to a sampling instant)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  frame->add_option("--out", frame_out, "PNG file")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -128,6 +178,8 @@ int main(int argc, char** argv) {
       if (!run_controller.empty()) overrides.push_back("simulation.controller=" + run_controller);
       const Scene scene = twin::engine::LoadScene(run_args.file, overrides);
       RunAndWrite(scene, run_out);
+    } else if (*frame) {
+      WriteFrame(frame_args, frame_t_s, frame_out);
     } else if (*network) {
       const Scene scene = twin::engine::LoadScene(network_args.file, network_args.overrides);
       const twin::engine::NetworkReport r = twin::engine::ExerciseNetwork(scene, network_samples);

@@ -48,9 +48,30 @@ actuator:
   max_speed_mps: 3.0
 
 sensing:
-  source: ground_truth
-  # the bench's image processing takes D(t) in [0.015, 0.016] s (Section VII-B)
+  source: vision       # the camera in the loop; ground_truth skips camera and estimator
+  # with ground_truth: the bench's image processing D(t) in [0.015, 0.016] s (Section VII-B)
   processing_delay: {model: uniform, min_s: 0.015, max_s: 0.016}
+
+camera:
+  model: acA640-120gm  # 659×494 mono8, 5.6 µm pixels
+  focal_length_mm: 4.0
+  position_m: [0.0, 0.2, 1.45]   # facing the rail plane: full travel and upright rod in view
+  look_at_m: [0.0, 0.2, 0.0]
+  exposure_s: 0.003
+  subframes: 4                   # motion blur over the exposure
+  readout_s: 0.001
+  link_rate_bps: 1.0e9           # GigE: 2.6 ms for a frame
+  noise: {enabled: true, full_well_e: 10000, read_noise_e: 12, dark_offset_dn: 2}
+
+vision:
+  canny_low: 30
+  canny_high: 90
+  hough_threshold: 30
+  roi_margin_rad: 0.35
+  # the real pipeline's steady-clock time (median ~0.7 ms here), scaled to the bench's
+  # 15-16 ms of processing on its slower hardware
+  # {mode: model, delay: {...}} makes runs reproducible
+  compute_time: {mode: measured, scale: 22}
 
 analysis:
   epsilon: 1.0

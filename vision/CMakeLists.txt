@@ -1,0 +1,16 @@
+# vision: the OSMesa renderer, the virtual acA640-120gm camera and the OpenCV
+# estimator. Sees a BenchPose, never the physics engine; only renderer.cpp includes GL.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_library(OSMESA_LIBRARY OSMesa REQUIRED)
+find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
+
+add_library(twin_vision
+  camera_model.cpp
+  renderer.cpp
+  camera_sensor.cpp
+  estimator.cpp
+)
+target_include_directories(twin_vision PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(twin_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_include_directories(twin_vision SYSTEM PRIVATE ${OSMESA_INCLUDE_DIR})
+target_link_libraries(twin_vision PUBLIC ${OpenCV_LIBS} PRIVATE ${OSMESA_LIBRARY} twin_warnings)

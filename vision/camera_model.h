@@ -1,0 +1,70 @@
+// The virtual Basler acA640-120gm: 659×494 px, 5.6 µm square pixels (Sony ICX618
+// CCD, global shutter), mono8, GigE. A pinhole camera with a lens of focal length f
+// placed at `position_m` looking at `look_at_m` (no distortion).
+//
+//   u = fx X_C / Z_C + cx,  v = fy (-Y_C) / Z_C + cy,  fx = fy = f / pixel_size
+//
+// with C the camera frame (x right, y up, z backward, OpenGL style) and image v
+// pointing down. PixelToWorldPlane inverts the projection onto the rail plane z = 0:
+// the calibration used to turn image positions into cart positions and angles.
+//
+// Timing contract: exposure starts at the trigger s_k and lasts exposure_s; the
+// frame is then read out (readout_s) and sent over GigE (frame bytes / link rate)
+// before processing can start: camera latency = exposure + readout + transfer.
+#pragma once
+
+#include <array>
+
+namespace twin::vision {
+
+struct SensorNoise {
+  bool enabled = true;
+  double full_well_e = 10000.0;  // electrons at white (rendered intensity 1)
+  double read_noise_e = 12.0;    // electrons, rms
+  double dark_offset_dn = 2.0;   // black level, DN
+};
+
+struct CameraConfig {
+  static constexpr int kWidthPx = 659;
+  static constexpr int kHeightPx = 494;
+  static constexpr double kPixelSizeM = 5.6e-6;
+
+  double focal_length_m = 0.004;
+  std::array<double, 3> position_m{0.0, 0.2, 1.45};
+  std::array<double, 3> look_at_m{0.0, 0.2, 0.0};
+  double exposure_s = 0.003;
+  int subframes = 4;          // renders averaged over the exposure (motion blur)
+  bool motion_blur = true;    // false: one render at mid-exposure
+  double readout_s = 0.001;
+  double link_rate_bps = 1e9;  // GigE
+  double illumination = 0.85;  // fraction of full well reached by white
+  SensorNoise noise;
+
+  double fx_px() const { return focal_length_m / kPixelSizeM; }
+  double cx_px() const { return (kWidthPx - 1) / 2.0; }
+  double cy_px() const { return (kHeightPx - 1) / 2.0; }
+  double transfer_s() const { return kWidthPx * kHeightPx * 8.0 / link_rate_bps; }
+  double latency_s() const { return exposure_s + readout_s + transfer_s(); }
+};
+
+// Rigid pose of the camera: R_WC (columns: camera axes in W) and its position.
+struct CameraPose {
+  std::array<std::array<double, 3>, 3> R_WC;
+  std::array<double, 3> p_WC;
+};
+
+// Throws std::invalid_argument when look_at equals the position or the view is
+// parallel to the world's up axis.
+CameraPose LookAt(const CameraConfig& c);
+
+struct Pixel {
+  double u = 0, v = 0;
+};
+
+Pixel ProjectWorld(const CameraConfig& c, const CameraPose& pose, const std::array<double, 3>& p_W);
+
+// The point of the plane z = 0 seen at pixel (u, v); returns false when the ray is
+// parallel to the plane.
+bool PixelToWorldPlane(const CameraConfig& c, const CameraPose& pose, Pixel px, double* x_W, double* y_W);
+
+}  // namespace twin::vision

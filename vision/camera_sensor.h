@@ -1,0 +1,43 @@
+// The camera's sensor: renders of the bench averaged over the exposure (motion blur;
+// each sub-frame with its own sub-pixel jitter, which also antialiases edges), turned
+// into electrons, given shot and read noise, and quantized to mono8:
+//
+//   e   = I · illumination · full_well                  (I the rendered intensity)
+//   DN  = clamp(round((e + √(e + σ_read²) n) / full_well · 255 + offset), 0, 255)
+//
+// n are standard normal draws from a table the caller fills from its random stream
+// (so vision needs no generator of its own); each frame reads the table from an
+// offset with a stride, both drawn by the caller.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "vision/bench_pose.h"
+#include "vision/camera_model.h"
+#include "vision/renderer.h"
+
+namespace twin::vision {
+
+class CameraSensor {
+ public:
+  // `normal_table` size must be a power of two.
+  CameraSensor(const CameraConfig& camera, const BenchGeometry& geometry, std::vector<float> normal_table);
+
+  // sub-frame instants relative to the trigger, seconds (one at mid-exposure
+  // without motion blur)
+  std::vector<double> SubframeOffsets() const;
+
+  // `poses` at SubframeOffsets(); returns the mono8 frame.
+  cv::Mat Expose(const std::vector<BenchPose>& poses, std::uint32_t noise_offset, std::uint32_t noise_stride);
+
+  const CameraConfig& config() const { return camera_; }
+
+ private:
+  CameraConfig camera_;
+  Renderer renderer_;
+  std::vector<float> table_;
+  std::vector<float> accum_;
+};
+
+}  // namespace twin::vision

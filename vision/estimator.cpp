@@ -1,0 +1,151 @@
+#include "vision/estimator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+namespace twin::vision {
+
+Estimator::Estimator(const CameraConfig& camera, const BenchGeometry& geometry, const EstimatorConfig& config)
+    : camera_(camera), pose_(LookAt(camera)), geometry_(geometry), config_(config) {
+  // a band across the cart body, below the pivot and above the rail
+  const double y_top = -0.015, y_bottom = 0.01 - geometry.cart_height_m + 0.01;
+  band_top_ = static_cast<int>(std::ceil(ProjectWorld(camera, pose_, {0, y_top, 0}).v));
+  band_bottom_ = static_cast<int>(std::floor(ProjectWorld(camera, pose_, {0, y_bottom, 0}).v));
+  band_top_ = std::clamp(band_top_, 0, CameraConfig::kHeightPx - 1);
+  band_bottom_ = std::clamp(band_bottom_, band_top_, CameraConfig::kHeightPx - 1);
+}
+
+std::optional<double> Estimator::CartColumn(const cv::Mat& frame) const {
+  cv::Mat profile;
+  cv::reduce(frame.rowRange(band_top_, band_bottom_ + 1), profile, 0, cv::REDUCE_AVG, CV_32F);
+  const float* p = profile.ptr<float>();
+  const int w = profile.cols;
+  double lo = 0, hi = 0;
+  cv::minMaxLoc(profile, &lo, &hi);
+  if (hi - lo < 40.0) return std::nullopt;  // no contrast: no cart in view
+  const double level = 0.5 * (lo + hi);
+  // the widest dark run
+  int best_l = -1, best_r = -1;
+  for (int i = 0; i < w;) {
+    if (p[i] >= level) {
+      ++i;
+      continue;
+    }
+    int j = i;
+    while (j + 1 < w && p[j + 1] < level) ++j;
+    if (j - i > best_r - best_l) {
+      best_l = i;
+      best_r = j;
+    }
+    i = j + 1;
+  }
+  if (best_l <= 0 || best_r >= w - 1) return std::nullopt;  // cut by the image border
+  // half-contrast crossings between neighbouring columns
+  const double left = (best_l - 1) + (p[best_l - 1] - level) / (p[best_l - 1] - p[best_l]);
+  const double right = best_r + (p[best_r] - level) / (p[best_r] - p[best_r + 1]);
+  return 0.5 * (left + right);
+}
+
+std::optional<Detection> Estimator::Estimate(const cv::Mat& frame) {
+  CV_Assert(frame.type() == CV_8UC1 && frame.cols == CameraConfig::kWidthPx && frame.rows == CameraConfig::kHeightPx);
+  const std::optional<double> column = CartColumn(frame);
+  if (!column) return std::nullopt;
+  Detection det;
+  const double v_band = 0.5 * (band_top_ + band_bottom_);
+  double y_unused = 0;
+  if (!PixelToWorldPlane(camera_, pose_, {*column, v_band}, &det.alpha_m, &y_unused)) return std::nullopt;
+  det.pivot = ProjectWorld(camera_, pose_, {det.alpha_m, 0.0, 0.0});
+
+  // region of interest: the rod's sweep over the expected angles
+  const double center = last_theta_.value_or(0.0);
+  const double margin = last_theta_ ? config_.roi_margin_rad : config_.max_angle_rad;
+  double u0 = det.pivot.u, u1 = det.pivot.u, v0 = det.pivot.v, v1 = det.pivot.v;
+  for (int i = 0; i <= 8; ++i) {
+    const double phi = center - margin + 2 * margin * i / 8.0;
+    const Pixel tip = ProjectWorld(camera_, pose_, {det.alpha_m - geometry_.rod_length_m * std::sin(phi), geometry_.rod_length_m * std::cos(phi), 0.0});
+    u0 = std::min(u0, tip.u), u1 = std::max(u1, tip.u), v0 = std::min(v0, tip.v), v1 = std::max(v1, tip.v);
+  }
+  const int pad = 6;
+  // rows just above the pivot, where the rod leaves the cart
+  const double cart_top_v = ProjectWorld(camera_, pose_, {det.alpha_m, 0.01, 0.0}).v;
+  cv::Rect roi(static_cast<int>(std::floor(u0)) - pad, static_cast<int>(std::floor(v0)) - pad, 0, 0);
+  roi.width = static_cast<int>(std::ceil(u1)) + pad - roi.x;
+  roi.height = static_cast<int>(std::floor(cart_top_v)) - 2 - roi.y;
+  roi &= cv::Rect(0, 0, frame.cols, frame.rows);
+  if (roi.width < 8 || roi.height < 8) return std::nullopt;
+
+  cv::Mat edges;
+  cv::Canny(frame(roi), edges, config_.canny_low, config_.canny_high, 3, true);
+  std::vector<cv::Vec4i> segments;
+  cv::HoughLinesP(edges, segments, 1.0, CV_PI / 360.0, config_.hough_threshold, config_.min_segment_px, 6.0);
+
+  // world angle of an image direction pointing up the rod, through the calibration
+  auto world_angle = [&](Pixel a, Pixel b) {
+    double xa = 0, ya = 0, xb = 0, yb = 0;
+    PixelToWorldPlane(camera_, pose_, a, &xa, &ya);
+    PixelToWorldPlane(camera_, pose_, b, &xb, &yb);
+    if (yb < ya) std::swap(xa, xb), std::swap(ya, yb);
+    return std::atan2(-(xb - xa), yb - ya);
+  };
+  double best_len = 0, best_theta = 0;
+  for (const cv::Vec4i& s : segments) {
+    const Pixel a{s[0] + roi.x + 0.0, s[1] + roi.y + 0.0}, b{s[2] + roi.x + 0.0, s[3] + roi.y + 0.0};
+    const double th = world_angle(a, b);
+    if (std::abs(th - center) > margin) continue;
+    const double len = std::hypot(b.u - a.u, b.v - a.v);
+    if (len > best_len) best_len = len, best_theta = th;
+  }
+  if (best_len <= 0) return std::nullopt;
+
+  // refine to sub-pixel: in each image row the rod crosses, the centroid of its
+  // darkness against the local background; then a least-squares line through them
+  const double scale = camera_.fx_px() / std::abs(pose_.p_WC[2]);  // px per metre near the rail plane
+  const double dir_u = -std::sin(best_theta), dir_v = -std::cos(best_theta);  // up the rod, in the image
+  const double length_px = geometry_.rod_length_m * scale;
+  const double half_px = geometry_.rod_width_m / 2 * scale / std::max(0.3, std::abs(dir_v)) + 4.0;
+  std::vector<cv::Point2f> points;
+  const int r_first = static_cast<int>(std::ceil(det.pivot.v + 0.06 * length_px * dir_v));
+  const int r_last = static_cast<int>(std::floor(det.pivot.v + (length_px - 4.0) * dir_v));
+  for (int r = std::max(r_first, r_last); r >= std::max(0, std::min(r_first, r_last)); --r) {
+    const double t = (r - det.pivot.v) / dir_v;
+    const double uc = det.pivot.u + t * dir_u;
+    const int c0 = static_cast<int>(std::floor(uc - half_px)), c1 = static_cast<int>(std::ceil(uc + half_px));
+    if (c0 < 2 || c1 > frame.cols - 3 || r >= frame.rows) continue;
+    const std::uint8_t* row = frame.ptr<std::uint8_t>(r);
+    const double background = 0.25 * (row[c0 - 2] + row[c0 - 1] + row[c1 + 1] + row[c1 + 2]);
+    double sw = 0, su = 0;
+    for (int c = c0; c <= c1; ++c) {
+      const double w = std::max(0.0, background - row[c]);
+      sw += w;
+      su += w * c;
+    }
+    if (sw < 100.0) continue;  // no rod in this row
+    points.emplace_back(static_cast<float>(su / sw), static_cast<float>(r));
+  }
+  if (points.size() < 20) return std::nullopt;
+  cv::Vec4f line;
+  cv::fitLine(points, line, cv::DIST_L2, 0, 0.01, 0.01);
+  const Pixel on{line[2], line[3]};
+  const Pixel further{line[2] + 100.0 * line[0], line[3] + 100.0 * line[1]};
+  det.theta_rad = world_angle(on, further);
+  det.rod_rows = static_cast<int>(points.size());
+  det.tip = ProjectWorld(camera_, pose_, {det.alpha_m - geometry_.rod_length_m * std::sin(det.theta_rad),
+                                           geometry_.rod_length_m * std::cos(det.theta_rad), 0.0});
+  last_theta_ = det.theta_rad;
+  return det;
+}
+
+StateEstimate VelocityByDifference::Update(double t_s, double alpha_m, double theta_rad) {
+  StateEstimate s{alpha_m, theta_rad, 0.0, 0.0};
+  if (has_last_ && t_s > t_) {
+    s.alpha_dot_mps = (alpha_m - alpha_) / (t_s - t_);
+    s.theta_dot_radps = (theta_rad - theta_) / (t_s - t_);
+  }
+  has_last_ = true;
+  t_ = t_s, alpha_ = alpha_m, theta_ = theta_rad;
+  return s;
+}
+
+}  // namespace twin::vision

@@ -1,0 +1,77 @@
+// The bench's image processing with OpenCV (Section VII-A): the cart position from its
+// image position through the camera calibration, the pendulum angle from edges and the
+// Hough transform.
+//
+//   cart   mean of a band of rows across the cart body → a dark run; its two edges
+//          located to sub-pixel by interpolating the half-contrast crossing; the mid-
+//          point mapped to the rail plane (PixelToWorldPlane) gives α
+//   angle  Canny edges in a region of interest around the rod's previous position
+//          (the pivot from this frame's cart, the angle from the last estimate ±
+//          roi_margin_rad); HoughLinesP finds the rod's edge segments; along the best
+//          one, each image row's darkness centroid across the rod locates its centre
+//          to sub-pixel; cv::fitLine (least squares) through those centres, mapped to
+//          the rail plane, gives θ
+//
+// A frame without a usable detection yields no estimate (counted by the caller);
+// nothing is invented. Velocities come from VelocityByDifference: the backward
+// difference of successive estimates, (q_k - q_j)/(t_k - t_j), which lags by half the
+// interval (Δ/2 = 10 ms at the bench's rate) and amplifies noise by √2/Δ.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <optional>
+
+#include "vision/bench_pose.h"
+#include "vision/camera_model.h"
+
+namespace twin::vision {
+
+struct EstimatorConfig {
+  double canny_low = 30.0;
+  double canny_high = 90.0;
+  int hough_threshold = 30;
+  double min_segment_px = 50.0;
+  double roi_margin_rad = 0.35;   // around the last angle
+  double max_angle_rad = 1.2;     // search range without a previous estimate
+};
+
+struct Detection {
+  double alpha_m = 0.0;
+  double theta_rad = 0.0;
+  Pixel pivot;        // image of the pivot
+  Pixel tip;          // image of the rod's tip along the fitted line
+  int rod_rows = 0;  // rows that located the rod's centre
+};
+
+class Estimator {
+ public:
+  Estimator(const CameraConfig& camera, const BenchGeometry& geometry, const EstimatorConfig& config);
+  // mono8 frame of the camera's size; no value when the cart or the rod is not found
+  std::optional<Detection> Estimate(const cv::Mat& frame);
+  void Reset() { last_theta_.reset(); }
+
+ private:
+  std::optional<double> CartColumn(const cv::Mat& frame) const;
+  CameraConfig camera_;
+  CameraPose pose_;
+  BenchGeometry geometry_;
+  EstimatorConfig config_;
+  int band_top_ = 0, band_bottom_ = 0;
+  std::optional<double> last_theta_;
+};
+
+struct StateEstimate {
+  double alpha_m = 0, theta_rad = 0, alpha_dot_mps = 0, theta_dot_radps = 0;
+};
+
+class VelocityByDifference {
+ public:
+  // the first estimate has zero velocity
+  StateEstimate Update(double t_s, double alpha_m, double theta_rad);
+
+ private:
+  bool has_last_ = false;
+  double t_ = 0, alpha_ = 0, theta_ = 0;
+};
+
+}  // namespace twin::vision
