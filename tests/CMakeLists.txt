@@ -32,3 +32,6 @@ twin_test(network_tests
   network/delay_model_test.cpp
   network/channel_test.cpp
 )
+
+set(TWIN_TEST_LIBS twin_vision)
+twin_test(vision_tests vision/vision_test.cpp)

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "scene_test_util.h"
 
@@ -155,7 +156,8 @@ TEST(CliRun, WritesSamplesAndSummaryDeterministically) {
   const std::string scene = testing::SourcePath("scenes/nipvss.yaml");
   const std::string a = (dir.path() / "a").string(), b = (dir.path() / "b").string();
   for (const std::string& out : {a, b}) {
-    const auto r = testing::RunCommand(kTwin + " run " + scene + " --set simulation.duration_s=2 --out " + out);
+    const auto r = testing::RunCommand(kTwin + " run " + scene + " --set simulation.duration_s=2 --set '" +
+                                       "vision.compute_time={mode: model, delay: {model: uniform, min_s: 0.015, max_s: 0.016}}' --out " + out);
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
   const std::string csv = testing::ReadFile(a + "/samples.csv");
@@ -188,6 +190,43 @@ TEST(CliRun, BadSceneWritesNothing) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("--set sampling.N1"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+}  // namespace
+}  // namespace twin
+
+namespace twin {
+namespace {
+
+TEST(CliVision, AMeasuredRunReplaysExactly) {
+  testing::TempDir dir;
+  const std::string scene = testing::SourcePath("scenes/nipvss.yaml");
+  const std::string a = (dir.path() / "measured").string(), b = (dir.path() / "replayed").string();
+  ASSERT_EQ(testing::RunCommand(kTwin + " run " + scene + " --set simulation.duration_s=1 --out " + a).exit_code, 0);
+  const auto r = testing::RunCommand(kTwin + " run " + scene + " --set simulation.duration_s=1 --set 'vision.compute_time={mode: replay, file: " +
+                                     a + "/compute_times.csv}' --out " + b);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(testing::ReadFile(a + "/samples.csv"), testing::ReadFile(b + "/samples.csv"));
+  EXPECT_EQ(testing::ReadFile(a + "/compute_times.csv"), testing::ReadFile(b + "/compute_times.csv"));
+}
+
+TEST(CliVision, FrameWritesAnImageWithTheDetectionDrawn) {
+  testing::TempDir dir;
+  const std::string png = (dir.path() / "frame.png").string();
+  const auto r = testing::RunCommand(kTwin + " frame " + testing::SourcePath("scenes/nipvss.yaml") + " --t 0.5 --out " + png);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const cv::Mat img = cv::imread(png, cv::IMREAD_COLOR);
+  ASSERT_EQ(img.cols, 659);
+  ASSERT_EQ(img.rows, 494);
+  // the drawn rod is green: count clearly green pixels
+  int green = 0;
+  for (int v = 0; v < img.rows; ++v)
+    for (int u = 0; u < img.cols; ++u) {
+      const cv::Vec3b p = img.at<cv::Vec3b>(v, u);
+      green += p[1] > 150 && p[0] < 110 && p[2] < 110;
+    }
+  EXPECT_GT(green, 200);
+  EXPECT_EQ(testing::RunCommand(kTwin + " frame " + testing::SourcePath("scenes/paper_section6.yaml") + " --out " + png).exit_code, 2);
 }
 
 }  // namespace

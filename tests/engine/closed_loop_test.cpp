@@ -13,6 +13,8 @@ namespace {
 
 using twin::testing::SourcePath;
 
+const char* kModelledCompute = "vision.compute_time={mode: model, delay: {model: uniform, min_s: 0.015, max_s: 0.016}}";
+
 RunResult RunScene(const std::string& scene_file, const std::vector<std::string>& overrides, ControllerKind c = ControllerKind::kPredictor) {
   const Scene scene = LoadScene(SourcePath(scene_file), overrides);
   RunOptions o;
@@ -78,13 +80,25 @@ TEST(ClosedLoop, BenchBalancesWithGroundTruthForPredictorAndLqr) {
 }
 
 TEST(ClosedLoop, SameSeedGivesByteIdenticalSamples) {
-  const Scene scene = LoadScene(SourcePath("scenes/nipvss.yaml"), {"simulation.duration_s=3", "sensing.noise_std=[0.001, 0.002, 0, 0]"});
+  const std::vector<std::string> gt = {"simulation.duration_s=3", "sensing.source=ground_truth", "sensing.noise_std=[0.001, 0.002, 0, 0]"};
+  const Scene scene = LoadScene(SourcePath("scenes/nipvss.yaml"), gt);
   const std::string a = SamplesCsv(scene, RunClosedLoop(scene, {}));
   const std::string b = SamplesCsv(scene, RunClosedLoop(scene, {}));
   EXPECT_EQ(a, b);
-  const Scene other = LoadScene(SourcePath("scenes/nipvss.yaml"),
-                                {"simulation.duration_s=3", "sensing.noise_std=[0.001, 0.002, 0, 0]", "simulation.seed=2"});
+  std::vector<std::string> seeded = gt;
+  seeded.push_back("simulation.seed=2");
+  const Scene other = LoadScene(SourcePath("scenes/nipvss.yaml"), seeded);
   EXPECT_NE(a, SamplesCsv(other, RunClosedLoop(other, {})));
+}
+
+// with a modelled compute time no wall clock enters the loop: vision runs repeat exactly
+TEST(ClosedLoop, VisionWithModelledComputeTimeIsDeterministic) {
+  const Scene scene = LoadScene(SourcePath("scenes/nipvss.yaml"),
+                                {"simulation.duration_s=1", kModelledCompute});
+  const RunResult r = RunClosedLoop(scene, {});
+  EXPECT_EQ(r.frames, 50);
+  EXPECT_EQ(r.frames_without_detection, 0);
+  EXPECT_EQ(SamplesCsv(scene, r), SamplesCsv(scene, RunClosedLoop(scene, {})));
 }
 
 TEST(ClosedLoop, FailuresEndTheRunWithAStatus) {
@@ -123,6 +137,45 @@ TEST(ClosedLoop, MetricsOnAKnownSignal) {
   EXPECT_DOUBLE_EQ(m.SPA_rad, 0.1);
   EXPECT_DOUBLE_EQ(m.max_abs_theta_rad, 0.1);
   EXPECT_DOUBLE_EQ(m.control_effort_rms, 2.0);
+}
+
+}  // namespace
+}  // namespace twin::engine
+
+namespace twin::engine {
+namespace {
+
+TEST(ClosedLoopVision, BenchBalancesWithTheCameraInTheLoop) {
+  const RunResult r = RunScene("scenes/nipvss.yaml", {kModelledCompute});
+  EXPECT_EQ(r.status, RunStatus::kOk) << "ended at " << r.end_time_s;
+  EXPECT_NEAR(r.end_time_s, 30.0, 1e-9);
+  EXPECT_EQ(r.frames, 1500);
+  EXPECT_EQ(r.frames_without_detection, 0);
+  EXPECT_LT(r.metrics.max_abs_theta_rad, 0.08);
+  // the estimate sent at s_k is close to the truth at s_k (exposure lasts 3 ms)
+  double worst = 0;
+  int measured = 0;
+  for (const SampleRecord& s : r.samples) {
+    if (s.x_measured.size() != 4) continue;  // the last frame is still being exposed at the end
+    worst = std::max(worst, std::abs(s.x_measured(1) - s.x_true(1)));
+    ++measured;
+  }
+  EXPECT_EQ(measured, 1500);
+  EXPECT_LT(worst, 0.01);
+}
+
+TEST(ClosedLoopVision, MeasuredComputeTimeEntersTauSc) {
+  const RunResult r = RunScene("scenes/nipvss.yaml", {"simulation.duration_s=2", "vision.compute_time={mode: measured, scale: 1}"});
+  ASSERT_EQ(r.frames, 100);
+  ASSERT_EQ(r.measured_compute_s.size(), 100u);
+  const Scene scene = LoadScene(SourcePath("scenes/nipvss.yaml"));
+  for (const SampleRecord& s : r.samples) {
+    if (s.tau_sc_s < 0) continue;
+    // τsc = camera latency + compute + transmission in [0, 7 ms]
+    EXPECT_GE(s.tau_sc_s + 1e-9, scene.camera.latency_s() + s.processing_s);
+    EXPECT_LE(s.tau_sc_s, scene.camera.latency_s() + s.processing_s + 0.007 + 1e-9);
+    EXPECT_GT(s.processing_s, 0.0);
+  }
 }
 
 }  // namespace

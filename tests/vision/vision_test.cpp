@@ -1,0 +1,168 @@
+// The virtual camera and the estimator against ground truth.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/core.hpp>
+#include <random>
+
+#include "vision/camera_sensor.h"
+#include "vision/estimator.h"
+
+namespace twin::vision {
+namespace {
+
+std::vector<float> Normals(unsigned seed) {
+  std::mt19937 gen(seed);
+  std::normal_distribution<float> n(0, 1);
+  std::vector<float> t(1u << 16);
+  for (float& x : t) x = n(gen);
+  return t;
+}
+
+struct ErrorStats {
+  double rmse_alpha_m = 0, max_alpha_m = 0, rmse_theta_rad = 0, max_theta_rad = 0;
+  int misses = 0;
+};
+
+ErrorStats Sweep(bool noise) {
+  CameraConfig cam;
+  cam.noise.enabled = noise;
+  const BenchGeometry g;
+  CameraSensor sensor(cam, g, Normals(3));
+  Estimator est(cam, g, EstimatorConfig{});
+  ErrorStats s;
+  int n = 0;
+  std::mt19937 gen(5);
+  for (int i = 0; i < 13; ++i) {
+    for (int j = 0; j < 13; ++j) {
+      const BenchPose p{-0.45 + 0.9 * i / 12.0, -0.3 + 0.6 * j / 12.0};
+      const std::vector<BenchPose> poses(sensor.SubframeOffsets().size(), p);
+      est.Reset();
+      const auto d = est.Estimate(sensor.Expose(poses, gen(), gen()));
+      if (!d) {
+        ++s.misses;
+        continue;
+      }
+      const double ea = d->alpha_m - p.cart_position_m, et = d->theta_rad - p.pendulum_angle_rad;
+      s.rmse_alpha_m += ea * ea;
+      s.rmse_theta_rad += et * et;
+      s.max_alpha_m = std::max(s.max_alpha_m, std::abs(ea));
+      s.max_theta_rad = std::max(s.max_theta_rad, std::abs(et));
+      ++n;
+    }
+  }
+  s.rmse_alpha_m = std::sqrt(s.rmse_alpha_m / n);
+  s.rmse_theta_rad = std::sqrt(s.rmse_theta_rad / n);
+  return s;
+}
+
+TEST(Estimator, AccuracyAcrossAnglesAndTravel) {
+  for (bool noise : {false, true}) {
+    const ErrorStats s = Sweep(noise);
+    std::cout << (noise ? "with" : "without") << " noise: angle RMSE " << s.rmse_theta_rad << " rad (max "
+              << s.max_theta_rad << "), cart RMSE " << s.rmse_alpha_m * 1e3 << " mm (max " << s.max_alpha_m * 1e3
+              << "), misses " << s.misses << " of 169\n";
+    EXPECT_EQ(s.misses, 0);
+    EXPECT_LE(s.rmse_theta_rad, 0.002);
+    EXPECT_LE(s.rmse_alpha_m, 0.001);
+    EXPECT_LE(s.max_theta_rad, 0.005);
+    EXPECT_LE(s.max_alpha_m, 0.003);
+  }
+}
+
+TEST(Estimator, TracksAMovingRodWithItsRegionOfInterest) {
+  CameraConfig cam;
+  const BenchGeometry g;
+  CameraSensor sensor(cam, g, Normals(4));
+  Estimator est(cam, g, EstimatorConfig{});
+  for (int k = 0; k < 40; ++k) {
+    const BenchPose p{0.2 * std::sin(0.1 * k), 0.25 * std::sin(0.15 * k)};
+    const auto d = est.Estimate(sensor.Expose(std::vector<BenchPose>(4, p), k, 2 * k + 1));
+    ASSERT_TRUE(d.has_value()) << k;
+    EXPECT_NEAR(d->theta_rad, p.pendulum_angle_rad, 0.003) << k;
+  }
+}
+
+TEST(Estimator, FramesWithoutTheBenchGiveNoEstimate) {
+  CameraConfig cam;
+  Estimator est(cam, BenchGeometry{}, EstimatorConfig{});
+  const cv::Mat blank(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_8UC1, cv::Scalar(128));
+  EXPECT_FALSE(est.Estimate(blank).has_value());
+  // the cart there, the rod out of the expected range: no angle is invented
+  CameraSensor sensor(cam, BenchGeometry{}, Normals(1));
+  const auto d = est.Estimate(sensor.Expose(std::vector<BenchPose>(4, BenchPose{0.0, 1.5}), 0, 1));
+  EXPECT_FALSE(d.has_value());
+}
+
+TEST(Renderer, SameSceneSameImageOnOneMachine) {
+  CameraConfig cam;
+  Renderer a(cam, BenchGeometry{});
+  const std::vector<float> first = a.Render({0.1, 0.2});
+  const std::vector<float> again = a.Render({0.1, 0.2});
+  Renderer b(cam, BenchGeometry{});
+  EXPECT_EQ(first, again);
+  EXPECT_EQ(first, b.Render({0.1, 0.2}));
+  EXPECT_NE(first, b.Render({0.1, 0.21}));
+}
+
+TEST(Renderer, BodiesAppearWhereTheCameraModelProjectsThem) {
+  CameraConfig cam;
+  const CameraPose pose = LookAt(cam);
+  Renderer r(cam, BenchGeometry{});
+  const BenchPose p{-0.2, 0.1};
+  const std::vector<float>& img = r.Render(p);
+  auto at = [&](const std::array<double, 3>& w) {
+    const Pixel px = ProjectWorld(cam, pose, w);
+    return img[static_cast<size_t>(std::lround(px.v)) * CameraConfig::kWidthPx + static_cast<size_t>(std::lround(px.u))];
+  };
+  // rod midpoint is dark, a point beside it is wall, the cart body is dark grey
+  EXPECT_LT(at({-0.2 - 0.25 * std::sin(0.1), 0.25 * std::cos(0.1), 0}), 0.15f);
+  EXPECT_GT(at({-0.2 - 0.25 * std::sin(0.1) + 0.05, 0.25 * std::cos(0.1), 0}), 0.6f);
+  EXPECT_NEAR(at({-0.2 + 0.03, -0.03, 0}), 0.24f, 0.02f);
+}
+
+TEST(CameraModel, ProjectionRoundTripsThroughTheRailPlane) {
+  CameraConfig cam;
+  cam.position_m = {0.1, 0.4, 1.3};
+  cam.look_at_m = {0.0, 0.1, 0.0};  // tilted down and sideways
+  const CameraPose pose = LookAt(cam);
+  for (double x : {-0.4, 0.0, 0.3})
+    for (double y : {-0.05, 0.2, 0.45}) {
+      const Pixel px = ProjectWorld(cam, pose, {x, y, 0});
+      double xb = 0, yb = 0;
+      ASSERT_TRUE(PixelToWorldPlane(cam, pose, px, &xb, &yb));
+      EXPECT_NEAR(xb, x, 1e-12);
+      EXPECT_NEAR(yb, y, 1e-12);
+    }
+  EXPECT_NEAR(cam.fx_px(), 0.004 / 5.6e-6, 1e-9);
+  EXPECT_NEAR(cam.transfer_s(), 659.0 * 494 * 8 / 1e9, 1e-15);  // GigE: 2.6 ms
+  CameraConfig bad;
+  bad.look_at_m = bad.position_m;
+  EXPECT_THROW(LookAt(bad), std::invalid_argument);
+}
+
+TEST(CameraSensor, NoiseFollowsShotAndReadNoise) {
+  CameraConfig cam;
+  cam.subframes = 1;
+  CameraSensor sensor(cam, BenchGeometry{}, Normals(9));
+  // the wall high in the frame is nearly flat: compare the spread in a small patch
+  const cv::Mat f = sensor.Expose({BenchPose{}}, 17, 12345);
+  CameraConfig quiet = cam;
+  quiet.noise.enabled = false;
+  CameraSensor clean(quiet, BenchGeometry{}, Normals(9));
+  const cv::Mat g = clean.Expose({BenchPose{}}, 17, 12345);
+  cv::Mat diff;
+  cv::subtract(f(cv::Rect(500, 20, 100, 60)), g(cv::Rect(500, 20, 100, 60)), diff, cv::noArray(), CV_32F);
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(diff, mean, stddev);
+  const double level = cv::mean(g(cv::Rect(500, 20, 100, 60)))[0];
+  const double e = (level - cam.noise.dark_offset_dn) / 255.0 * cam.noise.full_well_e;
+  const double expected_dn = std::sqrt(e + cam.noise.read_noise_e * cam.noise.read_noise_e) * 255.0 / cam.noise.full_well_e;
+  // quantization adds 1/12 DN² of variance
+  EXPECT_NEAR(stddev[0], std::sqrt(expected_dn * expected_dn + 1.0 / 12), 0.15 * expected_dn);
+  // zero-mean noise; the clean frame's own rounding (up to 0.5 DN) is what remains
+  EXPECT_NEAR(mean[0], 0.0, 0.6);
+}
+
+}  // namespace
+}  // namespace twin::vision
