@@ -14,6 +14,7 @@ add_library(twin_engine
   closed_loop.cpp
   vision_pipeline.cpp
   overlay.cpp
+  video_writer.cpp
 )
 target_include_directories(twin_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(twin_engine

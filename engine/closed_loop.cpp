@@ -85,7 +85,7 @@ RunResult RunClosedLoop(const Scene& scene, const RunOptions& options) {
   RunResult r;
   double sc_extra_max_s = processing->Bounds().max_s;
   if (vision_sensing) {
-    sc_extra_max_s = camera->camera_latency_s() + (compute_model ? compute_model->Bounds().max_s : 0.0);
+    sc_extra_max_s = camera->camera_latency_s() + (compute_model ? compute_model->Bounds().max_s : compute.offset_s);
   }
   r.warnings = CheckDelayBounds(scene, sc.Bounds(), ca.Bounds(), sc_extra_max_s);
 
@@ -120,7 +120,8 @@ RunResult RunClosedLoop(const Scene& scene, const RunOptions& options) {
     queue.Push(t.arrival_ns(), EventType::kMeasurementArrival, s.k);
   };
   auto emit_frame = [&](const SampleRecord& s, const CapturedFrame& frame) {
-    if (!options.frame_sink || s.u.size() == 0) return;
+    // one frame per sampling period of the run: none at the end instant itself
+    if (!options.frame_sink || s.u.size() == 0 || SecondsToTicks(s.t_s) >= end_ns) return;
     FrameView v;
     v.k = s.k;
     v.t_s = s.t_s;
@@ -181,7 +182,7 @@ RunResult RunClosedLoop(const Scene& scene, const RunOptions& options) {
         CapturedFrame frame = camera->Capture(exposure_poses, s.t_s);
         ++r.frames;
         r.measured_compute_s.push_back(frame.compute_s);
-        double compute_s = frame.compute_s * compute.scale;
+        double compute_s = compute.offset_s + frame.compute_s * compute.scale;
         if (compute.mode == ComputeTimeConfig::Mode::kModel) {
           compute_s = compute_model->Draw(e.index, compute_rng).delay_s;
         } else if (compute.mode == ComputeTimeConfig::Mode::kReplay) {

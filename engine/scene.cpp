@@ -179,12 +179,13 @@ void ReadVision(const SceneNode& n, const std::string& scene_dir, VisionConfig* 
   e.min_segment_px = n.DoubleIn("min_segment_px", 5.0, 1000.0, e.min_segment_px);
   e.roi_margin_rad = n.DoubleIn("roi_margin_rad", 0.02, 1.5, e.roi_margin_rad);
   if (auto ct = n.Optional("compute_time")) {
-    ct->AllowKeys({"mode", "scale", "delay", "file"});
+    ct->AllowKeys({"mode", "scale", "offset_s", "delay", "file"});
     ComputeTimeConfig& c = v->compute_time;
     const std::string mode = ct->Enum("mode", {"measured", "model", "replay"}, "measured");
     if (mode == "measured") {
       c.mode = ComputeTimeConfig::Mode::kMeasured;
       c.scale = ct->DoubleIn("scale", 0.0, 1000.0, 1.0);
+      c.offset_s = ct->NonNegativeDouble("offset_s", 0.0);
     } else if (mode == "model") {
       c.mode = ComputeTimeConfig::Mode::kModel;
       c.model = ReadDelayModel(ct->Child("delay"), scene_dir, kVisionCompute);
@@ -457,7 +458,7 @@ nlohmann::json SceneToJson(const Scene& scene) {
   const ComputeTimeConfig& ct = scene.vision.compute_time;
   j["vision"] = {{"canny_low", e.canny_low}, {"canny_high", e.canny_high}, {"hough_threshold", e.hough_threshold},
                  {"min_segment_px", e.min_segment_px}, {"roi_margin_rad", e.roi_margin_rad},
-                 {"compute_time", {{"mode", kModes[static_cast<int>(ct.mode)]}, {"scale", ct.scale}}}};
+                 {"compute_time", {{"mode", kModes[static_cast<int>(ct.mode)]}, {"scale", ct.scale}, {"offset_s", ct.offset_s}}}};
   if (ct.mode == ComputeTimeConfig::Mode::kModel) j["vision"]["compute_time"]["delay"] = DelayModelToJson(ct.model);
   nlohmann::json& dist = j["disturbance"];
   dist["impulses"] = nlohmann::json::array();

@@ -86,7 +86,9 @@ struct SensingConfig {
 struct ComputeTimeConfig {
   enum class Mode { kMeasured, kModel, kReplay };
   Mode mode = Mode::kMeasured;
-  double scale = 1.0;                // measured: multiplies the steady-clock time (emulates slower hardware)
+  // measured: offset_s + scale × the steady-clock time (emulates slower hardware)
+  double scale = 1.0;
+  double offset_s = 0.0;
   network::DelayModelConfig model;   // model: drawn per frame (deterministic)
   std::shared_ptr<const network::Trace> replay;  // replay: per-frame times recorded by a measured run
 };

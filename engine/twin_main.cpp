@@ -16,6 +16,7 @@
 #include "engine/design_report.h"
 #include "engine/network_report.h"
 #include "engine/overlay.h"
+#include "engine/video_writer.h"
 #include <opencv2/imgcodecs.hpp>
 #include "network/trace_io.h"
 #include "engine/scene.h"
@@ -45,14 +46,27 @@ void ShowProgress(double fraction) {
   std::fflush(stderr);
 }
 
-void RunAndWrite(const Scene& scene, const std::string& out_dir) {
+void RunAndWrite(const Scene& scene, const std::string& out_dir, twin::engine::VideoOptions video) {
   twin::engine::RunOptions options;
   options.controller = scene.simulation.controller;
   if (::isatty(STDERR_FILENO)) options.progress = ShowProgress;
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) throw twin::engine::OutputError(out_dir + ": cannot create the output directory: " + ec.message());
+  std::unique_ptr<twin::engine::VideoWriter> writer;
+  if (!video.path.empty()) {
+    if (scene.plant.kind != twin::engine::PlantConfig::Kind::kCartPendulum) {
+      throw twin::engine::SceneError(scene.file + ": plant: a video films the cart-pendulum; this scene has an LTI plant");
+    }
+    video.label = std::string(twin::engine::ToString(options.controller)) + "  seed " + std::to_string(scene.simulation.seed);
+    writer = std::make_unique<twin::engine::VideoWriter>(video, scene.design.sampling.period_s);
+    options.frame_sink = [&](const twin::engine::FrameView& f) { writer->Add(f); };
+  }
   const twin::engine::RunResult r = twin::engine::RunClosedLoop(scene, options);
+  if (writer) {
+    const std::string written = writer->Finish(std::string("status: ") + twin::engine::ToString(r.status));
+    std::cout << "wrote " << written << " (" << writer->codec() << ")\n";
+  }
   for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
   twin::engine::WriteFileAtomically(out_dir + "/samples.csv", twin::engine::SamplesCsv(scene, r));
   twin::engine::WriteFileAtomically(out_dir + "/summary.json", twin::engine::SummaryJson(scene, r, options.controller));
@@ -137,6 +151,11 @@ int main(int argc, char** argv) {
   run->add_option("--out", run_out, "Output directory (created if missing)")->capture_default_str();
   run->add_option("--controller", run_controller, "Controller: predictor, lqr or nonpredictive (default: the scene's)")
       ->check(CLI::IsMember({"predictor", "lqr", "nonpredictive"}));
+  twin::engine::VideoOptions video;
+  run->add_option("--video", video.path, "Write a video of the rollout (H.264/MP4; MJPG/AVI if H.264 is missing)");
+  run->add_option("--video-speed", video.speed, "Playback speed of the video (1 = real time, 0.25 = slow motion)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  run->add_flag("--video-panel", video.side_panel, "Add a side panel with the angle and cart-position traces");
 
   SceneArgs frame_args;
   double frame_t_s = 1.0;
@@ -177,7 +196,7 @@ int main(int argc, char** argv) {
       std::vector<std::string> overrides = run_args.overrides;
       if (!run_controller.empty()) overrides.push_back("simulation.controller=" + run_controller);
       const Scene scene = twin::engine::LoadScene(run_args.file, overrides);
-      RunAndWrite(scene, run_out);
+      RunAndWrite(scene, run_out, video);
     } else if (*frame) {
       WriteFrame(frame_args, frame_t_s, frame_out);
     } else if (*network) {

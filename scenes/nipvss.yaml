@@ -68,10 +68,10 @@ vision:
   canny_high: 90
   hough_threshold: 30
   roi_margin_rad: 0.35
-  # the real pipeline's steady-clock time (median ~0.7 ms here), scaled to the bench's
-  # 15-16 ms of processing on its slower hardware
+  # the real pipeline's steady-clock time (median ~0.6 ms here) plus a fixed 14.5 ms
+  # for the bench's slower hardware, whose image processing took 15-16 ms (VII-B);
   # {mode: model, delay: {...}} makes runs reproducible
-  compute_time: {mode: measured, scale: 22}
+  compute_time: {mode: measured, scale: 1, offset_s: 0.0145}
 
 analysis:
   epsilon: 1.0

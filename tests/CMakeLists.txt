@@ -35,3 +35,8 @@ twin_test(network_tests
 
 set(TWIN_TEST_LIBS twin_vision)
 twin_test(vision_tests vision/vision_test.cpp)
+
+# benchmarks: built with the tests, run by hand (see README)
+find_package(benchmark REQUIRED)
+add_executable(twin_benchmarks benchmarks/vision_benchmark.cpp)
+target_link_libraries(twin_benchmarks PRIVATE twin_engine benchmark::benchmark twin_warnings)

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "scene_test_util.h"
 
@@ -227,6 +228,61 @@ TEST(CliVision, FrameWritesAnImageWithTheDetectionDrawn) {
     }
   EXPECT_GT(green, 200);
   EXPECT_EQ(testing::RunCommand(kTwin + " frame " + testing::SourcePath("scenes/paper_section6.yaml") + " --out " + png).exit_code, 2);
+}
+
+}  // namespace
+}  // namespace twin
+
+namespace twin {
+namespace {
+
+const std::string kModelCompute = " --set 'vision.compute_time={mode: model, delay: {model: uniform, min_s: 0.015, max_s: 0.016}}'";
+
+TEST(CliVideo, WritesAnH264VideoWithOneFramePerSample) {
+  testing::TempDir dir;
+  const std::string video = (dir.path() / "run.mp4").string();
+  const auto r = testing::RunCommand(kTwin + " run " + testing::SourcePath("scenes/nipvss.yaml") + kModelCompute +
+                                     " --set simulation.duration_s=1.2 --video " + video + " --video-panel --out " +
+                                     (dir.path() / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  cv::VideoCapture cap(video, cv::CAP_FFMPEG);
+  ASSERT_TRUE(cap.isOpened());
+  const int fourcc = static_cast<int>(cap.get(cv::CAP_PROP_FOURCC));
+  const std::string codec{static_cast<char>(fourcc & 255), static_cast<char>((fourcc >> 8) & 255),
+                          static_cast<char>((fourcc >> 16) & 255), static_cast<char>((fourcc >> 24) & 255)};
+  EXPECT_TRUE(codec == "avc1" || codec == "h264" || codec == "H264") << codec;
+  EXPECT_NEAR(cap.get(cv::CAP_PROP_FPS), 50.0, 1e-6);
+  int frames = 0, green_in_first = 0;
+  cv::Mat img;
+  while (cap.read(img)) {
+    if (frames == 0) {
+      EXPECT_EQ(img.cols, 659 + 359);  // camera image and side panel
+      EXPECT_EQ(img.rows, 494);
+      for (int v = 0; v < img.rows; ++v)
+        for (int u = 0; u < 659; ++u) {
+          const cv::Vec3b p = img.at<cv::Vec3b>(v, u);
+          green_in_first += p[1] > 150 && p[0] < 120 && p[2] < 120;
+        }
+    }
+    ++frames;
+  }
+  EXPECT_EQ(frames, 60);  // duration / Δ
+  EXPECT_GT(green_in_first, 150);  // the detected rod is drawn
+  EXPECT_FALSE(std::filesystem::exists((dir.path() / "run.partial.mp4")));
+}
+
+TEST(CliVideo, AVideoNeverChangesTheSimulation) {
+  testing::TempDir dir;
+  const std::string scene = testing::SourcePath("scenes/nipvss.yaml");
+  for (const std::string& sensing : {std::string(kModelCompute), std::string(" --set sensing.source=ground_truth")}) {
+    const std::string plain = (dir.path() / "plain").string(), filmed = (dir.path() / "filmed").string();
+    ASSERT_EQ(testing::RunCommand(kTwin + " run " + scene + sensing + " --set simulation.duration_s=1 --out " + plain).exit_code, 0);
+    const auto r = testing::RunCommand(kTwin + " run " + scene + sensing + " --set simulation.duration_s=1 --out " + filmed +
+                                       " --video " + filmed + "/v.mp4");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(std::filesystem::exists(filmed + "/v.mp4"));
+    EXPECT_EQ(testing::ReadFile(plain + "/samples.csv"), testing::ReadFile(filmed + "/samples.csv")) << sensing;
+  }
 }
 
 }  // namespace

@@ -1,0 +1,117 @@
+#include "engine/video_writer.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <opencv2/imgproc.hpp>
+
+#include "engine/atomic_file.h"
+#include "engine/overlay.h"
+
+namespace twin::engine {
+namespace {
+
+constexpr int kPanelWidth = 359;  // 659 + 359: an even width for H.264
+
+// a trace plot into `roi` with its own vertical range
+void Plot(cv::Mat& img, const cv::Rect& roi, const std::vector<double>& t, const std::vector<double>& y,
+          const std::vector<double>* y2, double t_end, const std::string& title) {
+  cv::rectangle(img, roi, cv::Scalar(40, 40, 40), cv::FILLED);
+  double lo = -1e-3, hi = 1e-3;
+  for (double v : y) lo = std::min(lo, v), hi = std::max(hi, v);
+  if (y2) for (double v : *y2) lo = std::min(lo, v), hi = std::max(hi, v);
+  const double pad = 0.1 * (hi - lo);
+  lo -= pad, hi += pad;
+  auto pt = [&](double tt, double v) {
+    return cv::Point(roi.x + static_cast<int>((tt / std::max(t_end, 1e-9)) * (roi.width - 1)),
+                     roi.y + static_cast<int>((hi - v) / (hi - lo) * (roi.height - 1)));
+  };
+  cv::line(img, pt(0, 0), pt(t_end, 0), cv::Scalar(90, 90, 90), 1);
+  auto draw = [&](const std::vector<double>& v, const cv::Scalar& color) {
+    std::vector<cv::Point> pts;
+    for (size_t i = 0; i < v.size(); ++i) pts.push_back(pt(t[i], v[i]));
+    if (pts.size() > 1) cv::polylines(img, pts, false, color, 1, cv::LINE_AA);
+  };
+  draw(y, cv::Scalar(80, 200, 255));
+  if (y2) draw(*y2, cv::Scalar(60, 200, 60));
+  char range[64];
+  std::snprintf(range, sizeof range, "[%.3g, %.3g]", lo, hi);
+  cv::putText(img, title + "  " + range, {roi.x + 6, roi.y + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(230, 230, 230), 1, cv::LINE_AA);
+}
+
+}  // namespace
+
+VideoWriter::VideoWriter(const VideoOptions& options, double period_s)
+    : options_(options), fps_(options.speed / period_s) {}
+
+namespace {
+// the file being written: renamed over the target by Finish()
+std::string Partial(const std::string& path) {
+  std::filesystem::path p(path);
+  return (p.parent_path() / (p.stem().string() + ".partial" + p.extension().string())).string();
+}
+}  // namespace
+
+void VideoWriter::Open(const cv::Size& size) {
+  path_ = options_.path;
+  codec_ = "H.264";
+  if (writer_.open(Partial(path_), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps_, size, true) &&
+      writer_.isOpened()) {
+    return;
+  }
+  std::filesystem::remove(Partial(path_));
+  fell_back_ = true;
+  path_ = std::filesystem::path(options_.path).replace_extension(".avi").string();
+  codec_ = "MJPG";
+  std::cerr << "warning: H.264 is not available in OpenCV's FFmpeg backend here; writing MJPG to " << path_ << "\n";
+  if (!writer_.open(Partial(path_), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps_, size, true) ||
+      !writer_.isOpened()) {
+    throw OutputError(options_.path + ": cannot open a video for writing (neither H.264/MP4 nor MJPG/AVI)");
+  }
+}
+
+cv::Mat VideoWriter::Compose(const FrameView& f, const std::string& status) {
+  cv::Mat frame = DrawOverlay(f, options_.label, status);
+  if (!options_.side_panel) {
+    // H.264's 4:2:0 chroma needs even sizes: one dark column next to the 659 px image
+    cv::copyMakeBorder(frame, frame, 0, frame.rows % 2, 0, frame.cols % 2, cv::BORDER_CONSTANT, cv::Scalar(25, 25, 25));
+    return frame;
+  }
+  cv::Mat out(frame.rows, frame.cols + kPanelWidth, CV_8UC3, cv::Scalar(25, 25, 25));
+  frame.copyTo(out(cv::Rect(0, 0, frame.cols, frame.rows)));
+  const double t_end = t_.empty() ? 1.0 : std::max(t_.back(), 1.0);
+  const int h = (frame.rows - 30) / 2;
+  Plot(out, cv::Rect(frame.cols + 10, 10, kPanelWidth - 20, h), t_, theta_, &theta_est_, t_end, "theta rad (true, est)");
+  Plot(out, cv::Rect(frame.cols + 10, 20 + h, kPanelWidth - 20, h), t_, alpha_, nullptr, t_end, "alpha m");
+  return out;
+}
+
+void VideoWriter::Add(const FrameView& f) {
+  t_.push_back(f.t_s);
+  theta_.push_back(f.x_true(1));
+  alpha_.push_back(f.x_true(0));
+  theta_est_.push_back(f.detection && f.detection->has_value() ? (**f.detection).theta_rad : f.x_true(1));
+  if (!held_.empty()) writer_.write(held_);
+  // keep what the held frame needs: the view points into the loop's buffers
+  held_image_ = f.image->clone();
+  held_detection_ = f.detection ? *f.detection : std::nullopt;
+  held_view_ = f;
+  held_view_.image = &held_image_;
+  held_view_.detection = &held_detection_;
+  held_ = Compose(held_view_, "");
+  if (!writer_.isOpened()) Open(held_.size());
+}
+
+std::string VideoWriter::Finish(const std::string& status) {
+  if (!held_.empty()) {
+    writer_.write(Compose(held_view_, status));
+    held_.release();
+  }
+  writer_.release();
+  std::error_code ec;
+  std::filesystem::rename(Partial(path_), path_, ec);
+  if (ec) throw OutputError(path_ + ": cannot move the video into place: " + ec.message());
+  return path_;
+}
+
+}  // namespace twin::engine
