@@ -15,8 +15,11 @@ add_library(twin_engine
   vision_pipeline.cpp
   overlay.cpp
   video_writer.cpp
+  bench.cpp
+  bench_output.cpp
 )
 target_include_directories(twin_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(twin_engine PRIVATE TWIN_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 target_link_libraries(twin_engine
   PUBLIC twin_control twin_network twin_vision yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE twin_warnings twin_bullet)

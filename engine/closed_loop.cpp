@@ -82,11 +82,14 @@ RunResult RunClosedLoop(const Scene& scene, const RunOptions& options) {
   std::vector<vision::BenchPose> exposure_poses;
   CapturedFrame pending_frame;  // ground truth: rendered at s_k, shown after the update
 
+  // a delay sweep scales all of τsc: processing or camera latency and compute time too
+  const double sc_scale = scene.network.sensor_to_controller.channel.scale;
   RunResult r;
   double sc_extra_max_s = processing->Bounds().max_s;
   if (vision_sensing) {
     sc_extra_max_s = camera->camera_latency_s() + (compute_model ? compute_model->Bounds().max_s : compute.offset_s);
   }
+  sc_extra_max_s *= sc_scale;
   r.warnings = CheckDelayBounds(scene, sc.Bounds(), ca.Bounds(), sc_extra_max_s);
 
   EventQueue queue;
@@ -158,7 +161,7 @@ RunResult RunClosedLoop(const Scene& scene, const RunOptions& options) {
           }
           const network::DelayDraw p = processing->Draw(e.index, processing_rng);
           s.processing_s = p.delay_s;
-          send_measurement(s, e.time_ns, SecondsToTicks(p.delay_s), p.lost);
+          send_measurement(s, e.time_ns, SecondsToTicks(p.delay_s * sc_scale), p.lost);
           if (camera) {
             // poses over the exposure extrapolated from x(s_k): no extra plant events
             std::vector<vision::BenchPose> poses;
@@ -194,7 +197,8 @@ RunResult RunClosedLoop(const Scene& scene, const RunOptions& options) {
         }
         s.processing_s = compute_s;
         r.compute_trace[e.index] = network::TraceEntry{false, SecondsToTicks(compute_s)};
-        const Tick sent_ns = SecondsToTicks(s.t_s + camera->camera_latency_s());
+        compute_s *= sc_scale;
+        const Tick sent_ns = SecondsToTicks(s.t_s + camera->camera_latency_s() * sc_scale);
         if (frame.state) {
           s.x_measured = Eigen::Vector4d(frame.state->alpha_m, frame.state->theta_rad, frame.state->alpha_dot_mps,
                                          frame.state->theta_dot_radps);

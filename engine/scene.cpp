@@ -263,7 +263,7 @@ control::PlantModel CartPendulumParams::Linearized() const {
 Scene LoadScene(const std::string& file, const std::vector<std::string>& overrides) {
   const SceneNode root = LoadSceneYaml(file, overrides);
   root.AllowKeys({"plant", "sampling", "controller", "baseline", "analysis", "network", "actuator", "sensing",
-                  "camera", "vision", "disturbance", "simulation"});
+                  "camera", "vision", "disturbance", "simulation", "bench"});
   Scene scene;
   scene.file = file;
 
@@ -366,6 +366,30 @@ Scene LoadScene(const std::string& file, const std::vector<std::string>& overrid
     }
   }
   if (scene.simulation.initial_state.empty()) scene.simulation.initial_state.assign(spec.plant.A.rows(), 0.0);
+
+  if (auto bench = root.Optional("bench")) {
+    bench->AllowKeys({"seeds", "first_seed", "controllers", "sweep"});
+    BenchConfig& b = scene.bench;
+    b.seeds = static_cast<int>(bench->IntIn("seeds", 1, 100000, b.seeds));
+    b.first_seed = static_cast<std::uint64_t>(bench->IntIn("first_seed", 0, (1LL << 62), 1));
+    if (auto list = bench->Optional("controllers")) {
+      if (!list->IsSequence() || list->size() == 0) list->Fail("expected a list of controllers");
+      b.controllers.clear();
+      for (size_t i = 0; i < list->size(); ++i) {
+        const std::string c = list->At(i).AsEnum({"predictor", "lqr", "nonpredictive"});
+        b.controllers.push_back(c == "lqr" ? ControllerKind::kLqr : c == "nonpredictive" ? ControllerKind::kNonPredictive : ControllerKind::kPredictor);
+        if (b.controllers.back() == ControllerKind::kLqr && !spec.baseline.enabled) list->At(i).Fail("the LQR baseline needs a 'baseline' section");
+      }
+    }
+    if (auto sweep = bench->Optional("sweep")) {
+      sweep->AllowKeys({"scales", "actuator", "duration_s"});
+      b.sweep_scales = sweep->Child("scales").AsDoubleList();
+      for (size_t i = 0; i < b.sweep_scales.size(); ++i)
+        if (!(b.sweep_scales[i] > 0)) sweep->Child("scales").At(i).Fail("a delay scale must be > 0");
+      b.sweep_actuator = sweep->Bool("actuator", false);
+      b.sweep_duration_s = sweep->PositiveDouble("duration_s", b.sweep_duration_s);
+    }
+  }
 
   // a scene that loads can be designed: report design errors at the section that causes them
   try {

@@ -106,6 +106,16 @@ enum class ControllerKind {
 };
 const char* ToString(ControllerKind c);
 
+// `twin bench` (see bench.h)
+struct BenchConfig {
+  int seeds = 10;
+  std::uint64_t first_seed = 1;
+  std::vector<ControllerKind> controllers{ControllerKind::kPredictor, ControllerKind::kLqr, ControllerKind::kNonPredictive};
+  std::vector<double> sweep_scales;  // empty: no sweep
+  bool sweep_actuator = false;       // scale τca as well
+  double sweep_duration_s = 10.0;
+};
+
 struct SimulationConfig {
   double duration_s = 30.0;
   std::uint64_t seed = 1;
@@ -127,6 +137,7 @@ struct Scene {
   VisionConfig vision;
   DisturbanceConfig disturbance;
   SimulationConfig simulation;
+  BenchConfig bench;
 };
 
 // Throws SceneError naming file:line:col and the key path.

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <sstream>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "engine/design_report.h"
 #include "engine/network_report.h"
 #include "engine/overlay.h"
+#include "engine/bench_output.h"
 #include "engine/video_writer.h"
 #include <opencv2/imgcodecs.hpp>
 #include "network/trace_io.h"
@@ -114,6 +116,16 @@ void WriteFrame(const SceneArgs& args, double t_s, const std::string& out) {
   std::cout << "wrote " << out << " (t = " << k * period_s << " s, status " << twin::engine::ToString(r.status) << ")\n";
 }
 
+twin::engine::Shard ParseShard(const std::string& text) {
+  twin::engine::Shard s;
+  char slash = 0;
+  std::istringstream in(text);
+  if (!(in >> s.index >> slash >> s.count) || slash != '/' || !in.eof() || s.count < 1 || s.index < 0 || s.index >= s.count) {
+    throw twin::engine::OutputError("--shard " + text + ": expected i/N with 0 ≤ i < N");
+  }
+  return s;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -166,6 +178,29 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   frame->add_option("--out", frame_out, "PNG file")->capture_default_str();
 
+  SceneArgs bench_args;
+  std::string bench_out = "bench", bench_shard = "0/1", bench_video;
+  int bench_seeds = 0, bench_jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  double bench_video_speed = 1.0;
+  bool no_plots = false;
+  CLI::App* bench = app.add_subcommand("bench", "Compare controllers over seeds and a delay sweep");
+  AddSceneArgs(bench, &bench_args);
+  bench->add_option("--out", bench_out, "Output directory")->capture_default_str();
+  bench->add_option("--seeds", bench_seeds, "Number of seeds (default: the scene's bench.seeds)")->check(CLI::PositiveNumber);
+  bench->add_option("--shard", bench_shard, "Run the i-th of N disjoint parts, as i/N; combine with `twin merge`")
+      ->capture_default_str();
+  bench->add_option("--jobs", bench_jobs, "Parallel workers, each with its own renderer")->check(CLI::PositiveNumber)->capture_default_str();
+  bench->add_option("--video", bench_video, "Also write predictor and LQR side by side on the first seed");
+  bench->add_option("--video-speed", bench_video_speed, "Playback speed of that video")->check(CLI::PositiveNumber);
+  bench->add_flag("--no-plots", no_plots, "Skip the PNG plots");
+
+  std::vector<std::string> merge_dirs;
+  std::string merge_out;
+  CLI::App* merge = app.add_subcommand("merge", "Combine the outputs of `twin bench --shard` into one result");
+  merge->add_option("shards", merge_dirs, "Shard output directories")->required()->check(CLI::ExistingDirectory);
+  merge->add_option("--out", merge_out, "Output directory")->required();
+  merge->add_flag("--no-plots", no_plots, "Skip the PNG plots");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -197,6 +232,21 @@ int main(int argc, char** argv) {
       if (!run_controller.empty()) overrides.push_back("simulation.controller=" + run_controller);
       const Scene scene = twin::engine::LoadScene(run_args.file, overrides);
       RunAndWrite(scene, run_out, video);
+    } else if (*bench) {
+      twin::engine::BenchMeta meta;
+      meta.scene_file = bench_args.file;
+      meta.overrides = bench_args.overrides;
+      if (bench_seeds > 0) meta.overrides.push_back("bench.seeds=" + std::to_string(bench_seeds));
+      meta.shard = ParseShard(bench_shard);
+      const Scene scene = twin::engine::LoadScene(meta.scene_file, meta.overrides);
+      twin::engine::BenchToDirectory(scene, meta, bench_out, bench_jobs, !no_plots, ::isatty(STDERR_FILENO));
+      std::cout << "wrote " << bench_out << (meta.shard.count == 1 ? "/results.json and report.md" : "/runs.json (shard " + bench_shard + ")") << "\n";
+      if (!bench_video.empty()) {
+        std::cout << "wrote " << twin::engine::BenchVideo(scene, bench_video, bench_video_speed) << "\n";
+      }
+    } else if (*merge) {
+      twin::engine::MergeBenchDirectories(merge_dirs, merge_out, !no_plots);
+      std::cout << "wrote " << merge_out << "/results.json and report.md from " << merge_dirs.size() << " shards\n";
     } else if (*frame) {
       WriteFrame(frame_args, frame_t_s, frame_out);
     } else if (*network) {
@@ -217,8 +267,11 @@ int main(int argc, char** argv) {
   } catch (const twin::network::NetworkError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
+  } catch (const nlohmann::json::exception& e) {
+    std::cerr << "error: a bench output file is malformed: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
-    std::cerr << "internal error: " << e.what() << "\n";
+    std::cerr << "error: " << e.what() << "\n";
     return 1;
   }
   return 0;

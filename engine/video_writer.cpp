@@ -45,29 +45,39 @@ VideoWriter::VideoWriter(const VideoOptions& options, double period_s)
     : options_(options), fps_(options.speed / period_s) {}
 
 namespace {
-// the file being written: renamed over the target by Finish()
 std::string Partial(const std::string& path) {
   std::filesystem::path p(path);
   return (p.parent_path() / (p.stem().string() + ".partial" + p.extension().string())).string();
 }
 }  // namespace
 
-void VideoWriter::Open(const cv::Size& size) {
-  path_ = options_.path;
-  codec_ = "H.264";
-  if (writer_.open(Partial(path_), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps_, size, true) &&
-      writer_.isOpened()) {
-    return;
+VideoFile OpenVideoFile(const std::string& path, double fps, const cv::Size& size) {
+  VideoFile f;
+  f.path = path;
+  f.partial = Partial(path);
+  f.codec = "H.264";
+  if (f.writer.open(f.partial, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps, size, true) &&
+      f.writer.isOpened()) {
+    return f;
   }
-  std::filesystem::remove(Partial(path_));
-  fell_back_ = true;
-  path_ = std::filesystem::path(options_.path).replace_extension(".avi").string();
-  codec_ = "MJPG";
-  std::cerr << "warning: H.264 is not available in OpenCV's FFmpeg backend here; writing MJPG to " << path_ << "\n";
-  if (!writer_.open(Partial(path_), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps_, size, true) ||
-      !writer_.isOpened()) {
-    throw OutputError(options_.path + ": cannot open a video for writing (neither H.264/MP4 nor MJPG/AVI)");
+  std::filesystem::remove(f.partial);
+  f.fell_back = true;
+  f.path = std::filesystem::path(path).replace_extension(".avi").string();
+  f.partial = Partial(f.path);
+  f.codec = "MJPG";
+  std::cerr << "warning: H.264 is not available in OpenCV's FFmpeg backend here; writing MJPG to " << f.path << "\n";
+  if (!f.writer.open(f.partial, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, size, true) ||
+      !f.writer.isOpened()) {
+    throw OutputError(path + ": cannot open a video for writing (neither H.264/MP4 nor MJPG/AVI)");
   }
+  return f;
+}
+
+void CloseVideoFile(VideoFile& f) {
+  f.writer.release();
+  std::error_code ec;
+  std::filesystem::rename(f.partial, f.path, ec);
+  if (ec) throw OutputError(f.path + ": cannot move the video into place: " + ec.message());
 }
 
 cv::Mat VideoWriter::Compose(const FrameView& f, const std::string& status) {
@@ -91,7 +101,7 @@ void VideoWriter::Add(const FrameView& f) {
   theta_.push_back(f.x_true(1));
   alpha_.push_back(f.x_true(0));
   theta_est_.push_back(f.detection && f.detection->has_value() ? (**f.detection).theta_rad : f.x_true(1));
-  if (!held_.empty()) writer_.write(held_);
+  if (!held_.empty()) file_.writer.write(held_);
   // keep what the held frame needs: the view points into the loop's buffers
   held_image_ = f.image->clone();
   held_detection_ = f.detection ? *f.detection : std::nullopt;
@@ -99,19 +109,15 @@ void VideoWriter::Add(const FrameView& f) {
   held_view_.image = &held_image_;
   held_view_.detection = &held_detection_;
   held_ = Compose(held_view_, "");
-  if (!writer_.isOpened()) Open(held_.size());
+  if (!file_.writer.isOpened()) file_ = OpenVideoFile(options_.path, fps_, held_.size());
 }
 
 std::string VideoWriter::Finish(const std::string& status) {
-  if (!held_.empty()) {
-    writer_.write(Compose(held_view_, status));
-    held_.release();
-  }
-  writer_.release();
-  std::error_code ec;
-  std::filesystem::rename(Partial(path_), path_, ec);
-  if (ec) throw OutputError(path_ + ": cannot move the video into place: " + ec.message());
-  return path_;
+  if (held_.empty()) return "";
+  file_.writer.write(Compose(held_view_, status));
+  held_.release();
+  CloseVideoFile(file_);
+  return file_.path;
 }
 
 }  // namespace twin::engine

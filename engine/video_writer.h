@@ -16,6 +16,17 @@
 
 namespace twin::engine {
 
+// An open video file: H.264/MP4 at `path`, or MJPG/AVI beside it when H.264 cannot be
+// encoded here. Written as NAME.partial.EXT and renamed by CloseVideoFile().
+struct VideoFile {
+  cv::VideoWriter writer;
+  std::string path, partial, codec;
+  bool fell_back = false;
+};
+// Throws OutputError when neither codec opens.
+VideoFile OpenVideoFile(const std::string& path, double fps, const cv::Size& size);
+void CloseVideoFile(VideoFile& file);
+
 struct VideoOptions {
   std::string path;      // .mp4 asked for
   double speed = 1.0;    // playback speed relative to real time
@@ -31,19 +42,14 @@ class VideoWriter {
   // writes the held last frame with the status; returns the file written
   std::string Finish(const std::string& status);
 
-  const std::string& path() const { return path_; }
-  const std::string& codec() const { return codec_; }
-  bool fell_back() const { return fell_back_; }
+  const std::string& codec() const { return file_.codec; }
 
  private:
   cv::Mat Compose(const FrameView& frame, const std::string& status);
-  void Open(const cv::Size& size);
 
   VideoOptions options_;
   double fps_;
-  std::string path_, codec_;
-  bool fell_back_ = false;
-  cv::VideoWriter writer_;
+  VideoFile file_;
   cv::Mat held_;
   FrameView held_view_;
   cv::Mat held_image_;

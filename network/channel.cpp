@@ -20,6 +20,7 @@ void CheckProbability(double p, const char* name) {
 Channel::Channel(const ChannelConfig& config, std::uint64_t master_seed, const std::string& name)
     : config_(config), name_(name), rng_(master_seed, "network/" + name) {
   CheckProbability(config.loss_probability, "loss_probability");
+  if (!(config.scale >= 0.0)) throw NetworkError("the delay scale must be ≥ 0");
   if (config.burst.enabled) {
     CheckProbability(config.burst.p_good_to_bad, "p_good_to_bad");
     CheckProbability(config.burst.p_bad_to_good, "p_bad_to_good");
@@ -44,6 +45,8 @@ DelayBounds Channel::Bounds() const {
     b.may_lose = b.may_lose || config_.burst.loss_good > 0 || config_.burst.loss_bad > 0;
   }
   b.may_lose = b.may_lose || config_.loss_probability > 0;
+  b.min_s *= config_.scale;
+  b.max_s *= config_.scale;
   return b;
 }
 
@@ -71,7 +74,7 @@ Transmission Channel::Send(std::int64_t k, Tick send_ns, Tick extra_ns) {
   if (config_.loss_probability > 0.0 && rng_.Bernoulli(config_.loss_probability)) d.lost = true;
 
   t.lost = d.lost;
-  t.network_delay_ns = SecondsToTicks(std::max(d.delay_s, 0.0));
+  t.network_delay_ns = SecondsToTicks(std::max(d.delay_s, 0.0) * config_.scale);
   realized_[k] = TraceEntry{t.lost, t.network_delay_ns};
   if (t.lost) return t;
 

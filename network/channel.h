@@ -43,6 +43,7 @@ struct ChannelConfig {
   double loss_probability = 0.0;
   GilbertElliottConfig burst;
   Ordering ordering = Ordering::kAsSent;
+  double scale = 1.0;  // multiplies every drawn delay (delay sweeps)
 };
 
 struct Transmission {

@@ -22,6 +22,7 @@ twin_test(engine_tests
   engine/cli_test.cpp
   engine/bullet_plant_test.cpp
   engine/closed_loop_test.cpp
+  engine/bench_test.cpp
 )
 target_link_libraries(engine_tests PRIVATE twin_bullet)
 target_compile_definitions(engine_tests PRIVATE TWIN_BINARY="$<TARGET_FILE:twin>")

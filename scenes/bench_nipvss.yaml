@@ -1,0 +1,97 @@
+# Benchmark of the Section VII bench with the camera in the loop:
+# `twin bench scenes/bench_nipvss.yaml`. Same bench as nipvss.yaml, with the vision
+# compute time drawn from the bench's 15-16 ms (deterministic, so that seeds are
+# common random numbers and shards merge exactly) and a random force on the pendulum.
+plant:
+  type: cart_pendulum
+  # Table I; the predictor is designed on (90) built from these values
+  # (lmg/J = 29.43, ml/J = 3.0001), which reproduces (93)-(94)
+  pendulum_mass_kg: 0.109
+  com_length_m: 0.25
+  inertia_pivot_kgm2: 0.009083
+  gravity_mps2: 9.81
+  cart_mass_kg: 1.0
+  rail_half_length_m: 0.5
+
+sampling:
+  period_s: 0.02
+  N1: 2
+  N2: 1
+  tau_ca_nominal_s: 0.0
+  short_tail: true   # Remark 9: z_k = [x; u_k .. u_{k-3}] as (92)
+
+controller:
+  design: poles
+  # {e^{-1.6Δ}, e^{-1.7Δ}, e^{-3Δ}, e^{-19Δ}, e^{-35Δ}, e^{-36Δ}, e^{-37Δ}, e^{-38Δ}}
+  poles_s: [-1.6, -1.7, -3, -19, -35, -36, -37, -38]
+
+baseline:
+  type: lqr
+  # (96) comes from [37], designed on the Googol model θ'' = 29.4 θ + 3 u: with these
+  # rounded coefficients the CARE gain matches (96) to its 4 printed decimals
+  model: {lmg_over_J: 29.4, ml_over_J: 3.0}
+  Q: [50, 230, 0, 0]
+  R: [50]
+
+network:
+  # Section VII-B: both transmissions bounded in (0, 0.007] s; the 15-16 ms of image
+  # processing are added by the sensing side
+  sensor_to_controller:
+    delay: {model: uniform, min_s: 0.0, max_s: 0.007}
+    receiver: reject_stale
+  controller_to_actuator:
+    delay: {model: uniform, min_s: 0.0, max_s: 0.007}
+    ordering: reject_stale
+
+actuator:
+  lag_s: 0.0           # the servo follows the commanded acceleration at once
+  max_accel_mps2: 30
+  max_speed_mps: 3.0
+
+sensing:
+  source: vision       # the camera in the loop; ground_truth skips camera and estimator
+  # with ground_truth: the bench's image processing D(t) in [0.015, 0.016] s (Section VII-B)
+  processing_delay: {model: uniform, min_s: 0.015, max_s: 0.016}
+
+camera:
+  model: acA640-120gm  # 659×494 mono8, 5.6 µm pixels
+  focal_length_mm: 4.0
+  position_m: [0.0, 0.2, 1.45]   # facing the rail plane: full travel and upright rod in view
+  look_at_m: [0.0, 0.2, 0.0]
+  exposure_s: 0.003
+  subframes: 4                   # motion blur over the exposure
+  readout_s: 0.001
+  link_rate_bps: 1.0e9           # GigE: 2.6 ms for a frame
+  noise: {enabled: true, full_well_e: 10000, read_noise_e: 12, dark_offset_dn: 2}
+
+vision:
+  canny_low: 30
+  canny_high: 90
+  hough_threshold: 30
+  roi_margin_rad: 0.35
+  # the real pipeline's steady-clock time (median ~0.6 ms here) plus a fixed 14.5 ms
+  # for the bench's slower hardware, whose image processing took 15-16 ms (VII-B);
+  # {mode: model, delay: {...}} makes runs reproducible
+  compute_time: {mode: model, delay: {model: uniform, min_s: 0.015, max_s: 0.016}}
+
+disturbance:
+  force: {type: random, amplitude_N: 0.05, hold_s: 0.02}
+
+analysis:
+  epsilon: 1.0
+  gamma: 0.05
+
+simulation:
+  duration_s: 30
+  seed: 1
+  initial_state: [0, 0.05, 0, 0]
+  physics_rate_hz: 1000
+
+bench:
+  seeds: 10
+  first_seed: 1
+  controllers: [predictor, lqr, nonpredictive]
+  sweep:
+    scales: [1, 2, 3, 4, 5]
+    actuator: false
+    duration_s: 10

@@ -1,0 +1,106 @@
+// The benchmark: statistics on known values, delay margins, and shards that merge
+// into exactly the unsharded result.
+#include "engine/bench.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "scene_test_util.h"
+
+namespace twin::engine {
+namespace {
+
+using twin::testing::RunCommand;
+using twin::testing::SourcePath;
+
+const std::string kTwin = TWIN_BINARY;
+
+TEST(Bench, MeanIntervalOnKnownValues) {
+  const Interval i = MeanInterval({1, 2, 3, 4, 5});
+  EXPECT_DOUBLE_EQ(i.mean, 3.0);
+  // s = √2.5, t(0.975, 4) = 2.776
+  EXPECT_NEAR(i.half_width, 2.776 * std::sqrt(2.5) / std::sqrt(5.0), 1e-12);
+  EXPECT_EQ(MeanInterval({7}).half_width, 0.0);
+}
+
+TEST(Bench, ResultsNormalizeToLqrAndFindTheDelayMargin) {
+  Scene scene = LoadScene(SourcePath("scenes/bench_nipvss_fast.yaml"), {"bench.seeds=2", "bench.controllers=[predictor, lqr]",
+                                                                        "bench.sweep={scales: [1, 2, 3]}"});
+  std::vector<BenchRun> runs;
+  for (const BenchJob& j : BenchJobs(scene)) {
+    BenchRun r;
+    r.job = j;
+    r.tau_sc_bound_s = 0.023 * j.scale;
+    const bool predictor = j.controller == ControllerKind::kPredictor;
+    // the predictor survives everything; LQR fails at scale 2 on one seed
+    r.status = (!predictor && j.sweep && j.scale >= 2 && (j.scale == 3 || j.seed == 1)) ? "fell" : "ok";
+    r.metrics.SCP_m = predictor ? 0.05 : 0.1;
+    r.metrics.SPA_rad = predictor ? 0.02 : 0.01;
+    r.metrics.MCP_m = j.seed == 1 ? -0.01 : 0.03;  // mean 0.01 for both
+    r.metrics.MPA_rad = 0.001;
+    runs.push_back(r);
+  }
+  const nlohmann::json res = BenchResults(scene, runs);
+  const auto& p = res["controllers"]["predictor"];
+  const auto& l = res["controllers"]["lqr"];
+  EXPECT_DOUBLE_EQ(p["normalized_to_lqr"]["SCP_m"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(p["normalized_to_lqr"]["SPA_rad"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(p["normalized_to_lqr"]["MCP_m"].get<double>(), 1.0);
+  EXPECT_NEAR(p["metrics"]["MCP_m"]["mean"].get<double>(), 0.01, 1e-15);
+  EXPECT_NEAR(p["delay_margin_s"].get<double>(), 0.069, 1e-12);
+  EXPECT_NEAR(l["delay_margin_s"].get<double>(), 0.023, 1e-12);
+  EXPECT_DOUBLE_EQ(l["sweep"][1]["survival"].get<double>(), 0.5);
+  runs.pop_back();
+  EXPECT_THROW(BenchResults(scene, runs), std::runtime_error);
+}
+
+TEST(Bench, SweepRedesignsThePredictorForTheLongerDelay) {
+  const Scene scene = LoadScene(SourcePath("scenes/bench_nipvss_fast.yaml"));
+  BenchJob j;
+  j.sweep = true;
+  j.scale = 3.0;
+  double bound = 0;
+  int N1 = 0;
+  const Scene s = SceneForJob(scene, j, &bound, &N1);
+  EXPECT_NEAR(bound, 3 * 0.023, 1e-9);  // (0.007 transmission + 0.016 processing) × 3
+  EXPECT_EQ(N1, 4);                     // ⌈0.069 / 0.02⌉
+  EXPECT_EQ(s.design.controller.poles.size(), 10u);
+  EXPECT_NO_THROW(control::DesignController(s.design));
+  EXPECT_DOUBLE_EQ(s.simulation.duration_s, scene.bench.sweep_duration_s);
+}
+
+TEST(Bench, MergedShardsEqualTheUnshardedRun) {
+  twin::testing::TempDir dir;
+  const std::string scene = SourcePath("scenes/bench_nipvss_fast.yaml");
+  const std::string common = " --seeds 3 --set simulation.duration_s=3 --set 'bench.sweep={scales: [1, 4], duration_s: 2}' --jobs 2";
+  const std::string whole = (dir.path() / "whole").string();
+  ASSERT_EQ(RunCommand(kTwin + " bench " + scene + common + " --out " + whole).exit_code, 0);
+  std::string shards;
+  for (int i = 0; i < 3; ++i) {
+    const std::string out = (dir.path() / ("shard" + std::to_string(i))).string();
+    const auto r = RunCommand(kTwin + " bench " + scene + common + " --no-plots --shard " + std::to_string(i) + "/3 --out " + out);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(out + "/results.json"));
+    shards += " " + out;
+  }
+  const std::string merged = (dir.path() / "merged").string();
+  const auto m = RunCommand(kTwin + " merge" + shards + " --out " + merged);
+  ASSERT_EQ(m.exit_code, 0) << m.output;
+  const std::string a = twin::testing::ReadFile(whole + "/results.json");
+  EXPECT_GT(a.size(), 500u);
+  EXPECT_EQ(a, twin::testing::ReadFile(merged + "/results.json"));
+  for (const char* png : {"fig7_timeseries.png", "fig8_normalized.png", "delay_margin.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(whole + "/" + png)) << png;
+    EXPECT_TRUE(std::filesystem::exists(merged + "/" + png)) << png;
+  }
+  EXPECT_EQ(twin::testing::ReadFile(whole + "/timeseries/predictor.csv"), twin::testing::ReadFile(merged + "/timeseries/predictor.csv"));
+  // a missing shard is an error, not a silently smaller result
+  const auto missing = RunCommand(kTwin + " merge " + (dir.path() / "shard0").string() + " --out " + (dir.path() / "bad").string());
+  EXPECT_EQ(missing.exit_code, 2) << missing.output;
+  EXPECT_NE(missing.output.find("runs were given"), std::string::npos) << missing.output;
+}
+
+}  // namespace
+}  // namespace twin::engine
