@@ -239,6 +239,9 @@ int main(int argc, char** argv) {
       if (bench_seeds > 0) meta.overrides.push_back("bench.seeds=" + std::to_string(bench_seeds));
       meta.shard = ParseShard(bench_shard);
       const Scene scene = twin::engine::LoadScene(meta.scene_file, meta.overrides);
+      if (!bench_video.empty() && scene.plant.kind != twin::engine::PlantConfig::Kind::kCartPendulum) {
+        throw twin::engine::SceneError(scene.file + ": plant: a video films the cart-pendulum; this scene has an LTI plant");
+      }
       twin::engine::BenchToDirectory(scene, meta, bench_out, bench_jobs, !no_plots, ::isatty(STDERR_FILENO));
       std::cout << "wrote " << bench_out << (meta.shard.count == 1 ? "/results.json and report.md" : "/runs.json (shard " + bench_shard + ")") << "\n";
       if (!bench_video.empty()) {
