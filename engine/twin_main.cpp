@@ -34,7 +34,9 @@ struct SceneArgs {
 
 void AddSceneArgs(CLI::App* cmd, SceneArgs* args) {
   cmd->add_option("scene", args->file, "Scene file (YAML)")->required();
-  cmd->add_option("--set", args->overrides, "Override a scene value: key.path=value (repeatable)");
+  cmd->add_option("--set", args->overrides, "Override a scene value: key.path=value (repeatable)")
+      ->type_size(1)
+      ->allow_extra_args(false);
 }
 
 // progress on a terminal only, so logs and pipes stay clean

@@ -93,6 +93,6 @@ bench:
   first_seed: 1
   controllers: [predictor, lqr, nonpredictive]
   sweep:
-    scales: [1, 1.5, 2, 2.5, 3, 4, 5, 6, 8]
+    scales: [1, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10, 12, 16]
     actuator: false
     duration_s: 10
