@@ -340,6 +340,10 @@ Scene LoadScene(const std::string& file, const std::vector<std::string>& overrid
   } catch (const std::invalid_argument& e) {
     root.Child("camera").Fail(e.what());
   }
+  if (scene.sensing.source == SensingConfig::Source::kVision && scene.camera.exposure_s >= spec.sampling.period_s) {
+    root.Child("camera").Fail("the exposure (" + std::to_string(scene.camera.exposure_s) +
+                              " s) must end before the next trigger, Δ = " + std::to_string(spec.sampling.period_s) + " s");
+  }
 
   if (auto dist = root.Optional("disturbance")) ReadDisturbance(*dist, scene, pendulum);
 

@@ -260,24 +260,15 @@ int main(int argc, char** argv) {
       if (!network_out.empty()) twin::engine::WriteFileAtomically(network_out, r.trace_csv);
       std::cout << (network_json ? twin::engine::NetworkReportToJson(r).dump(2) + "\n" : twin::engine::NetworkReportToText(r));
     }
-  } catch (const twin::engine::SceneError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  } catch (const twin::control::DesignError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  } catch (const twin::engine::OutputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  } catch (const twin::network::NetworkError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
   } catch (const nlohmann::json::exception& e) {
     std::cerr << "error: a bench output file is malformed: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
+    // a user's mistake (scene, design, network parameters, output paths) exits 2
+    const bool user = dynamic_cast<const twin::engine::SceneError*>(&e) || dynamic_cast<const twin::control::DesignError*>(&e) ||
+                      dynamic_cast<const twin::engine::OutputError*>(&e) || dynamic_cast<const twin::network::NetworkError*>(&e);
     std::cerr << "error: " << e.what() << "\n";
-    return 1;
+    return user ? 2 : 1;
   }
   return 0;
 }
