@@ -139,12 +139,14 @@ void BulletCartPendulum::AdvanceTo(Tick t_ns) {
     const Tick next = std::min(t_ns, grid_next);
     if (network::TicksToSeconds(next - now_) >= kMinStepS) Step(next - now_);
     now_ = next;
-    const Eigen::VectorXd x = State();
-    if (!x.allFinite()) {
+    const btMultiBody& b = *world_->body;
+    const double alpha = b.getJointPos(kCart), theta = b.getJointPos(kPendulum);
+    if (!std::isfinite(alpha) || !std::isfinite(theta) || !std::isfinite(b.getJointVel(kCart)) ||
+        !std::isfinite(b.getJointVel(kPendulum))) {
       status_ = RunStatus::kDiverged;
-    } else if (std::abs(x(0)) > options_.params.rail_half_length_m) {
+    } else if (std::abs(alpha) > options_.params.rail_half_length_m) {
       status_ = RunStatus::kRailLimit;
-    } else if (std::abs(x(1)) > options_.fall_angle_rad) {
+    } else if (std::abs(theta) > options_.fall_angle_rad) {
       status_ = RunStatus::kFell;
     }
     if (status_ != RunStatus::kOk) status_time_ = now_;

@@ -342,7 +342,7 @@ std::string SamplesCsv(const Scene& scene, const RunResult& r) {
     for (const auto& name : names) out += "," + std::string(prefix) + name;
   out += ",used_k";
   for (Eigen::Index i = 0; i < m; ++i) out += m == 1 ? ",u" : ",u" + std::to_string(i + 1);
-  out += ",d,processing_s,tau_sc_s,tau_ca_s,sc_lost,sc_rejected,ca_lost,ca_rejected,beyond_N1\n";
+  out += ",d,processing_s,tau_sc_s,tau_ca_s,detected,sc_lost,sc_rejected,ca_lost,ca_rejected,beyond_N1\n";
   for (const SampleRecord& s : r.samples) {
     out += std::to_string(s.k);
     out += ',';
@@ -359,7 +359,7 @@ std::string SamplesCsv(const Scene& scene, const RunResult& r) {
     if (s.tau_sc_s >= 0) Num(out, s.tau_sc_s);
     out += ',';
     if (s.tau_ca_s >= 0) Num(out, s.tau_ca_s);
-    for (bool f : {s.sc_lost, s.sc_rejected, s.ca_lost, s.ca_rejected, s.beyond_N1}) out += f ? ",1" : ",0";
+    for (bool f : {s.detected, s.sc_lost, s.sc_rejected, s.ca_lost, s.ca_rejected, s.beyond_N1}) out += f ? ",1" : ",0";
     out += '\n';
   }
   return out;

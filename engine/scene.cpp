@@ -170,13 +170,12 @@ void ReadCamera(const SceneNode& n, vision::CameraConfig* c) {
 }
 
 void ReadVision(const SceneNode& n, const std::string& scene_dir, VisionConfig* v) {
-  n.AllowKeys({"canny_low", "canny_high", "hough_threshold", "min_segment_px", "roi_margin_rad", "compute_time"});
+  n.AllowKeys({"canny_low", "canny_high", "hough_threshold", "roi_margin_rad", "compute_time"});
   vision::EstimatorConfig& e = v->estimator;
   e.canny_low = n.DoubleIn("canny_low", 1.0, 1000.0, e.canny_low);
   e.canny_high = n.DoubleIn("canny_high", 1.0, 1000.0, e.canny_high);
   if (e.canny_high < e.canny_low) n.Child("canny_high").Fail("must be ≥ canny_low");
   e.hough_threshold = static_cast<int>(n.IntIn("hough_threshold", 1, 1000, e.hough_threshold));
-  e.min_segment_px = n.DoubleIn("min_segment_px", 5.0, 1000.0, e.min_segment_px);
   e.roi_margin_rad = n.DoubleIn("roi_margin_rad", 0.02, 1.5, e.roi_margin_rad);
   if (auto ct = n.Optional("compute_time")) {
     ct->AllowKeys({"mode", "scale", "offset_s", "delay", "file"});
@@ -485,7 +484,7 @@ nlohmann::json SceneToJson(const Scene& scene) {
   static const char* kModes[] = {"measured", "model", "replay"};
   const ComputeTimeConfig& ct = scene.vision.compute_time;
   j["vision"] = {{"canny_low", e.canny_low}, {"canny_high", e.canny_high}, {"hough_threshold", e.hough_threshold},
-                 {"min_segment_px", e.min_segment_px}, {"roi_margin_rad", e.roi_margin_rad},
+                 {"roi_margin_rad", e.roi_margin_rad},
                  {"compute_time", {{"mode", kModes[static_cast<int>(ct.mode)]}, {"scale", ct.scale}, {"offset_s", ct.offset_s}}}};
   if (ct.mode == ComputeTimeConfig::Mode::kModel) j["vision"]["compute_time"]["delay"] = DelayModelToJson(ct.model);
   nlohmann::json& dist = j["disturbance"];

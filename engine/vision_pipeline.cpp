@@ -4,7 +4,7 @@ namespace twin::engine {
 namespace {
 
 std::vector<float> NormalTable(network::Rng& rng) {
-  std::vector<float> table(1u << 18);
+  std::vector<float> table(1u << 19);  // longer than a frame (325 546 px)
   for (float& x : table) x = static_cast<float>(rng.Normal());
   return table;
 }
@@ -19,14 +19,12 @@ VisionPipeline::VisionPipeline(const Scene& scene, std::uint64_t seed)
   // here, on a throwaway estimator, so the first measured compute time is a real one
   vision::Estimator warm_up(scene.camera, scene.vision.geometry, scene.vision.estimator);
   const std::vector<vision::BenchPose> upright(sensor_.SubframeOffsets().size());
-  for (int i = 0; i < 3; ++i) warm_up.Estimate(sensor_.Expose(upright, 0, 1));
+  for (int i = 0; i < 3; ++i) warm_up.Estimate(sensor_.Expose(upright, 0));
 }
 
 CapturedFrame VisionPipeline::Capture(const std::vector<vision::BenchPose>& poses, double t_s) {
   CapturedFrame f;
-  const auto offset = static_cast<std::uint32_t>(rng_.Next());
-  const auto stride = static_cast<std::uint32_t>(rng_.Next());
-  f.image = sensor_.Expose(poses, offset, stride);
+  f.image = sensor_.Expose(poses, static_cast<std::uint32_t>(rng_.Next()));
   const auto start = std::chrono::steady_clock::now();
   f.detection = estimator_.Estimate(f.image);
   if (f.detection) f.state = velocity_.Update(t_s, f.detection->alpha_m, f.detection->theta_rad);

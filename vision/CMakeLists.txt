@@ -14,3 +14,5 @@ target_include_directories(twin_vision PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(twin_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_include_directories(twin_vision SYSTEM PRIVATE ${OSMESA_INCLUDE_DIR})
 target_link_libraries(twin_vision PUBLIC ${OpenCV_LIBS} PRIVATE ${OSMESA_LIBRARY} twin_warnings)
+# the per-pixel sensor loop vectorizes only when sqrt need not set errno
+set_source_files_properties(camera_sensor.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -6,8 +6,8 @@
 //   DN  = clamp(round((e + √(e + σ_read²) n) / full_well · 255 + offset), 0, 255)
 //
 // n are standard normal draws from a table the caller fills from its random stream
-// (so vision needs no generator of its own); each frame reads the table from an
-// offset with a stride, both drawn by the caller.
+// (so vision needs no generator of its own); each frame reads the table contiguously
+// from an offset the caller draws.
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -21,7 +21,7 @@ namespace twin::vision {
 
 class CameraSensor {
  public:
-  // `normal_table` size must be a power of two.
+  // `normal_table` must hold at least one frame of draws (659 × 494).
   CameraSensor(const CameraConfig& camera, const BenchGeometry& geometry, std::vector<float> normal_table);
 
   // sub-frame instants relative to the trigger, seconds (one at mid-exposure
@@ -29,7 +29,7 @@ class CameraSensor {
   std::vector<double> SubframeOffsets() const;
 
   // `poses` at SubframeOffsets(); returns the mono8 frame.
-  cv::Mat Expose(const std::vector<BenchPose>& poses, std::uint32_t noise_offset, std::uint32_t noise_stride);
+  cv::Mat Expose(const std::vector<BenchPose>& poses, std::uint32_t noise_offset);
 
   const CameraConfig& config() const { return camera_; }
 

@@ -78,8 +78,9 @@ std::optional<Detection> Estimator::Estimate(const cv::Mat& frame) {
 
   cv::Mat edges;
   cv::Canny(frame(roi), edges, config_.canny_low, config_.canny_high, 3, true);
-  std::vector<cv::Vec4i> segments;
-  cv::HoughLinesP(edges, segments, 1.0, CV_PI / 360.0, config_.hough_threshold, config_.min_segment_px, 6.0);
+  // the standard Hough transform: deterministic, lines ordered by votes
+  std::vector<cv::Vec3f> lines;
+  cv::HoughLines(edges, lines, 1.0, CV_PI / 360.0, config_.hough_threshold);
 
   // world angle of an image direction pointing up the rod, through the calibration
   auto world_angle = [&](Pixel a, Pixel b) {
@@ -89,15 +90,19 @@ std::optional<Detection> Estimator::Estimate(const cv::Mat& frame) {
     if (yb < ya) std::swap(xa, xb), std::swap(ya, yb);
     return std::atan2(-(xb - xa), yb - ya);
   };
-  double best_len = 0, best_theta = 0;
-  for (const cv::Vec4i& s : segments) {
-    const Pixel a{s[0] + roi.x + 0.0, s[1] + roi.y + 0.0}, b{s[2] + roi.x + 0.0, s[3] + roi.y + 0.0};
+  std::optional<double> hough_theta;
+  for (const cv::Vec3f& l : lines) {
+    // (ρ, φ): the line's normal; its direction is (−sin φ, cos φ)
+    const double rho = l[0], phi = l[1];
+    const Pixel a{roi.x + rho * std::cos(phi), roi.y + rho * std::sin(phi)};
+    const Pixel b{a.u - 100.0 * std::sin(phi), a.v + 100.0 * std::cos(phi)};
     const double th = world_angle(a, b);
     if (std::abs(th - center) > margin) continue;
-    const double len = std::hypot(b.u - a.u, b.v - a.v);
-    if (len > best_len) best_len = len, best_theta = th;
+    hough_theta = th;
+    break;
   }
-  if (best_len <= 0) return std::nullopt;
+  if (!hough_theta) return std::nullopt;
+  const double best_theta = *hough_theta;
 
   // refine to sub-pixel: in each image row the rod crosses, the centroid of its
   // darkness against the local background; then a least-squares line through them

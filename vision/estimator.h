@@ -7,8 +7,9 @@
 //          point mapped to the rail plane (PixelToWorldPlane) gives α
 //   angle  Canny edges in a region of interest around the rod's previous position
 //          (the pivot from this frame's cart, the angle from the last estimate ±
-//          roi_margin_rad); HoughLinesP finds the rod's edge segments; along the best
-//          one, each image row's darkness centroid across the rod locates its centre
+//          roi_margin_rad); the Hough transform (cv::HoughLines) gives the rod's edge
+//          with the most votes in the expected angles; along it, each image row's
+//          darkness centroid across the rod locates its centre
 //          to sub-pixel; cv::fitLine (least squares) through those centres, mapped to
 //          the rail plane, gives θ
 //
@@ -30,7 +31,6 @@ struct EstimatorConfig {
   double canny_low = 30.0;
   double canny_high = 90.0;
   int hough_threshold = 30;
-  double min_segment_px = 50.0;
   double roi_margin_rad = 0.35;   // around the last angle
   double max_angle_rad = 1.2;     // search range without a previous estimate
 };

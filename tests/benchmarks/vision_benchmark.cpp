@@ -16,7 +16,7 @@ using namespace twin;
 std::vector<float> Normals() {
   std::mt19937 gen(1);
   std::normal_distribution<float> n(0, 1);
-  std::vector<float> t(1u << 18);
+  std::vector<float> t(1u << 19);
   for (float& x : t) x = n(gen);
   return t;
 }
@@ -37,7 +37,7 @@ void BM_ExposeFrame(benchmark::State& state) {
   vision::CameraSensor s(cam, vision::BenchGeometry{}, Normals());
   std::uint32_t k = 0;
   for (auto _ : state) {
-    cv::Mat f = s.Expose(std::vector<vision::BenchPose>(static_cast<size_t>(cam.subframes), {0.1, 0.05}), k, 2 * k + 1);
+    cv::Mat f = s.Expose(std::vector<vision::BenchPose>(static_cast<size_t>(cam.subframes), {0.1, 0.05}), 1000 * k);
     benchmark::DoNotOptimize(f.data);
     ++k;
   }
@@ -48,7 +48,7 @@ void BM_Estimator(benchmark::State& state) {
   vision::CameraConfig cam;
   vision::CameraSensor s(cam, vision::BenchGeometry{}, Normals());
   std::vector<cv::Mat> frames;
-  for (int i = 0; i < 16; ++i) frames.push_back(s.Expose(std::vector<vision::BenchPose>(4, {0.1, 0.05 + 0.002 * i}), i, 2 * i + 1));
+  for (int i = 0; i < 16; ++i) frames.push_back(s.Expose(std::vector<vision::BenchPose>(4, {0.1, 0.05 + 0.002 * i}), 1000 * i));
   vision::Estimator est(cam, vision::BenchGeometry{}, vision::EstimatorConfig{});
   const bool tracking = state.range(0) == 1;
   size_t i = 0;
@@ -61,7 +61,7 @@ BENCHMARK(BM_Estimator)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_Overlay(benchmark::State& state) {
   vision::CameraSensor s(vision::CameraConfig{}, vision::BenchGeometry{}, Normals());
-  const cv::Mat img = s.Expose(std::vector<vision::BenchPose>(4, {0.1, 0.05}), 0, 1);
+  const cv::Mat img = s.Expose(std::vector<vision::BenchPose>(4, {0.1, 0.05}), 0);
   vision::Estimator est(vision::CameraConfig{}, vision::BenchGeometry{}, vision::EstimatorConfig{});
   const std::optional<vision::Detection> det = est.Estimate(img);
   engine::FrameView v;

@@ -14,7 +14,7 @@ namespace {
 std::vector<float> Normals(unsigned seed) {
   std::mt19937 gen(seed);
   std::normal_distribution<float> n(0, 1);
-  std::vector<float> t(1u << 16);
+  std::vector<float> t(1u << 19);
   for (float& x : t) x = n(gen);
   return t;
 }
@@ -38,7 +38,7 @@ ErrorStats Sweep(bool noise) {
       const BenchPose p{-0.45 + 0.9 * i / 12.0, -0.3 + 0.6 * j / 12.0};
       const std::vector<BenchPose> poses(sensor.SubframeOffsets().size(), p);
       est.Reset();
-      const auto d = est.Estimate(sensor.Expose(poses, gen(), gen()));
+      const auto d = est.Estimate(sensor.Expose(poses, gen()));
       if (!d) {
         ++s.misses;
         continue;
@@ -77,7 +77,7 @@ TEST(Estimator, TracksAMovingRodWithItsRegionOfInterest) {
   Estimator est(cam, g, EstimatorConfig{});
   for (int k = 0; k < 40; ++k) {
     const BenchPose p{0.2 * std::sin(0.1 * k), 0.25 * std::sin(0.15 * k)};
-    const auto d = est.Estimate(sensor.Expose(std::vector<BenchPose>(4, p), k, 2 * k + 1));
+    const auto d = est.Estimate(sensor.Expose(std::vector<BenchPose>(4, p), 1000 * k));
     ASSERT_TRUE(d.has_value()) << k;
     EXPECT_NEAR(d->theta_rad, p.pendulum_angle_rad, 0.003) << k;
   }
@@ -90,7 +90,7 @@ TEST(Estimator, FramesWithoutTheBenchGiveNoEstimate) {
   EXPECT_FALSE(est.Estimate(blank).has_value());
   // the cart there, the rod out of the expected range: no angle is invented
   CameraSensor sensor(cam, BenchGeometry{}, Normals(1));
-  const auto d = est.Estimate(sensor.Expose(std::vector<BenchPose>(4, BenchPose{0.0, 1.5}), 0, 1));
+  const auto d = est.Estimate(sensor.Expose(std::vector<BenchPose>(4, BenchPose{0.0, 1.5}), 0));
   EXPECT_FALSE(d.has_value());
 }
 
@@ -146,11 +146,11 @@ TEST(CameraSensor, NoiseFollowsShotAndReadNoise) {
   cam.subframes = 1;
   CameraSensor sensor(cam, BenchGeometry{}, Normals(9));
   // the wall high in the frame is nearly flat: compare the spread in a small patch
-  const cv::Mat f = sensor.Expose({BenchPose{}}, 17, 12345);
+  const cv::Mat f = sensor.Expose({BenchPose{}}, 17);
   CameraConfig quiet = cam;
   quiet.noise.enabled = false;
   CameraSensor clean(quiet, BenchGeometry{}, Normals(9));
-  const cv::Mat g = clean.Expose({BenchPose{}}, 17, 12345);
+  const cv::Mat g = clean.Expose({BenchPose{}}, 17);
   cv::Mat diff;
   cv::subtract(f(cv::Rect(500, 20, 100, 60)), g(cv::Rect(500, 20, 100, 60)), diff, cv::noArray(), CV_32F);
   cv::Scalar mean, stddev;
