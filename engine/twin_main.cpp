@@ -1,27 +1,28 @@
-// The `twin` command line. Every subcommand takes a scene and `--set key.path=value`
-// overrides. Exit codes: 0 done, 2 a user's mistake (bad scene, bad option), with
-// nothing written; 1 an internal failure.
+// The `twin` command line: validate, design, network, run, frame, bench, merge. Every
+// subcommand but merge takes a scene and `--set key.path=value` overrides. Exit codes:
+// 0 done, 2 a user's mistake (bad scene, option or path), with no output files
+// written; 1 an internal failure.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
-#include <thread>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "engine/atomic_file.h"
+#include "engine/bench_output.h"
 #include "engine/closed_loop.h"
 #include "engine/design_report.h"
 #include "engine/network_report.h"
 #include "engine/overlay.h"
-#include "engine/bench_output.h"
-#include "engine/video_writer.h"
-#include <opencv2/imgcodecs.hpp>
-#include "network/trace_io.h"
 #include "engine/scene.h"
+#include "engine/video_writer.h"
+#include "network/trace_io.h"
 
 namespace {
 
