@@ -171,6 +171,7 @@ int main(int argc, char** argv) {
   run->add_option("--video-speed", video.speed, "Playback speed of the video (1 = real time, 0.25 = slow motion)")
       ->check(CLI::PositiveNumber)->capture_default_str();
   run->add_flag("--video-panel", video.side_panel, "Add a side panel with the angle and cart-position traces");
+  run->add_flag("--video-mjpg", video.mjpg, "Write MJPG in AVI (beside the given name) instead of H.264 in MP4");
 
   SceneArgs frame_args;
   double frame_t_s = 1.0;

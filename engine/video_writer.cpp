@@ -51,21 +51,25 @@ std::string Partial(const std::string& path) {
 }
 }  // namespace
 
-VideoFile OpenVideoFile(const std::string& path, double fps, const cv::Size& size) {
+VideoFile OpenVideoFile(const std::string& path, double fps, const cv::Size& size, bool mjpg_only) {
   VideoFile f;
   f.path = path;
   f.partial = Partial(path);
   f.codec = "H.264";
-  if (f.writer.open(f.partial, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps, size, true) &&
-      f.writer.isOpened()) {
-    return f;
+  if (!mjpg_only) {
+    if (f.writer.open(f.partial, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps, size, true) &&
+        f.writer.isOpened()) {
+      return f;
+    }
+    std::filesystem::remove(f.partial);
+    f.fell_back = true;
   }
-  std::filesystem::remove(f.partial);
-  f.fell_back = true;
   f.path = std::filesystem::path(path).replace_extension(".avi").string();
   f.partial = Partial(f.path);
   f.codec = "MJPG";
-  std::cerr << "warning: H.264 is not available in OpenCV's FFmpeg backend here; writing MJPG to " << f.path << "\n";
+  if (!mjpg_only) {
+    std::cerr << "warning: H.264 is not available in OpenCV's FFmpeg backend here; writing MJPG to " << f.path << "\n";
+  }
   if (!f.writer.open(f.partial, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, size, true) ||
       !f.writer.isOpened()) {
     throw OutputError(path + ": cannot open a video for writing (neither H.264/MP4 nor MJPG/AVI)");
@@ -109,7 +113,7 @@ void VideoWriter::Add(const FrameView& f) {
   held_view_.image = &held_image_;
   held_view_.detection = &held_detection_;
   held_ = Compose(held_view_, "");
-  if (!file_.writer.isOpened()) file_ = OpenVideoFile(options_.path, fps_, held_.size());
+  if (!file_.writer.isOpened()) file_ = OpenVideoFile(options_.path, fps_, held_.size(), options_.mjpg);
 }
 
 std::string VideoWriter::Finish(const std::string& status) {

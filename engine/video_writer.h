@@ -23,14 +23,15 @@ struct VideoFile {
   std::string path, partial, codec;
   bool fell_back = false;
 };
-// Throws OutputError when neither codec opens.
-VideoFile OpenVideoFile(const std::string& path, double fps, const cv::Size& size);
+// `mjpg_only` skips H.264 (no warning then). Throws OutputError when no codec opens.
+VideoFile OpenVideoFile(const std::string& path, double fps, const cv::Size& size, bool mjpg_only = false);
 void CloseVideoFile(VideoFile& file);
 
 struct VideoOptions {
   std::string path;      // .mp4 asked for
   double speed = 1.0;    // playback speed relative to real time
   bool side_panel = false;
+  bool mjpg = false;     // MJPG in AVI instead of H.264 in MP4
   std::string label;     // printed on every frame (controller, seed)
 };
 

@@ -271,6 +271,25 @@ TEST(CliVideo, WritesAnH264VideoWithOneFramePerSample) {
   EXPECT_FALSE(std::filesystem::exists((dir.path() / "run.partial.mp4")));
 }
 
+// the fallback format, asked for directly: MJPG in an AVI beside the given name
+TEST(CliVideo, WritesMjpgWhenAskedTo) {
+  testing::TempDir dir;
+  const auto r = testing::RunCommand(kTwin + " run " + testing::SourcePath("scenes/nipvss.yaml") +
+                                     " --set sensing.source=ground_truth --set simulation.duration_s=0.5 --video-mjpg --video " +
+                                     (dir.path() / "run.mp4").string() + " --out " + (dir.path() / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("(MJPG)"), std::string::npos) << r.output;
+  cv::VideoCapture cap((dir.path() / "run.avi").string(), cv::CAP_FFMPEG);
+  ASSERT_TRUE(cap.isOpened());
+  const int fourcc = static_cast<int>(cap.get(cv::CAP_PROP_FOURCC));
+  EXPECT_EQ(fourcc, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'));
+  int frames = 0;
+  cv::Mat img;
+  while (cap.read(img)) ++frames;
+  EXPECT_EQ(frames, 25);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "run.mp4"));
+}
+
 TEST(CliVideo, AVideoNeverChangesTheSimulation) {
   testing::TempDir dir;
   const std::string scene = testing::SourcePath("scenes/nipvss.yaml");
