@@ -8,6 +8,18 @@
 
 namespace twin::control {
 
+PlantModel CartPendulumModel(double lmg_over_J, double ml_over_J) {
+  PlantModel p;
+  p.A = Matrix::Zero(4, 4);
+  p.A(0, 2) = 1;
+  p.A(1, 3) = 1;
+  p.A(3, 1) = lmg_over_J;
+  p.B = Matrix::Zero(4, 1);
+  p.B(2, 0) = 1;
+  p.B(3, 0) = ml_over_J;
+  return p;
+}
+
 Design DesignController(const DesignSpec& spec) {
   const SamplingSpec& s = spec.sampling;
   Design out;

@@ -22,6 +22,9 @@ struct PlantModel {
   Matrix D;  // n×p disturbance input of (73); empty when absent
 };
 
+// (90): x = [α, θ, α', θ'], θ'' = (lmg/J) θ + (ml/J) u, u the cart acceleration
+PlantModel CartPendulumModel(double lmg_over_J, double ml_over_J);
+
 struct SamplingSpec {
   double period_s = 0.02;         // Δ
   int N1 = 2;                     // (3): τsc(k) ≤ N1 Δ

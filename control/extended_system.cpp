@@ -59,8 +59,9 @@ PredictionMap Prediction(const Discretization& disc, const ExtendedSystem& ext, 
 Vector PredictState(const Discretization& disc, const ExtendedSystem& ext, int d,
                     const VectorRef& x_measured, const VectorRef& history) {
   const int m = ext.m, N2 = ext.N2;
-  if (d < 0 || N2 + d > ext.history - 1) {
-    throw DesignError("prediction horizon d = " + std::to_string(d) + " is outside the extended state");
+  if (d < 0 || (N2 + d + 1) * m > history.size()) {
+    throw DesignError("prediction horizon d = " + std::to_string(d) + " needs " + std::to_string(N2 + d + 1) +
+                      " past inputs, the history holds " + std::to_string(history.size() / std::max(m, 1)));
   }
   auto u = [&](int i) { return history.segment(i * m, m); };  // u_{k-i}
   Vector x = x_measured;

@@ -42,7 +42,9 @@ struct PredictionMap {
 PredictionMap Prediction(const Discretization& disc, const ExtendedSystem& ext, int d);
 
 // The iteration listed before (13): d one-step predictions. `history` holds
-// u_k, u_{k-1}, ..., u_{k-H+1} stacked (length H m). Equal to Prediction(...) applied.
+// u_k, u_{k-1}, ... stacked, at least N2 + d + 1 of them (the extended state's H, or
+// a longer log for a measurement older than (3) allows). Equal to Prediction(...)
+// applied when d fits the extended state. Throws DesignError when history is short.
 Vector PredictState(const Discretization& disc, const ExtendedSystem& ext, int d,
                     const VectorRef& x_measured, const VectorRef& history);
 

@@ -1,5 +1,6 @@
 #include "control/sampled_controller.h"
 
+#include <algorithm>
 #include <cassert>
 
 namespace twin::control {
@@ -7,11 +8,11 @@ namespace twin::control {
 SampledController::SampledController(ControlLaw law, const Design& design, int N1)
     : law_(law),
       disc_(design.disc),
+      ext_(design.ext),
       K_(law == ControlLaw::kLqr ? design.K_lqr : design.K),
       n_(design.ext.n),
       m_(design.ext.m),
       history_(design.ext.history),
-      N2_(design.ext.N2),
       N1_(N1) {
   if (law == ControlLaw::kLqr && design.K_lqr.size() == 0) throw DesignError("the LQR law needs a baseline gain");
 }
@@ -40,17 +41,17 @@ ControlUpdate SampledController::Update(std::int64_t k, const Measurement* newes
     out.x_used = newest->x;
     out.u = K_ * newest->x;
   } else {
-    Vector x = newest->x;
-    if (law_ == ControlLaw::kPredictor) {
-      // (9) forward from s_j to s_{k-1}: x(s_{i+1}) = Abar x(s_i) + B1 u_{i-N2+1} + B2 u_{i-N2}
-      for (std::int64_t i = newest->k; i < k - 1; ++i) {
-        x = disc_.Abar * x + disc_.B1 * Input(i - N2_ + 1) + disc_.B2 * Input(i - N2_);
-      }
-    }
+    // [u_{k-1}; u_{k-2}; ...], as long as the extended state or the prediction needs
+    const int d = out.d;
+    const int inputs = std::max(history_, ext_.N2 + d + 1);
+    Vector history(inputs * m_);
+    for (int i = 0; i < inputs; ++i) history.segment(i * m_, m_) = Input(k - 1 - i);
+    // (13) from x(s_j) to x̂(s_{k-1}); the non-predictive law uses x(s_j) as it is
+    const Vector x = law_ == ControlLaw::kPredictor ? PredictState(disc_, ext_, d, newest->x, history) : newest->x;
     out.x_used = x;
     Vector z(n_ + history_ * m_);
     z.head(n_) = x;
-    for (int i = 0; i < history_; ++i) z.segment(n_ + i * m_, m_) = Input(k - 1 - i);
+    z.tail(history_ * m_) = history.head(history_ * m_);
     out.u = K_ * z;
   }
   inputs_.push_back(out.u);

@@ -49,8 +49,9 @@ class SampledController {
 
   ControlLaw law_;
   Discretization disc_;
+  ExtendedSystem ext_;
   Matrix K_;  // (42) gain, or K_lqr
-  int n_, m_, history_, N2_, N1_;
+  int n_, m_, history_, N1_;
   std::vector<Vector> inputs_;  // u_0, u_1, ...
   std::int64_t beyond_N1_ = 0, without_measurement_ = 0;
 };

@@ -12,18 +12,6 @@ namespace {
 
 using control::Matrix;
 
-control::PlantModel LinearPendulum(double lmg_over_J, double ml_over_J) {
-  control::PlantModel p;
-  p.A = Matrix::Zero(4, 4);
-  p.A(0, 2) = 1;
-  p.A(1, 3) = 1;
-  p.A(3, 1) = lmg_over_J;
-  p.B = Matrix::Zero(4, 1);
-  p.B(2, 0) = 1;
-  p.B(3, 0) = ml_over_J;
-  return p;
-}
-
 CartPendulumParams ReadCartPendulum(const SceneNode& n) {
   n.AllowKeys({"type", "pendulum_mass_kg", "com_length_m", "inertia_pivot_kgm2", "gravity_mps2", "cart_mass_kg",
                "rail_half_length_m", "pivot_friction_Nms_per_rad"});
@@ -125,7 +113,7 @@ void ReadBaseline(const SceneNode& n, const PlantConfig& plant, control::DesignS
   if (auto model = n.Optional("model")) {
     if (plant.kind == PlantConfig::Kind::kCartPendulum) {
       model->AllowKeys({"lmg_over_J", "ml_over_J"});
-      b.model = LinearPendulum(model->PositiveDouble("lmg_over_J"), model->PositiveDouble("ml_over_J"));
+      b.model = control::CartPendulumModel(model->PositiveDouble("lmg_over_J"), model->PositiveDouble("ml_over_J"));
     } else {
       b.model = ReadLti(*model);
     }
@@ -256,7 +244,7 @@ const char* ToString(ControllerKind c) {
 
 control::PlantModel CartPendulumParams::Linearized() const {
   const double J = inertia_pivot_kgm2;
-  return LinearPendulum(com_length_m * pendulum_mass_kg * gravity_mps2 / J, pendulum_mass_kg * com_length_m / J);
+  return control::CartPendulumModel(com_length_m * pendulum_mass_kg * gravity_mps2 / J, pendulum_mass_kg * com_length_m / J);
 }
 
 Scene LoadScene(const std::string& file, const std::vector<std::string>& overrides) {

@@ -3,6 +3,7 @@
 #include <cinttypes>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 namespace twin::network {
@@ -20,6 +21,21 @@ std::vector<std::string> SplitCsv(const std::string& line) {
   if (!line.empty() && line.back() == ',') out.push_back("");
   return out;
 }
+
+// the whole cell as a number, or nothing
+template <typename T>
+std::optional<T> ParseWhole(const std::string& text, T (*parse)(const std::string&, size_t*)) {
+  size_t used = 0;
+  try {
+    const T v = parse(text, &used);
+    if (used == text.size() && used > 0) return v;
+  } catch (const std::exception&) {
+  }
+  return std::nullopt;
+}
+
+long long ParseInt(const std::string& s, size_t* used) { return std::stoll(s, used); }
+double ParseDouble(const std::string& s, size_t* used) { return std::stod(s, used); }
 
 }  // namespace
 
@@ -64,29 +80,18 @@ Trace ReadTraceCsv(const std::string& path, const std::string& channel) {
     if (has_channel && cells[0] != channel) continue;
     const std::string& k_text = cells[want - 2];
     const std::string& d_text = cells[want - 1];
-    std::int64_t k = 0;
-    size_t used = 0;
-    try {
-      k = std::stoll(k_text, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != k_text.size()) fail("k must be an integer, got '" + k_text + "'");
+    const std::optional<long long> k = ParseWhole(k_text, ParseInt);
+    if (!k) fail("k must be an integer, got '" + k_text + "'");
     TraceEntry e;
     if (d_text == "lost") {
       e.lost = true;
     } else {
-      double d = 0;
-      try {
-        d = std::stod(d_text, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != d_text.size()) fail("delay_s must be a number of seconds or 'lost', got '" + d_text + "'");
-      if (!(d >= 0.0)) fail("delay_s must be ≥ 0, got " + d_text);
-      e.delay_ns = static_cast<std::int64_t>(std::llround(d * 1e9));
+      const std::optional<double> d = ParseWhole(d_text, ParseDouble);
+      if (!d) fail("delay_s must be a number of seconds or 'lost', got '" + d_text + "'");
+      if (!(*d >= 0.0)) fail("delay_s must be ≥ 0, got " + d_text);
+      e.delay_ns = static_cast<std::int64_t>(std::llround(*d * 1e9));
     }
-    if (!trace.emplace(k, e).second) fail("packet k = " + std::to_string(k) + " appears twice");
+    if (!trace.emplace(*k, e).second) fail("packet k = " + std::to_string(*k) + " appears twice");
   }
   if (line_no == 0) throw NetworkError(path + ": the trace file is empty");
   if (trace.empty()) throw NetworkError(path + ": no rows for channel '" + channel + "'");

@@ -52,6 +52,11 @@ TEST(ExtendedSystem, PredictionIsExactOnNominalPlant) {
     EXPECT_LT((closed - x[k]).norm(), 1e-12 * x[k].norm()) << "d = " << dd;
   }
   EXPECT_THROW(Prediction(d, ext, 6), DesignError);
+  // a longer input log predicts further than the extended state holds
+  Vector log(12);
+  for (int i = 0; i < 12; ++i) log(i) = u[k - i];
+  EXPECT_LT((PredictState(d, ext, 9, x[k - 9], log) - x[k]).norm(), 1e-12 * x[k].norm());
+  EXPECT_THROW(PredictState(d, ext, 10, x[k - 10], log), DesignError);
 }
 
 }  // namespace

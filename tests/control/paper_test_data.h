@@ -12,15 +12,7 @@ namespace twin::control::testing {
 constexpr double kTableILmgOverJ = 0.25 * 0.109 * 9.81 / 0.009083;
 constexpr double kTableIMlOverJ = 0.25 * 0.109 / 0.009083;
 inline PlantModel NipvssModel(double lmg_over_J = kTableILmgOverJ, double ml_over_J = kTableIMlOverJ) {
-  PlantModel p;
-  p.A = Matrix::Zero(4, 4);
-  p.A(0, 2) = 1;
-  p.A(1, 3) = 1;
-  p.A(3, 1) = lmg_over_J;
-  p.B = Matrix::Zero(4, 1);
-  p.B(2, 0) = 1;
-  p.B(3, 0) = ml_over_J;
-  return p;
+  return CartPendulumModel(lmg_over_J, ml_over_J);
 }
 
 // Section VII-B: Δ = 0.02 s, N1 = 2, N2 = 1, τ̄ca = 0, z = [x, u_k .. u_{k-3}] (92).

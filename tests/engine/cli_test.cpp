@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <regex>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -17,6 +18,26 @@ using testing::SourcePath;
 using testing::TempDir;
 
 const std::string kTwin = TWIN_BINARY;
+
+struct BadSceneCase {
+  std::string from, to, expect;
+};
+
+// each case edits a shipped scene; `twin COMMAND` must exit 2 naming file:line:col and `expect`
+void ExpectBadScenes(const std::string& command, const std::string& scene, const std::vector<BadSceneCase>& cases) {
+  TempDir dir;
+  const std::string good = testing::ReadFile(SourcePath(scene));
+  for (const BadSceneCase& c : cases) {
+    std::string text = good;
+    ASSERT_NE(text.find(c.from), std::string::npos) << c.from;
+    text.replace(text.find(c.from), c.from.size(), c.to);
+    const std::string file = dir.Write("bad.yaml", text);
+    const auto r = RunCommand(kTwin + " " + command + " " + file);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_TRUE(std::regex_search(r.output, std::regex(file + ":[0-9]+:[0-9]+: "))) << "no file:line:col in: " << r.output;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << r.output;
+  }
+}
 
 TEST(Cli, DesignJsonHasTheDocumentedKeys) {
   const auto r = RunCommand(kTwin + " design " + SourcePath("scenes/nipvss.yaml") + " --json", false);
@@ -39,28 +60,13 @@ TEST(Cli, SetOverridesReachTheDesign) {
 }
 
 TEST(Cli, BadScenesExitTwoWithLocation) {
-  TempDir dir;
-  const std::string good = testing::ReadFile(SourcePath("scenes/paper_section6.yaml"));
-  struct Case {
-    std::string from, to, expect;
-  };
-  const std::vector<Case> cases = {
+  ExpectBadScenes("design", "scenes/paper_section6.yaml", {
       {"  N1: 3\n", "  N1: 3\n  N5: 1\n", "sampling.N5: unknown key"},
       {"period_s: 0.8", "period_s: [0.8]", "sampling.period_s: expected a number"},
       {"period_s: 0.8", "period_s: 0", "sampling.period_s: must be > 0"},
       {"tau_ca_nominal_s: 1.56", "tau_ca_nominal_s: 0.5", "sampling.tau_ca_nominal_s:"},
       {"B: [[0], [0.02]]", "B: [[0], [0]]", "plant: Assumption 1 fails"},
-  };
-  for (const Case& c : cases) {
-    std::string text = good;
-    ASSERT_NE(text.find(c.from), std::string::npos) << c.from;
-    text.replace(text.find(c.from), c.from.size(), c.to);
-    const std::string file = dir.Write("bad.yaml", text);
-    const auto r = RunCommand(kTwin + " design " + file);
-    EXPECT_EQ(r.exit_code, 2) << r.output;
-    EXPECT_NE(r.output.find(file + ":"), std::string::npos) << "no file:line:col in: " << r.output;
-    EXPECT_NE(r.output.find(c.expect), std::string::npos) << r.output;
-  }
+  });
 }
 
 TEST(Cli, ValidatePrintsResolvedScene) {
@@ -111,28 +117,14 @@ TEST(CliNetwork, WrittenTraceReplaysToTheSameTrace) {
 }
 
 TEST(CliNetwork, BadNetworkParametersExitTwoWithLocation) {
-  testing::TempDir dir;
-  const std::string good = testing::ReadFile(testing::SourcePath("scenes/paper_section6.yaml"));
-  struct Case {
-    std::string from, to, expect;
-  };
-  const std::vector<Case> cases = {
+  ExpectBadScenes("network", "scenes/paper_section6.yaml", {
       {"values_s: [0.5, 2.0, 1.0, 0.7]", "values_s: [0.5, -2.0]", "network.sensor_to_controller.delay.values_s[1]: a delay must be ≥ 0"},
       {"min_s: 1.56, max_s: 1.64", "min_s: 1.64, max_s: 1.56", "network.controller_to_actuator.delay.max_s: must be ≥ min_s"},
       {"    receiver: reject_stale\n", "    receiver: reject_stale\n    loss_probability: 1.5\n",
        "network.sensor_to_controller.loss_probability: must lie in [0, 1]"},
       {"ordering: reject_stale", "ordering: lifo", "is not one of: reject_stale, fifo"},
-  };
-  for (const Case& c : cases) {
-    std::string text = good;
-    ASSERT_NE(text.find(c.from), std::string::npos) << c.from;
-    text.replace(text.find(c.from), c.from.size(), c.to);
-    const std::string file = dir.Write("bad.yaml", text);
-    const auto r = testing::RunCommand(kTwin + " network " + file);
-    EXPECT_EQ(r.exit_code, 2) << r.output;
-    EXPECT_NE(r.output.find(file + ":"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find(c.expect), std::string::npos) << r.output;
-  }
+  });
+  testing::TempDir dir;
   // a malformed trace is reported with its own line number
   const std::string trace = dir.Write("bad.csv", "k,delay_s\n0,0.1\n1,soon\n");
   const auto r = testing::RunCommand(kTwin + " network " + testing::SourcePath("scenes/nipvss.yaml") +

@@ -117,7 +117,7 @@ TEST(Scene, SetOverridesAValueAndIsNamedInErrors) {
 
 TEST(Scene, SyntaxErrorNamesLine) {
   const std::string e = LoadError("plant:\n  type: [lti\n");
-  EXPECT_NE(e.find("YAML syntax error"), std::string::npos) << e;
+  EXPECT_EQ(e.rfind("scene.yaml:3:1: YAML syntax error", 0), 0u) << e;
 }
 
 }  // namespace
