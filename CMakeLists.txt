@@ -34,13 +34,12 @@ endforeach()
 target_include_directories(twin_bullet SYSTEM INTERFACE ${BULLET_INCLUDE_DIR})
 target_compile_definitions(twin_bullet INTERFACE BT_USE_DOUBLE_PRECISION)
 
-# dependencies point one way: engine -> {control, network}
+# dependencies point one way: engine's layers -> {control, network, vision} -> engine/core
+add_subdirectory(engine/core)
 add_subdirectory(control)
 add_subdirectory(network)
 add_subdirectory(vision)
 add_subdirectory(engine)
-
-
 
 if(TWIN_BUILD_TESTS)
   enable_testing()

@@ -9,7 +9,12 @@ add_library(twin_control
   stability_bounds.cpp
   reduced_design.cpp
   design.cpp
-  sampled_controller.cpp
+  controller.cpp
+  controller_registry.cpp
+  controllers/predictor.cpp
+  controllers/nonpredictive.cpp
+  controllers/lqr.cpp
+  controllers/lqr_predicted.cpp
 )
 target_include_directories(twin_control PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(twin_control PUBLIC Eigen3::Eigen PRIVATE twin_warnings)
+target_link_libraries(twin_control PUBLIC twin_core Eigen3::Eigen PRIVATE twin_warnings)

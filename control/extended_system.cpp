@@ -72,6 +72,13 @@ Vector PredictState(const Discretization& disc, const ExtendedSystem& ext, int d
   return x;
 }
 
+Vector ExtendedState(const ExtendedSystem& ext, const VectorRef& x, const VectorRef& history) {
+  Vector z(ext.dim());
+  z.head(ext.n) = x;
+  z.tail(ext.history * ext.m) = history.head(ext.history * ext.m);
+  return z;
+}
+
 Matrix DStepGain(const Discretization& disc, const ExtendedSystem& ext, const MatrixRef& K, int d) {
   const int n = ext.n;
   const PredictionMap map = Prediction(disc, ext, d);

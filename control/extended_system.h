@@ -48,6 +48,9 @@ PredictionMap Prediction(const Discretization& disc, const ExtendedSystem& ext, 
 Vector PredictState(const Discretization& disc, const ExtendedSystem& ext, int d,
                     const VectorRef& x_measured, const VectorRef& history);
 
+// z = [x; the first H inputs of `history`], the extended state (50).
+Vector ExtendedState(const ExtendedSystem& ext, const VectorRef& x, const VectorRef& history);
+
 // K_d = [K_x Phi, K_u + K_x Psi]: the gain of (42) composed with (13) for d steps.
 Matrix DStepGain(const Discretization& disc, const ExtendedSystem& ext, const MatrixRef& K, int d);
 

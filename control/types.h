@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/core/error.h"
+
 namespace twin::control {
 
 using Matrix = Eigen::MatrixXd;
@@ -14,12 +16,12 @@ using Vector = Eigen::VectorXd;
 using MatrixRef = Eigen::Ref<const Matrix>;
 using VectorRef = Eigen::Ref<const Vector>;
 
-class DesignError : public std::runtime_error {
+class DesignError : public core::UserError {
  public:
   // which part of a design specification the problem lies in, for error locations
   enum class Part { kPlant, kSampling, kController, kBaseline, kAnalysis };
   explicit DesignError(const std::string& what, Part part = Part::kController)
-      : std::runtime_error(what), part_(part) {}
+      : core::UserError(what), part_(part) {}
   Part part() const { return part_; }
 
  private:

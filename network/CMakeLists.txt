@@ -7,4 +7,4 @@ add_library(twin_network
   trace_io.cpp
 )
 target_include_directories(twin_network PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(twin_network PRIVATE twin_warnings)
+target_link_libraries(twin_network PUBLIC twin_core PRIVATE twin_warnings)

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "network/delay_model.h"
-#include "network/tick.h"
+#include "engine/core/tick.h"
 
 namespace twin::network {
 

@@ -12,14 +12,21 @@
 #include <string>
 #include <vector>
 
-#include "network/random.h"
+#include "engine/core/error.h"
+#include "engine/core/random.h"
+#include "engine/core/tick.h"
 
 namespace twin::network {
 
+using core::Rng;
+using core::SecondsToTicks;
+using core::Tick;
+using core::TicksToSeconds;
+
 // A user's mistake in network parameters or a trace file; the message names what.
-class NetworkError : public std::runtime_error {
+class NetworkError : public core::UserError {
  public:
-  explicit NetworkError(const std::string& what) : std::runtime_error(what) {}
+  explicit NetworkError(const std::string& what) : core::UserError(what) {}
 };
 
 struct DelayBounds {
@@ -52,6 +59,7 @@ struct DelayModelConfig {
   std::vector<double> edges_s;                               // histogram bin edges (ascending)
   std::vector<double> weights;                               // histogram bin weights (≥ 0, one per bin)
   std::shared_ptr<const Trace> trace;                        // replay
+  std::string trace_file, trace_channel;                     // replay: where it came from
 };
 
 class DelayModel {

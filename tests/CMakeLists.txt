@@ -7,6 +7,9 @@ function(twin_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+set(TWIN_TEST_LIBS)
+twin_test(layers_tests layers_test.cpp)
+
 set(TWIN_TEST_LIBS twin_control)
 twin_test(control_tests
   control/discretize_test.cpp
@@ -19,6 +22,7 @@ twin_test(control_tests
 set(TWIN_TEST_LIBS twin_engine)
 twin_test(engine_tests
   engine/scene_test.cpp
+  engine/scene_roundtrip_test.cpp
   engine/cli_test.cpp
   engine/bullet_plant_test.cpp
   engine/closed_loop_test.cpp

@@ -4,8 +4,8 @@
 
 #include <random>
 
-#include "engine/closed_loop.h"
-#include "engine/overlay.h"
+#include "engine/loop/closed_loop.h"
+#include "engine/outputs/overlay.h"
 #include "vision/camera_sensor.h"
 #include "vision/estimator.h"
 
@@ -67,7 +67,7 @@ void BM_Overlay(benchmark::State& state) {
   engine::FrameView v;
   v.image = &img;
   v.detection = &det;
-  v.x_true = Eigen::Vector4d(0.1, 0.05, 0, 0);
+  v.true_pose = {0.1, 0.05};
   v.u = Eigen::VectorXd::Zero(1);
   for (auto _ : state) benchmark::DoNotOptimize(engine::DrawOverlay(v, "bench").data);
 }

@@ -1,6 +1,6 @@
 // The benchmark: statistics on known values, delay margins, and shards that merge
 // into exactly the unsharded result.
-#include "engine/bench.h"
+#include "engine/bench/bench.h"
 
 #include <gtest/gtest.h>
 
@@ -33,7 +33,7 @@ TEST(Bench, ResultsNormalizeToLqrAndFindTheDelayMargin) {
     BenchRun r;
     r.job = j;
     r.tau_sc_bound_s = 0.023 * j.scale;
-    const bool predictor = j.controller == ControllerKind::kPredictor;
+    const bool predictor = j.controller == "predictor";
     // the predictor survives everything; LQR fails at scale 2 on one seed
     r.status = (!predictor && j.sweep && j.scale >= 2 && (j.scale == 3 || j.seed == 1)) ? "fell" : "ok";
     r.metrics.SCP_m = predictor ? 0.05 : 0.1;

@@ -1,5 +1,5 @@
 // Physics checks of the Bullet cart-pendulum against the model it stands for.
-#include "engine/bullet_plant.h"
+#include "engine/plant/bullet_plant.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 namespace twin::engine {
 namespace {
 
-using network::SecondsToTicks;
+using core::SecondsToTicks;
 
 Eigen::VectorXd State(double alpha, double theta, double alpha_dot, double theta_dot) {
   Eigen::VectorXd x(4);
@@ -119,7 +119,7 @@ TEST(BulletPlant, FailuresAreStatusesNotCrashes) {
   rail.SetInput(Eigen::VectorXd::Constant(1, 5.0));
   rail.AdvanceTo(SecondsToTicks(1.0));
   EXPECT_EQ(rail.status(), RunStatus::kRailLimit);
-  EXPECT_NEAR(network::TicksToSeconds(rail.status_time()), std::sqrt(2 * 0.05 / 5.0), 2e-3);
+  EXPECT_NEAR(core::TicksToSeconds(rail.status_time()), std::sqrt(2 * 0.05 / 5.0), 2e-3);
 
   BulletCartPendulum fall(BulletPlantOptions{}, State(0, 0.1, 0, 0));
   fall.AdvanceTo(SecondsToTicks(3.0));

@@ -1,6 +1,8 @@
 // The closed loop end to end: the paper's Section VI on the exact plant, the bench
 // on the Bullet plant, determinism, failure statuses and the timing contract.
-#include "engine/closed_loop.h"
+#include "engine/loop/closed_loop.h"
+#include "engine/loop/metrics.h"
+#include "engine/outputs/run_files.h"
 
 #include <gtest/gtest.h>
 
@@ -15,7 +17,7 @@ using twin::testing::SourcePath;
 
 const char* kModelledCompute = "vision.compute_time={mode: model, delay: {model: uniform, min_s: 0.015, max_s: 0.016}}";
 
-RunResult RunScene(const std::string& scene_file, const std::vector<std::string>& overrides, ControllerKind c = ControllerKind::kPredictor) {
+RunResult RunScene(const std::string& scene_file, const std::vector<std::string>& overrides, const std::string& c = "predictor") {
   const Scene scene = LoadScene(SourcePath(scene_file), overrides);
   RunOptions o;
   o.controller = c;
@@ -61,9 +63,9 @@ TEST(ClosedLoop, PredictionIsExactWithConstantActuatorDelay) {
 }
 
 TEST(ClosedLoop, BenchBalancesWithGroundTruthForPredictorAndLqr) {
-  for (ControllerKind c : {ControllerKind::kPredictor, ControllerKind::kLqr}) {
+  for (const std::string c : {"predictor", "lqr"}) {
     const RunResult r = RunScene("scenes/nipvss.yaml", {"sensing.source=ground_truth"}, c);
-    EXPECT_EQ(r.status, RunStatus::kOk) << ToString(c) << " at " << r.end_time_s;
+    EXPECT_EQ(r.status, RunStatus::kOk) << c << " at " << r.end_time_s;
     EXPECT_NEAR(r.end_time_s, 30.0, 1e-9);
     EXPECT_LT(r.metrics.max_abs_theta_rad, 0.06);
     // the bench's delays: τsc in (0.015, 0.023], τca in [0, 0.007]

@@ -137,25 +137,5 @@ TEST(TraceIo, MalformedRowsNameTheirLine) {
 }
 
 // network/ is built on the standard library alone
-TEST(NetworkLibrary, IncludesOnlyTheStandardLibraryAndItself) {
-  const std::filesystem::path dir = std::filesystem::path(TWIN_SOURCE_DIR) / "network";
-  int files = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    const auto ext = entry.path().extension();
-    if (ext != ".h" && ext != ".cpp") continue;
-    ++files;
-    std::ifstream in(entry.path());
-    std::string line;
-    while (std::getline(in, line)) {
-      if (line.rfind("#include", 0) != 0) continue;
-      const bool own = line.find("\"network/") != std::string::npos;
-      const bool std_header = line.find('<') != std::string::npos && line.find('/') == std::string::npos &&
-                              line.find(".h>") == std::string::npos;
-      EXPECT_TRUE(own || std_header) << entry.path() << ": " << line;
-    }
-  }
-  EXPECT_GT(files, 4);
-}
-
 }  // namespace
 }  // namespace twin::network

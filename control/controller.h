@@ -1,0 +1,96 @@
+// The time-driven controllers that close the loop, updated at s_k = kΔ, and their
+// registry. Every controller shares the bookkeeping here: the log of its own inputs
+// (u_i = 0 for i < 0, and u_k = 0 until a measurement has arrived, as (2) sets
+// u(t) = 0 for t < t_0), the age d = k-1-j of the newest accepted measurement x(s_j),
+// and the count of updates whose measurement is older than (3) allows (d > N1 - 1).
+// A law maps (k, d, x(s_j), the input log) to u_k; see controllers/*.cpp.
+//
+// Adding a controller: one file in control/controllers/ defining a ControllerLaw and
+// a `ControllerInfo NAME()`, and one X(NAME) line in controller_registry.cpp.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "control/design.h"
+
+namespace twin::control {
+
+struct Measurement {
+  std::int64_t k = -1;  // x(s_k)
+  Vector x;
+};
+
+struct ControlUpdate {
+  Vector u;                // u_k
+  int d = -1;              // k-1-j, -1 without a measurement
+  Vector x_used;           // the state the gain acted on; empty without a measurement
+  bool beyond_N1 = false;  // d > N1 - 1: older than (3) allows
+};
+
+// What a law sees at s_k: the newest accepted x(s_j) with d = k-1-j, and the log.
+class InputLog {
+ public:
+  explicit InputLog(int m) : m_(m) {}
+  // u_i, 0 for i < 0
+  Vector At(std::int64_t i) const;
+  // [u_{k-1}; u_{k-2}; ...; u_{k-count}] stacked
+  Vector Stacked(std::int64_t k, int count) const;
+  void Push(const Vector& u) { inputs_.push_back(u); }
+  std::int64_t size() const { return static_cast<std::int64_t>(inputs_.size()); }
+
+ private:
+  int m_;
+  std::vector<Vector> inputs_;  // u_0, u_1, ...
+};
+
+struct LawOutput {
+  Vector u;
+  Vector x_used;
+};
+
+class ControllerLaw {
+ public:
+  virtual ~ControllerLaw() = default;
+  virtual LawOutput Compute(std::int64_t k, int d, const Vector& x_measured, const InputLog& log) const = 0;
+};
+
+class SampledController {
+ public:
+  SampledController(std::unique_ptr<ControllerLaw> law, int m, int N1);
+
+  // At s_k, k = 0, 1, 2, ... in order; `newest` is the newest accepted measurement
+  // (k' < k) or null.
+  ControlUpdate Update(std::int64_t k, const Measurement* newest);
+
+  std::int64_t updates_beyond_N1() const { return beyond_N1_; }
+  std::int64_t updates_without_measurement() const { return without_measurement_; }
+
+ private:
+  std::unique_ptr<ControllerLaw> law_;
+  int m_, N1_;
+  InputLog log_;
+  std::int64_t beyond_N1_ = 0, without_measurement_ = 0;
+};
+
+struct ControllerInfo {
+  const char* name = "";
+  const char* summary = "";       // one line for --help, README and reports
+  bool needs_baseline = false;    // uses the LQR gain of the `baseline` section
+  std::unique_ptr<ControllerLaw> (*make)(const Design& design) = nullptr;
+};
+
+// Every registered controller, in registration order.
+const std::vector<ControllerInfo>& Controllers();
+// null when no controller has that name
+const ControllerInfo* FindController(std::string_view name);
+// "predictor, lqr, ..." for error messages
+std::string ControllerNames();
+
+// Throws DesignError for an unknown name or a law whose gain the design lacks.
+SampledController MakeController(std::string_view name, const Design& design, int N1);
+
+}  // namespace twin::control

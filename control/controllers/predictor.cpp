@@ -1,0 +1,38 @@
+// The paper's discrete predictor-based controller:
+//   u_k = K ẑ_{k-1},  ẑ_{k-1} = [x̂(s_{k-1}); u_{k-1}; ...; u_{k-H}]                (42)
+// with x̂(s_{k-1}) predicted from the newest accepted x(s_j) by iterating (9)
+// d = k-1-j times, i.e. (13); d = 0 uses x(s_{k-1}) as is (Remark 6). A measurement
+// older than the extended state covers (d > N1 - 1) is predicted from the longer log.
+#include <algorithm>
+
+#include "control/controller.h"
+
+namespace twin::control {
+namespace {
+
+class Predictor : public ControllerLaw {
+ public:
+  explicit Predictor(const Design& d) : disc_(d.disc), ext_(d.ext), K_(d.K) {}
+  LawOutput Compute(std::int64_t k, int d, const Vector& x, const InputLog& log) const override {
+    const int inputs = std::max(ext_.history, ext_.N2 + d + 1);
+    const Vector history = log.Stacked(k, inputs);
+    LawOutput out;
+    out.x_used = PredictState(disc_, ext_, d, x, history);
+    out.u = K_ * ExtendedState(ext_, out.x_used, history);
+    return out;
+  }
+
+ private:
+  Discretization disc_;
+  ExtendedSystem ext_;
+  Matrix K_;
+};
+
+}  // namespace
+
+ControllerInfo PredictorController() {
+  return {"predictor", "(13) + (42): the gain K on the state predicted to s_{k-1}", false,
+          [](const Design& d) -> std::unique_ptr<ControllerLaw> { return std::make_unique<Predictor>(d); }};
+}
+
+}  // namespace twin::control

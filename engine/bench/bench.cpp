@@ -1,0 +1,329 @@
+#include "engine/bench/bench.h"
+
+#include <sys/utsname.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <opencv2/core/version.hpp>
+#include <sstream>
+#include <thread>
+
+#include "engine/outputs/run_files.h"
+#include "engine/plant/bullet_plant.h"
+#include "network/channel.h"
+
+namespace twin::engine {
+namespace {
+
+// two-sided 95% Student t quantiles for 1..30 degrees of freedom
+constexpr double kT95[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+                           2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
+                           2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
+
+const char* kMetricNames[] = {"MCP_m", "SCP_m", "MPA_rad", "SPA_rad", "rms_theta_rad", "max_abs_theta_rad",
+                              "rms_alpha_m", "control_effort_rms"};
+
+std::vector<double> MetricValues(const RunMetrics& m) {
+  return {m.MCP_m, m.SCP_m, m.MPA_rad, m.SPA_rad, m.rms_theta_rad, m.max_abs_theta_rad, m.rms_alpha_m, m.control_effort_rms};
+}
+
+// the bound of τsc at scale 1: network delay plus what the sender adds
+double TauScBound(const Scene& scene) {
+  const network::DelayBounds net = network::Channel(scene.network.sensor_to_controller.channel, 1, kSensorToController).Bounds();
+  double extra = network::MakeDelayModel(scene.sensing.processing_delay)->Bounds().max_s;
+  if (scene.sensing.source == SensingConfig::Source::kVision) {
+    const ComputeTimeConfig& c = scene.vision.compute_time;
+    // a measured compute time has no bound: take its offset plus 2 ms
+    const double compute = c.mode == ComputeTimeConfig::Mode::kModel ? network::MakeDelayModel(c.model)->Bounds().max_s
+                                                                     : c.offset_s + 0.002;
+    extra = scene.camera.latency_s() + compute;
+  }
+  return net.max_s / scene.network.sensor_to_controller.channel.scale + extra;
+}
+
+}  // namespace
+
+Interval MeanInterval(const std::vector<double>& v) {
+  Interval out;
+  out.n = static_cast<int>(v.size());
+  if (v.empty()) return out;
+  double sum = 0;
+  for (double x : v) sum += x;
+  out.mean = sum / out.n;
+  if (out.n < 2) return out;
+  double ss = 0;
+  for (double x : v) ss += (x - out.mean) * (x - out.mean);
+  const double sd = std::sqrt(ss / (out.n - 1));
+  const double t = out.n - 1 <= 30 ? kT95[out.n - 2] : 1.96;
+  out.half_width = t * sd / std::sqrt(static_cast<double>(out.n));
+  return out;
+}
+
+std::vector<BenchJob> BenchJobs(const Scene& scene) {
+  std::vector<BenchJob> jobs;
+  const BenchConfig& b = scene.bench;
+  auto add = [&](bool sweep, double scale) {
+    for (const std::string& c : b.controllers)
+      for (int i = 0; i < b.seeds; ++i) {
+        jobs.push_back({static_cast<std::int64_t>(jobs.size()), sweep, scale, c, b.first_seed + static_cast<std::uint64_t>(i)});
+      }
+  };
+  add(false, 1.0);
+  for (double f : b.sweep_scales) add(true, f);
+  return jobs;
+}
+
+Scene SceneForJob(const Scene& scene, const BenchJob& job, double* tau_sc_bound_s, int* N1) {
+  Scene s = scene;
+  s.simulation.seed = job.seed;
+  s.simulation.controller = job.controller;
+  const double bound = TauScBound(scene) * job.scale;
+  if (job.sweep) {
+    s.simulation.duration_s = scene.bench.sweep_duration_s;
+    s.network.sensor_to_controller.channel.scale *= job.scale;
+    if (scene.bench.sweep_actuator) s.network.controller_to_actuator.channel.scale *= job.scale;
+    control::DesignSpec& d = s.design;
+    const int needed = std::max(d.sampling.N1, static_cast<int>(std::ceil(bound / d.sampling.period_s - 1e-9)));
+    const int added = needed - d.sampling.N1;
+    if (added > 0 && d.controller.method != control::GainMethod::kGain) {
+      d.sampling.N1 = needed;
+      const int m = static_cast<int>(d.plant.B.cols());
+      if (d.controller.method == control::GainMethod::kPoles) d.controller.poles.resize(d.controller.poles.size() + added * m, 0.0);
+      if (d.controller.method == control::GainMethod::kDlqr) {
+        const Eigen::Index dim = d.controller.Q.rows() + added * m;
+        control::Matrix Q = control::Matrix::Zero(dim, dim);
+        Q.topLeftCorner(d.controller.Q.rows(), d.controller.Q.cols()) = d.controller.Q;
+        d.controller.Q = Q;
+      }
+    }
+  }
+  if (tau_sc_bound_s) *tau_sc_bound_s = bound;
+  if (N1) *N1 = s.design.sampling.N1;
+  return s;
+}
+
+std::vector<BenchRun> RunBench(const Scene& scene, const Shard& shard, int workers, const std::function<void(int, int)>& progress,
+                               const std::function<void(const BenchJob&, const std::string&)>& samples_of) {
+  std::vector<BenchJob> mine;
+  for (const BenchJob& j : BenchJobs(scene))
+    if (j.index % shard.count == shard.index) mine.push_back(j);
+  std::vector<BenchRun> runs(mine.size());
+  std::atomic<size_t> next{0};
+  std::atomic<int> done{0};
+  std::mutex mutex;
+  std::exception_ptr failure;
+  auto worker = [&]() {
+    for (size_t i = next++; i < mine.size(); i = next++) {
+      try {
+        BenchRun& out = runs[i];
+        out.job = mine[i];
+        const Scene s = SceneForJob(scene, mine[i], &out.tau_sc_bound_s, &out.N1);
+        RunOptions o;
+        o.controller = mine[i].controller;
+        const RunResult r = RunClosedLoop(s, o);
+        out.status = ToString(r.status);
+        out.end_time_s = r.end_time_s;
+        out.wall_s = r.wall_s;
+        out.metrics = r.metrics;
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!mine[i].sweep && mine[i].seed == scene.bench.first_seed && samples_of) samples_of(mine[i], SamplesCsv(s, r));
+        if (progress) progress(++done, static_cast<int>(mine.size()));
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!failure) failure = std::current_exception();
+        next = mine.size();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 0; w < std::max(1, workers); ++w) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  return runs;
+}
+
+nlohmann::json RunsToJson(const std::vector<BenchRun>& runs) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const BenchRun& r : runs) {
+    nlohmann::json metrics;
+    const std::vector<double> v = MetricValues(r.metrics);
+    for (size_t i = 0; i < v.size(); ++i) metrics[kMetricNames[i]] = v[i];
+    out.push_back({{"job", r.job.index}, {"sweep", r.job.sweep}, {"scale", r.job.scale}, {"controller", r.job.controller},
+                   {"seed", r.job.seed}, {"status", r.status}, {"end_time_s", r.end_time_s}, {"wall_s", r.wall_s},
+                   {"tau_sc_bound_s", r.tau_sc_bound_s}, {"N1", r.N1}, {"metrics", metrics}});
+  }
+  return out;
+}
+
+std::vector<BenchRun> RunsFromJson(const nlohmann::json& j) {
+  std::vector<BenchRun> runs;
+  for (const auto& e : j) {
+    BenchRun r;
+    r.job = {e.at("job").get<std::int64_t>(), e.at("sweep").get<bool>(), e.at("scale").get<double>(),
+             e.at("controller").get<std::string>(), e.at("seed").get<std::uint64_t>()};
+    r.status = e.at("status").get<std::string>();
+    r.end_time_s = e.at("end_time_s").get<double>();
+    r.wall_s = e.at("wall_s").get<double>();
+    r.tau_sc_bound_s = e.at("tau_sc_bound_s").get<double>();
+    r.N1 = e.at("N1").get<int>();
+    const auto& m = e.at("metrics");
+    r.metrics.MCP_m = m.at("MCP_m");
+    r.metrics.SCP_m = m.at("SCP_m");
+    r.metrics.MPA_rad = m.at("MPA_rad");
+    r.metrics.SPA_rad = m.at("SPA_rad");
+    r.metrics.rms_theta_rad = m.at("rms_theta_rad");
+    r.metrics.max_abs_theta_rad = m.at("max_abs_theta_rad");
+    r.metrics.rms_alpha_m = m.at("rms_alpha_m");
+    r.metrics.control_effort_rms = m.at("control_effort_rms");
+    runs.push_back(r);
+  }
+  return runs;
+}
+
+nlohmann::json BenchResults(const Scene& scene, const std::vector<BenchRun>& runs_in) {
+  const std::vector<BenchJob> jobs = BenchJobs(scene);
+  std::vector<BenchRun> runs = runs_in;
+  std::sort(runs.begin(), runs.end(), [](const BenchRun& a, const BenchRun& b) { return a.job.index < b.job.index; });
+  if (runs.size() != jobs.size()) {
+    throw std::runtime_error("the bench has " + std::to_string(jobs.size()) + " jobs but " + std::to_string(runs.size()) +
+                             " runs were given (a missing or repeated shard?)");
+  }
+  for (size_t i = 0; i < runs.size(); ++i) {
+    if (runs[i].job.index != jobs[i].index || runs[i].job.seed != jobs[i].seed || runs[i].job.controller != jobs[i].controller) {
+      throw std::runtime_error("run " + std::to_string(i) + " does not match job " + std::to_string(jobs[i].index) +
+                               " of this scene (shards of another scene or seed count?)");
+    }
+  }
+  nlohmann::json out;
+  out["scene"] = std::filesystem::absolute(scene.file).string();
+  out["seeds"] = scene.bench.seeds;
+  out["first_seed"] = scene.bench.first_seed;
+  out["duration_s"] = scene.simulation.duration_s;
+  std::map<std::string, std::vector<double>> means;  // controller → metric means (for normalization)
+  for (const std::string& c : scene.bench.controllers) {
+    const std::string& name = c;
+    std::vector<std::vector<double>> values(std::size(kMetricNames));
+    std::vector<double> survival;
+    for (const BenchRun& r : runs) {
+      if (r.job.sweep || r.job.controller != c) continue;
+      const std::vector<double> v = MetricValues(r.metrics);
+      for (size_t i = 0; i < v.size(); ++i) values[i].push_back(v[i]);
+      survival.push_back(r.survived() ? 1.0 : 0.0);
+    }
+    nlohmann::json& jc = out["controllers"][name];
+    for (size_t i = 0; i < values.size(); ++i) {
+      const Interval iv = MeanInterval(values[i]);
+      jc["metrics"][kMetricNames[i]] = {{"mean", iv.mean}, {"ci95", iv.half_width}};
+      means[name].push_back(iv.mean);
+    }
+    const Interval s = MeanInterval(survival);
+    jc["survival"] = {{"mean", s.mean}, {"ci95", s.half_width}};
+    // the sweep: survival per scale; the margin is the last scale every seed survives
+    std::vector<double> scales = scene.bench.sweep_scales;
+    std::sort(scales.begin(), scales.end());
+    nlohmann::json sweep = nlohmann::json::array();
+    double margin_s = 0, margin_scale = 0;
+    bool failed = false;
+    for (double f : scales) {
+      int ok = 0, n = 0, N1 = 0;
+      double bound = 0;
+      for (const BenchRun& r : runs) {
+        if (!r.job.sweep || r.job.controller != c || r.job.scale != f) continue;
+        ++n;
+        ok += r.survived();
+        bound = r.tau_sc_bound_s;
+        N1 = r.N1;
+      }
+      sweep.push_back({{"scale", f}, {"tau_sc_bound_s", bound}, {"N1", N1}, {"survival", n ? static_cast<double>(ok) / n : 0.0}});
+      if (!failed && n > 0 && ok == n) {
+        margin_s = bound;
+        margin_scale = f;
+      } else {
+        failed = true;
+      }
+    }
+    jc["sweep"] = sweep;
+    if (!scales.empty()) {
+      jc["delay_margin_s"] = margin_scale > 0 ? nlohmann::json(margin_s) : nlohmann::json(nullptr);
+      jc["delay_margin_scale"] = margin_scale > 0 ? nlohmann::json(margin_scale) : nlohmann::json(nullptr);
+    }
+  }
+  // Fig. 8: the four indices relative to the LQR baseline (absolute values of the means)
+  if (means.count("lqr")) {
+    for (auto& [name, m] : means) {
+      nlohmann::json norm;
+      for (size_t i = 0; i < 4; ++i) {
+        const double base = std::abs(means["lqr"][i]);
+        norm[kMetricNames[i]] = base > 0 ? nlohmann::json(std::abs(m[i]) / base) : nlohmann::json(nullptr);
+      }
+      out["controllers"][name]["normalized_to_lqr"] = norm;
+    }
+  }
+  return out;
+}
+
+std::string BenchReport(const Scene& scene, const nlohmann::json& results, const std::vector<BenchRun>& runs) {
+  std::ostringstream o;
+  o.precision(4);
+  o << "# twin bench: " << scene.file << "\n\n"
+    << results["seeds"] << " seeds from " << results["first_seed"] << ", " << scene.simulation.duration_s
+    << " s each; common random numbers (one seed fixes every delay, loss and noise draw for all controllers).\n\n"
+    << "## Metrics (mean ± 95% CI over seeds)\n\n| controller | survival |";
+  for (const char* m : kMetricNames) o << " " << m << " |";
+  o << "\n|---|---|";
+  for (size_t i = 0; i < std::size(kMetricNames); ++i) o << "---|";
+  o << "\n";
+  for (const auto& [name, c] : results["controllers"].items()) {
+    o << "| " << name << " | " << c["survival"]["mean"].get<double>() << " |";
+    for (const char* m : kMetricNames) o << " " << c["metrics"][m]["mean"].get<double>() << " ± " << c["metrics"][m]["ci95"].get<double>() << " |";
+    o << "\n";
+  }
+  if (results["controllers"].contains("lqr")) {
+    o << "\n## Normalized to LQR (Fig. 8; smaller is better)\n\n| controller | MCP | SCP | MPA | SPA |\n|---|---|---|---|---|\n";
+    for (const auto& [name, c] : results["controllers"].items()) {
+      o << "| " << name << " |";
+      for (const char* m : {"MCP_m", "SCP_m", "MPA_rad", "SPA_rad"}) {
+        const auto& v = c["normalized_to_lqr"][m];
+        o << " " << (v.is_null() ? std::string("–") : std::to_string(v.get<double>()).substr(0, 6)) << " |";
+      }
+      o << "\n";
+    }
+    std::vector<std::string> lqr_wins;
+    if (results["controllers"].contains("predictor")) {
+      for (const char* m : kMetricNames) {
+        const double p = std::abs(results["controllers"]["predictor"]["metrics"][m]["mean"].get<double>());
+        const double l = std::abs(results["controllers"]["lqr"]["metrics"][m]["mean"].get<double>());
+        if (l < p) lqr_wins.push_back(m);
+      }
+    }
+    o << "\nLQR beats the predictor on: " << (lqr_wins.empty() ? std::string("nothing") : "") ;
+    for (size_t i = 0; i < lqr_wins.size(); ++i) o << (i ? ", " : "") << lqr_wins[i];
+    o << "\n";
+  }
+  if (!scene.bench.sweep_scales.empty()) {
+    o << "\n## Delay sweep (τsc" << (scene.bench.sweep_actuator ? " and τca" : "") << " scaled; " << scene.bench.sweep_duration_s
+      << " s runs)\n\n| controller | delay margin τsc bound (s) | scale | survival by scale |\n|---|---|---|---|\n";
+    for (const auto& [name, c] : results["controllers"].items()) {
+      o << "| " << name << " | " << c["delay_margin_s"] << " | " << c["delay_margin_scale"] << " | ";
+      for (const auto& p : c["sweep"]) o << p["scale"].get<double>() << ": " << p["survival"].get<double>() << " ";
+      o << "|\n";
+    }
+  }
+  double wall = 0;
+  for (const BenchRun& r : runs) wall += r.wall_s;
+  utsname u{};
+  uname(&u);
+  o << "\n## Machine and versions\n\n- " << std::thread::hardware_concurrency() << " hardware threads, " << u.sysname << " "
+    << u.release << " " << u.machine << "\n- twin 0.1.0, Bullet " << BulletVersion() << " (double), OpenCV " << CV_VERSION
+    << ", Eigen " << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION << "." << EIGEN_MINOR_VERSION << "\n- "
+    << runs.size() << " runs, " << wall << " s of run wall time in all\n"
+    << "\n## Scene (resolved)\n\n```json\n" << SceneToJson(scene).dump(2) << "\n```\n";
+  return o.str();
+}
+
+}  // namespace twin::engine

@@ -1,0 +1,80 @@
+// `twin bench`: controllers compared on one scene over many seeds with common random
+// numbers (a seed fixes every delay, loss, noise and disturbance draw, whatever the
+// controller), and a delay sweep to the point of failure.
+//
+// Jobs, numbered in a fixed order so shards (--shard i/N: jobs j with j mod N = i)
+// and `twin merge` reproduce one run exactly:
+//   nominal   for each controller, each seed: the scene as it is
+//   sweep     for each scale f, controller, seed: τsc (and optionally τca) × f, run for
+//             sweep.duration_s, the predictor designed with N1 = ⌈f · bound(τsc) / Δ⌉
+//             (extra poles at 0 for the added history)
+// Metrics per run are those of `twin run`; per controller the mean with a 95%
+// confidence interval (Student t over seeds), the Section VII indices normalized to
+// the LQR baseline (Fig. 8), and the delay margin: the largest swept τsc bound that
+// every seed survives.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "engine/loop/closed_loop.h"
+#include "engine/scene/scene.h"
+#include "engine/scene/scene.h"
+
+namespace twin::engine {
+
+struct BenchJob {
+  std::int64_t index = 0;
+  bool sweep = false;
+  double scale = 1.0;
+  std::string controller;  // a name of control/controller.h
+  std::uint64_t seed = 1;
+};
+
+struct BenchRun {
+  BenchJob job;
+  std::string status;
+  double end_time_s = 0;
+  double wall_s = 0;
+  double tau_sc_bound_s = 0;  // the swept bound of τsc
+  int N1 = 0;
+  RunMetrics metrics;
+  bool survived() const { return status == "ok"; }
+};
+
+std::vector<BenchJob> BenchJobs(const Scene& scene);
+
+// A scene for one job: seed, duration, scales and the redesigned N1 applied.
+Scene SceneForJob(const Scene& scene, const BenchJob& job, double* tau_sc_bound_s, int* N1);
+
+struct Shard {
+  int index = 0, count = 1;
+};
+
+// Runs this shard's jobs on `workers` threads (each with its own renderer); calls
+// progress(done, total) as runs finish; `samples_of` receives the rows of the
+// nominal runs of the first seed (for the time-series plot).
+std::vector<BenchRun> RunBench(const Scene& scene, const Shard& shard, int workers,
+                               const std::function<void(int, int)>& progress,
+                               const std::function<void(const BenchJob&, const std::string& csv)>& samples_of);
+
+// Aggregates over all runs (every job of the scene once). Throws std::runtime_error
+// when runs are missing or duplicated.
+nlohmann::json BenchResults(const Scene& scene, const std::vector<BenchRun>& runs);
+
+nlohmann::json RunsToJson(const std::vector<BenchRun>& runs);
+std::vector<BenchRun> RunsFromJson(const nlohmann::json& j);
+
+std::string BenchReport(const Scene& scene, const nlohmann::json& results, const std::vector<BenchRun>& runs);
+
+// mean and half-width of the 95% confidence interval (Student t), for tests too
+struct Interval {
+  double mean = 0, half_width = 0;
+  int n = 0;
+};
+Interval MeanInterval(const std::vector<double>& values);
+
+}  // namespace twin::engine

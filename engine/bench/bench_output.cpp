@@ -1,0 +1,147 @@
+#include "engine/bench/bench_output.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "engine/outputs/atomic_file.h"
+#include "engine/outputs/video_writer.h"
+
+namespace twin::engine {
+namespace fs = std::filesystem;
+
+namespace {
+
+void Plots(const std::string& out_dir) {
+  // Debian's interpreter, which python3-matplotlib serves, before any other on PATH
+  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string cmd = python + " '" + std::string(TWIN_SCRIPTS_DIR) + "/plot_bench.py' '" + out_dir + "'";
+  if (std::system(cmd.c_str()) != 0) {
+    std::cerr << "warning: the plots were not drawn (" << cmd << " failed; is python3-matplotlib installed?)\n";
+  }
+}
+
+void WriteAggregates(const Scene& scene, const std::vector<BenchRun>& runs, const std::string& out_dir, bool plots) {
+  nlohmann::json results;
+  try {
+    results = BenchResults(scene, runs);
+  } catch (const std::runtime_error& e) {
+    throw OutputError(out_dir + ": " + e.what());
+  }
+  WriteFileAtomically(out_dir + "/results.json", results.dump(2) + "\n");
+  WriteFileAtomically(out_dir + "/report.md", BenchReport(scene, results, runs));
+  if (plots) Plots(out_dir);
+}
+
+nlohmann::json MetaToJson(const BenchMeta& m) {
+  return {{"scene_file", fs::absolute(m.scene_file).string()},
+          {"overrides", m.overrides},
+          {"shard", std::to_string(m.shard.index) + "/" + std::to_string(m.shard.count)}};
+}
+
+void MakeDirs(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(fs::path(dir) / "timeseries", ec);
+  if (ec) throw OutputError(dir + ": cannot create the output directory: " + ec.message());
+}
+
+}  // namespace
+
+void BenchToDirectory(const Scene& scene, const BenchMeta& meta, const std::string& out_dir, int workers, bool plots,
+                      bool show_progress) {
+  MakeDirs(out_dir);
+  auto progress = [&](int done, int total) {
+    if (show_progress) std::fprintf(stderr, "\r  %d / %d runs", done, total), std::fflush(stderr);
+  };
+  std::vector<std::pair<std::string, std::string>> series;
+  const std::vector<BenchRun> runs = RunBench(scene, meta.shard, workers, progress, [&](const BenchJob& j, const std::string& csv) {
+    series.emplace_back(j.controller, csv);
+  });
+  if (show_progress) std::fprintf(stderr, "\n");
+  for (const auto& [name, csv] : series) WriteFileAtomically(out_dir + "/timeseries/" + name + ".csv", csv);
+  WriteFileAtomically(out_dir + "/runs.json", RunsToJson(runs).dump(1) + "\n");
+  WriteFileAtomically(out_dir + "/bench_meta.json", MetaToJson(meta).dump(2) + "\n");
+  if (meta.shard.count == 1) WriteAggregates(scene, runs, out_dir, plots);
+}
+
+void MergeBenchDirectories(const std::vector<std::string>& shard_dirs, const std::string& out_dir, bool plots) {
+  std::vector<BenchRun> runs;
+  nlohmann::json first_meta;
+  for (const std::string& dir : shard_dirs) {
+    std::ifstream meta_in(dir + "/bench_meta.json"), runs_in(dir + "/runs.json");
+    if (!meta_in || !runs_in) throw OutputError(dir + ": not a bench output (no bench_meta.json or runs.json)");
+    nlohmann::json meta = nlohmann::json::parse(meta_in);
+    if (first_meta.is_null()) {
+      first_meta = meta;
+    } else if (meta["scene_file"] != first_meta["scene_file"] || meta["overrides"] != first_meta["overrides"]) {
+      throw OutputError(dir + ": this shard ran another scene or other overrides than " + shard_dirs.front());
+    }
+    for (const BenchRun& r : RunsFromJson(nlohmann::json::parse(runs_in))) runs.push_back(r);
+  }
+  const Scene scene = LoadScene(first_meta["scene_file"].get<std::string>(), first_meta["overrides"].get<std::vector<std::string>>());
+  MakeDirs(out_dir);
+  for (const std::string& dir : shard_dirs) {
+    if (!fs::exists(fs::path(dir) / "timeseries")) continue;
+    for (const auto& e : fs::directory_iterator(fs::path(dir) / "timeseries")) {
+      fs::copy_file(e.path(), fs::path(out_dir) / "timeseries" / e.path().filename(), fs::copy_options::overwrite_existing);
+    }
+  }
+  std::sort(runs.begin(), runs.end(), [](const BenchRun& a, const BenchRun& b) { return a.job.index < b.job.index; });
+  WriteFileAtomically(out_dir + "/runs.json", RunsToJson(runs).dump(1) + "\n");
+  BenchMeta merged;
+  merged.scene_file = first_meta["scene_file"].get<std::string>();
+  merged.overrides = first_meta["overrides"].get<std::vector<std::string>>();
+  WriteFileAtomically(out_dir + "/bench_meta.json", MetaToJson(merged).dump(2) + "\n");
+  WriteAggregates(scene, runs, out_dir, plots);
+}
+
+std::string BenchVideo(const Scene& scene, const std::string& path, double speed) {
+  std::vector<std::string> parts;
+  for (const std::string& c : scene.bench.controllers) {
+    Scene s = scene;
+    s.simulation.seed = scene.bench.first_seed;
+    s.simulation.controller = c;
+    VideoOptions v;
+    v.path = (fs::path(path).parent_path() / (".part_" + c + ".mp4")).string();
+    v.speed = speed;
+    v.label = c + "  seed " + std::to_string(s.simulation.seed);
+    VideoWriter writer(v, s.design.sampling.period_s);
+    RunOptions o;
+    o.controller = c;
+    o.frame_sink = [&](const FrameView& f) { writer.Add(f); };
+    const RunResult r = RunClosedLoop(s, o);
+    parts.push_back(writer.Finish(std::string("status: ") + ToString(r.status)));
+  }
+  std::vector<cv::VideoCapture> inputs;
+  for (const std::string& p : parts) inputs.emplace_back(p, cv::CAP_FFMPEG);
+  const double fps = inputs.front().get(cv::CAP_PROP_FPS);
+  std::vector<cv::Mat> last(inputs.size());
+  cv::Mat frame, row;
+  VideoFile out;
+  // a shorter run holds its last frame (its status) until the longest one ends
+  for (;;) {
+    bool any = false;
+    for (size_t i = 0; i < inputs.size(); ++i) {
+      if (inputs[i].read(frame)) {
+        last[i] = frame.clone();
+        any = true;
+      }
+    }
+    if (!any) break;
+    cv::hconcat(last, row);
+    if (!out.writer.isOpened()) out = OpenVideoFile(path, fps, row.size());
+    out.writer.write(row);
+  }
+  CloseVideoFile(out);
+  for (const std::string& p : parts) fs::remove(p);
+  return out.path;
+}
+
+}  // namespace twin::engine

@@ -1,0 +1,34 @@
+// Files of `twin bench` and `twin merge` in an output directory:
+//   runs.json         every run of this directory's jobs (one shard, or all)
+//   bench_meta.json   the scene file and overrides the runs came from, and the shard
+//   timeseries/*.csv  samples of the first seed's nominal run per controller
+//   results.json      aggregates (bench.h), report.md, and the PNG plots drawn by
+//                     scripts/plot_bench.py, once all jobs are in (unsharded, or merged)
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/bench/bench.h"
+
+namespace twin::engine {
+
+struct BenchMeta {
+  std::string scene_file;
+  std::vector<std::string> overrides;
+  Shard shard;
+};
+
+// Runs a bench (or one shard) and writes its files. Throws OutputError for an
+// unwritable directory.
+void BenchToDirectory(const Scene& scene, const BenchMeta& meta, const std::string& out_dir, int workers, bool plots,
+                      bool show_progress);
+
+// Combines shard directories into `out_dir`, as one unsharded run would have written
+// it. Throws SceneError/std::runtime_error when the shards do not fit together.
+void MergeBenchDirectories(const std::vector<std::string>& shard_dirs, const std::string& out_dir, bool plots);
+
+// The controllers of `bench.controllers` side by side on the first seed (labelled).
+std::string BenchVideo(const Scene& scene, const std::string& path, double speed);
+
+}  // namespace twin::engine

@@ -1,0 +1,96 @@
+// `twin run SCENE --out DIR [--controller NAME] [--video F.mp4 ...]`: one closed-loop
+// rollout; samples.csv, summary.json and, with the camera in the loop,
+// compute_times.csv (replayable), and optionally a video.
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "control/controller.h"
+#include "engine/cli/cli.h"
+#include "engine/outputs/atomic_file.h"
+#include "engine/outputs/run_files.h"
+#include "engine/outputs/video_writer.h"
+#include "network/trace_io.h"
+
+namespace twin::cli {
+namespace {
+
+std::vector<std::string> ControllerNameList() {
+  std::vector<std::string> names;
+  for (const control::ControllerInfo& c : control::Controllers()) names.emplace_back(c.name);
+  return names;
+}
+
+void WriteRunFiles(const engine::Scene& scene, const engine::RunResult& r, const std::string& controller,
+                   const std::string& out_dir) {
+  engine::WriteFileAtomically(out_dir + "/samples.csv", engine::SamplesCsv(scene, r));
+  engine::WriteFileAtomically(out_dir + "/summary.json", engine::SummaryJson(scene, r, controller));
+  if (!r.compute_trace.empty()) {
+    // the compute times this run used, replayable with vision.compute_time={mode: replay, file: ...}
+    std::ostringstream csv;
+    network::WriteTraceCsv(csv, {{engine::kVisionCompute, &r.compute_trace}});
+    engine::WriteFileAtomically(out_dir + "/compute_times.csv", csv.str());
+  }
+}
+
+void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine::VideoOptions video) {
+  engine::RunOptions options;
+  options.controller = scene.simulation.controller;
+  if (StderrIsTerminal()) options.progress = ShowProgress;
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw engine::OutputError(out_dir + ": cannot create the output directory: " + ec.message());
+  std::unique_ptr<engine::VideoWriter> writer;
+  if (!video.path.empty()) {
+    RequireCartPendulum(scene, "a video");
+    video.label = options.controller + "  seed " + std::to_string(scene.simulation.seed);
+    writer = std::make_unique<engine::VideoWriter>(video, scene.design.sampling.period_s);
+    options.frame_sink = [&](const engine::FrameView& f) { writer->Add(f); };
+  }
+  const engine::RunResult r = engine::RunClosedLoop(scene, options);
+  if (writer) {
+    const std::string written = writer->Finish(std::string("status: ") + engine::ToString(r.status));
+    std::cout << "wrote " << written << " (" << writer->codec() << ")\n";
+  }
+  for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
+  WriteRunFiles(scene, r, options.controller, out_dir);
+  std::cout << "status " << engine::ToString(r.status) << " at t = " << r.end_time_s << " s (" << options.controller
+            << ", seed " << scene.simulation.seed << "); max |θ| = " << r.metrics.max_abs_theta_rad
+            << ", SCP = " << r.metrics.SCP_m << ", SPA = " << r.metrics.SPA_rad << "; "
+            << r.simulated_s / std::max(r.wall_s, 1e-9) << "× real time\n"
+            << "wrote " << out_dir << "/samples.csv and " << out_dir << "/summary.json\n";
+  if (r.frames > 0) std::cout << r.frames << " frames, " << r.frames_without_detection << " without a detection\n";
+}
+
+}  // namespace
+
+Command AddRun(CLI::App& app) {
+  struct Args : SceneArgs {
+    std::string out = "out";
+    std::string controller;
+    engine::VideoOptions video;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("run", "Simulate the closed loop and write samples.csv and summary.json");
+  AddSceneArgs(cmd, args.get());
+  cmd->add_option("--out", args->out, "Output directory (created if missing)")->capture_default_str();
+  cmd->add_option("--controller", args->controller, "Controller (default: the scene's): " + control::ControllerNames())
+      ->check(CLI::IsMember(ControllerNameList()));
+  engine::VideoOptions& video = args->video;
+  cmd->add_option("--video", video.path, "Write a video of the rollout (H.264/MP4; MJPG/AVI if H.264 is missing)");
+  cmd->add_option("--video-speed", video.speed, "Playback speed of the video (1 = real time, 0.25 = slow motion)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_flag("--video-panel", video.side_panel, "Add a side panel with the angle and cart-position traces");
+  cmd->add_flag("--video-mjpg", video.mjpg, "Write MJPG in AVI (beside the given name) instead of H.264 in MP4");
+  return {cmd, [args] {
+            std::vector<std::string> overrides = args->overrides;
+            if (!args->controller.empty()) overrides.push_back("simulation.controller=" + args->controller);
+            const engine::Scene scene = engine::LoadScene(args->file, overrides);
+            RunAndWrite(scene, args->out, args->video);
+          }};
+}
+
+}  // namespace twin::cli

@@ -1,0 +1,39 @@
+// `twin`: the subcommands of cli.h. Exit codes: 0 done, 2 a user's mistake (bad
+// scene, option or path; core::UserError), with no output files written; 1 an
+// internal failure.
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <utility>
+#include <vector>
+
+#include "engine/cli/cli.h"
+#include "engine/core/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"twin: digital twin of a networked visual-servo inverted pendulum"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "twin 0.1.0");
+  const std::vector<twin::cli::Command> commands = {twin::cli::AddValidate(app), twin::cli::AddDesign(app), twin::cli::AddNetwork(app),
+                                 twin::cli::AddRun(app),      twin::cli::AddFrame(app),  twin::cli::AddBench(app),
+                                 twin::cli::AddMerge(app)};
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    for (const twin::cli::Command& c : commands)
+      if (*c.cmd) c.run();
+  } catch (const nlohmann::json::exception& e) {
+    std::cerr << "error: a bench output file is malformed: " << e.what() << "\n";
+    return 2;
+  } catch (const twin::core::UserError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

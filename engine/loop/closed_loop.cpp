@@ -1,0 +1,199 @@
+#include "engine/loop/closed_loop.h"
+
+#include <algorithm>
+#include <cassert>
+#include <chrono>
+
+#include "engine/loop/delay_bounds.h"
+#include "engine/loop/loop_state.h"
+#include "engine/loop/metrics.h"
+#include "engine/loop/sensing.h"
+
+namespace twin::engine {
+
+using core::SecondsToTicks;
+using core::TicksToSeconds;
+
+LoopState::LoopState(const Scene& s, const RunOptions& o)
+    : scene(s),
+      options(o),
+      period_ns(SecondsToTicks(s.design.sampling.period_s)),
+      end_ns(SecondsToTicks(s.simulation.duration_s)),
+      sc_scale(s.network.sensor_to_controller.channel.scale),
+      plant(MakePlant(s)),
+      controller(control::MakeController(o.controller, control::DesignController(s.design), s.design.sampling.N1)),
+      sc(s.network.sensor_to_controller.channel, s.simulation.seed, kSensorToController),
+      ca(s.network.controller_to_actuator.channel, s.simulation.seed, kControllerToActuator),
+      sc_rx(s.network.sensor_to_controller.receiver),
+      ca_rx(s.network.controller_to_actuator.receiver),
+      sensing(MakeSensing(s, o.frame_sink && plant->Bodies())) {}
+
+LoopState::~LoopState() = default;
+
+void LoopState::SendMeasurement(SampleRecord& s, Tick sent_ns, Tick sender_delay_ns, bool lost_before) {
+  const network::Transmission t = sc.Send(s.k, sent_ns, sender_delay_ns);
+  ++result.sensor_to_controller.sent;
+  if (t.lost || lost_before) {
+    s.sc_lost = true;
+    ++result.sensor_to_controller.lost;
+    return;
+  }
+  s.tau_sc_s = TicksToSeconds(t.arrival_ns()) - s.t_s;
+  result.sensor_to_controller.overtaking += t.overtook;
+  in_flight_measurements[s.k] = s.x_measured;
+  queue.Push(t.arrival_ns(), EventType::kMeasurementArrival, s.k);
+}
+
+void LoopState::EmitFrame(const SampleRecord& s, const CapturedFrame& frame, const vision::BenchPose& true_pose) const {
+  if (!options.frame_sink || s.u.size() == 0 || SecondsToTicks(s.t_s) >= end_ns) return;
+  FrameView v;
+  v.k = s.k;
+  v.t_s = s.t_s;
+  v.image = &frame.image;
+  v.detection = &frame.detection;
+  v.true_pose = true_pose;
+  v.u = s.u;
+  v.tau_sc_s = s.tau_sc_s;
+  v.tau_ca_s = s.tau_ca_s;
+  v.d = s.d;
+  options.frame_sink(v);
+}
+
+namespace {
+
+// s_k: the camera trigger or sensor; schedules s_{k+1}
+void OnSample(LoopState& loop, const Event& e) {
+  SampleRecord s;
+  s.k = e.index;
+  s.t_s = TicksToSeconds(e.time_ns);
+  s.x_true = loop.plant->State();
+  loop.sensing->OnTrigger(loop, s, e.time_ns);
+  loop.result.samples.push_back(std::move(s));
+  const std::int64_t total = loop.end_ns / loop.period_ns + 1;
+  if (loop.options.progress && e.index % std::max<std::int64_t>(1, total / 100) == 0) {
+    loop.options.progress(static_cast<double>(e.index) / static_cast<double>(total));
+  }
+  const Tick next = (e.index + 1) * loop.period_ns;
+  if (next <= loop.end_ns) {
+    loop.queue.Push(next, EventType::kSample, e.index + 1);
+    loop.queue.Push(next, EventType::kControl, e.index + 1);
+  }
+}
+
+// s_k: u_k from the newest accepted measurement, sent to the actuator
+void OnControl(LoopState& loop, const Event& e) {
+  const control::ControlUpdate upd = loop.controller.Update(e.index, loop.newest ? &*loop.newest : nullptr);
+  SampleRecord& s = loop.Record(e.index);
+  s.u = upd.u;
+  s.d = upd.d;
+  s.beyond_N1 = upd.beyond_N1;
+  s.x_gain = upd.x_used;
+  if (loop.newest) {
+    s.used_k = loop.newest->k;
+    s.x_used = loop.newest->x;
+  }
+  const network::Transmission t = loop.ca.Send(e.index, e.time_ns);
+  LinkCounters& link = loop.result.controller_to_actuator;
+  ++link.sent;
+  if (t.lost) {
+    s.ca_lost = true;
+    ++link.lost;
+  } else {
+    s.tau_ca_s = TicksToSeconds(t.arrival_ns() - e.time_ns);
+    link.overtaking += t.overtook;
+    loop.in_flight_commands[e.index] = upd.u;
+    loop.queue.Push(t.arrival_ns(), EventType::kCommandArrival, e.index);
+  }
+  loop.sensing->AfterControl(loop, s);
+}
+
+// ξ_k: x(s_k) reaches the controller's receiver
+void OnMeasurementArrival(LoopState& loop, const Event& e) {
+  auto it = loop.in_flight_measurements.find(e.index);
+  if (loop.sc_rx.OnArrival(e.index) == network::Verdict::kAccepted) {
+    ++loop.result.sensor_to_controller.accepted;
+    loop.newest = control::Measurement{e.index, it->second};
+  } else {
+    ++loop.result.sensor_to_controller.rejected;
+    loop.Record(e.index).sc_rejected = true;
+  }
+  loop.in_flight_measurements.erase(it);
+}
+
+// t_k: u_k reaches the actuator, which applies it unless it is stale
+void OnCommandArrival(LoopState& loop, const Event& e) {
+  auto it = loop.in_flight_commands.find(e.index);
+  if (loop.ca_rx.OnArrival(e.index) == network::Verdict::kAccepted) {
+    ++loop.result.controller_to_actuator.accepted;
+    loop.plant->SetInput(it->second);
+  } else {
+    ++loop.result.controller_to_actuator.rejected;
+    loop.Record(e.index).ca_rejected = true;
+  }
+  loop.in_flight_commands.erase(it);
+}
+
+void OnImpulse(LoopState& loop, const Event& e) {
+  CartPendulumBodies* bodies = loop.plant->Bodies();
+  assert(bodies && "the scene loader allows impulses on the cart-pendulum only");
+  bodies->ApplyPendulumImpulse(loop.scene.disturbance.impulses[static_cast<size_t>(e.index)].angular_impulse_Nms);
+}
+
+void ScheduleStart(LoopState& loop) {
+  loop.queue.Push(0, EventType::kSample, 0);
+  loop.queue.Push(0, EventType::kControl, 0);
+  loop.queue.Push(loop.end_ns, EventType::kEnd, 0);
+  const auto& impulses = loop.scene.disturbance.impulses;
+  for (size_t i = 0; i < impulses.size(); ++i) {
+    loop.queue.Push(SecondsToTicks(impulses[i].time_s), EventType::kImpulse, static_cast<std::int64_t>(i));
+  }
+}
+
+// pops events until the end, or until the plant leaves its valid range
+void RunEvents(LoopState& loop) {
+  for (;;) {
+    if (loop.queue.empty()) return;
+    const Event e = loop.queue.Pop();
+    loop.plant->AdvanceTo(e.time_ns);
+    if (loop.plant->status() != RunStatus::kOk) return;
+    switch (e.type) {
+      case EventType::kSample: OnSample(loop, e); break;
+      case EventType::kExposure: loop.sensing->OnExposure(loop, e.index); break;
+      case EventType::kControl: OnControl(loop, e); break;
+      case EventType::kMeasurementArrival: OnMeasurementArrival(loop, e); break;
+      case EventType::kCommandArrival: OnCommandArrival(loop, e); break;
+      case EventType::kImpulse: OnImpulse(loop, e); break;
+      case EventType::kEnd: return;
+    }
+  }
+}
+
+void Finish(LoopState& loop) {
+  RunResult& r = loop.result;
+  const Plant& plant = *loop.plant;
+  r.status = plant.status();
+  r.end_time_s = TicksToSeconds(r.status == RunStatus::kOk ? std::min(plant.now(), loop.end_ns) : plant.status_time());
+  r.simulated_s = r.end_time_s;
+  // a sample taken at the failure instant has no control update; drop incomplete rows
+  while (!r.samples.empty() && r.samples.back().u.size() == 0) r.samples.pop_back();
+  r.updates_beyond_N1 = loop.controller.updates_beyond_N1();
+  r.updates_without_measurement = loop.controller.updates_without_measurement();
+  r.metrics = ComputeMetrics(r.samples);
+}
+
+}  // namespace
+
+RunResult RunClosedLoop(const Scene& scene, const RunOptions& options) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  LoopState loop(scene, options);
+  const double sender_max_s = loop.sensing->SenderDelayBound_s() * loop.sc_scale;
+  loop.result.warnings = CheckDelayBounds(scene.design.sampling, loop.sc.Bounds(), loop.ca.Bounds(), sender_max_s);
+  ScheduleStart(loop);
+  RunEvents(loop);
+  Finish(loop);
+  if (options.progress) options.progress(1.0);
+  loop.result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return std::move(loop.result);
+}
+
+}  // namespace twin::engine

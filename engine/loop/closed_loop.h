@@ -1,0 +1,109 @@
+// The closed loop of Fig. 1, driven by one event queue (event_queue.h):
+//
+//   s_k = kΔ        the sensing strategy (sensing.h) takes x(s_k): ground truth sends
+//                   it at once with its processing time D_k as the sender's delay;
+//                   vision schedules the exposure's sub-frame instants, forms the
+//                   frame after the last one and runs the estimator. Its packet leaves
+//                   at s_k + camera latency (exposure, readout, GigE transfer) with the
+//                   compute time (measured, model or replay: compute_time.h) as the
+//                   sender's delay
+//   ξ_k = s_k + τsc(k)   the controller's receiver accepts or rejects it (stale, Fig. 2)
+//   s_k             the controller (control/controller.h) computes u_k from the newest
+//                   accepted measurement and sends it on controller→actuator
+//   t_k = s_k + τca(k)   the actuator applies u_k from t_k on (event-driven), unless stale
+//
+// The plant is advanced to each event's time before the event acts. The loop reads
+// the wall clock for the run's total wall time and, with vision, around the
+// estimator (compute_time mode `measured` makes that time part of τsc, so such runs
+// do not repeat byte for byte; every other mode does, for a scene and seed).
+#pragma once
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/plant/plant.h"
+#include "engine/scene/scene.h"
+#include "network/delay_model.h"
+#include "vision/estimator.h"
+
+namespace cv {
+class Mat;
+}
+
+namespace twin::engine {
+
+struct SampleRecord {
+  std::int64_t k = 0;
+  double t_s = 0;
+  Eigen::VectorXd x_true;      // x(s_k)
+  Eigen::VectorXd x_measured;  // what the sensor sent at s_k
+  std::int64_t used_k = -1;    // j: newest accepted measurement at s_k (-1: none)
+  Eigen::VectorXd x_used;      // x(s_j) as received; empty when none
+  Eigen::VectorXd x_gain;      // the state the gain acted on (x̂(s_{k-1}) for the predictor)
+  Eigen::VectorXd u;           // u_k
+  int d = -1;
+  double processing_s = 0;     // D_k, or the vision compute time that entered τsc
+  bool detected = true;        // vision: the frame gave an estimate
+  double tau_sc_s = -1;        // ξ_k - s_k; -1 when lost
+  double tau_ca_s = -1;        // t_k - s_k; -1 when lost
+  bool sc_lost = false, sc_rejected = false, ca_lost = false, ca_rejected = false, beyond_N1 = false;
+};
+
+struct LinkCounters {
+  std::int64_t sent = 0, lost = 0, accepted = 0, rejected = 0, overtaking = 0;
+};
+
+struct RunMetrics {
+  // Section VII indices over the samples: mean/std of the first state (the cart
+  // position α) and the second (the pendulum angle θ)
+  double MCP_m = 0, SCP_m = 0, MPA_rad = 0, SPA_rad = 0;
+  double rms_theta_rad = 0, max_abs_theta_rad = 0, rms_alpha_m = 0;
+  double control_effort_rms = 0;  // RMS of u over the samples
+  double final_state_norm = 0;
+};
+
+struct RunResult {
+  RunStatus status = RunStatus::kOk;
+  double end_time_s = 0;     // when the run stopped (duration, or the failure time)
+  double simulated_s = 0;
+  double wall_s = 0;
+  std::vector<SampleRecord> samples;
+  LinkCounters sensor_to_controller, controller_to_actuator;
+  std::int64_t updates_beyond_N1 = 0, updates_without_measurement = 0;
+  std::int64_t frames = 0, frames_without_detection = 0;
+  std::vector<double> measured_compute_s;  // vision: the estimator's steady-clock times
+  network::Trace compute_trace;            // vision: the compute times used, replayable
+  RunMetrics metrics;
+  std::vector<std::string> warnings;
+};
+
+// What a frame consumer (video, `twin frame`) sees of one camera frame. With
+// ground-truth sensing frames are rendered for it from poses extrapolated over the
+// exposure from the state at s_k, so watching never changes the simulation.
+struct FrameView {
+  std::int64_t k = 0;
+  double t_s = 0;
+  const cv::Mat* image = nullptr;
+  const std::optional<vision::Detection>* detection = nullptr;
+  vision::BenchPose true_pose;  // at s_k
+  Eigen::VectorXd u;            // u_k
+  double tau_sc_s = -1, tau_ca_s = -1;
+  int d = -1;
+};
+
+struct RunOptions {
+  std::string controller = "predictor";  // a name of control/controller.h
+  std::function<void(const FrameView&)> frame_sink;  // may be empty
+  // called now and then with the fraction done; may be empty
+  std::function<void(double)> progress;
+};
+
+// Every problem of the simulation itself ends in a status; a replayed trace that
+// runs out throws network::NetworkError.
+RunResult RunClosedLoop(const Scene& scene, const RunOptions& options);
+
+}  // namespace twin::engine

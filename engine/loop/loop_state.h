@@ -1,0 +1,49 @@
+// What the closed loop's event handlers share (closed_loop.cpp): the plant, the
+// controller, both channels with their receivers, the event queue, the packets in
+// flight, the newest accepted measurement and the run's records. Internal to the
+// loop layer; the sensing strategies (sensing.h) act on it.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <optional>
+
+#include "control/controller.h"
+#include "engine/loop/closed_loop.h"
+#include "engine/loop/event_queue.h"
+#include "engine/loop/vision_pipeline.h"
+#include "network/channel.h"
+
+namespace twin::engine {
+
+class Sensing;
+
+struct LoopState {
+  LoopState(const Scene& scene, const RunOptions& options);
+  ~LoopState();
+
+  const Scene& scene;
+  const RunOptions& options;
+  const Tick period_ns, end_ns;
+  // a delay sweep scales all of τsc: the sender's delays (processing, camera
+  // latency, compute time) as well as the network's
+  const double sc_scale;
+  std::unique_ptr<Plant> plant;
+  control::SampledController controller;
+  network::Channel sc, ca;
+  network::Receiver sc_rx, ca_rx;
+  EventQueue queue;
+  std::map<std::int64_t, Eigen::VectorXd> in_flight_measurements, in_flight_commands;
+  std::optional<control::Measurement> newest;
+  RunResult result;
+  std::unique_ptr<Sensing> sensing;
+
+  SampleRecord& Record(std::int64_t k) { return result.samples[static_cast<size_t>(k)]; }
+  // the sensor's packet for sample s: on the channel at sent_ns with the sender's delay
+  void SendMeasurement(SampleRecord& s, Tick sent_ns, Tick sender_delay_ns, bool lost_before);
+  // hands a frame to the frame sink, one per sampling period of the run (none at
+  // the end instant itself, none before the sample's control update)
+  void EmitFrame(const SampleRecord& s, const CapturedFrame& frame, const vision::BenchPose& true_pose) const;
+};
+
+}  // namespace twin::engine

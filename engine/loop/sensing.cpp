@@ -1,0 +1,109 @@
+#include "engine/loop/sensing.h"
+
+#include <cassert>
+
+#include "engine/core/random.h"
+#include "engine/loop/compute_time.h"
+
+namespace twin::engine {
+namespace {
+
+using core::SecondsToTicks;
+
+class GroundTruth : public Sensing {
+ public:
+  GroundTruth(const Scene& scene, bool frames_wanted)
+      : noise_std_(scene.sensing.noise_std),
+        processing_(network::MakeDelayModel(scene.sensing.processing_delay)),
+        processing_rng_(scene.simulation.seed, "sensing/processing"),
+        noise_rng_(scene.simulation.seed, "sensing/noise") {
+    if (frames_wanted) camera_ = std::make_unique<VisionPipeline>(scene, scene.simulation.seed);
+  }
+
+  void OnTrigger(LoopState& loop, SampleRecord& s, Tick t_ns) override {
+    s.x_measured = s.x_true;
+    for (size_t i = 0; i < noise_std_.size(); ++i) {
+      if (noise_std_[i] > 0) s.x_measured(static_cast<Eigen::Index>(i)) += noise_rng_.Normal(0.0, noise_std_[i]);
+    }
+    const network::DelayDraw p = processing_->Draw(s.k, processing_rng_);
+    s.processing_s = p.delay_s;
+    loop.SendMeasurement(s, t_ns, SecondsToTicks(p.delay_s * loop.sc_scale), p.lost);
+    if (camera_) {
+      const CartPendulumBodies& bodies = *loop.plant->Bodies();
+      std::vector<vision::BenchPose> poses;
+      for (double dt : camera_->SubframeOffsets()) poses.push_back(bodies.ExtrapolatedPose(dt));
+      pending_pose_ = bodies.Pose();
+      pending_frame_ = camera_->Capture(poses, s.t_s);
+    }
+  }
+  void OnExposure(LoopState&, std::int64_t) override { assert(false && "ground truth schedules no exposure"); }
+  void AfterControl(LoopState& loop, const SampleRecord& s) override {
+    if (camera_) loop.EmitFrame(s, pending_frame_, pending_pose_);
+  }
+  double SenderDelayBound_s() const override { return processing_->Bounds().max_s; }
+
+ private:
+  std::vector<double> noise_std_;
+  std::unique_ptr<network::DelayModel> processing_;
+  core::Rng processing_rng_, noise_rng_;
+  std::unique_ptr<VisionPipeline> camera_;  // frames for people only
+  CapturedFrame pending_frame_;             // rendered at s_k, shown after the update
+  vision::BenchPose pending_pose_;
+};
+
+class Vision : public Sensing {
+ public:
+  explicit Vision(const Scene& scene)
+      : camera_(scene, scene.simulation.seed),
+        compute_(MakeComputeTime(scene.vision.compute_time, scene.simulation.seed)),
+        subframes_(camera_.SubframeOffsets()) {}
+
+  void OnTrigger(LoopState& loop, SampleRecord& s, Tick t_ns) override {
+    exposure_poses_.clear();
+    trigger_pose_ = loop.plant->Bodies()->Pose();
+    for (double offset_s : subframes_) loop.queue.Push(t_ns + SecondsToTicks(offset_s), EventType::kExposure, s.k);
+  }
+
+  void OnExposure(LoopState& loop, std::int64_t k) override {
+    exposure_poses_.push_back(loop.plant->Bodies()->Pose());
+    if (exposure_poses_.size() < subframes_.size()) return;
+    SampleRecord& s = loop.Record(k);
+    RunResult& r = loop.result;
+    const CapturedFrame frame = camera_.Capture(exposure_poses_, s.t_s);
+    ++r.frames;
+    r.measured_compute_s.push_back(frame.compute_s);
+    double compute_s = compute_->Seconds(k, frame.compute_s);
+    s.processing_s = compute_s;
+    r.compute_trace[k] = network::TraceEntry{false, SecondsToTicks(compute_s)};
+    compute_s *= loop.sc_scale;
+    const Tick sent_ns = SecondsToTicks(s.t_s + camera_.camera_latency_s() * loop.sc_scale);
+    if (frame.state) {
+      // the cart-pendulum's state layout of (90): [α, θ, α', θ']
+      s.x_measured = Eigen::Vector4d(frame.state->alpha_m, frame.state->theta_rad, frame.state->alpha_dot_mps,
+                                     frame.state->theta_dot_radps);
+      loop.SendMeasurement(s, sent_ns, SecondsToTicks(compute_s), false);
+    } else {
+      s.detected = false;
+      ++r.frames_without_detection;
+    }
+    loop.EmitFrame(s, frame, trigger_pose_);
+  }
+  void AfterControl(LoopState&, const SampleRecord&) override {}
+  double SenderDelayBound_s() const override { return camera_.camera_latency_s() + compute_->Bound_s(); }
+
+ private:
+  VisionPipeline camera_;
+  std::unique_ptr<ComputeTime> compute_;
+  std::vector<double> subframes_;
+  std::vector<vision::BenchPose> exposure_poses_;
+  vision::BenchPose trigger_pose_;
+};
+
+}  // namespace
+
+std::unique_ptr<Sensing> MakeSensing(const Scene& scene, bool frames_wanted) {
+  if (scene.sensing.source == SensingConfig::Source::kVision) return std::make_unique<Vision>(scene);
+  return std::make_unique<GroundTruth>(scene, frames_wanted);
+}
+
+}  // namespace twin::engine

@@ -1,0 +1,34 @@
+// How the sensor at s_k obtains x(s_k) and sends it, one strategy per
+// `sensing.source`, chosen once per run:
+//   ground_truth  x(s_k) plus Gaussian noise (stream "sensing/noise"), sent at s_k
+//                 with the processing time D_k (stream "sensing/processing") as the
+//                 sender's delay. With a frame sink, frames are rendered for people
+//                 from poses extrapolated over the exposure, adding no plant events.
+//   vision        the camera's sub-frame instants over the exposure after s_k; after
+//                 the last, the frame is formed and estimated (vision_pipeline.h) and
+//                 sent at s_k + camera latency with the compute time (compute_time.h)
+//                 as the sender's delay; a frame without a detection sends nothing.
+#pragma once
+
+#include <memory>
+
+#include "engine/loop/loop_state.h"
+
+namespace twin::engine {
+
+class Sensing {
+ public:
+  virtual ~Sensing() = default;
+  // at s_k = t_ns; s holds k, t_s and x_true
+  virtual void OnTrigger(LoopState& loop, SampleRecord& s, Tick t_ns) = 0;
+  // a sub-frame instant of sample k's exposure
+  virtual void OnExposure(LoopState& loop, std::int64_t k) = 0;
+  // after the controller's update at s_k
+  virtual void AfterControl(LoopState& loop, const SampleRecord& s) = 0;
+  // the largest delay the sender adds before the network at scale 1, s
+  virtual double SenderDelayBound_s() const = 0;
+};
+
+std::unique_ptr<Sensing> MakeSensing(const Scene& scene, bool frames_wanted);
+
+}  // namespace twin::engine

@@ -1,0 +1,35 @@
+#include "engine/loop/vision_pipeline.h"
+
+namespace twin::engine {
+namespace {
+
+std::vector<float> NormalTable(core::Rng& rng) {
+  std::vector<float> table(1u << 19);  // longer than a frame (325 546 px)
+  for (float& x : table) x = static_cast<float>(rng.Normal());
+  return table;
+}
+
+}  // namespace
+
+VisionPipeline::VisionPipeline(const Scene& scene, std::uint64_t seed)
+    : rng_(seed, "camera/noise"),
+      sensor_(scene.camera, scene.vision.geometry, NormalTable(rng_)),
+      estimator_(scene.camera, scene.vision.geometry, scene.vision.estimator) {
+  // first calls pay for llvmpipe's shader compilation and OpenCV's set-up: make them
+  // here, on a throwaway estimator, so the first measured compute time is a real one
+  vision::Estimator warm_up(scene.camera, scene.vision.geometry, scene.vision.estimator);
+  const std::vector<vision::BenchPose> upright(sensor_.SubframeOffsets().size());
+  for (int i = 0; i < 3; ++i) warm_up.Estimate(sensor_.Expose(upright, 0));
+}
+
+CapturedFrame VisionPipeline::Capture(const std::vector<vision::BenchPose>& poses, double t_s) {
+  CapturedFrame f;
+  f.image = sensor_.Expose(poses, static_cast<std::uint32_t>(rng_.Next()));
+  const auto start = std::chrono::steady_clock::now();
+  f.detection = estimator_.Estimate(f.image);
+  if (f.detection) f.state = velocity_.Update(t_s, f.detection->alpha_m, f.detection->theta_rad);
+  f.compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return f;
+}
+
+}  // namespace twin::engine

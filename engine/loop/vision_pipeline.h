@@ -1,0 +1,42 @@
+// The camera in the loop, for the engine: the virtual camera (renders over the
+// exposure, sensor noise from the "camera/noise" stream) and the OpenCV estimator,
+// with velocities by difference. The estimator's wall time is measured with a steady
+// clock around the real pipeline; the closed loop decides whether that measured time,
+// a model or a replayed trace becomes part of τsc.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "engine/scene/scene.h"
+#include "engine/core/random.h"
+#include "vision/camera_sensor.h"
+#include "vision/estimator.h"
+
+namespace twin::engine {
+
+struct CapturedFrame {
+  cv::Mat image;                                 // mono8, 659×494
+  std::optional<vision::Detection> detection;    // empty: nothing usable in the frame
+  std::optional<vision::StateEstimate> state;    // with velocities by difference
+  double compute_s = 0.0;                        // measured estimator time
+};
+
+class VisionPipeline {
+ public:
+  VisionPipeline(const Scene& scene, std::uint64_t seed);
+  std::vector<double> SubframeOffsets() const { return sensor_.SubframeOffsets(); }
+  double camera_latency_s() const { return sensor_.config().latency_s(); }
+  // `poses` at SubframeOffsets() after the trigger s_k = t_s
+  CapturedFrame Capture(const std::vector<vision::BenchPose>& poses, double t_s);
+
+ private:
+  core::Rng rng_;
+  vision::CameraSensor sensor_;
+  vision::Estimator estimator_;
+  vision::VelocityByDifference velocity_;
+};
+
+}  // namespace twin::engine

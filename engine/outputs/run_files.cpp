@@ -1,0 +1,113 @@
+#include "engine/outputs/run_files.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+namespace twin::engine {
+namespace {
+
+std::vector<std::string> StateNames(const Scene& scene) {
+  if (scene.plant.kind == PlantConfig::Kind::kCartPendulum) return {"alpha_m", "theta_rad", "alpha_dot_mps", "theta_dot_radps"};
+  std::vector<std::string> names;
+  for (Eigen::Index i = 0; i < scene.design.plant.A.rows(); ++i) names.push_back("x" + std::to_string(i + 1));
+  return names;
+}
+
+void Num(std::string& out, double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  out += buf;
+}
+
+void Vec(std::string& out, const Eigen::VectorXd& v, Eigen::Index n) {
+  for (Eigen::Index i = 0; i < n; ++i) {
+    out += ',';
+    if (v.size() == n) Num(out, v(i));
+  }
+}
+
+}  // namespace
+
+std::string SamplesCsv(const Scene& scene, const RunResult& r) {
+  const std::vector<std::string> names = StateNames(scene);
+  const Eigen::Index n = static_cast<Eigen::Index>(names.size());
+  const Eigen::Index m = scene.design.plant.B.cols();
+  std::string out = "k,t_s";
+  for (const char* prefix : {"", "meas_", "used_", "gain_"})
+    for (const auto& name : names) out += "," + std::string(prefix) + name;
+  out += ",used_k";
+  for (Eigen::Index i = 0; i < m; ++i) out += m == 1 ? ",u" : ",u" + std::to_string(i + 1);
+  out += ",d,processing_s,tau_sc_s,tau_ca_s,detected,sc_lost,sc_rejected,ca_lost,ca_rejected,beyond_N1\n";
+  for (const SampleRecord& s : r.samples) {
+    out += std::to_string(s.k);
+    out += ',';
+    Num(out, s.t_s);
+    Vec(out, s.x_true, n);
+    Vec(out, s.x_measured, n);
+    Vec(out, s.x_used, n);
+    Vec(out, s.x_gain, n);
+    out += ',' + std::to_string(s.used_k);
+    Vec(out, s.u, m);
+    out += ',' + std::to_string(s.d) + ',';
+    Num(out, s.processing_s);
+    out += ',';
+    if (s.tau_sc_s >= 0) Num(out, s.tau_sc_s);
+    out += ',';
+    if (s.tau_ca_s >= 0) Num(out, s.tau_ca_s);
+    for (bool f : {s.detected, s.sc_lost, s.sc_rejected, s.ca_lost, s.ca_rejected, s.beyond_N1}) out += f ? ",1" : ",0";
+    out += '\n';
+  }
+  return out;
+}
+
+namespace {
+
+nlohmann::json VisionSummary(const Scene& scene, const RunResult& r) {
+  if (scene.sensing.source != SensingConfig::Source::kVision) return nullptr;
+  static const char* kModes[] = {"measured", "model", "replay"};
+  nlohmann::json j = {{"frames", r.frames},
+                      {"frames_without_detection", r.frames_without_detection},
+                      {"camera_latency_s", scene.camera.latency_s()},
+                      {"compute_time_mode", kModes[static_cast<int>(scene.vision.compute_time.mode)]}};
+  std::vector<double> c = r.measured_compute_s;
+  if (!c.empty()) {
+    std::sort(c.begin(), c.end());
+    auto q = [&](double f) { return c[static_cast<size_t>(f * (c.size() - 1))]; };
+    j["measured_compute_s"] = {{"min", c.front()}, {"median", q(0.5)}, {"p90", q(0.9)}, {"p99", q(0.99)}, {"max", c.back()}};
+  }
+  return j;
+}
+
+}  // namespace
+
+std::string SummaryJson(const Scene& scene, const RunResult& r, const std::string& controller) {
+  auto link = [](const LinkCounters& c) {
+    return nlohmann::json{{"sent", c.sent}, {"lost", c.lost}, {"accepted", c.accepted}, {"rejected", c.rejected}, {"overtaking", c.overtaking}};
+  };
+  const RunMetrics& m = r.metrics;
+  nlohmann::json j = {
+      {"scene", scene.file},
+      {"controller", controller},
+      {"seed", scene.simulation.seed},
+      {"status", ToString(r.status)},
+      {"end_time_s", r.end_time_s},
+      {"duration_s", scene.simulation.duration_s},
+      {"simulated_s", r.simulated_s},
+      {"wall_s", r.wall_s},
+      {"realtime_factor", r.wall_s > 0 ? r.simulated_s / r.wall_s : 0.0},
+      {"samples", r.samples.size()},
+      {"metrics",
+       {{"MCP_m", m.MCP_m}, {"SCP_m", m.SCP_m}, {"MPA_rad", m.MPA_rad}, {"SPA_rad", m.SPA_rad},
+        {"rms_theta_rad", m.rms_theta_rad}, {"max_abs_theta_rad", m.max_abs_theta_rad}, {"rms_alpha_m", m.rms_alpha_m},
+        {"control_effort_rms", m.control_effort_rms}, {"final_state_norm", m.final_state_norm}}},
+      {"network", {{kSensorToController, link(r.sensor_to_controller)}, {kControllerToActuator, link(r.controller_to_actuator)}}},
+      {"updates_beyond_N1", r.updates_beyond_N1},
+      {"vision", VisionSummary(scene, r)},
+      {"updates_without_measurement", r.updates_without_measurement},
+      {"warnings", r.warnings},
+  };
+  return j.dump(2) + "\n";
+}
+
+}  // namespace twin::engine

@@ -1,0 +1,127 @@
+#include "engine/outputs/video_writer.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <opencv2/imgproc.hpp>
+
+#include "engine/outputs/atomic_file.h"
+#include "engine/outputs/overlay.h"
+
+namespace twin::engine {
+namespace {
+
+constexpr int kPanelWidth = 359;  // 659 + 359: an even width for H.264
+
+// a trace plot into `roi` with its own vertical range
+void Plot(cv::Mat& img, const cv::Rect& roi, const std::vector<double>& t, const std::vector<double>& y,
+          const std::vector<double>* y2, double t_end, const std::string& title) {
+  cv::rectangle(img, roi, cv::Scalar(40, 40, 40), cv::FILLED);
+  double lo = -1e-3, hi = 1e-3;
+  for (double v : y) lo = std::min(lo, v), hi = std::max(hi, v);
+  if (y2) for (double v : *y2) lo = std::min(lo, v), hi = std::max(hi, v);
+  const double pad = 0.1 * (hi - lo);
+  lo -= pad, hi += pad;
+  auto pt = [&](double tt, double v) {
+    return cv::Point(roi.x + static_cast<int>((tt / std::max(t_end, 1e-9)) * (roi.width - 1)),
+                     roi.y + static_cast<int>((hi - v) / (hi - lo) * (roi.height - 1)));
+  };
+  cv::line(img, pt(0, 0), pt(t_end, 0), cv::Scalar(90, 90, 90), 1);
+  auto draw = [&](const std::vector<double>& v, const cv::Scalar& color) {
+    std::vector<cv::Point> pts;
+    for (size_t i = 0; i < v.size(); ++i) pts.push_back(pt(t[i], v[i]));
+    if (pts.size() > 1) cv::polylines(img, pts, false, color, 1, cv::LINE_AA);
+  };
+  draw(y, cv::Scalar(80, 200, 255));
+  if (y2) draw(*y2, cv::Scalar(60, 200, 60));
+  char range[64];
+  std::snprintf(range, sizeof range, "[%.3g, %.3g]", lo, hi);
+  cv::putText(img, title + "  " + range, {roi.x + 6, roi.y + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(230, 230, 230), 1, cv::LINE_AA);
+}
+
+}  // namespace
+
+VideoWriter::VideoWriter(const VideoOptions& options, double period_s)
+    : options_(options), fps_(options.speed / period_s) {}
+
+namespace {
+std::string Partial(const std::string& path) {
+  std::filesystem::path p(path);
+  return (p.parent_path() / (p.stem().string() + ".partial" + p.extension().string())).string();
+}
+}  // namespace
+
+VideoFile OpenVideoFile(const std::string& path, double fps, const cv::Size& size, bool mjpg_only) {
+  VideoFile f;
+  f.path = path;
+  f.partial = Partial(path);
+  f.codec = "H.264";
+  if (!mjpg_only) {
+    if (f.writer.open(f.partial, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps, size, true) &&
+        f.writer.isOpened()) {
+      return f;
+    }
+    std::filesystem::remove(f.partial);
+    f.fell_back = true;
+  }
+  f.path = std::filesystem::path(path).replace_extension(".avi").string();
+  f.partial = Partial(f.path);
+  f.codec = "MJPG";
+  if (!mjpg_only) {
+    std::cerr << "warning: H.264 is not available in OpenCV's FFmpeg backend here; writing MJPG to " << f.path << "\n";
+  }
+  if (!f.writer.open(f.partial, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, size, true) ||
+      !f.writer.isOpened()) {
+    throw OutputError(path + ": cannot open a video for writing (neither H.264/MP4 nor MJPG/AVI)");
+  }
+  return f;
+}
+
+void CloseVideoFile(VideoFile& f) {
+  f.writer.release();
+  std::error_code ec;
+  std::filesystem::rename(f.partial, f.path, ec);
+  if (ec) throw OutputError(f.path + ": cannot move the video into place: " + ec.message());
+}
+
+cv::Mat VideoWriter::Compose(const FrameView& f, const std::string& status) {
+  cv::Mat frame = DrawOverlay(f, options_.label, status);
+  if (!options_.side_panel) {
+    // H.264's 4:2:0 chroma needs even sizes: one dark column next to the 659 px image
+    cv::copyMakeBorder(frame, frame, 0, frame.rows % 2, 0, frame.cols % 2, cv::BORDER_CONSTANT, cv::Scalar(25, 25, 25));
+    return frame;
+  }
+  cv::Mat out(frame.rows, frame.cols + kPanelWidth, CV_8UC3, cv::Scalar(25, 25, 25));
+  frame.copyTo(out(cv::Rect(0, 0, frame.cols, frame.rows)));
+  const double t_end = t_.empty() ? 1.0 : std::max(t_.back(), 1.0);
+  const int h = (frame.rows - 30) / 2;
+  Plot(out, cv::Rect(frame.cols + 10, 10, kPanelWidth - 20, h), t_, theta_, &theta_est_, t_end, "theta rad (true, est)");
+  Plot(out, cv::Rect(frame.cols + 10, 20 + h, kPanelWidth - 20, h), t_, alpha_, nullptr, t_end, "alpha m");
+  return out;
+}
+
+void VideoWriter::Add(const FrameView& f) {
+  t_.push_back(f.t_s);
+  theta_.push_back(f.true_pose.pendulum_angle_rad);
+  alpha_.push_back(f.true_pose.cart_position_m);
+  theta_est_.push_back(f.detection && f.detection->has_value() ? (**f.detection).theta_rad : f.true_pose.pendulum_angle_rad);
+  if (!held_.empty()) file_.writer.write(held_);
+  // keep what the held frame needs: the view points into the loop's buffers
+  held_image_ = f.image->clone();
+  held_detection_ = f.detection ? *f.detection : std::nullopt;
+  held_view_ = f;
+  held_view_.image = &held_image_;
+  held_view_.detection = &held_detection_;
+  held_ = Compose(held_view_, "");
+  if (!file_.writer.isOpened()) file_ = OpenVideoFile(options_.path, fps_, held_.size(), options_.mjpg);
+}
+
+std::string VideoWriter::Finish(const std::string& status) {
+  if (held_.empty()) return "";
+  file_.writer.write(Compose(held_view_, status));
+  held_.release();
+  CloseVideoFile(file_);
+  return file_.path;
+}
+
+}  // namespace twin::engine

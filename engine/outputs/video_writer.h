@@ -1,0 +1,61 @@
+// Videos of rollouts through OpenCV's FFmpeg backend: H.264 in MP4 when the backend
+// can encode it, else MJPG in AVI (with a warning naming the file actually written).
+// Each frame is the camera image the controller's measurement came from with the
+// overlay of overlay.h, and optionally a side panel with the angle and cart-position
+// traces so far. The last frame is held back until Finish(), which prints the run's
+// status on it. Frame rate: speed / Δ (speed 1 is real time, 0.25 four times slower).
+// The file appears under its name only when finished (written as NAME.partial.EXT).
+#pragma once
+
+#include <memory>
+#include <opencv2/videoio.hpp>
+#include <string>
+#include <vector>
+
+#include "engine/loop/closed_loop.h"
+
+namespace twin::engine {
+
+// An open video file: H.264/MP4 at `path`, or MJPG/AVI beside it when H.264 cannot be
+// encoded here. Written as NAME.partial.EXT and renamed by CloseVideoFile().
+struct VideoFile {
+  cv::VideoWriter writer;
+  std::string path, partial, codec;
+  bool fell_back = false;
+};
+// `mjpg_only` skips H.264 (no warning then). Throws OutputError when no codec opens.
+VideoFile OpenVideoFile(const std::string& path, double fps, const cv::Size& size, bool mjpg_only = false);
+void CloseVideoFile(VideoFile& file);
+
+struct VideoOptions {
+  std::string path;      // .mp4 asked for
+  double speed = 1.0;    // playback speed relative to real time
+  bool side_panel = false;
+  bool mjpg = false;     // MJPG in AVI instead of H.264 in MP4
+  std::string label;     // printed on every frame (controller, seed)
+};
+
+class VideoWriter {
+ public:
+  // Throws OutputError when neither codec can be opened for writing.
+  VideoWriter(const VideoOptions& options, double period_s);
+  void Add(const FrameView& frame);
+  // writes the held last frame with the status; returns the file written
+  std::string Finish(const std::string& status);
+
+  const std::string& codec() const { return file_.codec; }
+
+ private:
+  cv::Mat Compose(const FrameView& frame, const std::string& status);
+
+  VideoOptions options_;
+  double fps_;
+  VideoFile file_;
+  cv::Mat held_;
+  FrameView held_view_;
+  cv::Mat held_image_;
+  std::optional<vision::Detection> held_detection_;
+  std::vector<double> t_, theta_, theta_est_, alpha_;
+};
+
+}  // namespace twin::engine

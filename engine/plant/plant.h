@@ -1,0 +1,57 @@
+// The plant behind the loop: a state x in the coordinates of the design model,
+// an input u held between changes (the zero-order hold of (2)), and time advanced by
+// the event loop. Implementations: the Bullet cart-pendulum and the exact LTI plant,
+// made by MakePlant from the scene's plant section.
+//
+// A plant with a pendulum on a cart also offers the CartPendulumBodies interface:
+// the bodies' poses that the camera films, and impulses on the pendulum. The loop
+// asks for it (Bodies()) only where a scene needs it (vision, video, impulses),
+// which the scene loader has checked.
+#pragma once
+
+#include <Eigen/Dense>
+#include <memory>
+#include <string>
+
+#include "engine/core/tick.h"
+#include "engine/scene/scene.h"
+#include "vision/bench_pose.h"
+
+namespace twin::engine {
+
+using core::Tick;
+
+enum class RunStatus { kOk, kFell, kRailLimit, kDiverged };
+const char* ToString(RunStatus s);
+
+class CartPendulumBodies {
+ public:
+  virtual ~CartPendulumBodies() = default;
+  // the bodies' poses for rendering (vision sees this, never the physics world)
+  virtual vision::BenchPose Pose() const = 0;
+  // the pose dt_s from now, extrapolated with today's velocities (frames for people
+  // that must not add plant events)
+  virtual vision::BenchPose ExtrapolatedPose(double dt_s) const = 0;
+  // an angular impulse on the pendulum (N m s)
+  virtual void ApplyPendulumImpulse(double angular_impulse_Nms) = 0;
+};
+
+class Plant {
+ public:
+  virtual ~Plant() = default;
+  virtual Eigen::VectorXd State() const = 0;
+  virtual void SetInput(const Eigen::VectorXd& u) = 0;
+  // advances from now() to t_ns (t_ns ≥ now()) with the current input held
+  virtual void AdvanceTo(Tick t_ns) = 0;
+  virtual Tick now() const = 0;
+  // kOk until the plant leaves its valid range; then the first failure and its time
+  virtual RunStatus status() const = 0;
+  virtual Tick status_time() const = 0;
+  // null for a plant without a pendulum on a cart
+  virtual CartPendulumBodies* Bodies() { return nullptr; }
+};
+
+// The plant of a scene, in its initial state x(0) = simulation.initial_state.
+std::unique_ptr<Plant> MakePlant(const Scene& scene);
+
+}  // namespace twin::engine

@@ -1,0 +1,120 @@
+// `twin validate` output loads back into the same configuration: for every shipped
+// scene and for variants covering each delay model, plant, design method,
+// compute-time mode, disturbance and channel option. And README's key reference
+// names every key the writer emits, so the two cannot drift apart.
+#include <gtest/gtest.h>
+
+#include <regex>
+#include <set>
+
+#include "engine/scene/scene.h"
+#include "scene_test_util.h"
+
+namespace twin::engine {
+namespace {
+
+using twin::testing::ReadFile;
+using twin::testing::SourcePath;
+using twin::testing::TempDir;
+
+struct Case {
+  std::string scene;
+  std::vector<std::string> overrides;
+};
+
+std::vector<Case> Cases(const TempDir& dir) {
+  const std::string nipvss = SourcePath("scenes/nipvss.yaml"), section6 = SourcePath("scenes/paper_section6.yaml");
+  const std::string trace = dir.Write("trace.csv", "channel,k,delay_s\nsensor_to_controller,0,0.001\nsensor_to_controller,1,lost\n");
+  const std::string compute = dir.Write("compute.csv", "channel,k,delay_s\nvision_compute,0,0.0151\n");
+  const std::string sc = "network.sensor_to_controller.";
+  return {
+      {SourcePath("scenes/nipvss.yaml"), {}},
+      {SourcePath("scenes/paper_section6.yaml"), {}},
+      {SourcePath("scenes/bench_nipvss.yaml"), {}},
+      {SourcePath("scenes/bench_nipvss_fast.yaml"), {}},
+      // delay models
+      {nipvss, {sc + "delay={model: constant, value_s: 0.004}"}},
+      {nipvss, {sc + "delay={model: pattern, values_s: [0.001, 0.002]}"}},
+      {nipvss, {sc + "delay={model: truncated_normal, mean_s: 0.003, std_s: 0.001, min_s: 0, max_s: 0.007}"}},
+      {nipvss, {sc + "delay={model: lognormal, mean_s: 0.003, std_s: 0.001}"}},
+      {nipvss, {sc + "delay={model: lognormal, mean_s: 0.003, std_s: 0.001, min_s: 0.001, max_s: 0.01}"}},
+      {nipvss, {sc + "delay={model: histogram, edges_s: [0, 0.002, 0.007], weights: [3, 1]}"}},
+      {nipvss, {sc + "delay={model: replay, file: " + trace + "}"}},
+      // channel options
+      {nipvss, {sc + "jitter={model: uniform, min_s: 0, max_s: 0.001}", sc + "loss_probability=0.1", sc + "receiver=accept_all"}},
+      {nipvss, {sc + "burst={p_good_to_bad: 0.01, p_bad_to_good: 0.3, loss_bad: 0.5, congestion_delay_s: 0.002}"}},
+      {nipvss, {"network.controller_to_actuator.ordering=fifo"}},
+      // sensing and compute time
+      {nipvss, {"sensing.source=ground_truth", "sensing.noise_std=[0.001, 0.002, 0, 0]"}},
+      {nipvss, {"vision.compute_time={mode: model, delay: {model: uniform, min_s: 0.015, max_s: 0.016}}"}},
+      {nipvss, {"vision.compute_time={mode: replay, file: " + compute + "}"}},
+      {nipvss, {"vision.compute_time={mode: measured, scale: 2, offset_s: 0.01}"}},
+      // design methods and baselines
+      {nipvss, {"controller={design: dlqr, Q: [1, 10, 0, 0, 0, 0, 0, 0], R: [1]}"}},
+      {nipvss, {"controller={design: reduced, poles: [0.9, 0.91, 0.92, 0.5]}"}},
+      {nipvss, {"controller={design: poles, poles: [[0.9, 0.1], [0.9, -0.1], 0.5, 0.4, 0, 0, 0, 0]}"}},
+      {nipvss, {"baseline={type: lqr, gain: [[1, -25, 1.8, -4.7]]}"}},
+      {nipvss, {"baseline={type: none}", "bench.controllers=[predictor, nonpredictive]"}},
+      {nipvss, {"simulation.controller=lqr_predicted", "bench.controllers=[lqr_predicted, lqr]"}},
+      // disturbances
+      {nipvss, {"disturbance={impulses: [{time_s: 1, angular_impulse_Nms: 0.01}], force: {type: sine, amplitude_N: 0.1, frequency_rad_s: 3}}"}},
+      {section6, {"disturbance.w={amplitude: 0.2, frequency_rad_s: 2}"}},
+      {section6, {"baseline={type: lqr, Q: [1, 1], R: [1]}"}},
+      {section6, {"controller={design: dlqr, Q: [1, 1, 0, 0, 0, 0, 0, 0], R: [1]}", "sampling.short_tail=true"}},
+  };
+}
+
+TEST(SceneRoundTrip, ValidateOutputLoadsBackEqual) {
+  TempDir dir;
+  int i = 0;
+  for (const Case& c : Cases(dir)) {
+    SCOPED_TRACE(c.scene + (c.overrides.empty() ? "" : " --set " + c.overrides.front()));
+    const nlohmann::json written = SceneToJson(LoadScene(c.scene, c.overrides));
+    const std::string again_file = dir.Write("again" + std::to_string(i++) + ".json", written.dump(2));
+    const nlohmann::json again = SceneToJson(LoadScene(again_file));
+    EXPECT_EQ(written, again);
+    // every section is written
+    for (const char* section : {"plant", "sampling", "controller", "baseline", "analysis", "network", "sensing", "camera",
+                                "vision", "disturbance", "simulation", "bench"}) {
+      EXPECT_TRUE(written.contains(section)) << section;
+    }
+  }
+}
+
+// an override changes what is written: the comparison above can fail
+TEST(SceneRoundTrip, WriterReflectsTheConfiguration) {
+  const std::string nipvss = SourcePath("scenes/nipvss.yaml");
+  const nlohmann::json a = SceneToJson(LoadScene(nipvss));
+  const nlohmann::json b = SceneToJson(LoadScene(nipvss, {"actuator.lag_s=0.01"}));
+  EXPECT_NE(a, b);
+  EXPECT_EQ(b["actuator"]["lag_s"], 0.01);
+}
+
+void CollectKeys(const nlohmann::json& j, std::set<std::string>* keys) {
+  if (j.is_object()) {
+    for (const auto& [k, v] : j.items()) {
+      keys->insert(k);
+      CollectKeys(v, keys);
+    }
+  } else if (j.is_array()) {
+    for (const auto& v : j) CollectKeys(v, keys);
+  }
+}
+
+TEST(SceneRoundTrip, ReadmeNamesEveryKey) {
+  TempDir dir;
+  std::set<std::string> keys;
+  for (const Case& c : Cases(dir)) CollectKeys(SceneToJson(LoadScene(c.scene, c.overrides)), &keys);
+  const std::string readme = ReadFile(SourcePath("README.md"));
+  const size_t begin = readme.find("## Scenes"), end = readme.find("\n## ", begin + 1);
+  ASSERT_NE(begin, std::string::npos);
+  const std::string reference = readme.substr(begin, end - begin);
+  EXPECT_GT(keys.size(), 60u);
+  for (const std::string& key : keys) {
+    const std::regex word("(^|[^A-Za-z0-9_])" + key + "([^A-Za-z0-9_]|$)");
+    EXPECT_TRUE(std::regex_search(reference, word)) << "README's Scenes section does not name the key '" << key << "'";
+  }
+}
+
+}  // namespace
+}  // namespace twin::engine

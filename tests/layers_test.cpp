@@ -1,0 +1,123 @@
+// Every library's includes point one way: each folder may include its own headers,
+// the layers below it, and the outside libraries it is allowed (GL in the renderer
+// only, Bullet in the plant only). Fails naming the file and the include line.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Layer {
+  std::set<std::string> project;   // project folders it may include
+  std::set<std::string> external;  // outside include families it may use
+};
+
+const std::map<std::string, Layer>& Layers() {
+  const std::set<std::string> posix{"unistd.h", "sys", "spawn.h", "signal.h", "fcntl.h"};
+  auto with = [](std::set<std::string> a, const std::set<std::string>& b) {
+    a.insert(b.begin(), b.end());
+    return a;
+  };
+  static const std::map<std::string, Layer> layers{
+      {"engine/core", {{"engine/core"}, {}}},
+      {"network", {{"network", "engine/core"}, {}}},
+      {"control", {{"control", "engine/core"}, {"Eigen"}}},
+      {"vision", {{"vision", "engine/core"}, {"Eigen", "opencv2", "GL"}}},
+      {"engine/scene", {{"engine/scene", "engine/core", "control", "network", "vision"}, {"Eigen", "yaml-cpp", "nlohmann"}}},
+      {"engine/plant", {{"engine/plant", "engine/scene", "engine/core", "control", "network", "vision"}, {"Eigen", "bullet"}}},
+      {"engine/loop",
+       {{"engine/loop", "engine/plant", "engine/scene", "engine/core", "control", "network", "vision"}, {"Eigen", "opencv2"}}},
+      {"engine/outputs",
+       {{"engine/outputs", "engine/loop", "engine/plant", "engine/scene", "engine/core", "control", "network", "vision"},
+        with({"Eigen", "opencv2", "nlohmann"}, posix)}},
+      {"engine/bench",
+       {{"engine/bench", "engine/outputs", "engine/loop", "engine/plant", "engine/scene", "engine/core", "control", "network",
+         "vision"},
+        with({"Eigen", "opencv2", "nlohmann", "boost"}, posix)}},
+      {"engine/cli",
+       {{"engine/cli", "engine/bench", "engine/outputs", "engine/loop", "engine/plant", "engine/scene", "engine/core", "control",
+         "network", "vision"},
+        with({"Eigen", "opencv2", "nlohmann", "CLI"}, posix)}},
+  };
+  return layers;
+}
+
+// the project folder of a quoted include: "engine/scene/scene.h" -> "engine/scene"
+std::string ProjectFolder(const std::string& path) {
+  const size_t slash = path.find('/');
+  if (slash == std::string::npos) return "";
+  const std::string top = path.substr(0, slash);
+  if (top != "engine") return top;
+  const size_t second = path.find('/', slash + 1);
+  return second == std::string::npos ? "engine" : path.substr(0, second);
+}
+
+// the family of an angle-bracket include; "" for the C++ standard library
+std::string ExternalFamily(const std::string& path) {
+  const bool bullet = path.rfind("bt", 0) == 0 || path.rfind("BulletDynamics/", 0) == 0 ||
+                      path.rfind("BulletCollision/", 0) == 0 || path.rfind("LinearMath/", 0) == 0;
+  if (bullet) return "bullet";
+  if (path.rfind("unsupported/Eigen", 0) == 0) return "Eigen";
+  const size_t slash = path.find('/');
+  if (slash != std::string::npos) return path.substr(0, slash);
+  if (path.size() > 2 && path.substr(path.size() - 2) == ".h") return path;  // a C or POSIX header
+  return "";
+}
+
+TEST(Layers, EveryIncludePointsDownward) {
+  const fs::path root = TWIN_SOURCE_DIR;
+  int files = 0;
+  for (const auto& [folder, layer] : Layers()) {
+    for (const auto& entry : fs::recursive_directory_iterator(root / folder)) {
+      const std::string ext = entry.path().extension().string();
+      if (ext != ".h" && ext != ".cpp") continue;
+      const std::string rel = fs::relative(entry.path(), root).string();
+      // a subfolder with a layer of its own is checked as that layer
+      if (ProjectFolder(rel) != folder && Layers().count(ProjectFolder(rel))) continue;
+      ++files;
+      std::ifstream in(entry.path());
+      std::string line;
+      while (std::getline(in, line)) {
+        if (line.rfind("#include", 0) != 0) continue;
+        const size_t q = line.find('"'), a = line.find('<');
+        if (q != std::string::npos) {
+          const std::string path = line.substr(q + 1, line.find('"', q + 1) - q - 1);
+          EXPECT_TRUE(layer.project.count(ProjectFolder(path))) << rel << ": " << line;
+        } else if (a != std::string::npos) {
+          const std::string family = ExternalFamily(line.substr(a + 1, line.find('>') - a - 1));
+          if (family.empty()) continue;
+          EXPECT_TRUE(layer.external.count(family) || layer.external.count(family.substr(0, family.find('/'))))
+              << rel << ": " << line;
+          if (family == "GL") {
+            EXPECT_EQ(rel, "vision/renderer.cpp") << "only the renderer includes GL: " << line;
+          }
+          if (family == "bullet") {
+            EXPECT_EQ(rel, "engine/plant/bullet_plant.cpp") << "only the Bullet plant includes Bullet: " << line;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(files, 60);
+}
+
+// the checker itself: a wrong direction is caught
+TEST(Layers, ClassifiesIncludes) {
+  EXPECT_EQ(ProjectFolder("engine/scene/scene.h"), "engine/scene");
+  EXPECT_EQ(ProjectFolder("control/design.h"), "control");
+  EXPECT_FALSE(Layers().at("engine/scene").project.count(ProjectFolder("engine/loop/closed_loop.h")));
+  EXPECT_FALSE(Layers().at("network").project.count(ProjectFolder("control/types.h")));
+  EXPECT_EQ(ExternalFamily("vector"), "");
+  EXPECT_EQ(ExternalFamily("btBulletDynamicsCommon.h"), "bullet");
+  EXPECT_EQ(ExternalFamily("opencv2/core.hpp"), "opencv2");
+  EXPECT_EQ(ExternalFamily("sys/utsname.h"), "sys");
+}
+
+}  // namespace
