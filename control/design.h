@@ -13,6 +13,7 @@
 #include "control/extended_system.h"
 #include "control/pole_placement.h"
 #include "control/stability_bounds.h"
+#include "engine/core/fields.h"
 
 namespace twin::control {
 
@@ -31,6 +32,19 @@ struct SamplingSpec {
   int N2 = 1;                     // (5)
   double tau_ca_nominal_s = 0.0;  // τ̄ca
   bool short_tail = false;        // Remark 9: drop u_{k-N1-N2-1} from z_k
+
+  template <class V>
+  void Fields(V& v) {
+    v.Required("period_s", period_s, core::Positive(), "sampling period Δ, s");
+    v.Required("N1", N1, core::Between(1, 50), "(3): τsc(k) ≤ N1 Δ");
+    v.Required("N2", N2, core::Between(1, 50), "(5): the bound of τca in periods");
+    v.Required("tau_ca_nominal_s", tau_ca_nominal_s, core::NonNegative(), "τ̄ca of (4), s");
+    v.Field("short_tail", short_tail, "Remark 9: leave u_{k-N1-N2-1} out of z_k");
+  }
+  std::optional<core::Problem> Validate() const {
+    if (std::string why = CheckNominalDelay(period_s, tau_ca_nominal_s, N2); !why.empty()) return core::Problem{"tau_ca_nominal_s", why};
+    return std::nullopt;
+  }
 };
 
 enum class GainMethod {
@@ -57,6 +71,12 @@ struct BaselineSpec {
 struct AnalysisSpec {
   double epsilon = 1.0;  // (12)
   double gamma = 0.05;   // (69)
+
+  template <class V>
+  void Fields(V& v) {
+    v.Field("epsilon", epsilon, core::Positive(), "ε of (12)");
+    v.Field("gamma", gamma, core::Positive(), "γ of (69)");
+  }
 };
 
 struct DesignSpec {

@@ -1,10 +1,10 @@
 # engine: the layers of the twin, each its own library, includes only downward
 # (tests/layers_test.cpp checks it):
-#   core -> scene -> plant -> loop -> outputs -> bench -> cli (the `twin` executable)
+#   core -> plant -> loop -> scene -> outputs -> bench -> cli (the `twin` executable)
 # core sits below control, network and vision too.
-add_subdirectory(scene)
 add_subdirectory(plant)
 add_subdirectory(loop)
+add_subdirectory(scene)
 add_subdirectory(outputs)
 add_subdirectory(bench)
 add_subdirectory(cli)

@@ -21,12 +21,12 @@ Channel::Channel(const ChannelConfig& config, std::uint64_t master_seed, const s
     : config_(config), name_(name), rng_(master_seed, "network/" + name) {
   CheckProbability(config.loss_probability, "loss_probability");
   if (!(config.scale >= 0.0)) throw NetworkError("the delay scale must be ≥ 0");
-  if (config.burst.enabled) {
-    CheckProbability(config.burst.p_good_to_bad, "p_good_to_bad");
-    CheckProbability(config.burst.p_bad_to_good, "p_bad_to_good");
-    CheckProbability(config.burst.loss_good, "loss_good");
-    CheckProbability(config.burst.loss_bad, "loss_bad");
-    if (!(config.burst.congestion_delay_s >= 0.0)) throw NetworkError("congestion_delay_s must be ≥ 0");
+  if (config.burst) {
+    CheckProbability(config.burst->p_good_to_bad, "p_good_to_bad");
+    CheckProbability(config.burst->p_bad_to_good, "p_bad_to_good");
+    CheckProbability(config.burst->loss_good, "loss_good");
+    CheckProbability(config.burst->loss_bad, "loss_bad");
+    if (!(config.burst->congestion_delay_s >= 0.0)) throw NetworkError("congestion_delay_s must be ≥ 0");
   }
   base_ = MakeDelayModel(config.delay);
   if (config.jitter) jitter_ = MakeDelayModel(*config.jitter);
@@ -40,9 +40,9 @@ DelayBounds Channel::Bounds() const {
     b.max_s += j.max_s;
     b.may_lose = b.may_lose || j.may_lose;
   }
-  if (config_.burst.enabled) {
-    b.max_s += config_.burst.congestion_delay_s;
-    b.may_lose = b.may_lose || config_.burst.loss_good > 0 || config_.burst.loss_bad > 0;
+  if (config_.burst) {
+    b.max_s += config_.burst->congestion_delay_s;
+    b.may_lose = b.may_lose || config_.burst->loss_good > 0 || config_.burst->loss_bad > 0;
   }
   b.may_lose = b.may_lose || config_.loss_probability > 0;
   b.min_s *= config_.scale;
@@ -65,11 +65,11 @@ Transmission Channel::Send(std::int64_t k, Tick send_ns, Tick extra_ns) {
     d.delay_s += j.delay_s;
     d.lost = d.lost || j.lost;
   }
-  if (config_.burst.enabled) {
-    const double flip = bad_state_ ? config_.burst.p_bad_to_good : config_.burst.p_good_to_bad;
+  if (config_.burst) {
+    const double flip = bad_state_ ? config_.burst->p_bad_to_good : config_.burst->p_good_to_bad;
     if (rng_.Bernoulli(flip)) bad_state_ = !bad_state_;
-    if (rng_.Bernoulli(bad_state_ ? config_.burst.loss_bad : config_.burst.loss_good)) d.lost = true;
-    if (bad_state_) d.delay_s += config_.burst.congestion_delay_s;
+    if (rng_.Bernoulli(bad_state_ ? config_.burst->loss_bad : config_.burst->loss_good)) d.lost = true;
+    if (bad_state_) d.delay_s += config_.burst->congestion_delay_s;
   }
   if (config_.loss_probability > 0.0 && rng_.Bernoulli(config_.loss_probability)) d.lost = true;
 

@@ -18,14 +18,16 @@
 #include <string>
 #include <vector>
 
-#include "network/delay_model.h"
 #include "engine/core/tick.h"
+#include "network/delay_models.h"
 
 namespace twin::network {
 
+// The receiving end's policy for packets that arrive out of order.
+enum class ReceiverPolicy { kRejectStale, kAcceptAll };
+
 // Two-state Markov (Gilbert–Elliott) model of congestion bursts, stepped once per packet.
 struct GilbertElliottConfig {
-  bool enabled = false;
   double p_good_to_bad = 0.0;
   double p_bad_to_good = 1.0;
   double loss_good = 0.0;
@@ -33,6 +35,15 @@ struct GilbertElliottConfig {
   double congestion_delay_s = 0.0;  // added in the bad state
   // long-run loss rate π_G loss_good + π_B loss_bad, π_B = p_gb / (p_gb + p_bg)
   double StationaryLossRate() const;
+
+  template <class V>
+  void Fields(V& v) {
+    v.Required("p_good_to_bad", p_good_to_bad, core::Probability(), "per-packet probability of entering the bad state");
+    v.Required("p_bad_to_good", p_bad_to_good, core::Probability(), "per-packet probability of leaving it");
+    v.Field("loss_good", loss_good, core::Probability(), "loss probability in the good state");
+    v.Field("loss_bad", loss_bad, core::Probability(), "loss probability in the bad state");
+    v.Field("congestion_delay_s", congestion_delay_s, core::NonNegative(), "delay added in the bad state, s");
+  }
 };
 
 enum class Ordering { kAsSent, kFifo };
@@ -41,9 +52,73 @@ struct ChannelConfig {
   DelayModelConfig delay;
   std::optional<DelayModelConfig> jitter;  // added to the base delay
   double loss_probability = 0.0;
-  GilbertElliottConfig burst;
+  std::optional<GilbertElliottConfig> burst;
   Ordering ordering = Ordering::kAsSent;
-  double scale = 1.0;  // multiplies every drawn delay (delay sweeps)
+  double scale = 1.0;  // multiplies every drawn delay (delay sweeps); not a scene key
+
+  // the keys every link shares
+  template <class V>
+  void Fields(V& v) {
+    v.Field("delay", delay, "the network delay per packet (a delay model)");
+    v.Field("jitter", jitter, "a second delay model added to it");
+    v.Field("loss_probability", loss_probability, core::Probability(), "Bernoulli loss per packet");
+    v.Field("burst", burst, "Gilbert–Elliott congestion bursts");
+  }
+  // reads replayed traces (default channel `name`); a replay holds jitter and loss itself
+  std::optional<core::Problem> Load(const std::string& name) {
+    if (std::holds_alternative<ReplayDelay>(delay) && (jitter || loss_probability > 0 || burst)) {
+      return core::Problem{"", "a replayed delay already holds jitter and loss: leave out jitter, loss_probability and burst"};
+    }
+    if (auto p = LoadReplay(delay, name)) return core::Problem{"delay." + p->key, p->message};
+    if (jitter) {
+      if (auto p = LoadReplay(*jitter, name)) return core::Problem{"jitter." + p->key, p->message};
+    }
+    return std::nullopt;
+  }
+};
+
+// The sensor→controller link: the channel and the controller's receiver.
+struct SensorLinkConfig {
+  static constexpr const char* kName = "sensor_to_controller";
+  ChannelConfig channel;
+  ReceiverPolicy receiver = ReceiverPolicy::kRejectStale;
+
+  template <class V>
+  void Fields(V& v) {
+    channel.Fields(v);
+    v.Enum("receiver", receiver, {{ReceiverPolicy::kRejectStale, "reject_stale"}, {ReceiverPolicy::kAcceptAll, "accept_all"}},
+           "reject_stale drops a measurement older than the newest accepted one (Fig. 2)");
+  }
+  std::optional<core::Problem> Validate() { return channel.Load(kName); }
+};
+
+// The controller→actuator link: reject_stale lets commands overtake and drops stale
+// ones; fifo holds each until the earlier ones have arrived (Assumption 2).
+struct ActuatorLinkConfig {
+  static constexpr const char* kName = "controller_to_actuator";
+  ChannelConfig channel;
+
+  ReceiverPolicy receiver() const {
+    return channel.ordering == Ordering::kFifo ? ReceiverPolicy::kAcceptAll : ReceiverPolicy::kRejectStale;
+  }
+  template <class V>
+  void Fields(V& v) {
+    channel.Fields(v);
+    v.Enum("ordering", channel.ordering, {{Ordering::kAsSent, "reject_stale"}, {Ordering::kFifo, "fifo"}},
+           "reject_stale: commands may overtake, stale ones are dropped; fifo: held in order (Assumption 2)");
+  }
+  std::optional<core::Problem> Validate() { return channel.Load(kName); }
+};
+
+struct NetworkConfig {
+  SensorLinkConfig sensor_to_controller;
+  ActuatorLinkConfig controller_to_actuator;
+
+  template <class V>
+  void Fields(V& v) {
+    v.Field(SensorLinkConfig::kName, sensor_to_controller, "measurements from the camera or sensor");
+    v.Field(ActuatorLinkConfig::kName, controller_to_actuator, "commands to the servo drive");
+  }
 };
 
 struct Transmission {
@@ -83,8 +158,6 @@ class Channel {
   Trace realized_;
 };
 
-// The receiving end's policy for packets that arrive out of order.
-enum class ReceiverPolicy { kRejectStale, kAcceptAll };
 
 enum class Verdict { kAccepted, kRejectedStale, kDuplicate };
 

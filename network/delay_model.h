@@ -1,18 +1,22 @@
-// Per-packet delay models for one direction of the network. A draw for packet k
-// returns its network delay in seconds, or `lost`. Models compose in a Channel as
+// Per-packet delay models for one direction of the network: the interface and what
+// the models share. A draw for packet k returns its network delay in seconds, or
+// `lost`. Models compose in a Channel as
 //   delay = base(k) + jitter(k) [+ congestion delay in the Markov bad state],
 //   lost  = Bernoulli(loss_probability) or the Markov state's loss.
 // Each model reports its bounds so the engine can check them against (3) and (4)-(6).
+// The models themselves are in delays/, registered in delay_models.h.
 #pragma once
 
 #include <limits>
 #include <map>
+#include <optional>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "engine/core/error.h"
+#include "engine/core/fields.h"
 #include "engine/core/random.h"
 #include "engine/core/tick.h"
 
@@ -47,21 +51,6 @@ struct TraceEntry {
 };
 using Trace = std::map<std::int64_t, TraceEntry>;  // by k
 
-struct DelayModelConfig {
-  enum class Kind { kConstant, kUniform, kPattern, kTruncatedNormal, kLogNormal, kHistogram, kReplay };
-  Kind kind = Kind::kConstant;
-  double value_s = 0.0;                                      // constant
-  double min_s = 0.0;                                        // uniform; lower truncation
-  double max_s = std::numeric_limits<double>::infinity();    // uniform; upper truncation
-  double mean_s = 0.0;                                       // normal: of the untruncated law; lognormal: of the delay
-  double std_s = 0.0;                                        // likewise
-  std::vector<double> values_s;                              // pattern, repeated by k (as (85))
-  std::vector<double> edges_s;                               // histogram bin edges (ascending)
-  std::vector<double> weights;                               // histogram bin weights (≥ 0, one per bin)
-  std::shared_ptr<const Trace> trace;                        // replay
-  std::string trace_file, trace_channel;                     // replay: where it came from
-};
-
 class DelayModel {
  public:
   virtual ~DelayModel() = default;
@@ -69,9 +58,32 @@ class DelayModel {
   virtual DelayBounds Bounds() const = 0;
 };
 
-// Throws NetworkError for invalid parameters (negative delay, max < min, weights
-// that do not sum to a positive value, ...).
-std::unique_ptr<DelayModel> MakeDelayModel(const DelayModelConfig& config);
+// "0.007" for messages
+std::string FormatNumber(double v);
+// Throws NetworkError naming `name` unless v ≥ 0.
+void RequireNonNegative(double v, const char* name);
+// A draw of `raw` inside [lo, hi] by rejection; throws NetworkError when the
+// interval holds almost none of the law.
+template <class Raw>
+double DrawTruncated(Raw&& raw, double lo, double hi) {
+  for (int i = 0; i < 100000; ++i) {
+    const double x = raw();
+    if (x >= lo && x <= hi) return x;
+  }
+  throw NetworkError("the truncation interval [" + FormatNumber(lo) + ", " + FormatNumber(hi) +
+                     "] s holds almost none of the distribution");
+}
+
+// A model's config is valid when its model can be made: for Validate() in delays/.
+template <class Config>
+std::optional<core::Problem> ProblemMakingModel(const Config& c) {
+  try {
+    c.Make();
+  } catch (const NetworkError& e) {
+    return core::Problem{"", e.what()};
+  }
+  return std::nullopt;
+}
 
 // Closed-form moments of the models, for tests and reports.
 double TruncatedNormalMean(double mu, double sigma, double a, double b);

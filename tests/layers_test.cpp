@@ -30,10 +30,12 @@ const std::map<std::string, Layer>& Layers() {
       {"network", {{"network", "engine/core"}, {}}},
       {"control", {{"control", "engine/core"}, {"Eigen"}}},
       {"vision", {{"vision", "engine/core"}, {"Eigen", "opencv2", "GL"}}},
-      {"engine/scene", {{"engine/scene", "engine/core", "control", "network", "vision"}, {"Eigen", "yaml-cpp", "nlohmann"}}},
-      {"engine/plant", {{"engine/plant", "engine/scene", "engine/core", "control", "network", "vision"}, {"Eigen", "bullet"}}},
+      {"engine/plant", {{"engine/plant", "engine/core", "control", "network", "vision"}, {"Eigen", "bullet"}}},
       {"engine/loop",
-       {{"engine/loop", "engine/plant", "engine/scene", "engine/core", "control", "network", "vision"}, {"Eigen", "opencv2"}}},
+       {{"engine/loop", "engine/plant", "engine/core", "control", "network", "vision"}, {"Eigen", "opencv2"}}},
+      {"engine/scene",
+       {{"engine/scene", "engine/loop", "engine/plant", "engine/core", "control", "network", "vision"},
+        {"Eigen", "opencv2", "yaml-cpp", "nlohmann"}}},
       {"engine/outputs",
        {{"engine/outputs", "engine/loop", "engine/plant", "engine/scene", "engine/core", "control", "network", "vision"},
         with({"Eigen", "opencv2", "nlohmann"}, posix)}},
@@ -112,7 +114,8 @@ TEST(Layers, EveryIncludePointsDownward) {
 TEST(Layers, ClassifiesIncludes) {
   EXPECT_EQ(ProjectFolder("engine/scene/scene.h"), "engine/scene");
   EXPECT_EQ(ProjectFolder("control/design.h"), "control");
-  EXPECT_FALSE(Layers().at("engine/scene").project.count(ProjectFolder("engine/loop/closed_loop.h")));
+  EXPECT_FALSE(Layers().at("engine/loop").project.count(ProjectFolder("engine/scene/scene.h")));
+  EXPECT_FALSE(Layers().at("engine/plant").project.count(ProjectFolder("engine/loop/closed_loop.h")));
   EXPECT_FALSE(Layers().at("network").project.count(ProjectFolder("control/types.h")));
   EXPECT_EQ(ExternalFamily("vector"), "");
   EXPECT_EQ(ExternalFamily("btBulletDynamicsCommon.h"), "bullet");

@@ -15,6 +15,15 @@ Vec3 Normalized(const Vec3& a) {
 }
 }  // namespace
 
+std::optional<core::Problem> CameraConfig::Validate() const {
+  try {
+    LookAt(*this);
+  } catch (const std::invalid_argument& e) {
+    return core::Problem{"look_at_m", e.what()};
+  }
+  return std::nullopt;
+}
+
 CameraPose LookAt(const CameraConfig& c) {
   const Vec3 forward = Sub(c.look_at_m, c.position_m);
   if (Dot(forward, forward) < 1e-12) throw std::invalid_argument("camera look_at_m must differ from position_m");

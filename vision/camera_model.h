@@ -14,6 +14,9 @@
 #pragma once
 
 #include <array>
+#include <optional>
+
+#include "engine/core/fields.h"
 
 namespace twin::vision {
 
@@ -22,6 +25,14 @@ struct SensorNoise {
   double full_well_e = 10000.0;  // electrons at white (rendered intensity 1)
   double read_noise_e = 12.0;    // electrons, rms
   double dark_offset_dn = 2.0;   // black level, DN
+
+  template <class V>
+  void Fields(V& v) {
+    v.Field("enabled", enabled, "shot and read noise on or off");
+    v.Field("full_well_e", full_well_e, core::Positive(), "electrons at white (rendered intensity 1)");
+    v.Field("read_noise_e", read_noise_e, core::NonNegative(), "read noise, electrons rms");
+    v.Field("dark_offset_dn", dark_offset_dn, core::Between(0, 64), "black level, DN");
+  }
 };
 
 struct CameraConfig {
@@ -29,7 +40,7 @@ struct CameraConfig {
   static constexpr int kHeightPx = 494;
   static constexpr double kPixelSizeM = 5.6e-6;
 
-  double focal_length_m = 0.004;
+  double focal_length_mm = 4.0;
   std::array<double, 3> position_m{0.0, 0.2, 1.45};
   std::array<double, 3> look_at_m{0.0, 0.2, 0.0};
   double exposure_s = 0.003;
@@ -40,11 +51,30 @@ struct CameraConfig {
   double illumination = 0.85;  // fraction of full well reached by white
   SensorNoise noise;
 
-  double fx_px() const { return focal_length_m / kPixelSizeM; }
+  template <class V>
+  void Fields(V& v) {
+    v.Enum("model", model_, {{0, "acA640-120gm"}}, "the camera: 659×494 mono8, 5.6 µm pixels");
+    v.Field("focal_length_mm", focal_length_mm, core::Between(1, 100), "lens focal length, mm");
+    v.Field("position_m", position_m, "camera position in the world frame, m");
+    v.Field("look_at_m", look_at_m, "the point the optical axis goes through, m");
+    v.Field("exposure_s", exposure_s, core::Between(1e-5, 0.1), "exposure from the trigger s_k, s");
+    v.Field("subframes", subframes, core::Between(1, 32), "renders averaged over the exposure (motion blur)");
+    v.Field("motion_blur", motion_blur, "false: one render at mid-exposure");
+    v.Field("readout_s", readout_s, core::NonNegative(), "sensor readout after the exposure, s");
+    v.Field("link_rate_bps", link_rate_bps, core::Positive(), "GigE link rate, bit/s");
+    v.Field("illumination", illumination, core::Between(0.05, 1), "fraction of the full well reached by white");
+    v.Field("noise", noise, "sensor noise");
+  }
+  std::optional<core::Problem> Validate() const;
+
+  double fx_px() const { return focal_length_mm * 1e-3 / kPixelSizeM; }
   double cx_px() const { return (kWidthPx - 1) / 2.0; }
   double cy_px() const { return (kHeightPx - 1) / 2.0; }
   double transfer_s() const { return kWidthPx * kHeightPx * 8.0 / link_rate_bps; }
   double latency_s() const { return exposure_s + readout_s + transfer_s(); }
+
+ private:
+  int model_ = 0;  // the one camera model there is
 };
 
 // Rigid pose of the camera: R_WC (columns: camera axes in W) and its position.

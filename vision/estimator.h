@@ -33,6 +33,18 @@ struct EstimatorConfig {
   int hough_threshold = 30;
   double roi_margin_rad = 0.35;   // around the last angle
   double max_angle_rad = 1.2;     // search range without a previous estimate
+
+  template <class V>
+  void Fields(V& v) {
+    v.Field("canny_low", canny_low, core::Between(1, 1000), "Canny's lower hysteresis threshold");
+    v.Field("canny_high", canny_high, core::Between(1, 1000), "Canny's upper threshold (≥ canny_low)");
+    v.Field("hough_threshold", hough_threshold, core::Between(1, 1000), "votes a Hough line needs");
+    v.Field("roi_margin_rad", roi_margin_rad, core::Between(0.02, 1.5), "search range around the last angle, rad");
+  }
+  std::optional<core::Problem> Validate() const {
+    if (canny_high < canny_low) return core::Problem{"canny_high", "must be ≥ canny_low"};
+    return std::nullopt;
+  }
 };
 
 struct Detection {

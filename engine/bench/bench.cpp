@@ -34,13 +34,19 @@ std::vector<double> MetricValues(const RunMetrics& m) {
 
 // the bound of τsc at scale 1: network delay plus what the sender adds
 double TauScBound(const Scene& scene) {
-  const network::DelayBounds net = network::Channel(scene.network.sensor_to_controller.channel, 1, kSensorToController).Bounds();
+  const network::DelayBounds net = network::Channel(scene.network.sensor_to_controller.channel, 1, network::SensorLinkConfig::kName).Bounds();
   double extra = network::MakeDelayModel(scene.sensing.processing_delay)->Bounds().max_s;
-  if (scene.sensing.source == SensingConfig::Source::kVision) {
+  if (scene.vision_sensing()) {
     const ComputeTimeConfig& c = scene.vision.compute_time;
-    // a measured compute time has no bound: take its offset plus 2 ms
-    const double compute = c.mode == ComputeTimeConfig::Mode::kModel ? network::MakeDelayModel(c.model)->Bounds().max_s
-                                                                     : c.offset_s + 0.002;
+    double compute = 0.0;
+    if (const auto* m = std::get_if<ModelCompute>(&c)) {
+      compute = network::MakeDelayModel(m->delay)->Bounds().max_s;
+    } else if (const auto* r = std::get_if<ReplayCompute>(&c)) {
+      for (const auto& [k, e] : *r->trace) compute = std::max(compute, core::TicksToSeconds(e.delay_ns));
+    } else {
+      // a measured compute time has no bound: take its offset plus 2 ms
+      compute = std::get<MeasuredCompute>(c).offset_s + 0.002;
+    }
     extra = scene.camera.latency_s() + compute;
   }
   return net.max_s / scene.network.sensor_to_controller.channel.scale + extra;
@@ -74,7 +80,8 @@ std::vector<BenchJob> BenchJobs(const Scene& scene) {
       }
   };
   add(false, 1.0);
-  for (double f : b.sweep_scales) add(true, f);
+  if (b.sweep)
+    for (double f : b.sweep->scales) add(true, f);
   return jobs;
 }
 
@@ -84,9 +91,9 @@ Scene SceneForJob(const Scene& scene, const BenchJob& job, double* tau_sc_bound_
   s.simulation.controller = job.controller;
   const double bound = TauScBound(scene) * job.scale;
   if (job.sweep) {
-    s.simulation.duration_s = scene.bench.sweep_duration_s;
+    s.simulation.duration_s = scene.bench.sweep->duration_s;
     s.network.sensor_to_controller.channel.scale *= job.scale;
-    if (scene.bench.sweep_actuator) s.network.controller_to_actuator.channel.scale *= job.scale;
+    if (scene.bench.sweep->actuator) s.network.controller_to_actuator.channel.scale *= job.scale;
     control::DesignSpec& d = s.design;
     const int needed = std::max(d.sampling.N1, static_cast<int>(std::ceil(bound / d.sampling.period_s - 1e-9)));
     const int added = needed - d.sampling.N1;
@@ -224,7 +231,7 @@ nlohmann::json BenchResults(const Scene& scene, const std::vector<BenchRun>& run
     const Interval s = MeanInterval(survival);
     jc["survival"] = {{"mean", s.mean}, {"ci95", s.half_width}};
     // the sweep: survival per scale; the margin is the last scale every seed survives
-    std::vector<double> scales = scene.bench.sweep_scales;
+    std::vector<double> scales = scene.bench.sweep ? scene.bench.sweep->scales : std::vector<double>{};
     std::sort(scales.begin(), scales.end());
     nlohmann::json sweep = nlohmann::json::array();
     double margin_s = 0, margin_scale = 0;
@@ -305,8 +312,8 @@ std::string BenchReport(const Scene& scene, const nlohmann::json& results, const
     for (size_t i = 0; i < lqr_wins.size(); ++i) o << (i ? ", " : "") << lqr_wins[i];
     o << "\n";
   }
-  if (!scene.bench.sweep_scales.empty()) {
-    o << "\n## Delay sweep (τsc" << (scene.bench.sweep_actuator ? " and τca" : "") << " scaled; " << scene.bench.sweep_duration_s
+  if (scene.bench.sweep && !scene.bench.sweep->scales.empty()) {
+    o << "\n## Delay sweep (τsc" << (scene.bench.sweep->actuator ? " and τca" : "") << " scaled; " << scene.bench.sweep->duration_s
       << " s runs)\n\n| controller | delay margin τsc bound (s) | scale | survival by scale |\n|---|---|---|---|\n";
     for (const auto& [name, c] : results["controllers"].items()) {
       o << "| " << name << " | " << c["delay_margin_s"] << " | " << c["delay_margin_scale"] << " | ";

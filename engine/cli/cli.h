@@ -38,5 +38,6 @@ Command AddRun(CLI::App& app);
 Command AddFrame(CLI::App& app);
 Command AddBench(CLI::App& app);
 Command AddMerge(CLI::App& app);
+Command AddKeys(CLI::App& app);
 
 }  // namespace twin::cli

@@ -30,7 +30,7 @@ void WriteRunFiles(const engine::Scene& scene, const engine::RunResult& r, const
   if (!r.compute_trace.empty()) {
     // the compute times this run used, replayable with vision.compute_time={mode: replay, file: ...}
     std::ostringstream csv;
-    network::WriteTraceCsv(csv, {{engine::kVisionCompute, &r.compute_trace}});
+    network::WriteTraceCsv(csv, {{engine::ModelCompute::kComputeChannel, &r.compute_trace}});
     engine::WriteFileAtomically(out_dir + "/compute_times.csv", csv.str());
   }
 }

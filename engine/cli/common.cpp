@@ -26,7 +26,7 @@ void ShowProgress(double fraction) {
 }
 
 void RequireCartPendulum(const engine::Scene& scene, const std::string& what) {
-  if (scene.plant.kind != engine::PlantConfig::Kind::kCartPendulum) {
+  if (!scene.cart_pendulum()) {
     throw engine::SceneError(scene.file + ": plant: " + what + " films the cart-pendulum; this scene has an LTI plant");
   }
 }

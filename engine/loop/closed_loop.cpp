@@ -14,18 +14,33 @@ namespace twin::engine {
 using core::SecondsToTicks;
 using core::TicksToSeconds;
 
-LoopState::LoopState(const Scene& s, const RunOptions& o)
-    : scene(s),
+namespace {
+
+PlantRunOptions PlantOptions(const LoopConfig& c) {
+  PlantRunOptions o;
+  const std::vector<double>& x0 = c.simulation.initial_state;
+  o.x0 = Eigen::Map<const Eigen::VectorXd>(x0.data(), static_cast<Eigen::Index>(x0.size()));
+  o.physics_rate_hz = c.simulation.physics_rate_hz;
+  o.fall_angle_rad = c.simulation.fall_angle_rad;
+  o.divergence_norm = c.simulation.divergence_norm;
+  o.seed = c.simulation.seed;
+  return o;
+}
+
+}  // namespace
+
+LoopState::LoopState(const LoopConfig& s, const RunOptions& o)
+    : config(s),
       options(o),
       period_ns(SecondsToTicks(s.design.sampling.period_s)),
       end_ns(SecondsToTicks(s.simulation.duration_s)),
       sc_scale(s.network.sensor_to_controller.channel.scale),
-      plant(MakePlant(s)),
+      plant(MakePlant(s.plant, s.actuator, s.disturbance, PlantOptions(s))),
       controller(control::MakeController(o.controller, control::DesignController(s.design), s.design.sampling.N1)),
-      sc(s.network.sensor_to_controller.channel, s.simulation.seed, kSensorToController),
-      ca(s.network.controller_to_actuator.channel, s.simulation.seed, kControllerToActuator),
+      sc(s.network.sensor_to_controller.channel, s.simulation.seed, network::SensorLinkConfig::kName),
+      ca(s.network.controller_to_actuator.channel, s.simulation.seed, network::ActuatorLinkConfig::kName),
       sc_rx(s.network.sensor_to_controller.receiver),
-      ca_rx(s.network.controller_to_actuator.receiver),
+      ca_rx(s.network.controller_to_actuator.receiver()),
       sensing(MakeSensing(s, o.frame_sink && plant->Bodies())) {}
 
 LoopState::~LoopState() = default;
@@ -136,14 +151,14 @@ void OnCommandArrival(LoopState& loop, const Event& e) {
 void OnImpulse(LoopState& loop, const Event& e) {
   CartPendulumBodies* bodies = loop.plant->Bodies();
   assert(bodies && "the scene loader allows impulses on the cart-pendulum only");
-  bodies->ApplyPendulumImpulse(loop.scene.disturbance.impulses[static_cast<size_t>(e.index)].angular_impulse_Nms);
+  bodies->ApplyPendulumImpulse(loop.config.disturbance.impulses[static_cast<size_t>(e.index)].angular_impulse_Nms);
 }
 
 void ScheduleStart(LoopState& loop) {
   loop.queue.Push(0, EventType::kSample, 0);
   loop.queue.Push(0, EventType::kControl, 0);
   loop.queue.Push(loop.end_ns, EventType::kEnd, 0);
-  const auto& impulses = loop.scene.disturbance.impulses;
+  const auto& impulses = loop.config.disturbance.impulses;
   for (size_t i = 0; i < impulses.size(); ++i) {
     loop.queue.Push(SecondsToTicks(impulses[i].time_s), EventType::kImpulse, static_cast<std::int64_t>(i));
   }
@@ -183,11 +198,11 @@ void Finish(LoopState& loop) {
 
 }  // namespace
 
-RunResult RunClosedLoop(const Scene& scene, const RunOptions& options) {
+RunResult RunClosedLoop(const LoopConfig& config, const RunOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
-  LoopState loop(scene, options);
+  LoopState loop(config, options);
   const double sender_max_s = loop.sensing->SenderDelayBound_s() * loop.sc_scale;
-  loop.result.warnings = CheckDelayBounds(scene.design.sampling, loop.sc.Bounds(), loop.ca.Bounds(), sender_max_s);
+  loop.result.warnings = CheckDelayBounds(config.design.sampling, loop.sc.Bounds(), loop.ca.Bounds(), sender_max_s);
   ScheduleStart(loop);
   RunEvents(loop);
   Finish(loop);

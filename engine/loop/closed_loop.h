@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "engine/plant/plant.h"
-#include "engine/scene/scene.h"
+#include "engine/loop/loop_config.h"
 #include "network/delay_model.h"
 #include "vision/estimator.h"
 
@@ -104,6 +104,6 @@ struct RunOptions {
 
 // Every problem of the simulation itself ends in a status; a replayed trace that
 // runs out throws network::NetworkError.
-RunResult RunClosedLoop(const Scene& scene, const RunOptions& options);
+RunResult RunClosedLoop(const LoopConfig& config, const RunOptions& options);
 
 }  // namespace twin::engine

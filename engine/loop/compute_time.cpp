@@ -10,7 +10,7 @@ namespace {
 
 class Measured : public ComputeTime {
  public:
-  explicit Measured(const ComputeTimeConfig& c) : scale_(c.scale), offset_s_(c.offset_s) {}
+  explicit Measured(const MeasuredCompute& c) : scale_(c.scale), offset_s_(c.offset_s) {}
   double Seconds(std::int64_t, double measured_s) override { return offset_s_ + measured_s * scale_; }
   double Bound_s() const override { return offset_s_; }
 
@@ -20,7 +20,7 @@ class Measured : public ComputeTime {
 
 class Model : public ComputeTime {
  public:
-  Model(const ComputeTimeConfig& c, std::uint64_t seed) : model_(network::MakeDelayModel(c.model)), rng_(seed, "vision/compute") {}
+  Model(const ModelCompute& c, std::uint64_t seed) : model_(network::MakeDelayModel(c.delay)), rng_(seed, "vision/compute") {}
   double Seconds(std::int64_t k, double) override { return model_->Draw(k, rng_).delay_s; }
   double Bound_s() const override { return model_->Bounds().max_s; }
 
@@ -31,7 +31,7 @@ class Model : public ComputeTime {
 
 class Replay : public ComputeTime {
  public:
-  explicit Replay(const ComputeTimeConfig& c) : trace_(c.replay) {}
+  explicit Replay(const ReplayCompute& c) : trace_(c.trace) {}
   double Seconds(std::int64_t k, double) override {
     const auto it = trace_->find(k);
     if (it == trace_->end()) {
@@ -52,12 +52,9 @@ class Replay : public ComputeTime {
 }  // namespace
 
 std::unique_ptr<ComputeTime> MakeComputeTime(const ComputeTimeConfig& c, std::uint64_t seed) {
-  switch (c.mode) {
-    case ComputeTimeConfig::Mode::kMeasured: return std::make_unique<Measured>(c);
-    case ComputeTimeConfig::Mode::kModel: return std::make_unique<Model>(c, seed);
-    case ComputeTimeConfig::Mode::kReplay: return std::make_unique<Replay>(c);
-  }
-  return nullptr;
+  if (const auto* m = std::get_if<ModelCompute>(&c)) return std::make_unique<Model>(*m, seed);
+  if (const auto* r = std::get_if<ReplayCompute>(&c)) return std::make_unique<Replay>(*r);
+  return std::make_unique<Measured>(std::get<MeasuredCompute>(c));
 }
 
 }  // namespace twin::engine

@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <memory>
 
-#include "engine/scene/scene.h"
+#include "engine/loop/loop_config.h"
 
 namespace twin::engine {
 

@@ -19,10 +19,10 @@ namespace twin::engine {
 class Sensing;
 
 struct LoopState {
-  LoopState(const Scene& scene, const RunOptions& options);
+  LoopState(const LoopConfig& config, const RunOptions& options);
   ~LoopState();
 
-  const Scene& scene;
+  const LoopConfig& config;
   const RunOptions& options;
   const Tick period_ns, end_ns;
   // a delay sweep scales all of τsc: the sender's delays (processing, camera

@@ -12,12 +12,12 @@ using core::SecondsToTicks;
 
 class GroundTruth : public Sensing {
  public:
-  GroundTruth(const Scene& scene, bool frames_wanted)
-      : noise_std_(scene.sensing.noise_std),
-        processing_(network::MakeDelayModel(scene.sensing.processing_delay)),
-        processing_rng_(scene.simulation.seed, "sensing/processing"),
-        noise_rng_(scene.simulation.seed, "sensing/noise") {
-    if (frames_wanted) camera_ = std::make_unique<VisionPipeline>(scene, scene.simulation.seed);
+  GroundTruth(const LoopConfig& config, const SensingConfig& sensing, bool frames_wanted)
+      : noise_std_(sensing.noise_std),
+        processing_(network::MakeDelayModel(sensing.processing_delay)),
+        processing_rng_(config.simulation.seed, "sensing/processing"),
+        noise_rng_(config.simulation.seed, "sensing/noise") {
+    if (frames_wanted) camera_ = std::make_unique<VisionPipeline>(config, config.simulation.seed);
   }
 
   void OnTrigger(LoopState& loop, SampleRecord& s, Tick t_ns) override {
@@ -53,9 +53,9 @@ class GroundTruth : public Sensing {
 
 class Vision : public Sensing {
  public:
-  explicit Vision(const Scene& scene)
-      : camera_(scene, scene.simulation.seed),
-        compute_(MakeComputeTime(scene.vision.compute_time, scene.simulation.seed)),
+  explicit Vision(const LoopConfig& config)
+      : camera_(config, config.simulation.seed),
+        compute_(MakeComputeTime(config.vision.compute_time, config.simulation.seed)),
         subframes_(camera_.SubframeOffsets()) {}
 
   void OnTrigger(LoopState& loop, SampleRecord& s, Tick t_ns) override {
@@ -101,9 +101,9 @@ class Vision : public Sensing {
 
 }  // namespace
 
-std::unique_ptr<Sensing> MakeSensing(const Scene& scene, bool frames_wanted) {
-  if (scene.sensing.source == SensingConfig::Source::kVision) return std::make_unique<Vision>(scene);
-  return std::make_unique<GroundTruth>(scene, frames_wanted);
+std::unique_ptr<Sensing> MakeSensing(const LoopConfig& config, bool frames_wanted) {
+  if (config.vision_sensing()) return std::make_unique<Vision>(config);
+  return std::make_unique<GroundTruth>(config, config.sensing, frames_wanted);
 }
 
 }  // namespace twin::engine

@@ -29,6 +29,6 @@ class Sensing {
   virtual double SenderDelayBound_s() const = 0;
 };
 
-std::unique_ptr<Sensing> MakeSensing(const Scene& scene, bool frames_wanted);
+std::unique_ptr<Sensing> MakeSensing(const LoopConfig& config, bool frames_wanted);
 
 }  // namespace twin::engine

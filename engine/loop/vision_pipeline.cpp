@@ -11,13 +11,13 @@ std::vector<float> NormalTable(core::Rng& rng) {
 
 }  // namespace
 
-VisionPipeline::VisionPipeline(const Scene& scene, std::uint64_t seed)
+VisionPipeline::VisionPipeline(const LoopConfig& config, std::uint64_t seed)
     : rng_(seed, "camera/noise"),
-      sensor_(scene.camera, scene.vision.geometry, NormalTable(rng_)),
-      estimator_(scene.camera, scene.vision.geometry, scene.vision.estimator) {
+      sensor_(config.camera, config.vision.geometry, NormalTable(rng_)),
+      estimator_(config.camera, config.vision.geometry, config.vision.estimator) {
   // first calls pay for llvmpipe's shader compilation and OpenCV's set-up: make them
   // here, on a throwaway estimator, so the first measured compute time is a real one
-  vision::Estimator warm_up(scene.camera, scene.vision.geometry, scene.vision.estimator);
+  vision::Estimator warm_up(config.camera, config.vision.geometry, config.vision.estimator);
   const std::vector<vision::BenchPose> upright(sensor_.SubframeOffsets().size());
   for (int i = 0; i < 3; ++i) warm_up.Estimate(sensor_.Expose(upright, 0));
 }

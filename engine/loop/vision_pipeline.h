@@ -10,7 +10,7 @@
 #include <optional>
 #include <vector>
 
-#include "engine/scene/scene.h"
+#include "engine/loop/loop_config.h"
 #include "engine/core/random.h"
 #include "vision/camera_sensor.h"
 #include "vision/estimator.h"
@@ -26,7 +26,7 @@ struct CapturedFrame {
 
 class VisionPipeline {
  public:
-  VisionPipeline(const Scene& scene, std::uint64_t seed);
+  VisionPipeline(const LoopConfig& config, std::uint64_t seed);
   std::vector<double> SubframeOffsets() const { return sensor_.SubframeOffsets(); }
   double camera_latency_s() const { return sensor_.config().latency_s(); }
   // `poses` at SubframeOffsets() after the trigger s_k = t_s

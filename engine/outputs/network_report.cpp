@@ -11,8 +11,8 @@ namespace twin::engine {
 
 NetworkReport ExerciseNetwork(const Scene& scene, std::int64_t samples) {
   const core::Tick period_ns = core::SecondsToTicks(scene.design.sampling.period_s);
-  network::Channel sc(scene.network.sensor_to_controller.channel, scene.simulation.seed, kSensorToController);
-  network::Channel ca(scene.network.controller_to_actuator.channel, scene.simulation.seed, kControllerToActuator);
+  network::Channel sc(scene.network.sensor_to_controller.channel, scene.simulation.seed, network::SensorLinkConfig::kName);
+  network::Channel ca(scene.network.controller_to_actuator.channel, scene.simulation.seed, network::ActuatorLinkConfig::kName);
   std::vector<network::Transmission> sc_sent, ca_sent;
   for (std::int64_t k = 0; k < samples; ++k) {
     sc_sent.push_back(sc.Send(k, k * period_ns));
@@ -20,12 +20,12 @@ NetworkReport ExerciseNetwork(const Scene& scene, std::int64_t samples) {
   }
   NetworkReport r;
   r.sensor_to_controller = network::Summarize(sc_sent, scene.network.sensor_to_controller.receiver);
-  r.controller_to_actuator = network::Summarize(ca_sent, scene.network.controller_to_actuator.receiver);
+  r.controller_to_actuator = network::Summarize(ca_sent, scene.network.controller_to_actuator.receiver());
   r.sc_bounds = sc.Bounds();
   r.ca_bounds = ca.Bounds();
   r.warnings = CheckDelayBounds(scene.design.sampling, r.sc_bounds, r.ca_bounds, 0.0);
   std::ostringstream csv;
-  network::WriteTraceCsv(csv, {{kSensorToController, &sc.realized()}, {kControllerToActuator, &ca.realized()}});
+  network::WriteTraceCsv(csv, {{network::SensorLinkConfig::kName, &sc.realized()}, {network::ActuatorLinkConfig::kName, &ca.realized()}});
   r.trace_csv = csv.str();
   return r;
 }
@@ -50,8 +50,8 @@ nlohmann::json StatsJson(const network::ChannelStats& s, const network::DelayBou
 }  // namespace
 
 nlohmann::json NetworkReportToJson(const NetworkReport& r) {
-  return {{kSensorToController, StatsJson(r.sensor_to_controller, r.sc_bounds)},
-          {kControllerToActuator, StatsJson(r.controller_to_actuator, r.ca_bounds)},
+  return {{network::SensorLinkConfig::kName, StatsJson(r.sensor_to_controller, r.sc_bounds)},
+          {network::ActuatorLinkConfig::kName, StatsJson(r.controller_to_actuator, r.ca_bounds)},
           {"warnings", r.warnings}};
 }
 
@@ -66,8 +66,8 @@ std::string NetworkReportToText(const NetworkReport& r) {
       << s.delay_max_s * 1e3 << std::setprecision(4) << std::setw(10) << s.reorder_rate() << std::setw(10)
       << s.rejection_rate() << std::setw(10) << s.loss_rate() << "\n";
   };
-  row(kSensorToController, r.sensor_to_controller);
-  row(kControllerToActuator, r.controller_to_actuator);
+  row(network::SensorLinkConfig::kName, r.sensor_to_controller);
+  row(network::ActuatorLinkConfig::kName, r.controller_to_actuator);
   for (const auto& w : r.warnings) o << "warning: " << w << "\n";
   return o.str();
 }

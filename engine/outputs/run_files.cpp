@@ -8,7 +8,7 @@ namespace twin::engine {
 namespace {
 
 std::vector<std::string> StateNames(const Scene& scene) {
-  if (scene.plant.kind == PlantConfig::Kind::kCartPendulum) return {"alpha_m", "theta_rad", "alpha_dot_mps", "theta_dot_radps"};
+  if (scene.cart_pendulum()) return {"alpha_m", "theta_rad", "alpha_dot_mps", "theta_dot_radps"};
   std::vector<std::string> names;
   for (Eigen::Index i = 0; i < scene.design.plant.A.rows(); ++i) names.push_back("x" + std::to_string(i + 1));
   return names;
@@ -64,12 +64,12 @@ std::string SamplesCsv(const Scene& scene, const RunResult& r) {
 namespace {
 
 nlohmann::json VisionSummary(const Scene& scene, const RunResult& r) {
-  if (scene.sensing.source != SensingConfig::Source::kVision) return nullptr;
-  static const char* kModes[] = {"measured", "model", "replay"};
+  if (!scene.vision_sensing()) return nullptr;
+  const char* mode = std::visit([](const auto& m) { return std::decay_t<decltype(m)>::kName; }, scene.vision.compute_time);
   nlohmann::json j = {{"frames", r.frames},
                       {"frames_without_detection", r.frames_without_detection},
                       {"camera_latency_s", scene.camera.latency_s()},
-                      {"compute_time_mode", kModes[static_cast<int>(scene.vision.compute_time.mode)]}};
+                      {"compute_time_mode", mode}};
   std::vector<double> c = r.measured_compute_s;
   if (!c.empty()) {
     std::sort(c.begin(), c.end());
@@ -101,7 +101,7 @@ std::string SummaryJson(const Scene& scene, const RunResult& r, const std::strin
        {{"MCP_m", m.MCP_m}, {"SCP_m", m.SCP_m}, {"MPA_rad", m.MPA_rad}, {"SPA_rad", m.SPA_rad},
         {"rms_theta_rad", m.rms_theta_rad}, {"max_abs_theta_rad", m.max_abs_theta_rad}, {"rms_alpha_m", m.rms_alpha_m},
         {"control_effort_rms", m.control_effort_rms}, {"final_state_norm", m.final_state_norm}}},
-      {"network", {{kSensorToController, link(r.sensor_to_controller)}, {kControllerToActuator, link(r.controller_to_actuator)}}},
+      {"network", {{network::SensorLinkConfig::kName, link(r.sensor_to_controller)}, {network::ActuatorLinkConfig::kName, link(r.controller_to_actuator)}}},
       {"updates_beyond_N1", r.updates_beyond_N1},
       {"vision", VisionSummary(scene, r)},
       {"updates_without_measurement", r.updates_without_measurement},

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "engine/loop/closed_loop.h"
+#include "engine/scene/scene.h"
 
 namespace twin::engine {
 

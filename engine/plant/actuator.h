@@ -4,9 +4,22 @@
 // Stepped once per physics step: Step(dt) returns the acceleration for that step.
 #pragma once
 
-#include "engine/scene/scene.h"
+#include "engine/core/fields.h"
 
 namespace twin::engine {
+
+struct ActuatorConfig {
+  double lag_s = 0.0;              // 0: the cart follows u at once
+  double max_accel_mps2 = 30.0;    // |a| limit
+  double max_speed_mps = 3.0;      // |α'| limit
+
+  template <class V>
+  void Fields(V& v) {
+    v.Field("lag_s", lag_s, core::NonNegative(), "first-order lag of the drive, s (0: the cart follows u at once)");
+    v.Field("max_accel_mps2", max_accel_mps2, core::Positive(), "acceleration limit, m/s²");
+    v.Field("max_speed_mps", max_speed_mps, core::Positive(), "cart speed limit, m/s");
+  }
+};
 
 
 class Actuator {

@@ -112,16 +112,13 @@ void BulletCartPendulum::ApplyPendulumImpulse(double angular_impulse_Nms) {
 }
 
 double BulletCartPendulum::DisturbanceForce(double t_s) {
-  const ForceDisturbanceConfig& f = options_.force;
-  switch (f.kind) {
-    case ForceDisturbanceConfig::Kind::kNone: return 0.0;
-    case ForceDisturbanceConfig::Kind::kSine: return f.amplitude_N * std::sin(f.frequency_rad_s * t_s + f.phase_rad);
-    case ForceDisturbanceConfig::Kind::kRandom:
-      if (now_ >= next_force_draw_) {
-        held_force_N_ = force_rng_.Normal(0.0, f.amplitude_N);
-        next_force_draw_ = now_ + core::SecondsToTicks(f.hold_s);
-      }
-      return held_force_N_;
+  if (const auto* f = std::get_if<SineForce>(&options_.force)) return f->amplitude_N * std::sin(f->frequency_rad_s * t_s + f->phase_rad);
+  if (const auto* f = std::get_if<RandomForce>(&options_.force)) {
+    if (now_ >= next_force_draw_) {
+      held_force_N_ = force_rng_.Normal(0.0, f->amplitude_N);
+      next_force_draw_ = now_ + core::SecondsToTicks(f->hold_s);
+    }
+    return held_force_N_;
   }
   return 0.0;
 }

@@ -15,10 +15,15 @@
 #include <cstdint>
 #include <memory>
 
-#include "engine/plant/actuator.h"
-#include "engine/plant/plant.h"
-#include "engine/scene/scene.h"
+#include <optional>
+#include <string>
+
+#include "control/design.h"
+#include "engine/core/fields.h"
 #include "engine/core/random.h"
+#include "engine/plant/actuator.h"
+#include "engine/plant/disturbance.h"
+#include "engine/plant/plant.h"
 
 class btMultiBody;
 class btMultiBodyDynamicsWorld;
@@ -26,10 +31,47 @@ class btMultiBodyJointMotor;
 
 namespace twin::engine {
 
+// The NIPVSS cart-pendulum (Table I) and the bench around it.
+struct CartPendulumParams {
+  static constexpr const char* kTag = "type";
+  static constexpr const char* kName = "cart_pendulum";
+  double pendulum_mass_kg = 0.109;          // m
+  double com_length_m = 0.25;               // l, pivot to centre of mass
+  double inertia_pivot_kgm2 = 0.009083;     // J, about the pivot
+  double gravity_mps2 = 9.81;               // g
+  double cart_mass_kg = 1.0;                // not in Table I; the servo hides it
+  double rail_half_length_m = 0.5;          // travel is [-half, +half]
+  double pivot_friction_Nms_per_rad = 0.0;  // viscous, at the revolute joint
+
+  template <class V>
+  void Fields(V& v) {
+    v.Field("pendulum_mass_kg", pendulum_mass_kg, core::Positive(), "m of Table I, kg");
+    v.Field("com_length_m", com_length_m, core::Positive(), "l: pivot to centre of mass, m");
+    v.Field("inertia_pivot_kgm2", inertia_pivot_kgm2, core::Positive(), "J about the pivot (≥ m l²), kg m²");
+    v.Field("gravity_mps2", gravity_mps2, core::Positive(), "g, m/s²");
+    v.Field("cart_mass_kg", cart_mass_kg, core::Positive(), "cart mass (the servo hides it), kg");
+    v.Field("rail_half_length_m", rail_half_length_m, core::Positive(), "the cart travels in [-half, +half], m");
+    v.Field("pivot_friction_Nms_per_rad", pivot_friction_Nms_per_rad, core::NonNegative(),
+            "viscous friction at the pivot, N m s/rad");
+  }
+  std::optional<core::Problem> Validate() const {
+    const double ml2 = pendulum_mass_kg * com_length_m * com_length_m;
+    if (inertia_pivot_kgm2 < ml2) {
+      return core::Problem{"inertia_pivot_kgm2", "J about the pivot must be at least m l² = " + std::to_string(ml2) + " kg m²"};
+    }
+    return std::nullopt;
+  }
+  // (90): x = [α, θ, α', θ'], θ'' = (lmg/J) θ + (ml/J) u, u the cart acceleration
+  control::PlantModel Linearized() const {
+    return control::CartPendulumModel(com_length_m * pendulum_mass_kg * gravity_mps2 / inertia_pivot_kgm2,
+                                      pendulum_mass_kg * com_length_m / inertia_pivot_kgm2);
+  }
+};
+
 struct BulletPlantOptions {
   CartPendulumParams params;
   ActuatorConfig actuator;
-  ForceDisturbanceConfig force;
+  ForceConfig force;
   double physics_rate_hz = 1000.0;
   double fall_angle_rad = 0.8;  // |θ| beyond this: fell
   std::uint64_t seed = 1;

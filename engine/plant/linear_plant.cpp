@@ -5,14 +5,15 @@
 
 namespace twin::engine {
 
-LinearPlant::LinearPlant(const control::PlantModel& model, const SineDisturbanceConfig& w, const Eigen::VectorXd& x0,
+LinearPlant::LinearPlant(const control::PlantModel& model, const SineDisturbanceConfig* w_or_null, const Eigen::VectorXd& x0,
                          double divergence_norm)
     : n_(model.A.rows()), m_(model.B.cols()), divergence_norm_(divergence_norm) {
+  const SineDisturbanceConfig w = w_or_null ? *w_or_null : SineDisturbanceConfig{};
   const Eigen::Index dim = n_ + m_ + 2;
   M_ = Eigen::MatrixXd::Zero(dim, dim);
   M_.topLeftCorner(n_, n_) = model.A;
   M_.block(0, n_, n_, m_) = model.B;
-  if (model.D.size() > 0 && w.enabled) {
+  if (model.D.size() > 0 && w_or_null) {
     Eigen::VectorXd amp = Eigen::VectorXd::Constant(model.D.cols(), w.amplitude.empty() ? 0.0 : w.amplitude[0]);
     for (size_t i = 0; i < w.amplitude.size() && i < static_cast<size_t>(amp.size()); ++i) amp(i) = w.amplitude[i];
     M_.block(0, n_ + m_, n_, 1) = model.D * amp;

@@ -6,14 +6,41 @@
 // and for fast sweeps.
 #pragma once
 
+#include <optional>
+#include <string>
+
+#include "control/design.h"
+#include "engine/plant/disturbance.h"
 #include "engine/plant/plant.h"
-#include "engine/scene/scene.h"
 
 namespace twin::engine {
 
+// plant: {type: lti, A, B[, D]}
+struct LtiPlantConfig {
+  static constexpr const char* kTag = "type";
+  static constexpr const char* kName = "lti";
+  control::PlantModel model;
+
+  template <class V>
+  void Fields(V& v) {
+    v.Required("A", model.A, "n×n state matrix");
+    v.Required("B", model.B, "n×m input matrix");
+    v.Field("D", model.D, "n×p disturbance matrix of (73), for w(t)");
+  }
+  std::optional<core::Problem> Validate() const {
+    if (model.A.rows() != model.A.cols()) return core::Problem{"A", "A must be square"};
+    if (model.B.rows() != model.A.rows()) {
+      return core::Problem{"B", "B must have as many rows as A (" + std::to_string(model.A.rows()) + ")"};
+    }
+    if (model.D.size() > 0 && model.D.rows() != model.A.rows()) return core::Problem{"D", "D must have as many rows as A"};
+    return std::nullopt;
+  }
+};
+
 class LinearPlant : public Plant {
  public:
-  LinearPlant(const control::PlantModel& model, const SineDisturbanceConfig& w, const Eigen::VectorXd& x0,
+  // `w` may be null (no disturbance)
+  LinearPlant(const control::PlantModel& model, const SineDisturbanceConfig* w, const Eigen::VectorXd& x0,
               double divergence_norm = 1e6);
 
   Eigen::VectorXd State() const override { return xi_.head(n_); }

@@ -1,7 +1,6 @@
 #include "engine/plant/plant.h"
 
-#include "engine/plant/bullet_plant.h"
-#include "engine/plant/linear_plant.h"
+#include "engine/plant/plants.h"
 
 namespace twin::engine {
 
@@ -15,20 +14,25 @@ const char* ToString(RunStatus s) {
   return "unknown";
 }
 
-std::unique_ptr<Plant> MakePlant(const Scene& scene) {
-  const std::vector<double>& x0_list = scene.simulation.initial_state;
-  const Eigen::VectorXd x0 = Eigen::Map<const Eigen::VectorXd>(x0_list.data(), static_cast<Eigen::Index>(x0_list.size()));
-  if (scene.plant.kind == PlantConfig::Kind::kCartPendulum) {
+control::PlantModel DesignModel(const PlantConfig& plant) {
+  if (const auto* p = std::get_if<CartPendulumParams>(&plant)) return p->Linearized();
+  return std::get<LtiPlantConfig>(plant).model;
+}
+
+std::unique_ptr<Plant> MakePlant(const PlantConfig& plant, const ActuatorConfig& actuator, const DisturbanceConfig& disturbance,
+                                 const PlantRunOptions& options) {
+  if (const auto* p = std::get_if<CartPendulumParams>(&plant)) {
     BulletPlantOptions o;
-    o.params = scene.plant.pendulum;
-    o.actuator = scene.actuator;
-    o.force = scene.disturbance.force;
-    o.physics_rate_hz = scene.simulation.physics_rate_hz;
-    o.fall_angle_rad = scene.simulation.fall_angle_rad;
-    o.seed = scene.simulation.seed;
-    return std::make_unique<BulletCartPendulum>(o, x0);
+    o.params = *p;
+    o.actuator = actuator;
+    o.force = disturbance.force;
+    o.physics_rate_hz = options.physics_rate_hz;
+    o.fall_angle_rad = options.fall_angle_rad;
+    o.seed = options.seed;
+    return std::make_unique<BulletCartPendulum>(o, options.x0);
   }
-  return std::make_unique<LinearPlant>(scene.plant.lti, scene.disturbance.w, x0, scene.simulation.divergence_norm);
+  return std::make_unique<LinearPlant>(std::get<LtiPlantConfig>(plant).model, disturbance.sine_w(), options.x0,
+                                       options.divergence_norm);
 }
 
 }  // namespace twin::engine

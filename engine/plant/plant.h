@@ -1,7 +1,7 @@
 // The plant behind the loop: a state x in the coordinates of the design model,
 // an input u held between changes (the zero-order hold of (2)), and time advanced by
 // the event loop. Implementations: the Bullet cart-pendulum and the exact LTI plant,
-// made by MakePlant from the scene's plant section.
+// registered in plants.h.
 //
 // A plant with a pendulum on a cart also offers the CartPendulumBodies interface:
 // the bodies' poses that the camera films, and impulses on the pendulum. The loop
@@ -14,7 +14,6 @@
 #include <string>
 
 #include "engine/core/tick.h"
-#include "engine/scene/scene.h"
 #include "vision/bench_pose.h"
 
 namespace twin::engine {
@@ -50,8 +49,5 @@ class Plant {
   // null for a plant without a pendulum on a cart
   virtual CartPendulumBodies* Bodies() { return nullptr; }
 };
-
-// The plant of a scene, in its initial state x(0) = simulation.initial_state.
-std::unique_ptr<Plant> MakePlant(const Scene& scene);
 
 }  // namespace twin::engine

@@ -1,6 +1,7 @@
-# scene: plain configuration data, read strictly from YAML and written as JSON.
-# Knows no loop and no report.
-add_library(twin_scene scene_yaml.cpp scene.cpp scene_network.cpp)
+# scene: the sections of a scene file read strictly from YAML, written as JSON and
+# documented, each from its one field list; the rules between sections. Knows the
+# loop's configuration (plain data), not its machinery, and no report.
+add_library(twin_scene scene_yaml.cpp visitors.cpp scene.cpp)
 target_link_libraries(twin_scene
-  PUBLIC twin_core twin_control twin_network twin_vision yaml-cpp nlohmann_json::nlohmann_json
+  PUBLIC twin_loop yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE twin_warnings)

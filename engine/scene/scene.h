@@ -1,153 +1,180 @@
-// A scene: everything one run of the twin needs, read strictly from YAML
-// (see scene_yaml.h for the error format). Plain structs with defaults; LoadScene
-// checks ranges where it reads them and runs the control design once, so a scene
-// that loads is a scene that can be designed and run.
+// A scene: everything one run of the twin needs, as plain data, read strictly from
+// YAML (scene_yaml.h for the error format) and written back as JSON, both from the
+// one field list of each section (visitors.h). The run's part is the loop layer's
+// LoopConfig; the scene adds the controller and baseline sections as written, the
+// bench, and the file it came from. LoadScene checks every section and the rules
+// between them and runs the control design once, so a scene that loads is a scene
+// that can be designed and run.
 //
 // Sections: plant, sampling, controller, baseline, analysis, network, actuator,
-// sensing, camera, vision, disturbance, simulation.
+// sensing, camera, vision, disturbance, simulation, bench.
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
-#include "control/design.h"
-#include "engine/scene/scene_network.h"
-#include "engine/scene/scene_yaml.h"
-#include "vision/camera_model.h"
-#include "vision/estimator.h"
+#include "engine/loop/loop_config.h"
+#include "engine/scene/visitors.h"
 
 namespace twin::engine {
 
-// The NIPVSS cart-pendulum (Table I) and the bench around it.
-struct CartPendulumParams {
-  double pendulum_mass_kg = 0.109;         // m
-  double com_length_m = 0.25;              // l, pivot to centre of mass
-  double inertia_pivot_kgm2 = 0.009083;    // J, about the pivot
-  double gravity_mps2 = 9.81;              // g
-  double cart_mass_kg = 1.0;               // not in Table I; the servo hides it
-  double rail_half_length_m = 0.5;         // travel is [-half, +half]
-  double pivot_friction_Nms_per_rad = 0.0;  // viscous, at the revolute joint
-
-  // (90): x = [α, θ, α', θ'], θ'' = (lmg/J) θ + (ml/J) u, u the cart acceleration
-  control::PlantModel Linearized() const;
+// controller: the gain K of (42), by one of four designs
+struct PolesDesign {
+  static constexpr const char* kTag = "design";
+  static constexpr const char* kName = "poles";
+  Poles poles, poles_s;
+  template <class V>
+  void Fields(V& v) {
+    v.Field("poles", poles, "eig(𝒜 + 𝓑K) in the z-plane: numbers or [re, im] (one per extended state)");
+    v.Field("poles_s", poles_s, "the same in the s-plane, mapped by e^{sΔ}");
+  }
+  std::optional<core::Problem> Validate() const {
+    if (poles.empty() == poles_s.empty()) return core::Problem{"", "give exactly one of 'poles' (z-plane) or 'poles_s' (s-plane, mapped by e^{sΔ})"};
+    return std::nullopt;
+  }
 };
 
-struct PlantConfig {
-  enum class Kind { kCartPendulum, kLti };
-  Kind kind = Kind::kCartPendulum;
-  CartPendulumParams pendulum;
-  control::PlantModel lti;  // for Kind::kLti: x' = A x + B u + D w
-  const control::PlantModel& Model() const { return kind == Kind::kLti ? lti : linearized; }
-  control::PlantModel linearized;  // filled by LoadScene for the cart-pendulum
+// Remark 4: place eig(Ā + B̄K_z) instead (n poles)
+struct ReducedDesign : PolesDesign {
+  static constexpr const char* kName = "reduced";
 };
 
-// w(t) = amplitude ⊙ sin(ω t + φ) through D of (73)/(84); LTI plants only
-struct SineDisturbanceConfig {
-  bool enabled = false;
-  std::vector<double> amplitude;  // one per column of D (a single value is used for all)
-  double frequency_rad_s = 0.0;
-  double phase_rad = 0.0;
+struct GainDesign {
+  static constexpr const char* kTag = "design";
+  static constexpr const char* kName = "gain";
+  Eigen::MatrixXd gain;
+  template <class V>
+  void Fields(V& v) {
+    v.Required("gain", gain, "K as printed, m × dim(z_k), e.g. (87)");
+  }
 };
 
-// a horizontal force on the pendulum's centre of mass; cart-pendulum only
-struct ForceDisturbanceConfig {
-  enum class Kind { kNone, kSine, kRandom };
-  Kind kind = Kind::kNone;
-  double amplitude_N = 0.0;  // sine amplitude, or the standard deviation of the random force
-  double frequency_rad_s = 0.0;
-  double phase_rad = 0.0;
-  double hold_s = 0.01;  // the random force is redrawn every hold_s
+struct DlqrDesign {
+  static constexpr const char* kTag = "design";
+  static constexpr const char* kName = "dlqr";
+  Eigen::MatrixXd Q, R;
+  template <class V>
+  void Fields(V& v) {
+    v.Required("Q", Q, "weight on z_k: a matrix or its diagonal");
+    v.Required("R", R, "weight on u: a matrix or its diagonal");
+  }
 };
 
-struct ImpulseConfig {
-  double time_s = 0.0;
-  double angular_impulse_Nms = 0.0;  // on the pendulum
+using ControllerSection = std::variant<PolesDesign, GainDesign, DlqrDesign, ReducedDesign>;
+
+// baseline: the continuous LQR (96), designed on `model` (default: the plant's)
+struct BaselineModel {
+  std::optional<double> lmg_over_J, ml_over_J;  // cart-pendulum: (90)'s coefficients
+  Eigen::MatrixXd A, B;                         // LTI plant
+  template <class V>
+  void Fields(V& v) {
+    v.Field("lmg_over_J", lmg_over_J, core::Positive(), "cart-pendulum: lmg/J of (90), 1/s²");
+    v.Field("ml_over_J", ml_over_J, core::Positive(), "cart-pendulum: ml/J of (90), rad/m");
+    v.Field("A", A, "LTI plant: the model's A");
+    v.Field("B", B, "LTI plant: the model's B");
+  }
 };
 
-struct DisturbanceConfig {
-  std::vector<ImpulseConfig> impulses;
-  ForceDisturbanceConfig force;
-  SineDisturbanceConfig w;
+struct LqrBaseline {
+  static constexpr const char* kTag = "type";
+  static constexpr const char* kName = "lqr";
+  static constexpr bool kDefault = true;
+  std::optional<BaselineModel> model;
+  Eigen::MatrixXd Q, R, gain;
+  template <class V>
+  void Fields(V& v) {
+    v.Field("model", model, "the design model of the baseline (default: the plant's)");
+    v.Field("Q", Q, "state weight: a matrix or its diagonal");
+    v.Field("R", R, "input weight: a matrix or its diagonal");
+    v.Field("gain", gain, "an explicit K_lqr (m × n) instead of Q and R");
+  }
+  std::optional<core::Problem> Validate() const {
+    if (gain.size() > 0 && (Q.size() > 0 || R.size() > 0)) return core::Problem{"", "give either 'gain' or the weights 'Q' and 'R', not both"};
+    if (gain.size() == 0 && Q.size() == 0) return core::Problem{"Q", "missing required key 'Q' (or give 'gain')"};
+    if (gain.size() == 0 && R.size() == 0) return core::Problem{"R", "missing required key 'R' (or give 'gain')"};
+    return std::nullopt;
+  }
 };
 
-// How the sensor at s_k obtains x(s_k) and how long it takes before transmission.
-struct SensingConfig {
-  enum class Source { kGroundTruth, kVision };
-  Source source = Source::kGroundTruth;
-  network::DelayModelConfig processing_delay;  // ground truth: the processing D(t) it stands for
-  std::vector<double> noise_std;               // ground truth: added Gaussian noise per state
+struct NoBaseline {
+  static constexpr const char* kTag = "type";
+  static constexpr const char* kName = "none";
+  template <class V>
+  void Fields(V&) {}
 };
 
-// The vision pipeline's compute time, which becomes part of τsc.
-struct ComputeTimeConfig {
-  enum class Mode { kMeasured, kModel, kReplay };
-  Mode mode = Mode::kMeasured;
-  // measured: offset_s + scale × the steady-clock time (emulates slower hardware)
-  double scale = 1.0;
-  double offset_s = 0.0;
-  network::DelayModelConfig model;   // model: drawn per frame (deterministic)
-  std::shared_ptr<const network::Trace> replay;  // replay: per-frame times recorded by a measured run
-  std::string replay_file;                       // replay: the file they came from (absolute)
-};
-
-struct VisionConfig {
-  vision::EstimatorConfig estimator;
-  vision::BenchGeometry geometry;
-  ComputeTimeConfig compute_time;
-};
-
-// The cart's servo drive (see plant/actuator.h).
-struct ActuatorConfig {
-  double lag_s = 0.0;              // 0: the cart follows u at once
-  double max_accel_mps2 = 30.0;    // |a| limit
-  double max_speed_mps = 3.0;      // |α'| limit
-};
+using BaselineSection = std::variant<LqrBaseline, NoBaseline>;
 
 // `twin bench` (see bench.h)
+struct SweepConfig {
+  std::vector<double> scales;  // of τsc
+  bool actuator = false;       // scale τca as well
+  double duration_s = 10.0;
+  template <class V>
+  void Fields(V& v) {
+    v.Required("scales", scales, core::Positive(), "factors on τsc (each > 0)");
+    v.Field("actuator", actuator, "scale τca as well");
+    v.Field("duration_s", duration_s, core::Positive(), "length of each sweep run, s");
+  }
+};
+
 struct BenchConfig {
   int seeds = 10;
   std::uint64_t first_seed = 1;
   std::vector<std::string> controllers;  // names of control/controller.h; default: all the scene can run
-  std::vector<double> sweep_scales;  // empty: no sweep
-  bool sweep_actuator = false;       // scale τca as well
-  double sweep_duration_s = 10.0;
+  std::optional<SweepConfig> sweep;
+  template <class V>
+  void Fields(V& v) {
+    v.Field("seeds", seeds, core::Between(1, 100000), "seeds per controller");
+    v.Field("first_seed", first_seed, core::Between(0, 4611686018427387904.0), "seeds first_seed, first_seed + 1, ...");
+    v.Field("controllers", controllers, "registered controllers to compare (default: every one the scene can run)");
+    v.Field("sweep", sweep, "a delay sweep to the point of failure");
+  }
 };
 
-struct SimulationConfig {
-  double duration_s = 30.0;
-  std::uint64_t seed = 1;
-  std::vector<double> initial_state;  // x(0), size n; zeros when absent
-  double physics_rate_hz = 1000.0;
-  std::string controller = "predictor";  // a name of control/controller.h
-  double fall_angle_rad = 0.8;     // cart-pendulum: |θ| beyond this ends the run as `fell`
-  double divergence_norm = 1e6;    // LTI: ‖x‖ beyond this ends the run as `diverged`
-};
-
-struct Scene {
+struct Scene : LoopConfig {
   std::string file;
-  PlantConfig plant;
-  control::DesignSpec design;  // plant model, sampling, controller, baseline, analysis
-  NetworkConfig network;
-  ActuatorConfig actuator;
-  SensingConfig sensing;
-  vision::CameraConfig camera;
-  VisionConfig vision;
-  DisturbanceConfig disturbance;
-  SimulationConfig simulation;
+  ControllerSection controller;
+  BaselineSection baseline = NoBaseline{};
   BenchConfig bench;
+
+  template <class V>
+  void Fields(V& v) {
+    v.Required("plant", plant, "the plant: the Bullet cart-pendulum or an exact LTI plant");
+    v.Required("sampling", design.sampling, "sampling and delay bounds of Section II");
+    v.Required("controller", controller, "the discrete predictor-based controller's gain K of (42)");
+    v.Field("baseline", baseline, "the continuous LQR baseline (96), emulated in sampled form");
+    v.Field("analysis", design.analysis, "Theorem 1's parameters");
+    v.Field("network", network, "both directions of the network");
+    v.Field("actuator", actuator, "the cart's servo drive (cart-pendulum)");
+    v.Field("sensing", sensing, "how the sensor obtains x(s_k)");
+    v.Field("camera", camera, "the virtual acA640-120gm (vision sensing)");
+    v.Field("vision", vision, "the OpenCV estimator and its compute time (vision sensing)");
+    v.Field("disturbance", disturbance, "disturbances on the plant");
+    v.Field("simulation", simulation, "the run");
+    v.Field("bench", bench, "`twin bench`");
+  }
 };
 
 // Throws SceneError naming file:line:col and the key path.
 Scene LoadScene(const std::string& file, const std::vector<std::string>& overrides = {});
 
+// Checks the rules between sections and fills what derives from them (the design
+// specification, the camera's bench geometry, default initial state and bench
+// controllers). LoadScene calls it; so do tools that change a loaded scene.
+// Throws SceneError located in `root` (the scene's YAML).
+void ResolveScene(Scene& scene, const SceneNode& root);
+
 // The resolved configuration (defaults filled in), as `twin validate` prints it; it
 // loads back as a scene with the same configuration.
-nlohmann::json SceneToJson(const Scene& scene);
+nlohmann::ordered_json SceneToJson(const Scene& scene);
 
-// a matrix as a list of rows
-nlohmann::json MatrixToJson(const Eigen::MatrixXd& M);
+// The key reference of every section (markdown table rows), as README shows it.
+std::string SceneKeyReference();
 
 }  // namespace twin::engine

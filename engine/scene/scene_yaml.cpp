@@ -7,9 +7,9 @@
 namespace twin::engine {
 namespace {
 
-std::string Join(std::initializer_list<const char*> items) {
+std::string Join(const std::vector<std::string>& items) {
   std::string out;
-  for (const char* s : items) {
+  for (const std::string& s : items) {
     if (!out.empty()) out += ", ";
     out += s;
   }
@@ -21,12 +21,6 @@ std::string Describe(const YAML::Node& n) {
   if (n.IsScalar()) return "'" + n.Scalar() + "'";
   if (n.IsSequence()) return "a list";
   return "a map";
-}
-
-std::string Format(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
 }
 
 }  // namespace
@@ -43,6 +37,10 @@ std::string SceneNode::Location() const {
   const YAML::Mark mark = node_.Mark();
   if (mark.line < 0) return source_->file;
   return source_->file + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
+void SceneNode::FailFor(const std::string& path, const std::string& what) const {
+  throw SceneError(Location() + ": " + path + ": " + what);
 }
 
 void SceneNode::Fail(const std::string& what) const {
@@ -68,12 +66,12 @@ SceneNode SceneNode::At(size_t i) const {
   return SceneNode(node_[i], source_, path_ + "[" + std::to_string(i) + "]");
 }
 
-void SceneNode::AllowKeys(std::initializer_list<const char*> keys) const {
+void SceneNode::AllowKeys(const std::vector<std::string>& keys) const {
   if (!node_.IsMap()) Fail("expected a map, got " + Describe(node_));
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     const std::string key = it->first.as<std::string>();
     bool known = false;
-    for (const char* k : keys) known = known || key == k;
+    for (const std::string& k : keys) known = known || key == k;
     if (!known) {
       SceneNode(it->first, source_, path_.empty() ? key : path_ + "." + key)
           .Fail("unknown key '" + key + "'; allowed here: " + Join(keys));
@@ -106,13 +104,6 @@ std::string SceneNode::AsString() const {
   return node_.Scalar();
 }
 
-std::string SceneNode::AsEnum(std::initializer_list<const char*> allowed) const {
-  const std::string v = AsString();
-  for (const char* a : allowed)
-    if (v == a) return v;
-  Fail("'" + v + "' is not one of: " + Join(allowed));
-}
-
 std::vector<double> SceneNode::AsDoubleList() const {
   if (!node_.IsSequence()) Fail("expected a list of numbers, got " + Describe(node_));
   std::vector<double> out;
@@ -135,47 +126,6 @@ Eigen::MatrixXd SceneNode::AsMatrix() const {
   for (size_t i = 0; i < rows.size(); ++i)
     for (size_t j = 0; j < rows[i].size(); ++j) M(i, j) = rows[i][j];
   return M;
-}
-
-double SceneNode::Double(const std::string& key, std::optional<double> def) const {
-  if (!Has(key) && def) return *def;
-  return Child(key).AsDouble();
-}
-
-double SceneNode::PositiveDouble(const std::string& key, std::optional<double> def) const {
-  const double v = Double(key, def);
-  if (!(v > 0)) Child(key).Fail("must be > 0 (got " + Format(v) + ")");
-  return v;
-}
-
-double SceneNode::NonNegativeDouble(const std::string& key, std::optional<double> def) const {
-  const double v = Double(key, def);
-  if (!(v >= 0)) Child(key).Fail("must be ≥ 0 (got " + Format(v) + ")");
-  return v;
-}
-
-double SceneNode::DoubleIn(const std::string& key, double lo, double hi, std::optional<double> def) const {
-  const double v = Double(key, def);
-  if (!(v >= lo && v <= hi)) Child(key).Fail("must lie in [" + Format(lo) + ", " + Format(hi) + "] (got " + Format(v) + ")");
-  return v;
-}
-
-long long SceneNode::IntIn(const std::string& key, long long lo, long long hi, std::optional<long long> def) const {
-  if (!Has(key) && def) return *def;
-  const long long v = Child(key).AsInt();
-  if (v < lo || v > hi) Child(key).Fail("must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (got " + std::to_string(v) + ")");
-  return v;
-}
-
-bool SceneNode::Bool(const std::string& key, std::optional<bool> def) const {
-  if (!Has(key) && def) return *def;
-  return Child(key).AsBool();
-}
-
-std::string SceneNode::Enum(const std::string& key, std::initializer_list<const char*> allowed,
-                            std::optional<std::string> def) const {
-  if (!Has(key) && def) return *def;
-  return Child(key).AsEnum(allowed);
 }
 
 SceneNode LoadSceneYaml(const std::string& file, const std::vector<std::string>& overrides) {

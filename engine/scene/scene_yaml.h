@@ -9,7 +9,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Dense>
-#include <initializer_list>
 #include <memory>
 #include <optional>
 #include <set>
@@ -48,27 +47,18 @@ class SceneNode {
   SceneNode At(size_t i) const;  // sequence element
 
   // unknown keys (and a non-map) are errors naming the key and the allowed ones
-  void AllowKeys(std::initializer_list<const char*> keys) const;
+  void AllowKeys(const std::vector<std::string>& keys) const;
 
   double AsDouble() const;
   long long AsInt() const;
   bool AsBool() const;
   std::string AsString() const;
-  std::string AsEnum(std::initializer_list<const char*> allowed) const;
   std::vector<double> AsDoubleList() const;
   Eigen::MatrixXd AsMatrix() const;  // list of rows; a flat list is one row
 
-  // typed lookups with defaults and ranges
-  double Double(const std::string& key, std::optional<double> def = std::nullopt) const;
-  double PositiveDouble(const std::string& key, std::optional<double> def = std::nullopt) const;
-  double NonNegativeDouble(const std::string& key, std::optional<double> def = std::nullopt) const;
-  double DoubleIn(const std::string& key, double lo, double hi, std::optional<double> def = std::nullopt) const;
-  long long IntIn(const std::string& key, long long lo, long long hi, std::optional<long long> def = std::nullopt) const;
-  bool Bool(const std::string& key, std::optional<bool> def = std::nullopt) const;
-  std::string Enum(const std::string& key, std::initializer_list<const char*> allowed,
-                   std::optional<std::string> def = std::nullopt) const;
-
   [[noreturn]] void Fail(const std::string& what) const;
+  // a problem of `path` (at or below this node) reported at this node's location
+  [[noreturn]] void FailFor(const std::string& path, const std::string& what) const;
   std::string Location() const;
 
  private:

@@ -68,7 +68,7 @@ TEST(Bench, SweepRedesignsThePredictorForTheLongerDelay) {
   EXPECT_EQ(N1, 4);                     // ⌈0.069 / 0.02⌉
   EXPECT_EQ(s.design.controller.poles.size(), 10u);
   EXPECT_NO_THROW(control::DesignController(s.design));
-  EXPECT_DOUBLE_EQ(s.simulation.duration_s, scene.bench.sweep_duration_s);
+  EXPECT_DOUBLE_EQ(s.simulation.duration_s, scene.bench.sweep->duration_s);
 }
 
 TEST(Bench, MergedShardsEqualTheUnshardedRun) {

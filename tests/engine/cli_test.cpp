@@ -118,7 +118,7 @@ TEST(CliNetwork, WrittenTraceReplaysToTheSameTrace) {
 
 TEST(CliNetwork, BadNetworkParametersExitTwoWithLocation) {
   ExpectBadScenes("network", "scenes/paper_section6.yaml", {
-      {"values_s: [0.5, 2.0, 1.0, 0.7]", "values_s: [0.5, -2.0]", "network.sensor_to_controller.delay.values_s[1]: a delay must be ≥ 0"},
+      {"values_s: [0.5, 2.0, 1.0, 0.7]", "values_s: [0.5, -2.0]", "network.sensor_to_controller.delay.values_s[1]: must be ≥ 0"},
       {"min_s: 1.56, max_s: 1.64", "min_s: 1.64, max_s: 1.56", "network.controller_to_actuator.delay.max_s: must be ≥ min_s"},
       {"    receiver: reject_stale\n", "    receiver: reject_stale\n    loss_probability: 1.5\n",
        "network.sensor_to_controller.loss_probability: must lie in [0, 1]"},

@@ -46,7 +46,7 @@ std::string LoadError(const std::string& text, const std::vector<std::string>& o
 
 TEST(Scene, ShippedScenesLoad) {
   const Scene nip = LoadScene(SourcePath("scenes/nipvss.yaml"));
-  EXPECT_EQ(nip.plant.kind, PlantConfig::Kind::kCartPendulum);
+  EXPECT_NE(nip.cart_pendulum(), nullptr);
   EXPECT_NEAR(nip.design.plant.A(3, 1), 29.43, 0.005);
   EXPECT_EQ(nip.design.controller.poles.size(), 8u);
   const Scene s6 = LoadScene(SourcePath("scenes/paper_section6.yaml"));

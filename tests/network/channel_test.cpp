@@ -14,8 +14,7 @@ namespace {
 
 ChannelConfig Pattern85() {
   ChannelConfig c;
-  c.delay.kind = DelayModelConfig::Kind::kPattern;
-  c.delay.values_s = {0.5, 2.0, 1.0, 0.7};
+  c.delay = PatternDelay{{0.5, 2.0, 1.0, 0.7}};
   return c;
 }
 
@@ -54,9 +53,7 @@ TEST(Channel, FifoHoldsOvertakersAndKeepsArrivalsIncreasing) {
 
 TEST(Channel, SameSeedSameTraceOtherSeedOtherTrace) {
   ChannelConfig c;
-  c.delay.kind = DelayModelConfig::Kind::kUniform;
-  c.delay.min_s = 0.001;
-  c.delay.max_s = 0.02;
+  c.delay = UniformDelay{0.001, 0.02};
   c.loss_probability = 0.1;
   Channel a(c, 42, "sc"), b(c, 42, "sc"), other(c, 43, "sc"), other_name(c, 42, "ca");
   SendAll(a, 500, 0.02);
@@ -78,10 +75,8 @@ TEST(Channel, SameSeedSameTraceOtherSeedOtherTrace) {
 
 TEST(Channel, WrittenTraceReplaysToIdenticalDeliveries) {
   ChannelConfig c;
-  c.delay.kind = DelayModelConfig::Kind::kLogNormal;
-  c.delay.mean_s = 0.01;
-  c.delay.std_s = 0.008;
-  c.burst = {true, 0.05, 0.3, 0.0, 0.5, 0.004};
+  c.delay = LogNormalDelay{0.01, 0.008, 0.0, std::nullopt};
+  c.burst = GilbertElliottConfig{0.05, 0.3, 0.0, 0.5, 0.004};
   Channel original(c, 9, "sc");
   const auto sent = SendAll(original, 2000, 0.02);
 
@@ -91,8 +86,9 @@ TEST(Channel, WrittenTraceReplaysToIdenticalDeliveries) {
     WriteTraceCsv(out, {{"sc", &original.realized()}});
   }
   ChannelConfig replay;
-  replay.delay.kind = DelayModelConfig::Kind::kReplay;
-  replay.delay.trace = std::make_shared<Trace>(ReadTraceCsv(path.string(), "sc"));
+  ReplayDelay r;
+  r.trace = std::make_shared<Trace>(ReadTraceCsv(path.string(), "sc"));
+  replay.delay = r;
   std::filesystem::remove(path);
   Channel replayed(replay, 12345, "sc");
   const auto again = SendAll(replayed, 2000, 0.02);
@@ -110,30 +106,28 @@ TEST(Channel, WrittenTraceReplaysToIdenticalDeliveries) {
 
 TEST(Channel, GilbertElliottLongRunLossMatchesClosedForm) {
   ChannelConfig c;
-  c.burst = {true, 0.02, 0.25, 0.01, 0.6, 0.0};
+  c.burst = GilbertElliottConfig{0.02, 0.25, 0.01, 0.6, 0.0};
   Channel ch(c, 5, "sc");
   const int n = 200000;
   int lost = 0;
   for (int k = 0; k < n; ++k) lost += ch.Send(k, k).lost;
-  const double expected = c.burst.StationaryLossRate();  // 0.0537...
+  const double expected = c.burst->StationaryLossRate();  // 0.0537...
   // bursts correlate the losses: allow a generous 8% relative error at this length
   EXPECT_NEAR(static_cast<double>(lost) / n, expected, 0.08 * expected);
 }
 
 TEST(Channel, BadParametersAreErrors) {
   ChannelConfig neg;
-  neg.delay.value_s = -0.1;
+  neg.delay = ConstantDelay{-0.1};
   EXPECT_THROW(Channel(neg, 1, "x"), NetworkError);
   ChannelConfig inverted;
-  inverted.delay.kind = DelayModelConfig::Kind::kUniform;
-  inverted.delay.min_s = 0.02;
-  inverted.delay.max_s = 0.01;
+  inverted.delay = UniformDelay{0.02, 0.01};
   EXPECT_THROW(Channel(inverted, 1, "x"), NetworkError);
   ChannelConfig loss;
   loss.loss_probability = 1.5;
   EXPECT_THROW(Channel(loss, 1, "x"), NetworkError);
   ChannelConfig burst;
-  burst.burst = {true, -0.1, 0.5, 0, 0, 0};
+  burst.burst = GilbertElliottConfig{-0.1, 0.5, 0, 0, 0};
   EXPECT_THROW(Channel(burst, 1, "x"), NetworkError);
 }
 

@@ -1,4 +1,4 @@
-#include "network/delay_model.h"
+#include "network/delay_models.h"
 
 #include <gtest/gtest.h>
 
@@ -36,20 +36,12 @@ void ExpectMoments(const Moments& got, double mean, double var, double kurtosis_
 }
 
 TEST(DelayModel, UniformMoments) {
-  DelayModelConfig c;
-  c.kind = DelayModelConfig::Kind::kUniform;
-  c.min_s = 0.002;
-  c.max_s = 0.009;
+  const DelayModelConfig c = UniformDelay{0.002, 0.009};
   ExpectMoments(Sample(c), 0.0055, 0.007 * 0.007 / 12, 1.0);
 }
 
 TEST(DelayModel, TruncatedNormalMoments) {
-  DelayModelConfig c;
-  c.kind = DelayModelConfig::Kind::kTruncatedNormal;
-  c.mean_s = 0.004;
-  c.std_s = 0.003;
-  c.min_s = 0.0;
-  c.max_s = 0.007;
+  const DelayModelConfig c = TruncatedNormalDelay{0.004, 0.003, 0.0, 0.007};
   const double mean = TruncatedNormalMean(0.004, 0.003, 0.0, 0.007);
   const double var = TruncatedNormalVariance(0.004, 0.003, 0.0, 0.007);
   EXPECT_LT(mean, 0.004);  // the lower cut is closer than the upper one
@@ -57,17 +49,12 @@ TEST(DelayModel, TruncatedNormalMoments) {
 }
 
 TEST(DelayModel, LogNormalMoments) {
-  DelayModelConfig c;
-  c.kind = DelayModelConfig::Kind::kLogNormal;
-  c.mean_s = 0.01;
-  c.std_s = 0.004;
+  const DelayModelConfig c = LogNormalDelay{0.01, 0.004, 0.0, std::nullopt};
   ExpectMoments(Sample(c), 0.01, 0.004 * 0.004, 4.0);
 }
 
 TEST(DelayModel, PatternRepeatsByK) {
-  DelayModelConfig c;
-  c.kind = DelayModelConfig::Kind::kPattern;
-  c.values_s = {0.5, 2.0, 1.0, 0.7};
+  const DelayModelConfig c = PatternDelay{{0.5, 2.0, 1.0, 0.7}};
   auto m = MakeDelayModel(c);
   Rng rng(1);
   EXPECT_EQ(m->Draw(5, rng).delay_s, 2.0);
@@ -76,10 +63,7 @@ TEST(DelayModel, PatternRepeatsByK) {
 }
 
 TEST(DelayModel, HistogramStaysInItsBinsWithTheirWeights) {
-  DelayModelConfig c;
-  c.kind = DelayModelConfig::Kind::kHistogram;
-  c.edges_s = {0.0, 0.001, 0.005};
-  c.weights = {3, 1};
+  const DelayModelConfig c = HistogramDelay{{0.0, 0.001, 0.005}, {3, 1}};
   auto m = MakeDelayModel(c);
   Rng rng(3);
   int first = 0;
@@ -94,19 +78,10 @@ TEST(DelayModel, HistogramStaysInItsBinsWithTheirWeights) {
 }
 
 TEST(DelayModel, BadParametersAreErrors) {
-  DelayModelConfig c;
-  c.kind = DelayModelConfig::Kind::kHistogram;
-  c.edges_s = {0.0, 0.001};
-  c.weights = {0};
-  EXPECT_THROW(MakeDelayModel(c), NetworkError);
-  c.kind = DelayModelConfig::Kind::kPattern;
-  c.values_s = {0.1, -0.2};
-  EXPECT_THROW(MakeDelayModel(c), NetworkError);
-  c.kind = DelayModelConfig::Kind::kTruncatedNormal;
-  c.mean_s = 0.0;
-  c.std_s = 0.0;
-  c.max_s = 1;
-  EXPECT_THROW(MakeDelayModel(c), NetworkError);
+  EXPECT_THROW(MakeDelayModel(HistogramDelay{{0.0, 0.001}, {0}}), NetworkError);
+  EXPECT_THROW(MakeDelayModel(PatternDelay{{0.1, -0.2}}), NetworkError);
+  EXPECT_THROW(MakeDelayModel(TruncatedNormalDelay{0.0, 0.0, 0.0, 1.0}), NetworkError);
+  EXPECT_THROW(MakeDelayModel(ReplayDelay{}), NetworkError);
 }
 
 TEST(TraceIo, MalformedRowsNameTheirLine) {

@@ -1,0 +1,155 @@
+// Everything one closed-loop run needs, as plain data: the plant and its drive and
+// disturbances (plant layer), the design specification (control), the network, the
+// sensing source, the camera and its pipeline, and the run's own parameters. The
+// scene layer reads and writes it; the loop only runs it.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "control/controller.h"
+#include "control/design.h"
+#include "engine/core/fields.h"
+#include "engine/plant/plants.h"
+#include "network/channel.h"
+#include "vision/bench_pose.h"
+#include "vision/camera_model.h"
+#include "vision/estimator.h"
+
+namespace twin::engine {
+
+// sensing: how the sensor at s_k obtains x(s_k)
+//   ground_truth  x(s_k) itself, with Gaussian noise noise_std, after a processing
+//                 time D(t) (processing_delay) that stands for the image processing
+//   vision        the camera in the loop (camera and vision sections)
+// The ground-truth parameters stay in the scene while vision is on, so that
+// `--set sensing.source=ground_truth` switches a scene to them. Adding a source: its
+// name here and its strategy in a sensing_NAME.cpp (MakeSensing dispatches on it).
+enum class SensingSource { kGroundTruth, kVision };
+
+struct SensingConfig {
+  SensingSource source = SensingSource::kGroundTruth;
+  network::DelayModelConfig processing_delay;  // ground truth: D(t)
+  std::vector<double> noise_std;                // ground truth: per state; empty: none
+
+  template <class V>
+  void Fields(V& v) {
+    v.Enum("source", source, {{SensingSource::kGroundTruth, "ground_truth"}, {SensingSource::kVision, "vision"}},
+           "ground_truth: x(s_k) plus noise after D(t); vision: the camera in the loop");
+    v.Field("processing_delay", processing_delay, "ground truth: the processing time D(t) before sending (a delay model)");
+    v.Field("noise_std", noise_std, core::NonNegative(), "ground truth: Gaussian noise added per state (one per state)");
+  }
+  std::optional<core::Problem> Validate() {
+    if (auto p = network::LoadReplay(processing_delay, "processing")) return core::Problem{"processing_delay." + p->key, p->message};
+    return std::nullopt;
+  }
+};
+
+// vision.compute_time: the estimator's time that becomes part of τsc
+struct MeasuredCompute {
+  static constexpr const char* kTag = "mode";
+  static constexpr const char* kName = "measured";
+  static constexpr bool kDefault = true;
+  double scale = 1.0, offset_s = 0.0;
+  template <class V>
+  void Fields(V& v) {
+    v.Field("scale", scale, core::Between(0, 1000), "multiplies the measured steady-clock time");
+    v.Field("offset_s", offset_s, core::NonNegative(), "added to it, s (slower hardware)");
+  }
+};
+
+struct ModelCompute {
+  static constexpr const char* kTag = "mode";
+  static constexpr const char* kName = "model";
+  network::DelayModelConfig delay;
+  template <class V>
+  void Fields(V& v) {
+    v.Required("delay", delay, "the compute time per frame (a delay model)");
+  }
+  std::optional<core::Problem> Validate() {
+    if (auto p = network::LoadReplay(delay, kComputeChannel)) return core::Problem{"delay." + p->key, p->message};
+    return std::nullopt;
+  }
+  static constexpr const char* kComputeChannel = "vision_compute";
+};
+
+struct ReplayCompute {
+  static constexpr const char* kTag = "mode";
+  static constexpr const char* kName = "replay";
+  std::string file;
+  std::shared_ptr<const network::Trace> trace;
+  template <class V>
+  void Fields(V& v) {
+    v.Path("file", file, "compute_times.csv of an earlier run, relative to the scene's folder");
+  }
+  std::optional<core::Problem> Validate() {
+    try {
+      trace = std::make_shared<network::Trace>(network::ReadTraceCsv(file, ModelCompute::kComputeChannel));
+    } catch (const network::NetworkError& e) {
+      return core::Problem{"file", e.what()};
+    }
+    return std::nullopt;
+  }
+};
+
+using ComputeTimeConfig = std::variant<MeasuredCompute, ModelCompute, ReplayCompute>;
+
+struct VisionConfig {
+  vision::EstimatorConfig estimator;
+  ComputeTimeConfig compute_time;
+  vision::BenchGeometry geometry;  // from the plant; not a scene key
+
+  template <class V>
+  void Fields(V& v) {
+    estimator.Fields(v);
+    v.Field("compute_time", compute_time, "the compute time that enters τsc");
+  }
+  std::optional<core::Problem> Validate() const { return estimator.Validate(); }
+};
+
+struct SimulationConfig {
+  double duration_s = 30.0;
+  std::uint64_t seed = 1;
+  std::vector<double> initial_state;  // x(0), size n; zeros when absent
+  double physics_rate_hz = 1000.0;
+  std::string controller = "predictor";  // a name of control/controller.h
+  double fall_angle_rad = 0.8;           // cart-pendulum: |θ| beyond this ends the run as `fell`
+  double divergence_norm = 1e6;          // LTI: ‖x‖ beyond this ends the run as `diverged`
+
+  template <class V>
+  void Fields(V& v) {
+    v.Field("duration_s", duration_s, core::Positive(), "simulated time, s");
+    v.Field("seed", seed, core::Between(0, 4611686018427387904.0), "the master seed of every random stream");
+    v.Field("initial_state", initial_state, core::Any(), "x(0), one value per plant state (default zeros)");
+    v.Field("physics_rate_hz", physics_rate_hz, core::Between(10, 1e6), "fixed physics step rate, Hz");
+    v.Field("controller", controller, "the controller of `twin run` (a registered name)");
+    v.Field("fall_angle_rad", fall_angle_rad, core::Between(0.01, 3.2), "|θ| beyond this ends the run as fell, rad");
+    v.Field("divergence_norm", divergence_norm, core::Positive(), "LTI: ‖x‖ beyond this ends the run as diverged");
+  }
+  std::optional<core::Problem> Validate() const {
+    if (!control::FindController(controller)) {
+      return core::Problem{"controller", "'" + controller + "' is not one of: " + control::ControllerNames()};
+    }
+    return std::nullopt;
+  }
+};
+
+struct LoopConfig {
+  PlantConfig plant;
+  control::DesignSpec design;  // the linear model, sampling, controller, baseline, analysis
+  network::NetworkConfig network;
+  ActuatorConfig actuator;
+  SensingConfig sensing;
+  vision::CameraConfig camera;
+  VisionConfig vision;
+  DisturbanceConfig disturbance;
+  SimulationConfig simulation;
+
+  bool vision_sensing() const { return sensing.source == SensingSource::kVision; }
+  const CartPendulumParams* cart_pendulum() const { return std::get_if<CartPendulumParams>(&plant); }
+};
+
+}  // namespace twin::engine
