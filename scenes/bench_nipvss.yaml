@@ -90,7 +90,7 @@ simulation:
 bench:
   seeds: 10
   first_seed: 1
-  controllers: [predictor, lqr, nonpredictive]
+  controllers: [predictor, lqr, nonpredictive, lqr_predicted]
   sweep:
     scales: [1, 2, 3, 4, 5]
     actuator: false

@@ -91,7 +91,7 @@ simulation:
 bench:
   seeds: 20
   first_seed: 1
-  controllers: [predictor, lqr, nonpredictive]
+  controllers: [predictor, lqr, nonpredictive, lqr_predicted]
   sweep:
     scales: [1, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10, 12, 16]
     actuator: false

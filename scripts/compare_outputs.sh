@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs every shipped scene in a deterministic mode with two builds of twin and checks
 # that samples.csv, summary.json (less its wall-clock readings) and bench results.json
-# are byte-identical. For refactorings that must not change results:
+# are byte-identical (benches with the controllers both builds know). For refactorings
+# that must not change results:
 #   git worktree add /tmp/before HEAD~3 && cmake -S /tmp/before -B /tmp/before/build && cmake --build /tmp/before/build
 #   bash scripts/compare_outputs.sh /tmp/before/build/twin build/twin
 set -euo pipefail
@@ -23,10 +24,10 @@ runs=(
   "nipvss_truth|run scenes/nipvss.yaml --set sensing.source=ground_truth --controller nonpredictive|"
   "section6|run scenes/paper_section6.yaml --set simulation.duration_s=400|"
   "section6_w|run scenes/paper_section6.yaml --set simulation.duration_s=200|disturbance.w={amplitude: 0.2, frequency_rad_s: 2}"
-  "bench_vision_run|run scenes/bench_nipvss.yaml --set simulation.duration_s=2|"
-  "bench_fast_run|run scenes/bench_nipvss_fast.yaml|"
-  "bench_vision|bench scenes/bench_nipvss.yaml --seeds 1 --jobs 2 --no-plots --set simulation.duration_s=1 --set bench.sweep.duration_s=1|"
-  "bench_fast|bench scenes/bench_nipvss_fast.yaml --seeds 2 --jobs 2 --no-plots --set simulation.duration_s=5 --set bench.sweep.duration_s=3|"
+  "bench_vision_run|run scenes/bench_nipvss.yaml --set simulation.duration_s=2 --set bench.controllers=[predictor,lqr,nonpredictive]|"
+  "bench_fast_run|run scenes/bench_nipvss_fast.yaml --set bench.controllers=[predictor,lqr,nonpredictive]|"
+  "bench_vision|bench scenes/bench_nipvss.yaml --seeds 1 --jobs 2 --no-plots --set simulation.duration_s=1 --set bench.sweep.duration_s=1 --set bench.controllers=[predictor,lqr,nonpredictive]|"
+  "bench_fast|bench scenes/bench_nipvss_fast.yaml --seeds 2 --jobs 2 --no-plots --set simulation.duration_s=5 --set bench.sweep.duration_s=3 --set bench.controllers=[predictor,lqr,nonpredictive]|"
 )
 
 strip_wall() {

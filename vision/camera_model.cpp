@@ -5,14 +5,13 @@
 
 namespace twin::vision {
 namespace {
-using Vec3 = std::array<double, 3>;
-Vec3 Sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3 Cross(const Vec3& a, const Vec3& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
-double Dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 Normalized(const Vec3& a) {
-  const double n = std::sqrt(Dot(a, a));
-  return {a[0] / n, a[1] / n, a[2] / n};
+
+// v / |v|, each component divided (not scaled by 1/|v|, which rounds differently)
+cv::Vec3d Normalized(const cv::Vec3d& v) {
+  const double n = std::sqrt(v.dot(v));
+  return {v[0] / n, v[1] / n, v[2] / n};
 }
+
 }  // namespace
 
 std::optional<core::Problem> CameraConfig::Validate() const {
@@ -25,38 +24,34 @@ std::optional<core::Problem> CameraConfig::Validate() const {
 }
 
 CameraPose LookAt(const CameraConfig& c) {
-  const Vec3 forward = Sub(c.look_at_m, c.position_m);
-  if (Dot(forward, forward) < 1e-12) throw std::invalid_argument("camera look_at_m must differ from position_m");
-  const Vec3 back = Normalized({-forward[0], -forward[1], -forward[2]});  // camera +z
-  const Vec3 right_raw = Cross({0, 1, 0}, back);
-  if (Dot(right_raw, right_raw) < 1e-12) throw std::invalid_argument("the camera must not look straight up or down");
-  const Vec3 right = Normalized(right_raw);
-  const Vec3 up = Cross(back, right);
+  const cv::Vec3d position(c.position_m.data()), look_at(c.look_at_m.data());
+  const cv::Vec3d forward = look_at - position;
+  if (forward.dot(forward) < 1e-12) throw std::invalid_argument("camera look_at_m must differ from position_m");
+  const cv::Vec3d back = Normalized(-forward);  // camera +z
+  const cv::Vec3d right_raw = cv::Vec3d(0, 1, 0).cross(back);
+  if (right_raw.dot(right_raw) < 1e-12) throw std::invalid_argument("the camera must not look straight up or down");
+  const cv::Vec3d right = Normalized(right_raw);
+  const cv::Vec3d up = back.cross(right);
   CameraPose p;
   for (int i = 0; i < 3; ++i) {
-    p.R_WC[i][0] = right[i];
-    p.R_WC[i][1] = up[i];
-    p.R_WC[i][2] = back[i];
+    p.R_WC(i, 0) = right[i];
+    p.R_WC(i, 1) = up[i];
+    p.R_WC(i, 2) = back[i];
   }
-  p.p_WC = c.position_m;
+  p.p_WC = position;
   return p;
 }
 
-Pixel ProjectWorld(const CameraConfig& c, const CameraPose& pose, const Vec3& p_W) {
-  const Vec3 d = Sub(p_W, pose.p_WC);
-  // p_C = R_WC' (p_W - p_WC)
-  const double x = pose.R_WC[0][0] * d[0] + pose.R_WC[1][0] * d[1] + pose.R_WC[2][0] * d[2];
-  const double y = pose.R_WC[0][1] * d[0] + pose.R_WC[1][1] * d[1] + pose.R_WC[2][1] * d[2];
-  const double z = pose.R_WC[0][2] * d[0] + pose.R_WC[1][2] * d[1] + pose.R_WC[2][2] * d[2];
-  const double depth = -z;  // points in front have z < 0
-  return {c.fx_px() * x / depth + c.cx_px(), c.fx_px() * (-y) / depth + c.cy_px()};
+Pixel ProjectWorld(const CameraConfig& c, const CameraPose& pose, const cv::Vec3d& p_W) {
+  const cv::Vec3d p_C = pose.R_WC.t() * (p_W - pose.p_WC);
+  const double depth = -p_C[2];  // points in front have z < 0
+  return {c.fx_px() * p_C[0] / depth + c.cx_px(), c.fx_px() * (-p_C[1]) / depth + c.cy_px()};
 }
 
 bool PixelToWorldPlane(const CameraConfig& c, const CameraPose& pose, Pixel px, double* x_W, double* y_W) {
-  // ray direction in C, then in W
-  const Vec3 ray_C{(px.u - c.cx_px()) / c.fx_px(), -(px.v - c.cy_px()) / c.fx_px(), -1.0};
-  Vec3 ray_W{};
-  for (int i = 0; i < 3; ++i) ray_W[i] = pose.R_WC[i][0] * ray_C[0] + pose.R_WC[i][1] * ray_C[1] + pose.R_WC[i][2] * ray_C[2];
+  // the pixel's ray in C, then in W
+  const cv::Vec3d ray_C((px.u - c.cx_px()) / c.fx_px(), -(px.v - c.cy_px()) / c.fx_px(), -1.0);
+  const cv::Vec3d ray_W = pose.R_WC * ray_C;
   if (std::abs(ray_W[2]) < 1e-12) return false;
   const double s = -pose.p_WC[2] / ray_W[2];
   *x_W = pose.p_WC[0] + s * ray_W[0];

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <array>
+#include <opencv2/core/matx.hpp>
 #include <optional>
 
 #include "engine/core/fields.h"
@@ -79,8 +80,8 @@ struct CameraConfig {
 
 // Rigid pose of the camera: R_WC (columns: camera axes in W) and its position.
 struct CameraPose {
-  std::array<std::array<double, 3>, 3> R_WC;
-  std::array<double, 3> p_WC;
+  cv::Matx33d R_WC;
+  cv::Vec3d p_WC;
 };
 
 // Throws std::invalid_argument when look_at equals the position or the view is
@@ -91,7 +92,7 @@ struct Pixel {
   double u = 0, v = 0;
 };
 
-Pixel ProjectWorld(const CameraConfig& c, const CameraPose& pose, const std::array<double, 3>& p_W);
+Pixel ProjectWorld(const CameraConfig& c, const CameraPose& pose, const cv::Vec3d& p_W);
 
 // The point of the plane z = 0 seen at pixel (u, v); returns false when the ray is
 // parallel to the plane.

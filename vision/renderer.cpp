@@ -77,8 +77,8 @@ const std::vector<float>& Renderer::Render(const BenchPose& pose, double jitter_
   const auto& p = pose_.p_WC;
   double view[16] = {0};
   for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) view[c * 4 + r] = R[c][r];  // column-major R'
-    view[12 + r] = -(R[0][r] * p[0] + R[1][r] * p[1] + R[2][r] * p[2]);
+    for (int c = 0; c < 3; ++c) view[c * 4 + r] = R(c, r);  // column-major R'
+    view[12 + r] = -(R(0, r) * p[0] + R(1, r) * p[1] + R(2, r) * p[2]);
   }
   view[15] = 1;
   glMatrixMode(GL_MODELVIEW);

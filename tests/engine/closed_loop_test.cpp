@@ -1,6 +1,8 @@
 // The closed loop end to end: the paper's Section VI on the exact plant, the bench
 // on the Bullet plant, determinism, failure statuses and the timing contract.
 #include "engine/loop/closed_loop.h"
+
+#include "control/controller.h"
 #include "engine/loop/metrics.h"
 #include "engine/outputs/run_files.h"
 
@@ -60,6 +62,58 @@ TEST(ClosedLoop, PredictionIsExactWithConstantActuatorDelay) {
     ++checked;
   }
   EXPECT_GT(checked, 20);
+}
+
+// lqr_predicted: the LQR gain on x̂(s_k), predicted one step further than the
+// predictor's x̂(s_{k-1}); exact with τca = τ̄ca, as (13) is
+TEST(ClosedLoop, LqrPredictedActsOnTheExactStateAtTheUpdate) {
+  const RunResult r = RunScene("scenes/paper_section6.yaml",
+                               {"network.controller_to_actuator.delay={model: constant, value_s: 1.56}",
+                                "baseline={type: lqr, Q: [1, 1], R: [1]}"},
+                               "lqr_predicted");
+  int checked = 0;
+  for (const SampleRecord& s : r.samples) {
+    if (s.used_k < 0) continue;
+    EXPECT_LT((s.x_gain - s.x_true).norm(), 1e-9 * (1 + s.x_true.norm())) << "k = " << s.k;
+    ++checked;
+  }
+  EXPECT_GT(checked, 20);
+  // and it is not the plain LQR, which acts on the stale measurement itself
+  const RunResult plain = RunScene("scenes/paper_section6.yaml",
+                                   {"network.controller_to_actuator.delay={model: constant, value_s: 1.56}",
+                                    "baseline={type: lqr, Q: [1, 1], R: [1]}"},
+                                   "lqr");
+  EXPECT_GT((plain.samples[10].x_gain - plain.samples[10].x_true).norm(), 1e-3);
+}
+
+// no state-size assumption in the loop: a 5-state LTI plant, ground truth, a lossy
+// jittery network with reordering, every controller
+TEST(ClosedLoop, LtiPlantOfAnySizeRuns) {
+  testing::TempDir dir;
+  const std::string scene = dir.Write("chain.yaml", R"(plant:
+  type: lti
+  A: [[-0.5, 1, 0, 0, 0], [0, -0.5, 1, 0, 0], [0, 0, -0.5, 1, 0], [0, 0, 0, -0.5, 1], [0, 0, 0, 0, -0.5]]
+  B: [[0], [0], [0], [0], [1]]
+sampling: {period_s: 0.1, N1: 3, N2: 1, tau_ca_nominal_s: 0.0}
+controller: {design: reduced, poles: [0.9, 0.91, 0.92, 0.93, 0.94]}
+baseline: {type: lqr, Q: [1, 1, 1, 1, 1], R: [10]}
+network:
+  sensor_to_controller: {delay: {model: uniform, min_s: 0, max_s: 0.25}, loss_probability: 0.2}
+  controller_to_actuator: {delay: {model: uniform, min_s: 0.01, max_s: 0.09}, jitter: {model: uniform, min_s: 0, max_s: 0.005}}
+simulation: {duration_s: 20, initial_state: [1, -1, 0.5, 0, 0]}
+)");
+  for (const control::ControllerInfo& c : control::Controllers()) {
+    const Scene sc = LoadScene(scene);
+    RunOptions o;
+    o.controller = c.name;
+    const RunResult r = RunClosedLoop(sc, o);
+    EXPECT_EQ(r.status, RunStatus::kOk) << c.name;
+    EXPECT_EQ(r.samples.back().x_true.size(), 5) << c.name;
+    EXPECT_GT(r.sensor_to_controller.lost, 0) << c.name;
+    EXPECT_LT(r.samples.back().x_true.norm(), 0.5 * r.samples.front().x_true.norm()) << c.name;
+    const std::string csv = SamplesCsv(sc, r);
+    EXPECT_NE(csv.find(",x5,meas_x1,"), std::string::npos) << c.name;
+  }
 }
 
 TEST(ClosedLoop, BenchBalancesWithGroundTruthForPredictorAndLqr) {

@@ -111,7 +111,7 @@ TEST(Renderer, BodiesAppearWhereTheCameraModelProjectsThem) {
   Renderer r(cam, BenchGeometry{});
   const BenchPose p{-0.2, 0.1};
   const std::vector<float>& img = r.Render(p);
-  auto at = [&](const std::array<double, 3>& w) {
+  auto at = [&](const cv::Vec3d& w) {
     const Pixel px = ProjectWorld(cam, pose, w);
     return img[static_cast<size_t>(std::lround(px.v)) * CameraConfig::kWidthPx + static_cast<size_t>(std::lround(px.u))];
   };
