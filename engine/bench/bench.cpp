@@ -2,6 +2,8 @@
 
 #include <sys/utsname.h>
 
+#include <boost/math/distributions/students_t.hpp>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -13,17 +15,17 @@
 #include <sstream>
 #include <thread>
 
+#include "engine/outputs/json_types.h"
 #include "engine/outputs/run_files.h"
 #include "engine/plant/bullet_plant.h"
 #include "network/channel.h"
 
 namespace twin::engine {
-namespace {
 
-// two-sided 95% Student t quantiles for 1..30 degrees of freedom
-constexpr double kT95[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
-                           2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
-                           2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(BenchJob, index, sweep, scale, controller, seed)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(BenchRun, job, status, end_time_s, wall_s, tau_sc_bound_s, N1, metrics)
+
+namespace {
 
 const char* kMetricNames[] = {"MCP_m", "SCP_m", "MPA_rad", "SPA_rad", "rms_theta_rad", "max_abs_theta_rad",
                               "rms_alpha_m", "control_effort_rms"};
@@ -65,7 +67,9 @@ Interval MeanInterval(const std::vector<double>& v) {
   double ss = 0;
   for (double x : v) ss += (x - out.mean) * (x - out.mean);
   const double sd = std::sqrt(ss / (out.n - 1));
-  const double t = out.n - 1 <= 30 ? kT95[out.n - 2] : 1.96;
+  // the two-sided 95% quantile of Student's t with n - 1 degrees of freedom
+  const boost::math::students_t t_law(out.n - 1);
+  const double t = boost::math::quantile(boost::math::complement(t_law, 0.025));
   out.half_width = t * sd / std::sqrt(static_cast<double>(out.n));
   return out;
 }
@@ -154,43 +158,9 @@ std::vector<BenchRun> RunBench(const Scene& scene, const Shard& shard, int worke
   return runs;
 }
 
-nlohmann::json RunsToJson(const std::vector<BenchRun>& runs) {
-  nlohmann::json out = nlohmann::json::array();
-  for (const BenchRun& r : runs) {
-    nlohmann::json metrics;
-    const std::vector<double> v = MetricValues(r.metrics);
-    for (size_t i = 0; i < v.size(); ++i) metrics[kMetricNames[i]] = v[i];
-    out.push_back({{"job", r.job.index}, {"sweep", r.job.sweep}, {"scale", r.job.scale}, {"controller", r.job.controller},
-                   {"seed", r.job.seed}, {"status", r.status}, {"end_time_s", r.end_time_s}, {"wall_s", r.wall_s},
-                   {"tau_sc_bound_s", r.tau_sc_bound_s}, {"N1", r.N1}, {"metrics", metrics}});
-  }
-  return out;
-}
+nlohmann::json RunsToJson(const std::vector<BenchRun>& runs) { return runs; }
 
-std::vector<BenchRun> RunsFromJson(const nlohmann::json& j) {
-  std::vector<BenchRun> runs;
-  for (const auto& e : j) {
-    BenchRun r;
-    r.job = {e.at("job").get<std::int64_t>(), e.at("sweep").get<bool>(), e.at("scale").get<double>(),
-             e.at("controller").get<std::string>(), e.at("seed").get<std::uint64_t>()};
-    r.status = e.at("status").get<std::string>();
-    r.end_time_s = e.at("end_time_s").get<double>();
-    r.wall_s = e.at("wall_s").get<double>();
-    r.tau_sc_bound_s = e.at("tau_sc_bound_s").get<double>();
-    r.N1 = e.at("N1").get<int>();
-    const auto& m = e.at("metrics");
-    r.metrics.MCP_m = m.at("MCP_m");
-    r.metrics.SCP_m = m.at("SCP_m");
-    r.metrics.MPA_rad = m.at("MPA_rad");
-    r.metrics.SPA_rad = m.at("SPA_rad");
-    r.metrics.rms_theta_rad = m.at("rms_theta_rad");
-    r.metrics.max_abs_theta_rad = m.at("max_abs_theta_rad");
-    r.metrics.rms_alpha_m = m.at("rms_alpha_m");
-    r.metrics.control_effort_rms = m.at("control_effort_rms");
-    runs.push_back(r);
-  }
-  return runs;
-}
+std::vector<BenchRun> RunsFromJson(const nlohmann::json& j) { return j.get<std::vector<BenchRun>>(); }
 
 nlohmann::json BenchResults(const Scene& scene, const std::vector<BenchRun>& runs_in) {
   const std::vector<BenchJob> jobs = BenchJobs(scene);

@@ -1,5 +1,7 @@
 #include "engine/outputs/run_files.h"
 
+#include "engine/outputs/json_types.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -82,10 +84,6 @@ nlohmann::json VisionSummary(const Scene& scene, const RunResult& r) {
 }  // namespace
 
 std::string SummaryJson(const Scene& scene, const RunResult& r, const std::string& controller) {
-  auto link = [](const LinkCounters& c) {
-    return nlohmann::json{{"sent", c.sent}, {"lost", c.lost}, {"accepted", c.accepted}, {"rejected", c.rejected}, {"overtaking", c.overtaking}};
-  };
-  const RunMetrics& m = r.metrics;
   nlohmann::json j = {
       {"scene", scene.file},
       {"controller", controller},
@@ -97,11 +95,8 @@ std::string SummaryJson(const Scene& scene, const RunResult& r, const std::strin
       {"wall_s", r.wall_s},
       {"realtime_factor", r.wall_s > 0 ? r.simulated_s / r.wall_s : 0.0},
       {"samples", r.samples.size()},
-      {"metrics",
-       {{"MCP_m", m.MCP_m}, {"SCP_m", m.SCP_m}, {"MPA_rad", m.MPA_rad}, {"SPA_rad", m.SPA_rad},
-        {"rms_theta_rad", m.rms_theta_rad}, {"max_abs_theta_rad", m.max_abs_theta_rad}, {"rms_alpha_m", m.rms_alpha_m},
-        {"control_effort_rms", m.control_effort_rms}, {"final_state_norm", m.final_state_norm}}},
-      {"network", {{network::SensorLinkConfig::kName, link(r.sensor_to_controller)}, {network::ActuatorLinkConfig::kName, link(r.controller_to_actuator)}}},
+      {"metrics", r.metrics},
+      {"network", {{network::SensorLinkConfig::kName, r.sensor_to_controller}, {network::ActuatorLinkConfig::kName, r.controller_to_actuator}}},
       {"updates_beyond_N1", r.updates_beyond_N1},
       {"vision", VisionSummary(scene, r)},
       {"updates_without_measurement", r.updates_without_measurement},

@@ -20,9 +20,15 @@ const std::string kTwin = TWIN_BINARY;
 TEST(Bench, MeanIntervalOnKnownValues) {
   const Interval i = MeanInterval({1, 2, 3, 4, 5});
   EXPECT_DOUBLE_EQ(i.mean, 3.0);
-  // s = √2.5, t(0.975, 4) = 2.776
-  EXPECT_NEAR(i.half_width, 2.776 * std::sqrt(2.5) / std::sqrt(5.0), 1e-12);
+  // s = √2.5, t(0.975, 4) = 2.7764451051977987 (tables give 2.776)
+  EXPECT_NEAR(i.half_width, 2.7764451051977987 * std::sqrt(2.5) / std::sqrt(5.0), 1e-12);
   EXPECT_EQ(MeanInterval({7}).half_width, 0.0);
+  // 41 values: t(0.975, 40) = 2.0210753903062737, not the normal 1.96
+  std::vector<double> v(41);
+  for (size_t k = 0; k < v.size(); ++k) v[k] = k % 2 ? 1.0 : -1.0;
+  double ss = 0, mean = -1.0 / 41;  // 21 of -1, 20 of +1
+  for (double x : v) ss += (x - mean) * (x - mean);
+  EXPECT_NEAR(MeanInterval(v).half_width, 2.0210753903062737 * std::sqrt(ss / 40) / std::sqrt(41.0), 1e-12);
 }
 
 TEST(Bench, ResultsNormalizeToLqrAndFindTheDelayMargin) {
