@@ -78,8 +78,8 @@ class SampledController {
 
 struct ControllerInfo {
   const char* name = "";
-  const char* summary = "";       // one line for --help, README and reports
-  bool needs_baseline = false;    // uses the LQR gain of the `baseline` section
+  const char* summary = "";     // one line for --help, README and reports
+  bool needs_baseline = false;  // uses the LQR gain of the `baseline` section
   std::unique_ptr<ControllerLaw> (*make)(const Design& design) = nullptr;
 };
 

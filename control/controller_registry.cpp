@@ -39,7 +39,8 @@ SampledController MakeController(std::string_view name, const Design& design, in
   const ControllerInfo* info = FindController(name);
   if (!info) throw DesignError("unknown controller '" + std::string(name) + "'; known: " + ControllerNames());
   if (info->needs_baseline && design.K_lqr.size() == 0) {
-    throw DesignError("the " + std::string(name) + " controller needs the LQR gain of a 'baseline' section", DesignError::Part::kBaseline);
+    throw DesignError("the " + std::string(name) + " controller needs the LQR gain of a 'baseline' section",
+                      DesignError::Part::kBaseline);
   }
   return SampledController(info->make(design), static_cast<int>(design.ext.m), N1);
 }

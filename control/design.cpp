@@ -20,33 +20,17 @@ PlantModel CartPendulumModel(double lmg_over_J, double ml_over_J) {
   return p;
 }
 
-Design DesignController(const DesignSpec& spec) {
-  const SamplingSpec& s = spec.sampling;
-  Design out;
-  try {
-    out.disc = Discretize(spec.plant.A, spec.plant.B, s.period_s, s.tau_ca_nominal_s, s.N2);
-    out.ext = BuildExtendedSystem(out.disc, s.N1, s.N2, s.short_tail);
-  } catch (const DesignError& e) {
-    throw DesignError(e.what(), DesignError::Part::kSampling);
-  }
+namespace {
 
-  // Assumption 1: (Abar, Abar^{-N2+1} B1 + Abar^{-N2} B2) = (Abar, Abar Bbar) controllable
-  const Matrix Bbar = ReducedInputMatrix(out.disc, s.N2);
-  out.controllable = IsControllable(out.disc.Abar, out.disc.Abar * Bbar);
-  if (!out.controllable) {
-    throw DesignError("Assumption 1 fails: the pair (Abar, Abar^{-N2+1} B1 + Abar^{-N2} B2) is not controllable, "
-                      "so no gain can stabilize the extended system (10)",
-                      DesignError::Part::kPlant);
-  }
-
+// the gain K of (42) on the extended system, by the specified method
+void DesignGain(const ControllerSpec& c, const Matrix& Bbar, Design& out) {
   const int dim = out.ext.dim();
-  const ControllerSpec& c = spec.controller;
   switch (c.method) {
     case GainMethod::kPoles:
       if (static_cast<int>(c.poles.size()) != dim) {
-        throw DesignError("controller.poles: the extended state has dimension " + std::to_string(dim) +
-                          " (n = " + std::to_string(out.ext.n) + " plus " + std::to_string(out.ext.history) +
-                          " inputs), so " + std::to_string(dim) + " poles are needed, got " + std::to_string(c.poles.size()));
+        throw DesignError("controller.poles: the extended state has dimension " + std::to_string(dim) + " (n = " +
+                          std::to_string(out.ext.n) + " plus " + std::to_string(out.ext.history) + " inputs), so " +
+                          std::to_string(dim) + " poles are needed, got " + std::to_string(c.poles.size()));
       }
       out.K = PlacePoles(out.ext.A, out.ext.B, c.poles);
       break;
@@ -74,26 +58,51 @@ Design DesignController(const DesignSpec& spec) {
       out.K = ReducedToExtendedGain(out.disc, out.ext, out.Kz);
       break;
   }
+}
 
+// the continuous LQR baseline (96) and its closed-loop eigenvalues
+void DesignBaseline(const DesignSpec& spec, Design& out) {
+  const PlantModel& model = spec.baseline.model;
+  try {
+    out.K_lqr = spec.baseline.gain.size() > 0 ? spec.baseline.gain
+                                              : ContinuousLqr(model.A, model.B, spec.baseline.Q, spec.baseline.R).K;
+  } catch (const DesignError& e) {
+    throw DesignError(e.what(), DesignError::Part::kBaseline);
+  }
+  if (out.K_lqr.rows() != spec.plant.B.cols() || out.K_lqr.cols() != spec.plant.A.rows()) {
+    throw DesignError(
+        "the baseline gain must be " + std::to_string(spec.plant.B.cols()) + "×" + std::to_string(spec.plant.A.rows()),
+        DesignError::Part::kBaseline);
+  }
+  out.lqr_closed_loop_eigenvalues =
+      Eigen::ComplexEigenSolver<Matrix>(model.A + model.B * out.K_lqr, false).eigenvalues();
+}
+
+}  // namespace
+
+Design DesignController(const DesignSpec& spec) {
+  const SamplingSpec& s = spec.sampling;
+  Design out;
+  try {
+    out.disc = Discretize(spec.plant.A, spec.plant.B, s.period_s, s.tau_ca_nominal_s, s.N2);
+    out.ext = BuildExtendedSystem(out.disc, s.N1, s.N2, s.short_tail);
+  } catch (const DesignError& e) {
+    throw DesignError(e.what(), DesignError::Part::kSampling);
+  }
+
+  // Assumption 1: (Abar, Abar^{-N2+1} B1 + Abar^{-N2} B2) = (Abar, Abar Bbar) controllable
+  const Matrix Bbar = ReducedInputMatrix(out.disc, s.N2);
+  out.controllable = IsControllable(out.disc.Abar, out.disc.Abar * Bbar);
+  if (!out.controllable) {
+    throw DesignError(
+        "Assumption 1 fails: the pair (Abar, Abar^{-N2+1} B1 + Abar^{-N2} B2) is not controllable, "
+        "so no gain can stabilize the extended system (10)",
+        DesignError::Part::kPlant);
+  }
+  DesignGain(spec.controller, Bbar, out);
   for (int d = 0; d <= s.N1; ++d) out.K_d.push_back(DStepGain(out.disc, out.ext, out.K, d));
   out.closed_loop_eigenvalues = Eigen::ComplexEigenSolver<Matrix>(out.ext.A + out.ext.B * out.K, false).eigenvalues();
-
-  if (spec.baseline.enabled) {
-    const PlantModel& model = spec.baseline.model;
-    try {
-      out.K_lqr = spec.baseline.gain.size() > 0 ? spec.baseline.gain
-                                                : ContinuousLqr(model.A, model.B, spec.baseline.Q, spec.baseline.R).K;
-    } catch (const DesignError& e) {
-      throw DesignError(e.what(), DesignError::Part::kBaseline);
-    }
-    if (out.K_lqr.rows() != spec.plant.B.cols() || out.K_lqr.cols() != spec.plant.A.rows()) {
-      throw DesignError("the baseline gain must be " + std::to_string(spec.plant.B.cols()) + "×" +
-                            std::to_string(spec.plant.A.rows()),
-                        DesignError::Part::kBaseline);
-    }
-    out.lqr_closed_loop_eigenvalues =
-        Eigen::ComplexEigenSolver<Matrix>(model.A + model.B * out.K_lqr, false).eigenvalues();
-  }
+  if (spec.baseline.enabled) DesignBaseline(spec, out);
 
   try {
     out.bounds = ComputeTheorem1(spec.plant.A, spec.plant.B, out.disc, out.ext, out.K, s.period_s, s.N1,

@@ -42,7 +42,8 @@ struct SamplingSpec {
     v.Field("short_tail", short_tail, "Remark 9: leave u_{k-N1-N2-1} out of z_k");
   }
   std::optional<core::Problem> Validate() const {
-    if (std::string why = CheckNominalDelay(period_s, tau_ca_nominal_s, N2); !why.empty()) return core::Problem{"tau_ca_nominal_s", why};
+    if (std::string why = CheckNominalDelay(period_s, tau_ca_nominal_s, N2); !why.empty())
+      return core::Problem{"tau_ca_nominal_s", why};
     return std::nullopt;
   }
 };
@@ -90,12 +91,12 @@ struct DesignSpec {
 struct Design {
   Discretization disc;
   ExtendedSystem ext;
-  bool controllable = false;  // Assumption 1
-  Matrix K;                   // u_{k+1} = K ẑ_k  (42)
-  std::vector<Matrix> K_d;    // d = 0..N1: u_{k+1} = K_d [x(s_{k-d}); u_k; ...]
-  Eigen::VectorXcd closed_loop_eigenvalues;  // eig(𝒜 + 𝓑K)
-  Matrix Kz;                                 // Remark 4 gain, when method is kReduced
-  Matrix K_lqr;                              // u = K_lqr x, when the baseline is enabled
+  bool controllable = false;                     // Assumption 1
+  Matrix K;                                      // u_{k+1} = K ẑ_k  (42)
+  std::vector<Matrix> K_d;                       // d = 0..N1: u_{k+1} = K_d [x(s_{k-d}); u_k; ...]
+  Eigen::VectorXcd closed_loop_eigenvalues;      // eig(𝒜 + 𝓑K)
+  Matrix Kz;                                     // Remark 4 gain, when method is kReduced
+  Matrix K_lqr;                                  // u = K_lqr x, when the baseline is enabled
   Eigen::VectorXcd lqr_closed_loop_eigenvalues;  // eig(A + B K_lqr), continuous
   std::optional<Theorem1Bounds> bounds;          // absent when 𝒜 + 𝓑K is not Schur
   std::string bounds_error;                      // why bounds are absent

@@ -25,15 +25,13 @@ std::string CheckNominalDelay(double period_s, double tau_ca_nominal_s, int N2) 
   } else if (N2 == 1 && tau_ca_nominal_s == 0.0) {
     // Section VII-B: τ̄ca = 0 with N2 = 1
   } else if (!(tau_ca_nominal_s > (N2 - 1) * period_s && tau_ca_nominal_s <= N2 * period_s)) {
-    why << "tau_ca_nominal_s = " << tau_ca_nominal_s << " s must lie in ((N2-1)Δ, N2Δ] = ("
-        << (N2 - 1) * period_s << ", " << N2 * period_s << "] for N2 = " << N2
-        << " (equation (5)); τ̄ca = 0 is allowed with N2 = 1";
+    why << "tau_ca_nominal_s = " << tau_ca_nominal_s << " s must lie in ((N2-1)Δ, N2Δ] = (" << (N2 - 1) * period_s
+        << ", " << N2 * period_s << "] for N2 = " << N2 << " (equation (5)); τ̄ca = 0 is allowed with N2 = 1";
   }
   return why.str();
 }
 
-Discretization Discretize(const MatrixRef& A, const MatrixRef& B, double period_s,
-                          double tau_ca_nominal_s, int N2) {
+Discretization Discretize(const MatrixRef& A, const MatrixRef& B, double period_s, double tau_ca_nominal_s, int N2) {
   if (A.rows() != A.cols() || B.rows() != A.rows()) {
     throw DesignError("plant matrices do not fit: A must be n×n and B n×m");
   }
@@ -48,8 +46,8 @@ Discretization Discretize(const MatrixRef& A, const MatrixRef& B, double period_
   return d;
 }
 
-DeltaB DelayPerturbation(const MatrixRef& A, const MatrixRef& B, double period_s,
-                         double tau_ca_nominal_s, int N2, double delta_tau_s) {
+DeltaB DelayPerturbation(const MatrixRef& A, const MatrixRef& B, double period_s, double tau_ca_nominal_s, int N2,
+                         double delta_tau_s) {
   if (const std::string why = CheckNominalDelay(period_s, tau_ca_nominal_s, N2); !why.empty()) {
     throw DesignError(why);
   }

@@ -25,8 +25,7 @@ Matrix InputIntegral(const MatrixRef& A, const MatrixRef& B, double t_s);
 
 // Throws DesignError when period_s ≤ 0, N2 < 1 or τ̄ca is outside ((N2-1)Δ, N2Δ]
 // (τ̄ca = 0 is accepted for N2 = 1).
-Discretization Discretize(const MatrixRef& A, const MatrixRef& B, double period_s,
-                          double tau_ca_nominal_s, int N2);
+Discretization Discretize(const MatrixRef& A, const MatrixRef& B, double period_s, double tau_ca_nominal_s, int N2);
 
 struct DeltaB {
   Matrix DeltaB1;  // (29)
@@ -34,8 +33,8 @@ struct DeltaB {
 };
 
 // (29)-(30) for one delay uncertainty 0 ≤ delta_tau_s ≤ Δ.
-DeltaB DelayPerturbation(const MatrixRef& A, const MatrixRef& B, double period_s,
-                         double tau_ca_nominal_s, int N2, double delta_tau_s);
+DeltaB DelayPerturbation(const MatrixRef& A, const MatrixRef& B, double period_s, double tau_ca_nominal_s, int N2,
+                         double delta_tau_s);
 
 // Checks (5); returns an empty string when valid, else the reason.
 std::string CheckNominalDelay(double period_s, double tau_ca_nominal_s, int N2);

@@ -4,14 +4,11 @@
 
 namespace twin::control {
 
-int HistoryLength(int N1, int N2, bool short_tail) {
-  return N1 + N2 + (short_tail ? 1 : 2);
-}
+int HistoryLength(int N1, int N2, bool short_tail) { return N1 + N2 + (short_tail ? 1 : 2); }
 
 ExtendedSystem BuildExtendedSystem(const Discretization& disc, int N1, int N2, bool short_tail) {
   if (N1 < 1 || N2 < 1) {
-    throw DesignError("N1 and N2 must be ≥ 1 (got N1 = " + std::to_string(N1) +
-                      ", N2 = " + std::to_string(N2) + ")");
+    throw DesignError("N1 and N2 must be ≥ 1 (got N1 = " + std::to_string(N1) + ", N2 = " + std::to_string(N2) + ")");
   }
   ExtendedSystem ext;
   ext.n = static_cast<int>(disc.Abar.rows());
@@ -36,8 +33,8 @@ ExtendedSystem BuildExtendedSystem(const Discretization& disc, int N1, int N2, b
 PredictionMap Prediction(const Discretization& disc, const ExtendedSystem& ext, int d) {
   const int n = ext.n, m = ext.m, H = ext.history, N2 = ext.N2;
   if (d < 0 || N2 + d > H - 1) {
-    throw DesignError("prediction horizon d = " + std::to_string(d) + " needs inputs the extended state does not hold (d ≤ " +
-                      std::to_string(H - 1 - N2) + ")");
+    throw DesignError("prediction horizon d = " + std::to_string(d) +
+                      " needs inputs the extended state does not hold (d ≤ " + std::to_string(H - 1 - N2) + ")");
   }
   PredictionMap map;
   map.Phi = Matrix::Identity(n, n);
@@ -56,8 +53,8 @@ PredictionMap Prediction(const Discretization& disc, const ExtendedSystem& ext, 
   return map;
 }
 
-Vector PredictState(const Discretization& disc, const ExtendedSystem& ext, int d,
-                    const VectorRef& x_measured, const VectorRef& history) {
+Vector PredictState(const Discretization& disc, const ExtendedSystem& ext, int d, const VectorRef& x_measured,
+                    const VectorRef& history) {
   const int m = ext.m, N2 = ext.N2;
   if (d < 0 || (N2 + d + 1) * m > history.size()) {
     throw DesignError("prediction horizon d = " + std::to_string(d) + " needs " + std::to_string(N2 + d + 1) +

@@ -45,8 +45,8 @@ PredictionMap Prediction(const Discretization& disc, const ExtendedSystem& ext, 
 // u_k, u_{k-1}, ... stacked, at least N2 + d + 1 of them (the extended state's H, or
 // a longer log for a measurement older than (3) allows). Equal to Prediction(...)
 // applied when d fits the extended state. Throws DesignError when history is short.
-Vector PredictState(const Discretization& disc, const ExtendedSystem& ext, int d,
-                    const VectorRef& x_measured, const VectorRef& history);
+Vector PredictState(const Discretization& disc, const ExtendedSystem& ext, int d, const VectorRef& x_measured,
+                    const VectorRef& history);
 
 // z = [x; the first H inputs of `history`], the extended state (50).
 Vector ExtendedState(const ExtendedSystem& ext, const VectorRef& x, const VectorRef& history);

@@ -50,8 +50,8 @@ Matrix PlaceSingleInput(const MatrixRef& A, const Eigen::Ref<const Vector>& b, c
   for (Eigen::Index i = 0; i + 1 < n; ++i) {
     const double h = H(i + 1, i);
     if (std::abs(h) <= 1e-10 * scale) {
-      throw DesignError("the pair (A, B) is not controllable: " + std::to_string(n - i - 1) +
-                        " of its " + std::to_string(n) + " modes cannot be moved by the input");
+      throw DesignError("the pair (A, B) is not controllable: " + std::to_string(n - i - 1) + " of its " +
+                        std::to_string(n) + " modes cannot be moved by the input");
     }
     chain *= h;
   }

@@ -45,7 +45,8 @@ Matrix SolveCare(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, con
     }
   }
   if (!converged || !Z.allFinite()) {
-    throw DesignError("CARE: the Hamiltonian has eigenvalues on the imaginary axis (pair not stabilizable or detectable)");
+    throw DesignError(
+        "CARE: the Hamiltonian has eigenvalues on the imaginary axis (pair not stabilizable or detectable)");
   }
   // sign(Z) [I; X] = -[I; X]  =>  [W12; W22 + I] X = -[W11 + I; W21]
   Matrix lhs(2 * n, n), rhs(2 * n, n);
@@ -101,14 +102,16 @@ LqrResult DiscreteLqr(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q
   return out;
 }
 
-double CareResidual(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R, const MatrixRef& X) {
+double CareResidual(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R,
+                    const MatrixRef& X) {
   const Matrix G = B * R.llt().solve(B.transpose());
   const Matrix res = A.transpose() * X + X * A - X * G * X + Q;
   const double scale = Q.norm() + 2 * (A.transpose() * X).norm() + (X * G * X).norm();
   return res.norm() / std::max(scale, 1e-300);
 }
 
-double DareResidual(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R, const MatrixRef& X) {
+double DareResidual(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R,
+                    const MatrixRef& X) {
   const Matrix S = R + B.transpose() * X * B;
   const Matrix AXB = A.transpose() * X * B;
   const Matrix res = A.transpose() * X * A - AXB * S.llt().solve(AXB.transpose()) + Q - X;

@@ -23,8 +23,8 @@ double Theta(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Abar, doub
 }
 
 Theorem1Bounds ComputeTheorem1(const MatrixRef& A, const MatrixRef& B, const Discretization& disc,
-                               const ExtendedSystem& ext, const MatrixRef& K, double period_s, int N1,
-                               double epsilon, double gamma) {
+                               const ExtendedSystem& ext, const MatrixRef& K, double period_s, int N1, double epsilon,
+                               double gamma) {
   if (!(epsilon > 0.0)) throw DesignError("analysis.epsilon must be > 0", DesignError::Part::kAnalysis);
   Theorem1Bounds out;
   const Matrix BK = ext.B * K;

@@ -22,8 +22,8 @@ double Theta(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Abar, doub
 
 struct Theorem1Bounds {
   Matrix P;
-  double Theta = 0;          // (56) with dmax = N1 - 1, used for α, β, μ*
-  double Theta_eq57 = 0;     // (57) as printed, dmax = N1
+  double Theta = 0;           // (56) with dmax = N1 - 1, used for α, β, μ*
+  double Theta_eq57 = 0;      // (57) as printed, dmax = N1
   double mu_star_eq57_s = 0;  // μ* with Θ of (57)
   double alpha = 0;
   double beta = 0;
@@ -35,7 +35,7 @@ struct Theorem1Bounds {
 };
 
 Theorem1Bounds ComputeTheorem1(const MatrixRef& A, const MatrixRef& B, const Discretization& disc,
-                               const ExtendedSystem& ext, const MatrixRef& K, double period_s, int N1,
-                               double epsilon, double gamma);
+                               const ExtendedSystem& ext, const MatrixRef& K, double period_s, int N1, double epsilon,
+                               double gamma);
 
 }  // namespace twin::control

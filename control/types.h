@@ -20,8 +20,7 @@ class DesignError : public core::UserError {
  public:
   // which part of a design specification the problem lies in, for error locations
   enum class Part { kPlant, kSampling, kController, kBaseline, kAnalysis };
-  explicit DesignError(const std::string& what, Part part = Part::kController)
-      : core::UserError(what), part_(part) {}
+  explicit DesignError(const std::string& what, Part part = Part::kController) : core::UserError(what), part_(part) {}
   Part part() const { return part_; }
 
  private:

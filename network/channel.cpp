@@ -13,7 +13,8 @@ double GilbertElliottConfig::StationaryLossRate() const {
 
 namespace {
 void CheckProbability(double p, const char* name) {
-  if (!(p >= 0.0 && p <= 1.0)) throw NetworkError(std::string(name) + " must lie in [0, 1] (got " + std::to_string(p) + ")");
+  if (!(p >= 0.0 && p <= 1.0))
+    throw NetworkError(std::string(name) + " must lie in [0, 1] (got " + std::to_string(p) + ")");
 }
 }  // namespace
 

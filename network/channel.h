@@ -67,7 +67,8 @@ struct ChannelConfig {
   // reads replayed traces (default channel `name`); a replay holds jitter and loss itself
   std::optional<core::Problem> Load(const std::string& name) {
     if (std::holds_alternative<ReplayDelay>(delay) && (jitter || loss_probability > 0 || burst)) {
-      return core::Problem{"", "a replayed delay already holds jitter and loss: leave out jitter, loss_probability and burst"};
+      return core::Problem{
+          "", "a replayed delay already holds jitter and loss: leave out jitter, loss_probability and burst"};
     }
     if (auto p = LoadReplay(delay, name)) return core::Problem{"delay." + p->key, p->message};
     if (jitter) {
@@ -86,7 +87,8 @@ struct SensorLinkConfig {
   template <class V>
   void Fields(V& v) {
     channel.Fields(v);
-    v.Enum("receiver", receiver, {{ReceiverPolicy::kRejectStale, "reject_stale"}, {ReceiverPolicy::kAcceptAll, "accept_all"}},
+    v.Enum("receiver", receiver,
+           {{ReceiverPolicy::kRejectStale, "reject_stale"}, {ReceiverPolicy::kAcceptAll, "accept_all"}},
            "reject_stale drops a measurement older than the newest accepted one (Fig. 2)");
   }
   std::optional<core::Problem> Validate() { return channel.Load(kName); }
@@ -157,7 +159,6 @@ class Channel {
   std::optional<std::int64_t> last_k_;
   Trace realized_;
 };
-
 
 enum class Verdict { kAccepted, kRejectedStale, kDuplicate };
 

@@ -4,7 +4,8 @@
 
 namespace twin::network {
 
-ChannelStats Summarize(const std::vector<Transmission>& sent, ReceiverPolicy policy, std::vector<std::int64_t>* accepted_k) {
+ChannelStats Summarize(const std::vector<Transmission>& sent, ReceiverPolicy policy,
+                       std::vector<std::int64_t>* accepted_k) {
   ChannelStats s;
   s.sent = static_cast<std::int64_t>(sent.size());
   std::vector<const Transmission*> delivered;
@@ -32,7 +33,8 @@ ChannelStats Summarize(const std::vector<Transmission>& sent, ReceiverPolicy pol
     s.delay_min_s = TicksToSeconds(delays.front());
     s.delay_max_s = TicksToSeconds(delays.back());
     const size_t n = delays.size();
-    s.delay_median_s = n % 2 ? TicksToSeconds(delays[n / 2]) : 0.5 * (TicksToSeconds(delays[n / 2 - 1]) + TicksToSeconds(delays[n / 2]));
+    s.delay_median_s = n % 2 ? TicksToSeconds(delays[n / 2])
+                             : 0.5 * (TicksToSeconds(delays[n / 2 - 1]) + TicksToSeconds(delays[n / 2]));
   }
   return s;
 }

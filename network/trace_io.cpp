@@ -48,7 +48,8 @@ void WriteTraceCsv(std::ostream& out, const std::vector<NamedTrace>& traces) {
       if (e.lost) {
         out << "lost\n";
       } else {
-        std::snprintf(buf, sizeof buf, "%" PRId64 ".%09" PRId64, e.delay_ns / 1'000'000'000, e.delay_ns % 1'000'000'000);
+        std::snprintf(buf, sizeof buf, "%" PRId64 ".%09" PRId64, e.delay_ns / 1'000'000'000,
+                      e.delay_ns % 1'000'000'000);
         out << buf << '\n';
       }
     }
@@ -60,7 +61,9 @@ Trace ReadTraceCsv(const std::string& path, const std::string& channel) {
   if (!in) throw NetworkError(path + ": cannot open the trace file");
   std::string line;
   int line_no = 0;
-  auto fail = [&](const std::string& what) -> void { throw NetworkError(path + ":" + std::to_string(line_no) + ": " + what); };
+  auto fail = [&](const std::string& what) -> void {
+    throw NetworkError(path + ":" + std::to_string(line_no) + ": " + what);
+  };
   bool has_channel = false;
   Trace trace;
   while (std::getline(in, line)) {
@@ -76,7 +79,8 @@ Trace ReadTraceCsv(const std::string& path, const std::string& channel) {
       continue;
     }
     const size_t want = has_channel ? 3 : 2;
-    if (cells.size() != want) fail("expected " + std::to_string(want) + " columns, got " + std::to_string(cells.size()));
+    if (cells.size() != want)
+      fail("expected " + std::to_string(want) + " columns, got " + std::to_string(cells.size()));
     if (has_channel && cells[0] != channel) continue;
     const std::string& k_text = cells[want - 2];
     const std::string& d_text = cells[want - 1];

@@ -14,10 +14,10 @@ struct BenchPose {
 
 // Sizes of the drawn bench, metres.
 struct BenchGeometry {
-  double rod_length_m = 0.5;        // pivot to tip (Table I: centre of mass at 0.25 m)
+  double rod_length_m = 0.5;  // pivot to tip (Table I: centre of mass at 0.25 m)
   double rod_width_m = 0.012;
   double cart_width_m = 0.12;
-  double cart_height_m = 0.07;      // the pivot sits 0.01 m below the cart's top edge
+  double cart_height_m = 0.07;  // the pivot sits 0.01 m below the cart's top edge
   double rail_half_length_m = 0.55;
   double rail_height_m = 0.02;
 };

@@ -45,8 +45,8 @@ struct CameraConfig {
   std::array<double, 3> position_m{0.0, 0.2, 1.45};
   std::array<double, 3> look_at_m{0.0, 0.2, 0.0};
   double exposure_s = 0.003;
-  int subframes = 4;          // renders averaged over the exposure (motion blur)
-  bool motion_blur = true;    // false: one render at mid-exposure
+  int subframes = 4;        // renders averaged over the exposure (motion blur)
+  bool motion_blur = true;  // false: one render at mid-exposure
   double readout_s = 0.001;
   double link_rate_bps = 1e9;  // GigE
   double illumination = 0.85;  // fraction of full well reached by white

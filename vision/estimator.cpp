@@ -48,23 +48,22 @@ std::optional<double> Estimator::CartColumn(const cv::Mat& frame) const {
   return 0.5 * (left + right);
 }
 
-std::optional<Detection> Estimator::Estimate(const cv::Mat& frame) {
-  CV_Assert(frame.type() == CV_8UC1 && frame.cols == CameraConfig::kWidthPx && frame.rows == CameraConfig::kHeightPx);
-  const std::optional<double> column = CartColumn(frame);
-  if (!column) return std::nullopt;
-  Detection det;
-  const double v_band = 0.5 * (band_top_ + band_bottom_);
-  double y_unused = 0;
-  if (!PixelToWorldPlane(camera_, pose_, {*column, v_band}, &det.alpha_m, &y_unused)) return std::nullopt;
-  det.pivot = ProjectWorld(camera_, pose_, {det.alpha_m, 0.0, 0.0});
+double Estimator::WorldAngle(Pixel a, Pixel b) const {
+  double xa = 0, ya = 0, xb = 0, yb = 0;
+  PixelToWorldPlane(camera_, pose_, a, &xa, &ya);
+  PixelToWorldPlane(camera_, pose_, b, &xb, &yb);
+  if (yb < ya) std::swap(xa, xb), std::swap(ya, yb);
+  return std::atan2(-(xb - xa), yb - ya);
+}
 
-  // region of interest: the rod's sweep over the expected angles
-  const double center = last_theta_.value_or(0.0);
-  const double margin = last_theta_ ? config_.roi_margin_rad : config_.max_angle_rad;
+std::optional<cv::Rect> Estimator::RodRegion(const Detection& det, double center, double margin) const {
+  // the rod's sweep over the expected angles
   double u0 = det.pivot.u, u1 = det.pivot.u, v0 = det.pivot.v, v1 = det.pivot.v;
   for (int i = 0; i <= 8; ++i) {
     const double phi = center - margin + 2 * margin * i / 8.0;
-    const Pixel tip = ProjectWorld(camera_, pose_, {det.alpha_m - geometry_.rod_length_m * std::sin(phi), geometry_.rod_length_m * std::cos(phi), 0.0});
+    const Pixel tip = ProjectWorld(
+        camera_, pose_,
+        {det.alpha_m - geometry_.rod_length_m * std::sin(phi), geometry_.rod_length_m * std::cos(phi), 0.0});
     u0 = std::min(u0, tip.u), u1 = std::max(u1, tip.u), v0 = std::min(v0, tip.v), v1 = std::max(v1, tip.v);
   }
   const int pad = 6;
@@ -73,41 +72,35 @@ std::optional<Detection> Estimator::Estimate(const cv::Mat& frame) {
   cv::Rect roi(static_cast<int>(std::floor(u0)) - pad, static_cast<int>(std::floor(v0)) - pad, 0, 0);
   roi.width = static_cast<int>(std::ceil(u1)) + pad - roi.x;
   roi.height = static_cast<int>(std::floor(cart_top_v)) - 2 - roi.y;
-  roi &= cv::Rect(0, 0, frame.cols, frame.rows);
+  roi &= cv::Rect(0, 0, CameraConfig::kWidthPx, CameraConfig::kHeightPx);
   if (roi.width < 8 || roi.height < 8) return std::nullopt;
+  return roi;
+}
 
+std::optional<double> Estimator::HoughAngle(const cv::Mat& frame, const cv::Rect& roi, double center,
+                                            double margin) const {
   cv::Mat edges;
   cv::Canny(frame(roi), edges, config_.canny_low, config_.canny_high, 3, true);
   // the standard Hough transform: deterministic, lines ordered by votes
   std::vector<cv::Vec3f> lines;
   cv::HoughLines(edges, lines, 1.0, CV_PI / 360.0, config_.hough_threshold);
-
-  // world angle of an image direction pointing up the rod, through the calibration
-  auto world_angle = [&](Pixel a, Pixel b) {
-    double xa = 0, ya = 0, xb = 0, yb = 0;
-    PixelToWorldPlane(camera_, pose_, a, &xa, &ya);
-    PixelToWorldPlane(camera_, pose_, b, &xb, &yb);
-    if (yb < ya) std::swap(xa, xb), std::swap(ya, yb);
-    return std::atan2(-(xb - xa), yb - ya);
-  };
-  std::optional<double> hough_theta;
   for (const cv::Vec3f& l : lines) {
     // (ρ, φ): the line's normal; its direction is (−sin φ, cos φ)
     const double rho = l[0], phi = l[1];
     const Pixel a{roi.x + rho * std::cos(phi), roi.y + rho * std::sin(phi)};
     const Pixel b{a.u - 100.0 * std::sin(phi), a.v + 100.0 * std::cos(phi)};
-    const double th = world_angle(a, b);
-    if (std::abs(th - center) > margin) continue;
-    hough_theta = th;
-    break;
+    const double th = WorldAngle(a, b);
+    if (std::abs(th - center) <= margin) return th;
   }
-  if (!hough_theta) return std::nullopt;
-  const double best_theta = *hough_theta;
+  return std::nullopt;
+}
 
-  // refine to sub-pixel: in each image row the rod crosses, the centroid of its
-  // darkness against the local background; then a least-squares line through them
-  const double scale = camera_.fx_px() / std::abs(pose_.p_WC[2]);  // px per metre near the rail plane
-  const double dir_u = -std::sin(best_theta), dir_v = -std::cos(best_theta);  // up the rod, in the image
+std::optional<std::pair<double, int>> Estimator::RefinedAngle(const cv::Mat& frame, const Detection& det,
+                                                              double theta) const {
+  // in each image row the rod crosses, the centroid of its darkness against the
+  // local background; then a least-squares line through them
+  const double scale = camera_.fx_px() / std::abs(pose_.p_WC[2]);   // px per metre near the rail plane
+  const double dir_u = -std::sin(theta), dir_v = -std::cos(theta);  // up the rod, in the image
   const double length_px = geometry_.rod_length_m * scale;
   const double half_px = geometry_.rod_width_m / 2 * scale / std::max(0.3, std::abs(dir_v)) + 4.0;
   std::vector<cv::Point2f> points;
@@ -134,10 +127,32 @@ std::optional<Detection> Estimator::Estimate(const cv::Mat& frame) {
   cv::fitLine(points, line, cv::DIST_L2, 0, 0.01, 0.01);
   const Pixel on{line[2], line[3]};
   const Pixel further{line[2] + 100.0 * line[0], line[3] + 100.0 * line[1]};
-  det.theta_rad = world_angle(on, further);
-  det.rod_rows = static_cast<int>(points.size());
-  det.tip = ProjectWorld(camera_, pose_, {det.alpha_m - geometry_.rod_length_m * std::sin(det.theta_rad),
-                                           geometry_.rod_length_m * std::cos(det.theta_rad), 0.0});
+  return std::make_pair(WorldAngle(on, further), static_cast<int>(points.size()));
+}
+
+std::optional<Detection> Estimator::Estimate(const cv::Mat& frame) {
+  CV_Assert(frame.type() == CV_8UC1 && frame.cols == CameraConfig::kWidthPx && frame.rows == CameraConfig::kHeightPx);
+  const std::optional<double> column = CartColumn(frame);
+  if (!column) return std::nullopt;
+  Detection det;
+  const double v_band = 0.5 * (band_top_ + band_bottom_);
+  double y_unused = 0;
+  if (!PixelToWorldPlane(camera_, pose_, {*column, v_band}, &det.alpha_m, &y_unused)) return std::nullopt;
+  det.pivot = ProjectWorld(camera_, pose_, {det.alpha_m, 0.0, 0.0});
+  // the rod: Hough in the region the expected angles sweep, then sub-pixel
+  const double center = last_theta_.value_or(0.0);
+  const double margin = last_theta_ ? config_.roi_margin_rad : config_.max_angle_rad;
+  const std::optional<cv::Rect> roi = RodRegion(det, center, margin);
+  if (!roi) return std::nullopt;
+  const std::optional<double> rough = HoughAngle(frame, *roi, center, margin);
+  if (!rough) return std::nullopt;
+  const auto refined = RefinedAngle(frame, det, *rough);
+  if (!refined) return std::nullopt;
+  det.theta_rad = refined->first;
+  det.rod_rows = refined->second;
+  det.tip = ProjectWorld(camera_, pose_,
+                         {det.alpha_m - geometry_.rod_length_m * std::sin(det.theta_rad),
+                          geometry_.rod_length_m * std::cos(det.theta_rad), 0.0});
   last_theta_ = det.theta_rad;
   return det;
 }

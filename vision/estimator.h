@@ -21,6 +21,7 @@
 
 #include <opencv2/core.hpp>
 #include <optional>
+#include <utility>
 
 #include "vision/bench_pose.h"
 #include "vision/camera_model.h"
@@ -31,8 +32,8 @@ struct EstimatorConfig {
   double canny_low = 30.0;
   double canny_high = 90.0;
   int hough_threshold = 30;
-  double roi_margin_rad = 0.35;   // around the last angle
-  double max_angle_rad = 1.2;     // search range without a previous estimate
+  double roi_margin_rad = 0.35;  // around the last angle
+  double max_angle_rad = 1.2;    // search range without a previous estimate
 
   template <class V>
   void Fields(V& v) {
@@ -50,8 +51,8 @@ struct EstimatorConfig {
 struct Detection {
   double alpha_m = 0.0;
   double theta_rad = 0.0;
-  Pixel pivot;        // image of the pivot
-  Pixel tip;          // image of the rod's tip along the fitted line
+  Pixel pivot;       // image of the pivot
+  Pixel tip;         // image of the rod's tip along the fitted line
   int rod_rows = 0;  // rows that located the rod's centre
 };
 
@@ -64,6 +65,14 @@ class Estimator {
 
  private:
   std::optional<double> CartColumn(const cv::Mat& frame) const;
+  // the image region the rod can be in, for angles center ± margin
+  std::optional<cv::Rect> RodRegion(const Detection& det, double center, double margin) const;
+  // the most-voted Hough line there within the expected angles
+  std::optional<double> HoughAngle(const cv::Mat& frame, const cv::Rect& roi, double center, double margin) const;
+  // the angle to sub-pixel, and the rod rows it came from
+  std::optional<std::pair<double, int>> RefinedAngle(const cv::Mat& frame, const Detection& det, double theta) const;
+  // world angle of an image direction a → b pointing up the rod, through the calibration
+  double WorldAngle(Pixel a, Pixel b) const;
   CameraConfig camera_;
   CameraPose pose_;
   BenchGeometry geometry_;

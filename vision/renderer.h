@@ -1,9 +1,9 @@
 // Off-screen rendering of the bench with OSMesa (software GL; no display, no EGL).
 // The only code of the project that includes GL. Draws, back to front, a wall with a
 // light gradient, the rail with its end stops, the cart, the pendulum rod and the
-// pivot, from a BenchPose (the moving parts in the plane z = 0, in painter's order); the camera's intrinsics and pose set the projection, and a
-// sub-pixel jitter shifts it (sub-frames with different jitter antialias edges).
-// Cost: ~1 ms a frame at 659×494 on llvmpipe (see the README for measurements).
+// pivot, from a BenchPose (the moving parts in the plane z = 0, in painter's order); the camera's intrinsics and pose
+// set the projection, and a sub-pixel jitter shifts it (sub-frames with different jitter antialias edges). Cost: ~1 ms
+// a frame at 659×494 on llvmpipe (see the README for measurements).
 #pragma once
 
 #include <cstdint>

@@ -27,16 +27,20 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(BenchRun, job, status, end_time_s, wall_s, ta
 
 namespace {
 
-const char* kMetricNames[] = {"MCP_m", "SCP_m", "MPA_rad", "SPA_rad", "rms_theta_rad", "max_abs_theta_rad",
-                              "rms_alpha_m", "control_effort_rms"};
+const char* kMetricNames[] = {
+    "MCP_m", "SCP_m", "MPA_rad", "SPA_rad", "rms_theta_rad", "max_abs_theta_rad", "rms_alpha_m", "control_effort_rms"};
 
 std::vector<double> MetricValues(const RunMetrics& m) {
-  return {m.MCP_m, m.SCP_m, m.MPA_rad, m.SPA_rad, m.rms_theta_rad, m.max_abs_theta_rad, m.rms_alpha_m, m.control_effort_rms};
+  return {m.MCP_m,         m.SCP_m,
+          m.MPA_rad,       m.SPA_rad,
+          m.rms_theta_rad, m.max_abs_theta_rad,
+          m.rms_alpha_m,   m.control_effort_rms};
 }
 
 // the bound of τsc at scale 1: network delay plus what the sender adds
 double TauScBound(const Scene& scene) {
-  const network::DelayBounds net = network::Channel(scene.network.sensor_to_controller.channel, 1, network::SensorLinkConfig::kName).Bounds();
+  const network::DelayBounds net =
+      network::Channel(scene.network.sensor_to_controller.channel, 1, network::SensorLinkConfig::kName).Bounds();
   double extra = network::MakeDelayModel(scene.sensing.processing_delay)->Bounds().max_s;
   if (scene.vision_sensing()) {
     const ComputeTimeConfig& c = scene.vision.compute_time;
@@ -80,7 +84,8 @@ std::vector<BenchJob> BenchJobs(const Scene& scene) {
   auto add = [&](bool sweep, double scale) {
     for (const std::string& c : b.controllers)
       for (int i = 0; i < b.seeds; ++i) {
-        jobs.push_back({static_cast<std::int64_t>(jobs.size()), sweep, scale, c, b.first_seed + static_cast<std::uint64_t>(i)});
+        jobs.push_back(
+            {static_cast<std::int64_t>(jobs.size()), sweep, scale, c, b.first_seed + static_cast<std::uint64_t>(i)});
       }
   };
   add(false, 1.0);
@@ -104,7 +109,8 @@ Scene SceneForJob(const Scene& scene, const BenchJob& job, double* tau_sc_bound_
     if (added > 0 && d.controller.method != control::GainMethod::kGain) {
       d.sampling.N1 = needed;
       const int m = static_cast<int>(d.plant.B.cols());
-      if (d.controller.method == control::GainMethod::kPoles) d.controller.poles.resize(d.controller.poles.size() + added * m, 0.0);
+      if (d.controller.method == control::GainMethod::kPoles)
+        d.controller.poles.resize(d.controller.poles.size() + added * m, 0.0);
       if (d.controller.method == control::GainMethod::kDlqr) {
         const Eigen::Index dim = d.controller.Q.rows() + added * m;
         control::Matrix Q = control::Matrix::Zero(dim, dim);
@@ -118,7 +124,8 @@ Scene SceneForJob(const Scene& scene, const BenchJob& job, double* tau_sc_bound_
   return s;
 }
 
-std::vector<BenchRun> RunBench(const Scene& scene, const Shard& shard, int workers, const std::function<void(int, int)>& progress,
+std::vector<BenchRun> RunBench(const Scene& scene, const Shard& shard, int workers,
+                               const std::function<void(int, int)>& progress,
                                const std::function<void(const BenchJob&, const std::string&)>& samples_of) {
   std::vector<BenchJob> mine;
   for (const BenchJob& j : BenchJobs(scene))
@@ -142,7 +149,8 @@ std::vector<BenchRun> RunBench(const Scene& scene, const Shard& shard, int worke
         out.wall_s = r.wall_s;
         out.metrics = r.metrics;
         std::lock_guard<std::mutex> lock(mutex);
-        if (!mine[i].sweep && mine[i].seed == scene.bench.first_seed && samples_of) samples_of(mine[i], SamplesCsv(s, r));
+        if (!mine[i].sweep && mine[i].seed == scene.bench.first_seed && samples_of)
+          samples_of(mine[i], SamplesCsv(s, r));
         if (progress) progress(++done, static_cast<int>(mine.size()));
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
@@ -162,32 +170,76 @@ nlohmann::json RunsToJson(const std::vector<BenchRun>& runs) { return runs; }
 
 std::vector<BenchRun> RunsFromJson(const nlohmann::json& j) { return j.get<std::vector<BenchRun>>(); }
 
-nlohmann::json BenchResults(const Scene& scene, const std::vector<BenchRun>& runs_in) {
+namespace {
+
+// runs sorted by job, checked to be exactly this scene's jobs
+std::vector<BenchRun> MatchedRuns(const Scene& scene, const std::vector<BenchRun>& runs_in) {
   const std::vector<BenchJob> jobs = BenchJobs(scene);
   std::vector<BenchRun> runs = runs_in;
   std::sort(runs.begin(), runs.end(), [](const BenchRun& a, const BenchRun& b) { return a.job.index < b.job.index; });
   if (runs.size() != jobs.size()) {
-    throw std::runtime_error("the bench has " + std::to_string(jobs.size()) + " jobs but " + std::to_string(runs.size()) +
-                             " runs were given (a missing or repeated shard?)");
+    throw std::runtime_error("the bench has " + std::to_string(jobs.size()) + " jobs but " +
+                             std::to_string(runs.size()) + " runs were given (a missing or repeated shard?)");
   }
   for (size_t i = 0; i < runs.size(); ++i) {
-    if (runs[i].job.index != jobs[i].index || runs[i].job.seed != jobs[i].seed || runs[i].job.controller != jobs[i].controller) {
+    if (runs[i].job.index != jobs[i].index || runs[i].job.seed != jobs[i].seed ||
+        runs[i].job.controller != jobs[i].controller) {
       throw std::runtime_error("run " + std::to_string(i) + " does not match job " + std::to_string(jobs[i].index) +
                                " of this scene (shards of another scene or seed count?)");
     }
   }
+  return runs;
+}
+
+// the sweep of one controller: survival per scale; the margin is the last scale
+// every seed survives
+void SweepResults(const Scene& scene, const std::vector<BenchRun>& runs, const std::string& c, nlohmann::json& jc) {
+  std::vector<double> scales = scene.bench.sweep ? scene.bench.sweep->scales : std::vector<double>{};
+  std::sort(scales.begin(), scales.end());
+  nlohmann::json sweep = nlohmann::json::array();
+  double margin_s = 0, margin_scale = 0;
+  bool failed = false;
+  for (double f : scales) {
+    int ok = 0, n = 0, N1 = 0;
+    double bound = 0;
+    for (const BenchRun& r : runs) {
+      if (!r.job.sweep || r.job.controller != c || r.job.scale != f) continue;
+      ++n;
+      ok += r.survived();
+      bound = r.tau_sc_bound_s;
+      N1 = r.N1;
+    }
+    sweep.push_back(
+        {{"scale", f}, {"tau_sc_bound_s", bound}, {"N1", N1}, {"survival", n ? static_cast<double>(ok) / n : 0.0}});
+    if (!failed && n > 0 && ok == n) {
+      margin_s = bound;
+      margin_scale = f;
+    } else {
+      failed = true;
+    }
+  }
+  jc["sweep"] = sweep;
+  if (!scales.empty()) {
+    jc["delay_margin_s"] = margin_scale > 0 ? nlohmann::json(margin_s) : nlohmann::json(nullptr);
+    jc["delay_margin_scale"] = margin_scale > 0 ? nlohmann::json(margin_scale) : nlohmann::json(nullptr);
+  }
+}
+
+}  // namespace
+
+nlohmann::json BenchResults(const Scene& scene, const std::vector<BenchRun>& runs_in) {
+  const std::vector<BenchRun> runs = MatchedRuns(scene, runs_in);
   nlohmann::json out;
   out["scene"] = std::filesystem::absolute(scene.file).string();
   out["seeds"] = scene.bench.seeds;
   out["first_seed"] = scene.bench.first_seed;
   out["duration_s"] = scene.simulation.duration_s;
   std::map<std::string, std::vector<double>> means;  // controller → metric means (for normalization)
-  for (const std::string& c : scene.bench.controllers) {
-    const std::string& name = c;
+  for (const std::string& name : scene.bench.controllers) {
     std::vector<std::vector<double>> values(std::size(kMetricNames));
     std::vector<double> survival;
     for (const BenchRun& r : runs) {
-      if (r.job.sweep || r.job.controller != c) continue;
+      if (r.job.sweep || r.job.controller != name) continue;
       const std::vector<double> v = MetricValues(r.metrics);
       for (size_t i = 0; i < v.size(); ++i) values[i].push_back(v[i]);
       survival.push_back(r.survived() ? 1.0 : 0.0);
@@ -200,35 +252,7 @@ nlohmann::json BenchResults(const Scene& scene, const std::vector<BenchRun>& run
     }
     const Interval s = MeanInterval(survival);
     jc["survival"] = {{"mean", s.mean}, {"ci95", s.half_width}};
-    // the sweep: survival per scale; the margin is the last scale every seed survives
-    std::vector<double> scales = scene.bench.sweep ? scene.bench.sweep->scales : std::vector<double>{};
-    std::sort(scales.begin(), scales.end());
-    nlohmann::json sweep = nlohmann::json::array();
-    double margin_s = 0, margin_scale = 0;
-    bool failed = false;
-    for (double f : scales) {
-      int ok = 0, n = 0, N1 = 0;
-      double bound = 0;
-      for (const BenchRun& r : runs) {
-        if (!r.job.sweep || r.job.controller != c || r.job.scale != f) continue;
-        ++n;
-        ok += r.survived();
-        bound = r.tau_sc_bound_s;
-        N1 = r.N1;
-      }
-      sweep.push_back({{"scale", f}, {"tau_sc_bound_s", bound}, {"N1", N1}, {"survival", n ? static_cast<double>(ok) / n : 0.0}});
-      if (!failed && n > 0 && ok == n) {
-        margin_s = bound;
-        margin_scale = f;
-      } else {
-        failed = true;
-      }
-    }
-    jc["sweep"] = sweep;
-    if (!scales.empty()) {
-      jc["delay_margin_s"] = margin_scale > 0 ? nlohmann::json(margin_s) : nlohmann::json(nullptr);
-      jc["delay_margin_scale"] = margin_scale > 0 ? nlohmann::json(margin_scale) : nlohmann::json(nullptr);
-    }
+    SweepResults(scene, runs, name, jc);
   }
   // Fig. 8: the four indices relative to the LQR baseline (absolute values of the means)
   if (means.count("lqr")) {
@@ -257,11 +281,13 @@ std::string BenchReport(const Scene& scene, const nlohmann::json& results, const
   o << "\n";
   for (const auto& [name, c] : results["controllers"].items()) {
     o << "| " << name << " | " << c["survival"]["mean"].get<double>() << " |";
-    for (const char* m : kMetricNames) o << " " << c["metrics"][m]["mean"].get<double>() << " ± " << c["metrics"][m]["ci95"].get<double>() << " |";
+    for (const char* m : kMetricNames)
+      o << " " << c["metrics"][m]["mean"].get<double>() << " ± " << c["metrics"][m]["ci95"].get<double>() << " |";
     o << "\n";
   }
   if (results["controllers"].contains("lqr")) {
-    o << "\n## Normalized to LQR (Fig. 8; smaller is better)\n\n| controller | MCP | SCP | MPA | SPA |\n|---|---|---|---|---|\n";
+    o << "\n## Normalized to LQR (Fig. 8; smaller is better)\n\n| controller | MCP | SCP | MPA | SPA "
+         "|\n|---|---|---|---|---|\n";
     for (const auto& [name, c] : results["controllers"].items()) {
       o << "| " << name << " |";
       for (const char* m : {"MCP_m", "SCP_m", "MPA_rad", "SPA_rad"}) {
@@ -278,12 +304,13 @@ std::string BenchReport(const Scene& scene, const nlohmann::json& results, const
         if (l < p) lqr_wins.push_back(m);
       }
     }
-    o << "\nLQR beats the predictor on: " << (lqr_wins.empty() ? std::string("nothing") : "") ;
+    o << "\nLQR beats the predictor on: " << (lqr_wins.empty() ? std::string("nothing") : "");
     for (size_t i = 0; i < lqr_wins.size(); ++i) o << (i ? ", " : "") << lqr_wins[i];
     o << "\n";
   }
   if (scene.bench.sweep && !scene.bench.sweep->scales.empty()) {
-    o << "\n## Delay sweep (τsc" << (scene.bench.sweep->actuator ? " and τca" : "") << " scaled; " << scene.bench.sweep->duration_s
+    o << "\n## Delay sweep (τsc" << (scene.bench.sweep->actuator ? " and τca" : "") << " scaled; "
+      << scene.bench.sweep->duration_s
       << " s runs)\n\n| controller | delay margin τsc bound (s) | scale | survival by scale |\n|---|---|---|---|\n";
     for (const auto& [name, c] : results["controllers"].items()) {
       o << "| " << name << " | " << c["delay_margin_s"] << " | " << c["delay_margin_scale"] << " | ";
@@ -295,11 +322,12 @@ std::string BenchReport(const Scene& scene, const nlohmann::json& results, const
   for (const BenchRun& r : runs) wall += r.wall_s;
   utsname u{};
   uname(&u);
-  o << "\n## Machine and versions\n\n- " << std::thread::hardware_concurrency() << " hardware threads, " << u.sysname << " "
-    << u.release << " " << u.machine << "\n- twin 0.1.0, Bullet " << BulletVersion() << " (double), OpenCV " << CV_VERSION
-    << ", Eigen " << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION << "." << EIGEN_MINOR_VERSION << "\n- "
-    << runs.size() << " runs, " << wall << " s of run wall time in all\n"
-    << "\n## Scene (resolved)\n\n```json\n" << SceneToJson(scene).dump(2) << "\n```\n";
+  o << "\n## Machine and versions\n\n- " << std::thread::hardware_concurrency() << " hardware threads, " << u.sysname
+    << " " << u.release << " " << u.machine << "\n- twin 0.1.0, Bullet " << BulletVersion() << " (double), OpenCV "
+    << CV_VERSION << ", Eigen " << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION << "." << EIGEN_MINOR_VERSION
+    << "\n- " << runs.size() << " runs, " << wall << " s of run wall time in all\n"
+    << "\n## Scene (resolved)\n\n```json\n"
+    << SceneToJson(scene).dump(2) << "\n```\n";
   return o.str();
 }
 

@@ -22,7 +22,6 @@
 
 #include "engine/loop/closed_loop.h"
 #include "engine/scene/scene.h"
-#include "engine/scene/scene.h"
 
 namespace twin::engine {
 

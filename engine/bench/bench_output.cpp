@@ -61,9 +61,9 @@ void BenchToDirectory(const Scene& scene, const BenchMeta& meta, const std::stri
     if (show_progress) std::fprintf(stderr, "\r  %d / %d runs", done, total), std::fflush(stderr);
   };
   std::vector<std::pair<std::string, std::string>> series;
-  const std::vector<BenchRun> runs = RunBench(scene, meta.shard, workers, progress, [&](const BenchJob& j, const std::string& csv) {
-    series.emplace_back(j.controller, csv);
-  });
+  const std::vector<BenchRun> runs =
+      RunBench(scene, meta.shard, workers, progress,
+               [&](const BenchJob& j, const std::string& csv) { series.emplace_back(j.controller, csv); });
   if (show_progress) std::fprintf(stderr, "\n");
   for (const auto& [name, csv] : series) WriteFileAtomically(out_dir + "/timeseries/" + name + ".csv", csv);
   WriteFileAtomically(out_dir + "/runs.json", RunsToJson(runs).dump(1) + "\n");
@@ -85,12 +85,14 @@ void MergeBenchDirectories(const std::vector<std::string>& shard_dirs, const std
     }
     for (const BenchRun& r : RunsFromJson(nlohmann::json::parse(runs_in))) runs.push_back(r);
   }
-  const Scene scene = LoadScene(first_meta["scene_file"].get<std::string>(), first_meta["overrides"].get<std::vector<std::string>>());
+  const Scene scene =
+      LoadScene(first_meta["scene_file"].get<std::string>(), first_meta["overrides"].get<std::vector<std::string>>());
   MakeDirs(out_dir);
   for (const std::string& dir : shard_dirs) {
     if (!fs::exists(fs::path(dir) / "timeseries")) continue;
     for (const auto& e : fs::directory_iterator(fs::path(dir) / "timeseries")) {
-      fs::copy_file(e.path(), fs::path(out_dir) / "timeseries" / e.path().filename(), fs::copy_options::overwrite_existing);
+      fs::copy_file(e.path(), fs::path(out_dir) / "timeseries" / e.path().filename(),
+                    fs::copy_options::overwrite_existing);
     }
   }
   std::sort(runs.begin(), runs.end(), [](const BenchRun& a, const BenchRun& b) { return a.job.index < b.job.index; });

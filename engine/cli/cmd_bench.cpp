@@ -16,7 +16,8 @@ engine::Shard ParseShard(const std::string& text) {
   engine::Shard s;
   char slash = 0;
   std::istringstream in(text);
-  if (!(in >> s.index >> slash >> s.count) || slash != '/' || !in.eof() || s.count < 1 || s.index < 0 || s.index >= s.count) {
+  if (!(in >> s.index >> slash >> s.count) || slash != '/' || !in.eof() || s.count < 1 || s.index < 0 ||
+      s.index >= s.count) {
     throw engine::OutputError("--shard " + text + ": expected i/N with 0 ≤ i < N");
   }
   return s;
@@ -35,7 +36,8 @@ Command AddBench(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("bench", "Compare controllers over seeds and a delay sweep");
   AddSceneArgs(cmd, args.get());
   cmd->add_option("--out", args->out, "Output directory")->capture_default_str();
-  cmd->add_option("--seeds", args->seeds, "Number of seeds (default: the scene's bench.seeds)")->check(CLI::PositiveNumber);
+  cmd->add_option("--seeds", args->seeds, "Number of seeds (default: the scene's bench.seeds)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--shard", args->shard, "Run the i-th of N disjoint parts, as i/N; combine with `twin merge`")
       ->capture_default_str();
   cmd->add_option("--jobs", args->jobs, "Parallel workers, each with its own renderer")
@@ -44,19 +46,22 @@ Command AddBench(CLI::App& app) {
   cmd->add_option("--video", args->video, "Also write the scene's controllers side by side on the first seed");
   cmd->add_option("--video-speed", args->video_speed, "Playback speed of that video")->check(CLI::PositiveNumber);
   cmd->add_flag("--no-plots", args->no_plots, "Skip the PNG plots");
-  return {cmd, [args] {
-            engine::BenchMeta meta;
-            meta.scene_file = args->file;
-            meta.overrides = args->overrides;
-            if (args->seeds > 0) meta.overrides.push_back("bench.seeds=" + std::to_string(args->seeds));
-            meta.shard = ParseShard(args->shard);
-            const engine::Scene scene = engine::LoadScene(meta.scene_file, meta.overrides);
-            if (!args->video.empty()) RequireCartPendulum(scene, "a video");
-            engine::BenchToDirectory(scene, meta, args->out, args->jobs, !args->no_plots, StderrIsTerminal());
-            std::cout << "wrote " << args->out
-                      << (meta.shard.count == 1 ? "/results.json and report.md" : "/runs.json (shard " + args->shard + ")") << "\n";
-            if (!args->video.empty()) std::cout << "wrote " << engine::BenchVideo(scene, args->video, args->video_speed) << "\n";
-          }};
+  return {
+      cmd, [args] {
+        engine::BenchMeta meta;
+        meta.scene_file = args->file;
+        meta.overrides = args->overrides;
+        if (args->seeds > 0) meta.overrides.push_back("bench.seeds=" + std::to_string(args->seeds));
+        meta.shard = ParseShard(args->shard);
+        const engine::Scene scene = engine::LoadScene(meta.scene_file, meta.overrides);
+        if (!args->video.empty()) RequireCartPendulum(scene, "a video");
+        engine::BenchToDirectory(scene, meta, args->out, args->jobs, !args->no_plots, StderrIsTerminal());
+        std::cout << "wrote " << args->out
+                  << (meta.shard.count == 1 ? "/results.json and report.md" : "/runs.json (shard " + args->shard + ")")
+                  << "\n";
+        if (!args->video.empty())
+          std::cout << "wrote " << engine::BenchVideo(scene, args->video, args->video_speed) << "\n";
+      }};
 }
 
 }  // namespace twin::cli

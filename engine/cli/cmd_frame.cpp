@@ -28,8 +28,9 @@ void WriteFrame(const SceneArgs& args, double t_s, const std::string& out) {
   };
   const engine::RunResult r = engine::RunClosedLoop(scene, options);
   if (image.empty()) {
-    throw engine::OutputError("the run ended (" + std::string(engine::ToString(r.status)) + " at t = " +
-                              std::to_string(r.end_time_s) + " s) before the frame at t = " + std::to_string(k * period_s) + " s");
+    throw engine::OutputError("the run ended (" + std::string(engine::ToString(r.status)) +
+                              " at t = " + std::to_string(r.end_time_s) +
+                              " s) before the frame at t = " + std::to_string(k * period_s) + " s");
   }
   std::vector<unsigned char> png;
   cv::imencode(".png", image, png);
@@ -45,7 +46,8 @@ Command AddFrame(CLI::App& app) {
     std::string out = "frame.png";
   };
   auto args = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand("frame", "Simulate to time t and write that camera frame with the detection drawn");
+  CLI::App* cmd =
+      app.add_subcommand("frame", "Simulate to time t and write that camera frame with the detection drawn");
   AddSceneArgs(cmd, args.get());
   cmd->add_option("--t", args->t_s, "Time of the frame, s (rounded to a sampling instant)")
       ->check(CLI::NonNegativeNumber)

@@ -21,7 +21,8 @@ Command AddMerge(CLI::App& app) {
   cmd->add_flag("--no-plots", args->no_plots, "Skip the PNG plots");
   return {cmd, [args] {
             engine::MergeBenchDirectories(args->dirs, args->out, !args->no_plots);
-            std::cout << "wrote " << args->out << "/results.json and report.md from " << args->dirs.size() << " shards\n";
+            std::cout << "wrote " << args->out << "/results.json and report.md from " << args->dirs.size()
+                      << " shards\n";
           }};
 }
 

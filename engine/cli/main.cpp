@@ -13,9 +13,9 @@ int main(int argc, char** argv) {
   CLI::App app{"twin: digital twin of a networked visual-servo inverted pendulum"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "twin 0.1.0");
-  const std::vector<twin::cli::Command> commands = {twin::cli::AddValidate(app), twin::cli::AddDesign(app), twin::cli::AddNetwork(app),
-                                 twin::cli::AddRun(app),      twin::cli::AddFrame(app),  twin::cli::AddBench(app),
-                                 twin::cli::AddMerge(app),    twin::cli::AddKeys(app)};
+  const std::vector<twin::cli::Command> commands = {
+      twin::cli::AddValidate(app), twin::cli::AddDesign(app), twin::cli::AddNetwork(app), twin::cli::AddRun(app),
+      twin::cli::AddFrame(app),    twin::cli::AddBench(app),  twin::cli::AddMerge(app),   twin::cli::AddKeys(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -25,8 +25,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/plant/plant.h"
 #include "engine/loop/loop_config.h"
+#include "engine/plant/plant.h"
 #include "network/delay_model.h"
 #include "vision/estimator.h"
 
@@ -46,10 +46,10 @@ struct SampleRecord {
   Eigen::VectorXd x_gain;      // the state the gain acted on (x̂(s_{k-1}) for the predictor)
   Eigen::VectorXd u;           // u_k
   int d = -1;
-  double processing_s = 0;     // D_k, or the vision compute time that entered τsc
-  bool detected = true;        // vision: the frame gave an estimate
-  double tau_sc_s = -1;        // ξ_k - s_k; -1 when lost
-  double tau_ca_s = -1;        // t_k - s_k; -1 when lost
+  double processing_s = 0;  // D_k, or the vision compute time that entered τsc
+  bool detected = true;     // vision: the frame gave an estimate
+  double tau_sc_s = -1;     // ξ_k - s_k; -1 when lost
+  double tau_ca_s = -1;     // t_k - s_k; -1 when lost
   bool sc_lost = false, sc_rejected = false, ca_lost = false, ca_rejected = false, beyond_N1 = false;
 };
 
@@ -68,7 +68,7 @@ struct RunMetrics {
 
 struct RunResult {
   RunStatus status = RunStatus::kOk;
-  double end_time_s = 0;     // when the run stopped (duration, or the failure time)
+  double end_time_s = 0;  // when the run stopped (duration, or the failure time)
   double simulated_s = 0;
   double wall_s = 0;
   std::vector<SampleRecord> samples;
@@ -96,7 +96,7 @@ struct FrameView {
 };
 
 struct RunOptions {
-  std::string controller = "predictor";  // a name of control/controller.h
+  std::string controller = "predictor";              // a name of control/controller.h
   std::function<void(const FrameView&)> frame_sink;  // may be empty
   // called now and then with the fraction done; may be empty
   std::function<void(double)> progress;

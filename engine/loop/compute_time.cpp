@@ -20,7 +20,8 @@ class Measured : public ComputeTime {
 
 class Model : public ComputeTime {
  public:
-  Model(const ModelCompute& c, std::uint64_t seed) : model_(network::MakeDelayModel(c.delay)), rng_(seed, "vision/compute") {}
+  Model(const ModelCompute& c, std::uint64_t seed)
+      : model_(network::MakeDelayModel(c.delay)), rng_(seed, "vision/compute") {}
   double Seconds(std::int64_t k, double) override { return model_->Draw(k, rng_).delay_s; }
   double Bound_s() const override { return model_->Bounds().max_s; }
 

@@ -33,17 +33,20 @@ enum class SensingSource { kGroundTruth, kVision };
 struct SensingConfig {
   SensingSource source = SensingSource::kGroundTruth;
   network::DelayModelConfig processing_delay;  // ground truth: D(t)
-  std::vector<double> noise_std;                // ground truth: per state; empty: none
+  std::vector<double> noise_std;               // ground truth: per state; empty: none
 
   template <class V>
   void Fields(V& v) {
     v.Enum("source", source, {{SensingSource::kGroundTruth, "ground_truth"}, {SensingSource::kVision, "vision"}},
            "ground_truth: x(s_k) plus noise after D(t); vision: the camera in the loop");
-    v.Field("processing_delay", processing_delay, "ground truth: the processing time D(t) before sending (a delay model)");
-    v.Field("noise_std", noise_std, core::NonNegative(), "ground truth: Gaussian noise added per state (one per state)");
+    v.Field("processing_delay", processing_delay,
+            "ground truth: the processing time D(t) before sending (a delay model)");
+    v.Field("noise_std", noise_std, core::NonNegative(),
+            "ground truth: Gaussian noise added per state (one per state)");
   }
   std::optional<core::Problem> Validate() {
-    if (auto p = network::LoadReplay(processing_delay, "processing")) return core::Problem{"processing_delay." + p->key, p->message};
+    if (auto p = network::LoadReplay(processing_delay, "processing"))
+      return core::Problem{"processing_delay." + p->key, p->message};
     return std::nullopt;
   }
 };

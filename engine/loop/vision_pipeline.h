@@ -10,18 +10,18 @@
 #include <optional>
 #include <vector>
 
-#include "engine/loop/loop_config.h"
 #include "engine/core/random.h"
+#include "engine/loop/loop_config.h"
 #include "vision/camera_sensor.h"
 #include "vision/estimator.h"
 
 namespace twin::engine {
 
 struct CapturedFrame {
-  cv::Mat image;                                 // mono8, 659×494
-  std::optional<vision::Detection> detection;    // empty: nothing usable in the frame
-  std::optional<vision::StateEstimate> state;    // with velocities by difference
-  double compute_s = 0.0;                        // measured estimator time
+  cv::Mat image;                               // mono8, 659×494
+  std::optional<vision::Detection> detection;  // empty: nothing usable in the frame
+  std::optional<vision::StateEstimate> state;  // with velocities by difference
+  double compute_s = 0.0;                      // measured estimator time
 };
 
 class VisionPipeline {

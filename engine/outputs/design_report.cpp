@@ -101,11 +101,11 @@ std::string DesignToText(const Scene& scene, const control::Design& d) {
   o << "\n";
   if (scene.design.baseline.enabled) o << "K_lqr (96)       " << Row(d.K_lqr) << "\n";
   if (d.bounds) {
-    o << std::setprecision(6) << "Theorem 1        ε = " << scene.design.analysis.epsilon << ", γ = " << scene.design.analysis.gamma
-      << ", Θ = " << d.bounds->Theta << ", α = " << d.bounds->alpha << ", β = " << d.bounds->beta
-      << ", μ* = " << d.bounds->mu_star_s << " s\n"
-      << "                 with Θ of (57) as printed (" << d.bounds->Theta_eq57 << "): μ* = " << d.bounds->mu_star_eq57_s
-      << " s\n";
+    o << std::setprecision(6) << "Theorem 1        ε = " << scene.design.analysis.epsilon
+      << ", γ = " << scene.design.analysis.gamma << ", Θ = " << d.bounds->Theta << ", α = " << d.bounds->alpha
+      << ", β = " << d.bounds->beta << ", μ* = " << d.bounds->mu_star_s << " s\n"
+      << "                 with Θ of (57) as printed (" << d.bounds->Theta_eq57
+      << "): μ* = " << d.bounds->mu_star_eq57_s << " s\n";
   } else {
     o << "Theorem 1        not applicable: " << d.bounds_error << "\n";
   }

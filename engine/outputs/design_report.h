@@ -10,7 +10,6 @@
 
 namespace twin::engine {
 
-
 nlohmann::json DesignToJson(const Scene& scene, const control::Design& design);
 
 std::string DesignToText(const Scene& scene, const control::Design& design);

@@ -14,12 +14,11 @@ namespace twin::engine {
 struct NetworkReport {
   network::ChannelStats sensor_to_controller, controller_to_actuator;
   network::DelayBounds sc_bounds, ca_bounds;
-  std::string trace_csv;  // both channels, replayable
+  std::string trace_csv;              // both channels, replayable
   std::vector<std::string> warnings;  // bounds that break (3) or (4)-(6)
 };
 
 NetworkReport ExerciseNetwork(const Scene& scene, std::int64_t samples);
-
 
 nlohmann::json NetworkReportToJson(const NetworkReport& r);
 std::string NetworkReportToText(const NetworkReport& r);

@@ -21,12 +21,14 @@ cv::Mat DrawOverlay(const FrameView& f, const std::string& label, const std::str
   std::snprintf(line, sizeof line, "t = %.2f s   k = %lld", f.t_s, static_cast<long long>(f.k));
   text.emplace_back(line);
   if (found) {
-    std::snprintf(line, sizeof line, "theta est %+.4f  true %+.4f rad", (**f.detection).theta_rad, f.true_pose.pendulum_angle_rad);
+    std::snprintf(line, sizeof line, "theta est %+.4f  true %+.4f rad", (**f.detection).theta_rad,
+                  f.true_pose.pendulum_angle_rad);
   } else {
     std::snprintf(line, sizeof line, "theta est  --      true %+.4f rad", f.true_pose.pendulum_angle_rad);
   }
   text.emplace_back(line);
-  std::snprintf(line, sizeof line, "tau_sc %s  tau_ca %s  d %d", f.tau_sc_s >= 0 ? (std::to_string(f.tau_sc_s * 1e3).substr(0, 5) + " ms").c_str() : "lost",
+  std::snprintf(line, sizeof line, "tau_sc %s  tau_ca %s  d %d",
+                f.tau_sc_s >= 0 ? (std::to_string(f.tau_sc_s * 1e3).substr(0, 5) + " ms").c_str() : "lost",
                 f.tau_ca_s >= 0 ? (std::to_string(f.tau_ca_s * 1e3).substr(0, 4) + " ms").c_str() : "lost", f.d);
   text.emplace_back(line);
   std::snprintf(line, sizeof line, "u %+.3f m/s^2", f.u.size() ? f.u(0) : 0.0);

@@ -67,7 +67,8 @@ namespace {
 
 nlohmann::json VisionSummary(const Scene& scene, const RunResult& r) {
   if (!scene.vision_sensing()) return nullptr;
-  const char* mode = std::visit([](const auto& m) { return std::decay_t<decltype(m)>::kName; }, scene.vision.compute_time);
+  const char* mode =
+      std::visit([](const auto& m) { return std::decay_t<decltype(m)>::kName; }, scene.vision.compute_time);
   nlohmann::json j = {{"frames", r.frames},
                       {"frames_without_detection", r.frames_without_detection},
                       {"camera_latency_s", scene.camera.latency_s()},
@@ -76,7 +77,8 @@ nlohmann::json VisionSummary(const Scene& scene, const RunResult& r) {
   if (!c.empty()) {
     std::sort(c.begin(), c.end());
     auto q = [&](double f) { return c[static_cast<size_t>(f * (c.size() - 1))]; };
-    j["measured_compute_s"] = {{"min", c.front()}, {"median", q(0.5)}, {"p90", q(0.9)}, {"p99", q(0.99)}, {"max", c.back()}};
+    j["measured_compute_s"] = {
+        {"min", c.front()}, {"median", q(0.5)}, {"p90", q(0.9)}, {"p99", q(0.99)}, {"max", c.back()}};
   }
   return j;
 }
@@ -96,7 +98,9 @@ std::string SummaryJson(const Scene& scene, const RunResult& r, const std::strin
       {"realtime_factor", r.wall_s > 0 ? r.simulated_s / r.wall_s : 0.0},
       {"samples", r.samples.size()},
       {"metrics", r.metrics},
-      {"network", {{network::SensorLinkConfig::kName, r.sensor_to_controller}, {network::ActuatorLinkConfig::kName, r.controller_to_actuator}}},
+      {"network",
+       {{network::SensorLinkConfig::kName, r.sensor_to_controller},
+        {network::ActuatorLinkConfig::kName, r.controller_to_actuator}}},
       {"updates_beyond_N1", r.updates_beyond_N1},
       {"vision", VisionSummary(scene, r)},
       {"updates_without_measurement", r.updates_without_measurement},

@@ -19,7 +19,8 @@ void Plot(cv::Mat& img, const cv::Rect& roi, const std::vector<double>& t, const
   cv::rectangle(img, roi, cv::Scalar(40, 40, 40), cv::FILLED);
   double lo = -1e-3, hi = 1e-3;
   for (double v : y) lo = std::min(lo, v), hi = std::max(hi, v);
-  if (y2) for (double v : *y2) lo = std::min(lo, v), hi = std::max(hi, v);
+  if (y2)
+    for (double v : *y2) lo = std::min(lo, v), hi = std::max(hi, v);
   const double pad = 0.1 * (hi - lo);
   lo -= pad, hi += pad;
   auto pt = [&](double tt, double v) {
@@ -36,7 +37,8 @@ void Plot(cv::Mat& img, const cv::Rect& roi, const std::vector<double>& t, const
   if (y2) draw(*y2, cv::Scalar(60, 200, 60));
   char range[64];
   std::snprintf(range, sizeof range, "[%.3g, %.3g]", lo, hi);
-  cv::putText(img, title + "  " + range, {roi.x + 6, roi.y + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(230, 230, 230), 1, cv::LINE_AA);
+  cv::putText(img, title + "  " + range, {roi.x + 6, roi.y + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.42,
+              cv::Scalar(230, 230, 230), 1, cv::LINE_AA);
 }
 
 }  // namespace
@@ -95,7 +97,8 @@ cv::Mat VideoWriter::Compose(const FrameView& f, const std::string& status) {
   frame.copyTo(out(cv::Rect(0, 0, frame.cols, frame.rows)));
   const double t_end = t_.empty() ? 1.0 : std::max(t_.back(), 1.0);
   const int h = (frame.rows - 30) / 2;
-  Plot(out, cv::Rect(frame.cols + 10, 10, kPanelWidth - 20, h), t_, theta_, &theta_est_, t_end, "theta rad (true, est)");
+  Plot(out, cv::Rect(frame.cols + 10, 10, kPanelWidth - 20, h), t_, theta_, &theta_est_, t_end,
+       "theta rad (true, est)");
   Plot(out, cv::Rect(frame.cols + 10, 20 + h, kPanelWidth - 20, h), t_, alpha_, nullptr, t_end, "alpha m");
   return out;
 }
@@ -104,7 +107,8 @@ void VideoWriter::Add(const FrameView& f) {
   t_.push_back(f.t_s);
   theta_.push_back(f.true_pose.pendulum_angle_rad);
   alpha_.push_back(f.true_pose.cart_position_m);
-  theta_est_.push_back(f.detection && f.detection->has_value() ? (**f.detection).theta_rad : f.true_pose.pendulum_angle_rad);
+  theta_est_.push_back(f.detection && f.detection->has_value() ? (**f.detection).theta_rad
+                                                               : f.true_pose.pendulum_angle_rad);
   if (!held_.empty()) file_.writer.write(held_);
   // keep what the held frame needs: the view points into the loop's buffers
   held_image_ = f.image->clone();

@@ -28,11 +28,11 @@ VideoFile OpenVideoFile(const std::string& path, double fps, const cv::Size& siz
 void CloseVideoFile(VideoFile& file);
 
 struct VideoOptions {
-  std::string path;      // .mp4 asked for
-  double speed = 1.0;    // playback speed relative to real time
+  std::string path;    // .mp4 asked for
+  double speed = 1.0;  // playback speed relative to real time
   bool side_panel = false;
-  bool mjpg = false;     // MJPG in AVI instead of H.264 in MP4
-  std::string label;     // printed on every frame (controller, seed)
+  bool mjpg = false;  // MJPG in AVI instead of H.264 in MP4
+  std::string label;  // printed on every frame (controller, seed)
 };
 
 class VideoWriter {

@@ -9,9 +9,9 @@
 namespace twin::engine {
 
 struct ActuatorConfig {
-  double lag_s = 0.0;              // 0: the cart follows u at once
-  double max_accel_mps2 = 30.0;    // |a| limit
-  double max_speed_mps = 3.0;      // |α'| limit
+  double lag_s = 0.0;            // 0: the cart follows u at once
+  double max_accel_mps2 = 30.0;  // |a| limit
+  double max_speed_mps = 3.0;    // |α'| limit
 
   template <class V>
   void Fields(V& v) {
@@ -20,7 +20,6 @@ struct ActuatorConfig {
     v.Field("max_speed_mps", max_speed_mps, core::Positive(), "cart speed limit, m/s");
   }
 };
-
 
 class Actuator {
  public:

@@ -1,11 +1,11 @@
 #include "engine/plant/bullet_plant.h"
 
-#include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <btBulletDynamicsCommon.h>
 
 #include <cmath>
 
@@ -96,7 +96,8 @@ vision::BenchPose BulletCartPendulum::Pose() const {
 
 vision::BenchPose BulletCartPendulum::ExtrapolatedPose(double dt_s) const {
   const btMultiBody& b = *world_->body;
-  return {b.getJointPos(kCart) + b.getJointVel(kCart) * dt_s, b.getJointPos(kPendulum) + b.getJointVel(kPendulum) * dt_s};
+  return {b.getJointPos(kCart) + b.getJointVel(kCart) * dt_s,
+          b.getJointPos(kPendulum) + b.getJointVel(kPendulum) * dt_s};
 }
 
 double BulletCartPendulum::PendulumEnergy() const {
@@ -108,11 +109,13 @@ double BulletCartPendulum::PendulumEnergy() const {
 
 void BulletCartPendulum::ApplyPendulumImpulse(double angular_impulse_Nms) {
   btMultiBody& b = *world_->body;
-  b.setJointVel(kPendulum, static_cast<btScalar>(b.getJointVel(kPendulum) + angular_impulse_Nms / options_.params.inertia_pivot_kgm2));
+  b.setJointVel(kPendulum, static_cast<btScalar>(b.getJointVel(kPendulum) +
+                                                 angular_impulse_Nms / options_.params.inertia_pivot_kgm2));
 }
 
 double BulletCartPendulum::DisturbanceForce(double t_s) {
-  if (const auto* f = std::get_if<SineForce>(&options_.force)) return f->amplitude_N * std::sin(f->frequency_rad_s * t_s + f->phase_rad);
+  if (const auto* f = std::get_if<SineForce>(&options_.force))
+    return f->amplitude_N * std::sin(f->frequency_rad_s * t_s + f->phase_rad);
   if (const auto* f = std::get_if<RandomForce>(&options_.force)) {
     if (now_ >= next_force_draw_) {
       held_force_N_ = force_rng_.Normal(0.0, f->amplitude_N);
@@ -130,7 +133,8 @@ void BulletCartPendulum::Step(Tick dt_ns) {
   const double a = actuator_.Step(dt, v);
   world_->servo->setVelocityTarget(static_cast<btScalar>(v + a * dt));
   if (options_.params.pivot_friction_Nms_per_rad > 0) {
-    b.addJointTorque(kPendulum, static_cast<btScalar>(-options_.params.pivot_friction_Nms_per_rad * b.getJointVel(kPendulum)));
+    b.addJointTorque(kPendulum,
+                     static_cast<btScalar>(-options_.params.pivot_friction_Nms_per_rad * b.getJointVel(kPendulum)));
   }
   const double f = DisturbanceForce(core::TicksToSeconds(now_));
   if (f != 0.0) b.addLinkForce(kPendulum, btVector3(static_cast<btScalar>(f), 0, 0));

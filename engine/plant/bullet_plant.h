@@ -57,7 +57,8 @@ struct CartPendulumParams {
   std::optional<core::Problem> Validate() const {
     const double ml2 = pendulum_mass_kg * com_length_m * com_length_m;
     if (inertia_pivot_kgm2 < ml2) {
-      return core::Problem{"inertia_pivot_kgm2", "J about the pivot must be at least m l² = " + std::to_string(ml2) + " kg m²"};
+      return core::Problem{"inertia_pivot_kgm2",
+                           "J about the pivot must be at least m l² = " + std::to_string(ml2) + " kg m²"};
     }
     return std::nullopt;
   }

@@ -5,8 +5,8 @@
 
 namespace twin::engine {
 
-LinearPlant::LinearPlant(const control::PlantModel& model, const SineDisturbanceConfig* w_or_null, const Eigen::VectorXd& x0,
-                         double divergence_norm)
+LinearPlant::LinearPlant(const control::PlantModel& model, const SineDisturbanceConfig* w_or_null,
+                         const Eigen::VectorXd& x0, double divergence_norm)
     : n_(model.A.rows()), m_(model.B.cols()), divergence_norm_(divergence_norm) {
   const SineDisturbanceConfig w = w_or_null ? *w_or_null : SineDisturbanceConfig{};
   const Eigen::Index dim = n_ + m_ + 2;

@@ -32,7 +32,8 @@ struct LtiPlantConfig {
     if (model.B.rows() != model.A.rows()) {
       return core::Problem{"B", "B must have as many rows as A (" + std::to_string(model.A.rows()) + ")"};
     }
-    if (model.D.size() > 0 && model.D.rows() != model.A.rows()) return core::Problem{"D", "D must have as many rows as A"};
+    if (model.D.size() > 0 && model.D.rows() != model.A.rows())
+      return core::Problem{"D", "D must have as many rows as A"};
     return std::nullopt;
   }
 };

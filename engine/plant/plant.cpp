@@ -19,8 +19,8 @@ control::PlantModel DesignModel(const PlantConfig& plant) {
   return std::get<LtiPlantConfig>(plant).model;
 }
 
-std::unique_ptr<Plant> MakePlant(const PlantConfig& plant, const ActuatorConfig& actuator, const DisturbanceConfig& disturbance,
-                                 const PlantRunOptions& options) {
+std::unique_ptr<Plant> MakePlant(const PlantConfig& plant, const ActuatorConfig& actuator,
+                                 const DisturbanceConfig& disturbance, const PlantRunOptions& options) {
   if (const auto* p = std::get_if<CartPendulumParams>(&plant)) {
     BulletPlantOptions o;
     o.params = *p;

@@ -17,14 +17,14 @@ using PlantConfig = std::variant<CartPendulumParams, LtiPlantConfig>;
 control::PlantModel DesignModel(const PlantConfig& plant);
 
 struct PlantRunOptions {
-  Eigen::VectorXd x0;                 // x(0)
-  double physics_rate_hz = 1000.0;    // simulated plants
-  double fall_angle_rad = 0.8;        // cart-pendulum: |θ| beyond this is `fell`
-  double divergence_norm = 1e6;       // LTI: ‖x‖ beyond this is `diverged`
-  std::uint64_t seed = 1;             // the disturbance streams
+  Eigen::VectorXd x0;               // x(0)
+  double physics_rate_hz = 1000.0;  // simulated plants
+  double fall_angle_rad = 0.8;      // cart-pendulum: |θ| beyond this is `fell`
+  double divergence_norm = 1e6;     // LTI: ‖x‖ beyond this is `diverged`
+  std::uint64_t seed = 1;           // the disturbance streams
 };
 
-std::unique_ptr<Plant> MakePlant(const PlantConfig& plant, const ActuatorConfig& actuator, const DisturbanceConfig& disturbance,
-                                 const PlantRunOptions& options);
+std::unique_ptr<Plant> MakePlant(const PlantConfig& plant, const ActuatorConfig& actuator,
+                                 const DisturbanceConfig& disturbance, const PlantRunOptions& options);
 
 }  // namespace twin::engine

@@ -26,7 +26,8 @@ control::Poles ZPlanePoles(const SceneNode& root, const PolesDesign& d, double p
   for (std::complex<double> p : continuous ? d.poles_s : d.poles) {
     if (continuous) p = std::exp(p * period_s);
     if (!(std::abs(p) < 1.0)) {
-      Fail(root, continuous ? "controller.poles_s" : "controller.poles", "a discrete-time pole must lie inside the unit circle (|z| < 1)");
+      Fail(root, continuous ? "controller.poles_s" : "controller.poles",
+           "a discrete-time pole must lie inside the unit circle (|z| < 1)");
     }
     out.push_back(p);
   }
@@ -65,7 +66,8 @@ void ResolveBaseline(Scene& s, const SceneNode& root) {
   if (lqr->model) {
     const BaselineModel& m = *lqr->model;
     if (s.cart_pendulum()) {
-      if (m.A.size() > 0 || m.B.size() > 0) Fail(root, "baseline.model", "the cart-pendulum's baseline model is {lmg_over_J, ml_over_J}");
+      if (m.A.size() > 0 || m.B.size() > 0)
+        Fail(root, "baseline.model", "the cart-pendulum's baseline model is {lmg_over_J, ml_over_J}");
       if (!m.lmg_over_J) Fail(root, "baseline.model", "missing required key 'lmg_over_J'");
       if (!m.ml_over_J) Fail(root, "baseline.model", "missing required key 'ml_over_J'");
       b.model = control::CartPendulumModel(*m.lmg_over_J, *m.ml_over_J);
@@ -98,8 +100,9 @@ void CheckSensingAndCamera(Scene& s, const SceneNode& root) {
     Fail(root, "sensing.noise_std", "expected " + std::to_string(n) + " values, one per plant state");
   }
   if (s.vision_sensing() && s.camera.exposure_s >= s.design.sampling.period_s) {
-    Fail(root, "camera.exposure_s", "the exposure (" + std::to_string(s.camera.exposure_s) + " s) must end before the next trigger, Δ = " +
-                                        std::to_string(s.design.sampling.period_s) + " s");
+    Fail(root, "camera.exposure_s",
+         "the exposure (" + std::to_string(s.camera.exposure_s) +
+             " s) must end before the next trigger, Δ = " + std::to_string(s.design.sampling.period_s) + " s");
   }
   // the drawn bench follows the plant: the rail beyond the travel, the rod twice l
   const CartPendulumParams pendulum = s.cart_pendulum() ? *s.cart_pendulum() : CartPendulumParams{};
@@ -110,12 +113,14 @@ void CheckSensingAndCamera(Scene& s, const SceneNode& root) {
 void CheckDisturbance(const Scene& s, const SceneNode& root) {
   const DisturbanceConfig& d = s.disturbance;
   const bool pendulum = s.cart_pendulum() != nullptr;
-  if (!pendulum && !d.impulses.empty()) Fail(root, "disturbance.impulses", "impulses act on the cart-pendulum plant only");
+  if (!pendulum && !d.impulses.empty())
+    Fail(root, "disturbance.impulses", "impulses act on the cart-pendulum plant only");
   if (!pendulum && !std::holds_alternative<NoForce>(d.force)) {
     Fail(root, "disturbance.force", "a force disturbance acts on the cart-pendulum plant only");
   }
   if (const SineDisturbanceConfig* w = d.sine_w()) {
-    if (pendulum) Fail(root, "disturbance.w", "w(t) enters through D of an LTI plant; use 'force' for the cart-pendulum");
+    if (pendulum)
+      Fail(root, "disturbance.w", "w(t) enters through D of an LTI plant; use 'force' for the cart-pendulum");
     const Matrix& D = s.design.plant.D;
     if (D.size() == 0) Fail(root, "disturbance.w", "w(t) needs the plant's disturbance matrix D");
     if (w->amplitude.size() != 1 && static_cast<Eigen::Index>(w->amplitude.size()) != D.cols()) {
@@ -128,14 +133,16 @@ void CheckDisturbance(const Scene& s, const SceneNode& root) {
 void CheckController(const Scene& s, const SceneNode& root, const std::string& key, const std::string& name) {
   const control::ControllerInfo* info = control::FindController(name);
   if (!info) Fail(root, key, "'" + name + "' is not one of: " + control::ControllerNames());
-  if (info->needs_baseline && !s.design.baseline.enabled) Fail(root, key, "the " + name + " controller needs a 'baseline' section of type lqr");
+  if (info->needs_baseline && !s.design.baseline.enabled)
+    Fail(root, key, "the " + name + " controller needs a 'baseline' section of type lqr");
 }
 
 void ResolveRun(Scene& s, const SceneNode& root) {
   const Eigen::Index n = s.design.plant.A.rows();
   std::vector<double>& x0 = s.simulation.initial_state;
   if (x0.empty()) x0.assign(static_cast<size_t>(n), 0.0);
-  if (static_cast<Eigen::Index>(x0.size()) != n) Fail(root, "simulation.initial_state", "expected " + std::to_string(n) + " values, one per plant state");
+  if (static_cast<Eigen::Index>(x0.size()) != n)
+    Fail(root, "simulation.initial_state", "expected " + std::to_string(n) + " values, one per plant state");
   CheckController(s, root, "simulation.controller", s.simulation.controller);
   std::vector<std::string>& list = s.bench.controllers;
   if (list.empty()) {

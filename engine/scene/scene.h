@@ -34,7 +34,8 @@ struct PolesDesign {
     v.Field("poles_s", poles_s, "the same in the s-plane, mapped by e^{sΔ}");
   }
   std::optional<core::Problem> Validate() const {
-    if (poles.empty() == poles_s.empty()) return core::Problem{"", "give exactly one of 'poles' (z-plane) or 'poles_s' (s-plane, mapped by e^{sΔ})"};
+    if (poles.empty() == poles_s.empty())
+      return core::Problem{"", "give exactly one of 'poles' (z-plane) or 'poles_s' (s-plane, mapped by e^{sΔ})"};
     return std::nullopt;
   }
 };
@@ -94,7 +95,8 @@ struct LqrBaseline {
     v.Field("gain", gain, "an explicit K_lqr (m × n) instead of Q and R");
   }
   std::optional<core::Problem> Validate() const {
-    if (gain.size() > 0 && (Q.size() > 0 || R.size() > 0)) return core::Problem{"", "give either 'gain' or the weights 'Q' and 'R', not both"};
+    if (gain.size() > 0 && (Q.size() > 0 || R.size() > 0))
+      return core::Problem{"", "give either 'gain' or the weights 'Q' and 'R', not both"};
     if (gain.size() == 0 && Q.size() == 0) return core::Problem{"Q", "missing required key 'Q' (or give 'gain')"};
     if (gain.size() == 0 && R.size() == 0) return core::Problem{"R", "missing required key 'R' (or give 'gain')"};
     return std::nullopt;

@@ -62,9 +62,7 @@ std::optional<SceneNode> SceneNode::Optional(const std::string& key) const {
   return Child(key);
 }
 
-SceneNode SceneNode::At(size_t i) const {
-  return SceneNode(node_[i], source_, path_ + "[" + std::to_string(i) + "]");
-}
+SceneNode SceneNode::At(size_t i) const { return SceneNode(node_[i], source_, path_ + "[" + std::to_string(i) + "]"); }
 
 void SceneNode::AllowKeys(const std::vector<std::string>& keys) const {
   if (!node_.IsMap()) Fail("expected a map, got " + Describe(node_));
@@ -82,7 +80,8 @@ void SceneNode::AllowKeys(const std::vector<std::string>& keys) const {
 double SceneNode::AsDouble() const {
   if (!node_.IsScalar()) Fail("expected a number, got " + Describe(node_));
   double v = 0;
-  if (!YAML::convert<double>::decode(node_, v) || !std::isfinite(v)) Fail("expected a finite number, got " + Describe(node_));
+  if (!YAML::convert<double>::decode(node_, v) || !std::isfinite(v))
+    Fail("expected a finite number, got " + Describe(node_));
   return v;
 }
 
@@ -95,7 +94,8 @@ long long SceneNode::AsInt() const {
 
 bool SceneNode::AsBool() const {
   bool v = false;
-  if (!node_.IsScalar() || !YAML::convert<bool>::decode(node_, v)) Fail("expected true or false, got " + Describe(node_));
+  if (!node_.IsScalar() || !YAML::convert<bool>::decode(node_, v))
+    Fail("expected true or false, got " + Describe(node_));
   return v;
 }
 
@@ -161,7 +161,8 @@ SceneNode LoadSceneYaml(const std::string& file, const std::vector<std::string>&
     }
     for (size_t i = 0; i + 1 < keys.size(); ++i) {
       walked += (i ? "." : "") + keys[i];
-      if (cur[keys[i]].IsDefined() && !cur[keys[i]].IsMap()) throw SceneError("--set " + path + ": '" + walked + "' is not a section");
+      if (cur[keys[i]].IsDefined() && !cur[keys[i]].IsMap())
+        throw SceneError("--set " + path + ": '" + walked + "' is not a section");
       if (!cur[keys[i]].IsDefined()) cur[keys[i]] = YAML::Node(YAML::NodeType::Map);
       cur.reset(cur[keys[i]]);
     }

@@ -24,7 +24,8 @@ void CheckRange(const SceneNode& n, double v, core::Range r) {
 
 long long ReadInteger(const SceneNode& n, core::Range r) {
   const long long v = n.AsInt();
-  if (!r.Contains(static_cast<double>(v))) n.Fail("must be an integer " + r.Describe() + " (got " + std::to_string(v) + ")");
+  if (!r.Contains(static_cast<double>(v)))
+    n.Fail("must be an integer " + r.Describe() + " (got " + std::to_string(v) + ")");
   return v;
 }
 

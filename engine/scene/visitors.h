@@ -33,7 +33,8 @@ class KeyCollector;
 template <class T, class = void>
 struct HasFields : std::false_type {};
 template <class T>
-struct HasFields<T, std::void_t<decltype(std::declval<T&>().Fields(std::declval<KeyCollector&>()))>> : std::true_type {};
+struct HasFields<T, std::void_t<decltype(std::declval<T&>().Fields(std::declval<KeyCollector&>()))>> : std::true_type {
+};
 
 template <class T, class = void>
 struct HasValidate : std::false_type {};
@@ -197,7 +198,9 @@ class YamlReader {
       if (!found) n.Child(tag).Fail("'" + name + "' is not one of: " + TagNames(static_cast<Variant*>(nullptr)));
     } else {
       ((!found && IsDefault<Ts>::value ? (v.template emplace<Ts>(), found = true) : false), ...);
-      if (!found) n.Fail(std::string("missing required key '") + tag + "' (one of: " + TagNames(static_cast<Variant*>(nullptr)) + ")");
+      if (!found)
+        n.Fail(std::string("missing required key '") + tag + "' (one of: " + TagNames(static_cast<Variant*>(nullptr)) +
+               ")");
     }
     std::visit([&](auto& alt) { ReadStruct(n, alt, ctx_, tag); }, v);
   }
@@ -326,7 +329,8 @@ class DocWriter {
   void Path(const char* key, std::string&, const char* doc) { Line(Key(key), "required", "a file path", doc); }
 
  private:
-  DocWriter(std::string prefix, std::map<std::type_index, std::string>* seen) : prefix_(std::move(prefix)), seen_(seen) {}
+  DocWriter(std::string prefix, std::map<std::type_index, std::string>* seen)
+      : prefix_(std::move(prefix)), seen_(seen) {}
   template <class S>
   static std::string Document(const std::string& prefix, const S& s, std::map<std::type_index, std::string>* seen) {
     DocWriter w(prefix, seen);
@@ -366,11 +370,13 @@ class DocWriter {
   template <class... Ts>
   void DocumentVariant(const char* key, const std::variant<Ts...>& value, const char* doc) {
     using Variant = std::variant<Ts...>;
-    const std::string def = std::visit([](const auto& alt) { return std::string(std::decay_t<decltype(alt)>::kName); }, value);
+    const std::string def =
+        std::visit([](const auto& alt) { return std::string(std::decay_t<decltype(alt)>::kName); }, value);
     const std::string tag_key = Key(key) + "." + TagKey<Variant>();
     const auto first = seen_->find(std::type_index(typeid(Variant)));
     if (first != seen_->end()) {
-      Line(tag_key, "`" + def + "`", TagNames(static_cast<Variant*>(nullptr)), std::string(doc) + "; keys as for `" + first->second + "`");
+      Line(tag_key, "`" + def + "`", TagNames(static_cast<Variant*>(nullptr)),
+           std::string(doc) + "; keys as for `" + first->second + "`");
       return;
     }
     (*seen_)[std::type_index(typeid(Variant))] = Key(key);

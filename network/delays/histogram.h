@@ -41,8 +41,8 @@ struct HistogramDelay {
     }
     DelayDraw Draw(std::int64_t, Rng& rng) override {
       const double u = rng.Uniform();
-      const size_t bin = std::min<size_t>(std::upper_bound(cumulative_.begin(), cumulative_.end(), u) - cumulative_.begin(),
-                                          cumulative_.size() - 1);
+      const size_t bin = std::min<size_t>(
+          std::upper_bound(cumulative_.begin(), cumulative_.end(), u) - cumulative_.begin(), cumulative_.size() - 1);
       return {false, rng.Uniform(edges_[bin], edges_[bin + 1])};
     }
     DelayBounds Bounds() const override { return {edges_.front(), edges_.back(), false}; }

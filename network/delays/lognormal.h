@@ -31,7 +31,8 @@ struct LogNormalDelay {
    public:
     Model(double mean, double stddev, double lo, double hi) : lo_(lo), hi_(hi) {
       RequireNonNegative(lo, "min_s");
-      if (!(hi > lo)) throw NetworkError("max_s must be > min_s (got [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "])");
+      if (!(hi > lo))
+        throw NetworkError("max_s must be > min_s (got [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "])");
       if (!(mean > 0.0) || !(stddev > 0.0)) throw NetworkError("a lognormal delay needs mean_s > 0 and std_s > 0");
       s2_ = std::log(1.0 + (stddev * stddev) / (mean * mean));
       mu_ = std::log(mean) - s2_ / 2.0;

@@ -45,8 +45,9 @@ struct ReplayDelay {
     DelayDraw Draw(std::int64_t k, Rng&) override {
       const auto it = trace_->find(k);
       if (it == trace_->end()) {
-        throw NetworkError("the replay trace has no row for packet k = " + std::to_string(k) + " (it covers k = " +
-                           std::to_string(trace_->begin()->first) + ".." + std::to_string(trace_->rbegin()->first) + ")");
+        throw NetworkError("the replay trace has no row for packet k = " + std::to_string(k) +
+                           " (it covers k = " + std::to_string(trace_->begin()->first) + ".." +
+                           std::to_string(trace_->rbegin()->first) + ")");
       }
       return {it->second.lost, static_cast<double>(it->second.delay_ns) * 1e-9};
     }

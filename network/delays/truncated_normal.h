@@ -28,7 +28,8 @@ struct TruncatedNormalDelay {
    public:
     Model(double mu, double sigma, double lo, double hi) : mu_(mu), sigma_(sigma), lo_(lo), hi_(hi) {
       RequireNonNegative(lo, "min_s");
-      if (!(hi > lo)) throw NetworkError("max_s must be > min_s (got [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "])");
+      if (!(hi > lo))
+        throw NetworkError("max_s must be > min_s (got [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "])");
       if (!(sigma > 0.0)) throw NetworkError("std_s must be > 0 (got " + FormatNumber(sigma) + ")");
     }
     DelayDraw Draw(std::int64_t, Rng& rng) override {

@@ -27,7 +27,8 @@ struct UniformDelay {
     Model(double a, double b) : a_(a), b_(b) {
       RequireNonNegative(a, "min_s");
       if (!(b >= a) || !std::isfinite(b)) {
-        throw NetworkError("uniform delay needs max_s ≥ min_s (got [" + FormatNumber(a) + ", " + FormatNumber(b) + "])");
+        throw NetworkError("uniform delay needs max_s ≥ min_s (got [" + FormatNumber(a) + ", " + FormatNumber(b) +
+                           "])");
       }
     }
     DelayDraw Draw(std::int64_t, Rng& rng) override { return {false, rng.Uniform(a_, b_)}; }

@@ -48,7 +48,8 @@ void BM_Estimator(benchmark::State& state) {
   vision::CameraConfig cam;
   vision::CameraSensor s(cam, vision::BenchGeometry{}, Normals());
   std::vector<cv::Mat> frames;
-  for (int i = 0; i < 16; ++i) frames.push_back(s.Expose(std::vector<vision::BenchPose>(4, {0.1, 0.05 + 0.002 * i}), 1000 * i));
+  for (int i = 0; i < 16; ++i)
+    frames.push_back(s.Expose(std::vector<vision::BenchPose>(4, {0.1, 0.05 + 0.002 * i}), 1000 * i));
   vision::Estimator est(cam, vision::BenchGeometry{}, vision::EstimatorConfig{});
   const bool tracking = state.range(0) == 1;
   size_t i = 0;

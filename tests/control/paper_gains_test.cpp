@@ -63,8 +63,9 @@ TEST(PaperGains, Section6Theta) {
   EXPECT_GT(d.bounds->Theta_eq57, d.bounds->Theta);
   std::cout << "Section VI: Theta = " << d.bounds->Theta << ", mu* = " << d.bounds->mu_star_s
             << " s, alpha = " << d.bounds->alpha << ", beta = " << d.bounds->beta
-            << ", lambda_max(P) = " << d.bounds->lambda_max_P << "; with (57) as printed: Theta = "
-            << d.bounds->Theta_eq57 << ", mu* = " << d.bounds->mu_star_eq57_s << " s\n";
+            << ", lambda_max(P) = " << d.bounds->lambda_max_P
+            << "; with (57) as printed: Theta = " << d.bounds->Theta_eq57 << ", mu* = " << d.bounds->mu_star_eq57_s
+            << " s\n";
 }
 
 }  // namespace

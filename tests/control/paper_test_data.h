@@ -21,7 +21,8 @@ inline DesignSpec NipvssSpec() {
   s.plant = NipvssModel();
   s.sampling = {0.02, 2, 1, 0.0, true};
   s.controller.method = GainMethod::kPoles;
-  for (double r : {1.6, 1.7, 3.0, 19.0, 35.0, 36.0, 37.0, 38.0}) s.controller.poles.emplace_back(std::exp(-r * 0.02), 0.0);
+  for (double r : {1.6, 1.7, 3.0, 19.0, 35.0, 36.0, 37.0, 38.0})
+    s.controller.poles.emplace_back(std::exp(-r * 0.02), 0.0);
   return s;
 }
 

@@ -13,9 +13,8 @@ namespace {
 double PoleSetDistance(Eigen::VectorXcd got, Poles want) {
   double worst = 0;
   for (Eigen::Index i = 0; i < got.size(); ++i) {
-    auto best = std::min_element(want.begin(), want.end(), [&](auto a, auto b) {
-      return std::abs(a - got(i)) < std::abs(b - got(i));
-    });
+    auto best = std::min_element(want.begin(), want.end(),
+                                 [&](auto a, auto b) { return std::abs(a - got(i)) < std::abs(b - got(i)); });
     worst = std::max(worst, std::abs(*best - got(i)));
     want.erase(best);
   }

@@ -32,8 +32,8 @@ TEST(Bench, MeanIntervalOnKnownValues) {
 }
 
 TEST(Bench, ResultsNormalizeToLqrAndFindTheDelayMargin) {
-  Scene scene = LoadScene(SourcePath("scenes/bench_nipvss_fast.yaml"), {"bench.seeds=2", "bench.controllers=[predictor, lqr]",
-                                                                        "bench.sweep={scales: [1, 2, 3]}"});
+  Scene scene = LoadScene(SourcePath("scenes/bench_nipvss_fast.yaml"),
+                          {"bench.seeds=2", "bench.controllers=[predictor, lqr]", "bench.sweep={scales: [1, 2, 3]}"});
   std::vector<BenchRun> runs;
   for (const BenchJob& j : BenchJobs(scene)) {
     BenchRun r;
@@ -80,13 +80,15 @@ TEST(Bench, SweepRedesignsThePredictorForTheLongerDelay) {
 TEST(Bench, MergedShardsEqualTheUnshardedRun) {
   twin::testing::TempDir dir;
   const std::string scene = SourcePath("scenes/bench_nipvss_fast.yaml");
-  const std::string common = " --seeds 3 --set simulation.duration_s=3 --set 'bench.sweep={scales: [1, 4], duration_s: 2}' --jobs 2";
+  const std::string common =
+      " --seeds 3 --set simulation.duration_s=3 --set 'bench.sweep={scales: [1, 4], duration_s: 2}' --jobs 2";
   const std::string whole = (dir.path() / "whole").string();
   ASSERT_EQ(RunCommand(kTwin + " bench " + scene + common + " --out " + whole).exit_code, 0);
   std::string shards;
   for (int i = 0; i < 3; ++i) {
     const std::string out = (dir.path() / ("shard" + std::to_string(i))).string();
-    const auto r = RunCommand(kTwin + " bench " + scene + common + " --no-plots --shard " + std::to_string(i) + "/3 --out " + out);
+    const auto r =
+        RunCommand(kTwin + " bench " + scene + common + " --no-plots --shard " + std::to_string(i) + "/3 --out " + out);
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_FALSE(std::filesystem::exists(out + "/results.json"));
     shards += " " + out;
@@ -101,9 +103,11 @@ TEST(Bench, MergedShardsEqualTheUnshardedRun) {
     EXPECT_TRUE(std::filesystem::exists(whole + "/" + png)) << png;
     EXPECT_TRUE(std::filesystem::exists(merged + "/" + png)) << png;
   }
-  EXPECT_EQ(twin::testing::ReadFile(whole + "/timeseries/predictor.csv"), twin::testing::ReadFile(merged + "/timeseries/predictor.csv"));
+  EXPECT_EQ(twin::testing::ReadFile(whole + "/timeseries/predictor.csv"),
+            twin::testing::ReadFile(merged + "/timeseries/predictor.csv"));
   // a missing shard is an error, not a silently smaller result
-  const auto missing = RunCommand(kTwin + " merge " + (dir.path() / "shard0").string() + " --out " + (dir.path() / "bad").string());
+  const auto missing =
+      RunCommand(kTwin + " merge " + (dir.path() / "shard0").string() + " --out " + (dir.path() / "bad").string());
   EXPECT_EQ(missing.exit_code, 2) << missing.output;
   EXPECT_NE(missing.output.find("runs were given"), std::string::npos) << missing.output;
 }

@@ -3,10 +3,10 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <regex>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+#include <regex>
 
 #include "scene_test_util.h"
 
@@ -34,7 +34,8 @@ void ExpectBadScenes(const std::string& command, const std::string& scene, const
     const std::string file = dir.Write("bad.yaml", text);
     const auto r = RunCommand(kTwin + " " + command + " " + file);
     EXPECT_EQ(r.exit_code, 2) << r.output;
-    EXPECT_TRUE(std::regex_search(r.output, std::regex(file + ":[0-9]+:[0-9]+: "))) << "no file:line:col in: " << r.output;
+    EXPECT_TRUE(std::regex_search(r.output, std::regex(file + ":[0-9]+:[0-9]+: ")))
+        << "no file:line:col in: " << r.output;
     EXPECT_NE(r.output.find(c.expect), std::string::npos) << r.output;
   }
 }
@@ -43,7 +44,8 @@ TEST(Cli, DesignJsonHasTheDocumentedKeys) {
   const auto r = RunCommand(kTwin + " design " + SourcePath("scenes/nipvss.yaml") + " --json", false);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output);
-  for (const char* key : {"Abar", "B1", "B2", "K", "K_d", "closed_loop_eigenvalues", "K_lqr", "Theta", "mu_star", "controllable"}) {
+  for (const char* key :
+       {"Abar", "B1", "B2", "K", "K_d", "closed_loop_eigenvalues", "K_lqr", "Theta", "mu_star", "controllable"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["K_d"].size(), 3u);
@@ -53,20 +55,21 @@ TEST(Cli, DesignJsonHasTheDocumentedKeys) {
 }
 
 TEST(Cli, SetOverridesReachTheDesign) {
-  const auto r = RunCommand(kTwin + " design " + SourcePath("scenes/paper_section6.yaml") +
-                            " --json --set analysis.gamma=0.2", false);
+  const auto r = RunCommand(
+      kTwin + " design " + SourcePath("scenes/paper_section6.yaml") + " --json --set analysis.gamma=0.2", false);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_DOUBLE_EQ(nlohmann::json::parse(r.output)["gamma"].get<double>(), 0.2);
 }
 
 TEST(Cli, BadScenesExitTwoWithLocation) {
-  ExpectBadScenes("design", "scenes/paper_section6.yaml", {
-      {"  N1: 3\n", "  N1: 3\n  N5: 1\n", "sampling.N5: unknown key"},
-      {"period_s: 0.8", "period_s: [0.8]", "sampling.period_s: expected a number"},
-      {"period_s: 0.8", "period_s: 0", "sampling.period_s: must be > 0"},
-      {"tau_ca_nominal_s: 1.56", "tau_ca_nominal_s: 0.5", "sampling.tau_ca_nominal_s:"},
-      {"B: [[0], [0.02]]", "B: [[0], [0]]", "plant: Assumption 1 fails"},
-  });
+  ExpectBadScenes("design", "scenes/paper_section6.yaml",
+                  {
+                      {"  N1: 3\n", "  N1: 3\n  N5: 1\n", "sampling.N5: unknown key"},
+                      {"period_s: 0.8", "period_s: [0.8]", "sampling.period_s: expected a number"},
+                      {"period_s: 0.8", "period_s: 0", "sampling.period_s: must be > 0"},
+                      {"tau_ca_nominal_s: 1.56", "tau_ca_nominal_s: 0.5", "sampling.tau_ca_nominal_s:"},
+                      {"B: [[0], [0.02]]", "B: [[0], [0]]", "plant: Assumption 1 fails"},
+                  });
 }
 
 TEST(Cli, ValidatePrintsResolvedScene) {
@@ -91,8 +94,8 @@ namespace twin {
 namespace {
 
 TEST(CliNetwork, Section6PatternRejectsOneInFour) {
-  const auto r = testing::RunCommand(kTwin + " network " + testing::SourcePath("scenes/paper_section6.yaml") +
-                                         " --samples 400 --json", false);
+  const auto r = testing::RunCommand(
+      kTwin + " network " + testing::SourcePath("scenes/paper_section6.yaml") + " --samples 400 --json", false);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output)["sensor_to_controller"];
   EXPECT_EQ(j["rejected"].get<int>(), 100);
@@ -105,10 +108,14 @@ TEST(CliNetwork, WrittenTraceReplaysToTheSameTrace) {
   const std::string scene = testing::SourcePath("scenes/nipvss.yaml");
   const std::string first = (dir.path() / "first.csv").string();
   const std::string second = (dir.path() / "second.csv").string();
-  ASSERT_EQ(testing::RunCommand(kTwin + " network " + scene + " --samples 300 --set network.sensor_to_controller.loss_probability=0.1 --out " + first).exit_code, 0);
-  const auto r = testing::RunCommand(kTwin + " network " + scene + " --samples 300 --out " + second +
-                                     " --set 'network.sensor_to_controller={delay: {model: replay, file: " + first + "}}'" +
-                                     " --set 'network.controller_to_actuator={delay: {model: replay, file: " + first + "}}'");
+  ASSERT_EQ(testing::RunCommand(kTwin + " network " + scene +
+                                " --samples 300 --set network.sensor_to_controller.loss_probability=0.1 --out " + first)
+                .exit_code,
+            0);
+  const auto r =
+      testing::RunCommand(kTwin + " network " + scene + " --samples 300 --out " + second +
+                          " --set 'network.sensor_to_controller={delay: {model: replay, file: " + first + "}}'" +
+                          " --set 'network.controller_to_actuator={delay: {model: replay, file: " + first + "}}'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string a = testing::ReadFile(first), b = testing::ReadFile(second);
   EXPECT_GT(a.size(), 1000u);
@@ -117,24 +124,29 @@ TEST(CliNetwork, WrittenTraceReplaysToTheSameTrace) {
 }
 
 TEST(CliNetwork, BadNetworkParametersExitTwoWithLocation) {
-  ExpectBadScenes("network", "scenes/paper_section6.yaml", {
-      {"values_s: [0.5, 2.0, 1.0, 0.7]", "values_s: [0.5, -2.0]", "network.sensor_to_controller.delay.values_s[1]: must be ≥ 0"},
-      {"min_s: 1.56, max_s: 1.64", "min_s: 1.64, max_s: 1.56", "network.controller_to_actuator.delay.max_s: must be ≥ min_s"},
-      {"    receiver: reject_stale\n", "    receiver: reject_stale\n    loss_probability: 1.5\n",
-       "network.sensor_to_controller.loss_probability: must lie in [0, 1]"},
-      {"ordering: reject_stale", "ordering: lifo", "is not one of: reject_stale, fifo"},
-  });
+  ExpectBadScenes("network", "scenes/paper_section6.yaml",
+                  {
+                      {"values_s: [0.5, 2.0, 1.0, 0.7]", "values_s: [0.5, -2.0]",
+                       "network.sensor_to_controller.delay.values_s[1]: must be ≥ 0"},
+                      {"min_s: 1.56, max_s: 1.64", "min_s: 1.64, max_s: 1.56",
+                       "network.controller_to_actuator.delay.max_s: must be ≥ min_s"},
+                      {"    receiver: reject_stale\n", "    receiver: reject_stale\n    loss_probability: 1.5\n",
+                       "network.sensor_to_controller.loss_probability: must lie in [0, 1]"},
+                      {"ordering: reject_stale", "ordering: lifo", "is not one of: reject_stale, fifo"},
+                  });
   testing::TempDir dir;
   // a malformed trace is reported with its own line number
   const std::string trace = dir.Write("bad.csv", "k,delay_s\n0,0.1\n1,soon\n");
-  const auto r = testing::RunCommand(kTwin + " network " + testing::SourcePath("scenes/nipvss.yaml") +
-                                     " --set 'network.sensor_to_controller.delay={model: replay, file: " + trace + "}'");
+  const auto r =
+      testing::RunCommand(kTwin + " network " + testing::SourcePath("scenes/nipvss.yaml") +
+                          " --set 'network.sensor_to_controller.delay={model: replay, file: " + trace + "}'");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find(trace + ":3: delay_s must be"), std::string::npos) << r.output;
 }
 
 TEST(CliNetwork, UnwritableOutputExitsTwo) {
-  const auto r = testing::RunCommand(kTwin + " network " + testing::SourcePath("scenes/nipvss.yaml") + " --out /nonexistent/dir/t.csv");
+  const auto r = testing::RunCommand(kTwin + " network " + testing::SourcePath("scenes/nipvss.yaml") +
+                                     " --out /nonexistent/dir/t.csv");
   EXPECT_EQ(r.exit_code, 2) << r.output;
 }
 
@@ -149,8 +161,9 @@ TEST(CliRun, WritesSamplesAndSummaryDeterministically) {
   const std::string scene = testing::SourcePath("scenes/nipvss.yaml");
   const std::string a = (dir.path() / "a").string(), b = (dir.path() / "b").string();
   for (const std::string& out : {a, b}) {
-    const auto r = testing::RunCommand(kTwin + " run " + scene + " --set simulation.duration_s=2 --set '" +
-                                       "vision.compute_time={mode: model, delay: {model: uniform, min_s: 0.015, max_s: 0.016}}' --out " + out);
+    const auto r = testing::RunCommand(
+        kTwin + " run " + scene + " --set simulation.duration_s=2 --set '" +
+        "vision.compute_time={mode: model, delay: {model: uniform, min_s: 0.015, max_s: 0.016}}' --out " + out);
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
   const std::string csv = testing::ReadFile(a + "/samples.csv");
@@ -159,7 +172,8 @@ TEST(CliRun, WritesSamplesAndSummaryDeterministically) {
   EXPECT_EQ(csv, testing::ReadFile(b + "/samples.csv"));
   const auto summary = nlohmann::json::parse(testing::ReadFile(a + "/summary.json"));
   EXPECT_EQ(summary["status"], "ok");
-  for (const char* key : {"MCP_m", "SCP_m", "MPA_rad", "SPA_rad", "rms_theta_rad", "max_abs_theta_rad", "control_effort_rms"}) {
+  for (const char* key :
+       {"MCP_m", "SCP_m", "MPA_rad", "SPA_rad", "rms_theta_rad", "max_abs_theta_rad", "control_effort_rms"}) {
     EXPECT_TRUE(summary["metrics"].contains(key)) << key;
   }
   EXPECT_GT(summary["wall_s"].get<double>(), 0.0);
@@ -168,7 +182,8 @@ TEST(CliRun, WritesSamplesAndSummaryDeterministically) {
 TEST(CliRun, AFallIsAStatusAndExitsZero) {
   testing::TempDir dir;
   const auto r = testing::RunCommand(kTwin + " run " + testing::SourcePath("scenes/nipvss.yaml") +
-                                     " --controller lqr --set 'baseline={type: lqr, gain: [[0, 0, 0, 0]]}' --out " + dir.path().string());
+                                     " --controller lqr --set 'baseline={type: lqr, gain: [[0, 0, 0, 0]]}' --out " +
+                                     dir.path().string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto summary = nlohmann::json::parse(testing::ReadFile(dir.path().string() + "/summary.json"));
   EXPECT_EQ(summary["status"], "fell");
@@ -196,8 +211,9 @@ TEST(CliVision, AMeasuredRunReplaysExactly) {
   const std::string scene = testing::SourcePath("scenes/nipvss.yaml");
   const std::string a = (dir.path() / "measured").string(), b = (dir.path() / "replayed").string();
   ASSERT_EQ(testing::RunCommand(kTwin + " run " + scene + " --set simulation.duration_s=1 --out " + a).exit_code, 0);
-  const auto r = testing::RunCommand(kTwin + " run " + scene + " --set simulation.duration_s=1 --set 'vision.compute_time={mode: replay, file: " +
-                                     a + "/compute_times.csv}' --out " + b);
+  const auto r = testing::RunCommand(
+      kTwin + " run " + scene + " --set simulation.duration_s=1 --set 'vision.compute_time={mode: replay, file: " + a +
+      "/compute_times.csv}' --out " + b);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(testing::ReadFile(a + "/samples.csv"), testing::ReadFile(b + "/samples.csv"));
   EXPECT_EQ(testing::ReadFile(a + "/compute_times.csv"), testing::ReadFile(b + "/compute_times.csv"));
@@ -206,7 +222,8 @@ TEST(CliVision, AMeasuredRunReplaysExactly) {
 TEST(CliVision, FrameWritesAnImageWithTheDetectionDrawn) {
   testing::TempDir dir;
   const std::string png = (dir.path() / "frame.png").string();
-  const auto r = testing::RunCommand(kTwin + " frame " + testing::SourcePath("scenes/nipvss.yaml") + " --t 0.5 --out " + png);
+  const auto r =
+      testing::RunCommand(kTwin + " frame " + testing::SourcePath("scenes/nipvss.yaml") + " --t 0.5 --out " + png);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const cv::Mat img = cv::imread(png, cv::IMREAD_COLOR);
   ASSERT_EQ(img.cols, 659);
@@ -219,7 +236,9 @@ TEST(CliVision, FrameWritesAnImageWithTheDetectionDrawn) {
       green += p[1] > 150 && p[0] < 110 && p[2] < 110;
     }
   EXPECT_GT(green, 200);
-  EXPECT_EQ(testing::RunCommand(kTwin + " frame " + testing::SourcePath("scenes/paper_section6.yaml") + " --out " + png).exit_code, 2);
+  EXPECT_EQ(testing::RunCommand(kTwin + " frame " + testing::SourcePath("scenes/paper_section6.yaml") + " --out " + png)
+                .exit_code,
+            2);
 }
 
 }  // namespace
@@ -228,7 +247,8 @@ TEST(CliVision, FrameWritesAnImageWithTheDetectionDrawn) {
 namespace twin {
 namespace {
 
-const std::string kModelCompute = " --set 'vision.compute_time={mode: model, delay: {model: uniform, min_s: 0.015, max_s: 0.016}}'";
+const std::string kModelCompute =
+    " --set 'vision.compute_time={mode: model, delay: {model: uniform, min_s: 0.015, max_s: 0.016}}'";
 
 TEST(CliVideo, WritesAnH264VideoWithOneFramePerSample) {
   testing::TempDir dir;
@@ -258,7 +278,7 @@ TEST(CliVideo, WritesAnH264VideoWithOneFramePerSample) {
     }
     ++frames;
   }
-  EXPECT_EQ(frames, 60);  // duration / Δ
+  EXPECT_EQ(frames, 60);           // duration / Δ
   EXPECT_GT(green_in_first, 150);  // the detected rod is drawn
   EXPECT_FALSE(std::filesystem::exists((dir.path() / "run.partial.mp4")));
 }
@@ -266,9 +286,10 @@ TEST(CliVideo, WritesAnH264VideoWithOneFramePerSample) {
 // the fallback format, asked for directly: MJPG in an AVI beside the given name
 TEST(CliVideo, WritesMjpgWhenAskedTo) {
   testing::TempDir dir;
-  const auto r = testing::RunCommand(kTwin + " run " + testing::SourcePath("scenes/nipvss.yaml") +
-                                     " --set sensing.source=ground_truth --set simulation.duration_s=0.5 --video-mjpg --video " +
-                                     (dir.path() / "run.mp4").string() + " --out " + (dir.path() / "out").string());
+  const auto r =
+      testing::RunCommand(kTwin + " run " + testing::SourcePath("scenes/nipvss.yaml") +
+                          " --set sensing.source=ground_truth --set simulation.duration_s=0.5 --video-mjpg --video " +
+                          (dir.path() / "run.mp4").string() + " --out " + (dir.path() / "out").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("(MJPG)"), std::string::npos) << r.output;
   cv::VideoCapture cap((dir.path() / "run.avi").string(), cv::CAP_FFMPEG);
@@ -287,9 +308,11 @@ TEST(CliVideo, AVideoNeverChangesTheSimulation) {
   const std::string scene = testing::SourcePath("scenes/nipvss.yaml");
   for (const std::string& sensing : {std::string(kModelCompute), std::string(" --set sensing.source=ground_truth")}) {
     const std::string plain = (dir.path() / "plain").string(), filmed = (dir.path() / "filmed").string();
-    ASSERT_EQ(testing::RunCommand(kTwin + " run " + scene + sensing + " --set simulation.duration_s=1 --out " + plain).exit_code, 0);
-    const auto r = testing::RunCommand(kTwin + " run " + scene + sensing + " --set simulation.duration_s=1 --out " + filmed +
-                                       " --video " + filmed + "/v.mp4");
+    ASSERT_EQ(testing::RunCommand(kTwin + " run " + scene + sensing + " --set simulation.duration_s=1 --out " + plain)
+                  .exit_code,
+              0);
+    const auto r = testing::RunCommand(kTwin + " run " + scene + sensing + " --set simulation.duration_s=1 --out " +
+                                       filmed + " --video " + filmed + "/v.mp4");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_TRUE(std::filesystem::exists(filmed + "/v.mp4"));
     EXPECT_EQ(testing::ReadFile(plain + "/samples.csv"), testing::ReadFile(filmed + "/samples.csv")) << sensing;

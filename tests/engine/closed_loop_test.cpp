@@ -19,7 +19,8 @@ using twin::testing::SourcePath;
 
 const char* kModelledCompute = "vision.compute_time={mode: model, delay: {model: uniform, min_s: 0.015, max_s: 0.016}}";
 
-RunResult RunScene(const std::string& scene_file, const std::vector<std::string>& overrides, const std::string& c = "predictor") {
+RunResult RunScene(const std::string& scene_file, const std::vector<std::string>& overrides,
+                   const std::string& c = "predictor") {
   const Scene scene = LoadScene(SourcePath(scene_file), overrides);
   RunOptions o;
   o.controller = c;
@@ -52,8 +53,8 @@ TEST(ClosedLoop, Section6PerturbedStaysInABand) {
 
 // Remark 3: with a constant τca = τ̄ca the prediction (13) is exact
 TEST(ClosedLoop, PredictionIsExactWithConstantActuatorDelay) {
-  const RunResult r = RunScene("scenes/paper_section6.yaml",
-                          {"network.controller_to_actuator.delay={model: constant, value_s: 1.56}"});
+  const RunResult r =
+      RunScene("scenes/paper_section6.yaml", {"network.controller_to_actuator.delay={model: constant, value_s: 1.56}"});
   int checked = 0;
   for (size_t k = 1; k < r.samples.size(); ++k) {
     const SampleRecord& s = r.samples[k];
@@ -136,7 +137,8 @@ TEST(ClosedLoop, BenchBalancesWithGroundTruthForPredictorAndLqr) {
 }
 
 TEST(ClosedLoop, SameSeedGivesByteIdenticalSamples) {
-  const std::vector<std::string> gt = {"simulation.duration_s=3", "sensing.source=ground_truth", "sensing.noise_std=[0.001, 0.002, 0, 0]"};
+  const std::vector<std::string> gt = {"simulation.duration_s=3", "sensing.source=ground_truth",
+                                       "sensing.noise_std=[0.001, 0.002, 0, 0]"};
   const Scene scene = LoadScene(SourcePath("scenes/nipvss.yaml"), gt);
   const std::string a = SamplesCsv(scene, RunClosedLoop(scene, {}));
   const std::string b = SamplesCsv(scene, RunClosedLoop(scene, {}));
@@ -149,8 +151,7 @@ TEST(ClosedLoop, SameSeedGivesByteIdenticalSamples) {
 
 // with a modelled compute time no wall clock enters the loop: vision runs repeat exactly
 TEST(ClosedLoop, VisionWithModelledComputeTimeIsDeterministic) {
-  const Scene scene = LoadScene(SourcePath("scenes/nipvss.yaml"),
-                                {"simulation.duration_s=1", kModelledCompute});
+  const Scene scene = LoadScene(SourcePath("scenes/nipvss.yaml"), {"simulation.duration_s=1", kModelledCompute});
   const RunResult r = RunClosedLoop(scene, {});
   EXPECT_EQ(r.frames, 50);
   EXPECT_EQ(r.frames_without_detection, 0);
@@ -159,7 +160,8 @@ TEST(ClosedLoop, VisionWithModelledComputeTimeIsDeterministic) {
 
 TEST(ClosedLoop, FailuresEndTheRunWithAStatus) {
   // a pendulum kicked hard enough falls; the run reports it
-  const RunResult fell = RunScene("scenes/nipvss.yaml", {"disturbance.impulses=[{time_s: 1.0, angular_impulse_Nms: 0.2}]"});
+  const RunResult fell =
+      RunScene("scenes/nipvss.yaml", {"disturbance.impulses=[{time_s: 1.0, angular_impulse_Nms: 0.2}]"});
   EXPECT_EQ(fell.status, RunStatus::kFell);
   EXPECT_GT(fell.end_time_s, 1.0);
   EXPECT_LT(fell.end_time_s, 3.0);
@@ -167,13 +169,15 @@ TEST(ClosedLoop, FailuresEndTheRunWithAStatus) {
   const RunResult rail = RunScene("scenes/nipvss.yaml", {"plant.rail_half_length_m=0.005"});
   EXPECT_EQ(rail.status, RunStatus::kRailLimit);
   // an unstable LTI loop diverges
-  const RunResult div = RunScene("scenes/paper_section6.yaml", {"controller.gain=[[0, 0, 0, 0, 0, 0, 0, 0, 0]]",
-                                                           "plant.A=[[0.5, 1], [0, 0.5]]", "simulation.divergence_norm=100"});
+  const RunResult div =
+      RunScene("scenes/paper_section6.yaml", {"controller.gain=[[0, 0, 0, 0, 0, 0, 0, 0, 0]]",
+                                              "plant.A=[[0.5, 1], [0, 0.5]]", "simulation.divergence_norm=100"});
   EXPECT_EQ(div.status, RunStatus::kDiverged);
 }
 
 TEST(ClosedLoop, LostMeasurementsAreCountedAndPredictedAcross) {
-  const RunResult r = RunScene("scenes/nipvss.yaml", {"simulation.duration_s=10", "network.sensor_to_controller.loss_probability=0.2"});
+  const RunResult r =
+      RunScene("scenes/nipvss.yaml", {"simulation.duration_s=10", "network.sensor_to_controller.loss_probability=0.2"});
   EXPECT_EQ(r.status, RunStatus::kOk);
   EXPECT_GT(r.sensor_to_controller.lost, 50);
   EXPECT_GT(r.updates_beyond_N1, 0);  // runs of losses push d past N1 - 1
@@ -221,7 +225,8 @@ TEST(ClosedLoopVision, BenchBalancesWithTheCameraInTheLoop) {
 }
 
 TEST(ClosedLoopVision, MeasuredComputeTimeEntersTauSc) {
-  const RunResult r = RunScene("scenes/nipvss.yaml", {"simulation.duration_s=2", "vision.compute_time={mode: measured, scale: 1}"});
+  const RunResult r =
+      RunScene("scenes/nipvss.yaml", {"simulation.duration_s=2", "vision.compute_time={mode: measured, scale: 1}"});
   ASSERT_EQ(r.frames, 100);
   ASSERT_EQ(r.measured_compute_s.size(), 100u);
   const Scene scene = LoadScene(SourcePath("scenes/nipvss.yaml"));

@@ -21,7 +21,8 @@ struct Case {
 
 std::vector<Case> Cases(const TempDir& dir) {
   const std::string nipvss = SourcePath("scenes/nipvss.yaml"), section6 = SourcePath("scenes/paper_section6.yaml");
-  const std::string trace = dir.Write("trace.csv", "channel,k,delay_s\nsensor_to_controller,0,0.001\nsensor_to_controller,1,lost\n");
+  const std::string trace =
+      dir.Write("trace.csv", "channel,k,delay_s\nsensor_to_controller,0,0.001\nsensor_to_controller,1,lost\n");
   const std::string compute = dir.Write("compute.csv", "channel,k,delay_s\nvision_compute,0,0.0151\n");
   const std::string sc = "network.sensor_to_controller.";
   return {
@@ -38,7 +39,9 @@ std::vector<Case> Cases(const TempDir& dir) {
       {nipvss, {sc + "delay={model: histogram, edges_s: [0, 0.002, 0.007], weights: [3, 1]}"}},
       {nipvss, {sc + "delay={model: replay, file: " + trace + "}"}},
       // channel options
-      {nipvss, {sc + "jitter={model: uniform, min_s: 0, max_s: 0.001}", sc + "loss_probability=0.1", sc + "receiver=accept_all"}},
+      {nipvss,
+       {sc + "jitter={model: uniform, min_s: 0, max_s: 0.001}", sc + "loss_probability=0.1",
+        sc + "receiver=accept_all"}},
       {nipvss, {sc + "burst={p_good_to_bad: 0.01, p_bad_to_good: 0.3, loss_bad: 0.5, congestion_delay_s: 0.002}"}},
       {nipvss, {"network.controller_to_actuator.ordering=fifo"}},
       // sensing and compute time
@@ -54,7 +57,9 @@ std::vector<Case> Cases(const TempDir& dir) {
       {nipvss, {"baseline={type: none}", "bench.controllers=[predictor, nonpredictive]"}},
       {nipvss, {"simulation.controller=lqr_predicted", "bench.controllers=[lqr_predicted, lqr]"}},
       // disturbances
-      {nipvss, {"disturbance={impulses: [{time_s: 1, angular_impulse_Nms: 0.01}], force: {type: sine, amplitude_N: 0.1, frequency_rad_s: 3}}"}},
+      {nipvss,
+       {"disturbance={impulses: [{time_s: 1, angular_impulse_Nms: 0.01}], force: {type: sine, amplitude_N: 0.1, "
+        "frequency_rad_s: 3}}"}},
       {section6, {"disturbance.w={amplitude: 0.2, frequency_rad_s: 2}"}},
       {section6, {"baseline={type: lqr, Q: [1, 1], R: [1]}"}},
       {section6, {"controller={design: dlqr, Q: [1, 1, 0, 0, 0, 0, 0, 0], R: [1]}", "sampling.short_tail=true"}},
@@ -71,8 +76,8 @@ TEST(SceneRoundTrip, ValidateOutputLoadsBackEqual) {
     const nlohmann::ordered_json again = SceneToJson(LoadScene(again_file));
     EXPECT_EQ(written, again);
     // every section is written
-    for (const char* section : {"plant", "sampling", "controller", "baseline", "analysis", "network", "sensing", "camera",
-                                "vision", "disturbance", "simulation", "bench"}) {
+    for (const char* section : {"plant", "sampling", "controller", "baseline", "analysis", "network", "sensing",
+                                "camera", "vision", "disturbance", "simulation", "bench"}) {
       EXPECT_TRUE(written.contains(section)) << section;
     }
   }
@@ -97,8 +102,9 @@ TEST(SceneRoundTrip, ReadmeHoldsTheGeneratedKeyReference) {
   EXPECT_EQ(readme.substr(a + begin.size(), b - a - begin.size()), reference)
       << "README's key reference is out of date: replace it with the output of `twin keys`";
   // every section is there, and each tagged alternative
-  for (const char* key : {"`plant (type: lti).A`", "`network.sensor_to_controller.delay (model: replay).file`",
-                          "`vision.compute_time (mode: model).delay.model`", "`bench.sweep.scales`", "`simulation.controller`"}) {
+  for (const char* key :
+       {"`plant (type: lti).A`", "`network.sensor_to_controller.delay (model: replay).file`",
+        "`vision.compute_time (mode: model).delay.model`", "`bench.sweep.scales`", "`simulation.controller`"}) {
     EXPECT_NE(reference.find(key), std::string::npos) << key;
   }
 }

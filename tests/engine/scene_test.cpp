@@ -109,7 +109,8 @@ TEST(Scene, SetOverridesAValueAndIsNamedInErrors) {
     LoadScene(file, {"sampling.period_s=0"});
     FAIL() << "expected an error";
   } catch (const SceneError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("--set sampling.period_s: sampling.period_s: must be > 0", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("--set sampling.period_s: sampling.period_s: must be > 0", 0), 0u)
+        << e.what();
   }
   EXPECT_THROW(LoadScene(file, {"sampling.period_s"}), SceneError);
   EXPECT_THROW(LoadScene(file, {"sampling.period_s.x=1"}), SceneError);

@@ -113,7 +113,8 @@ TEST(Renderer, BodiesAppearWhereTheCameraModelProjectsThem) {
   const std::vector<float>& img = r.Render(p);
   auto at = [&](const cv::Vec3d& w) {
     const Pixel px = ProjectWorld(cam, pose, w);
-    return img[static_cast<size_t>(std::lround(px.v)) * CameraConfig::kWidthPx + static_cast<size_t>(std::lround(px.u))];
+    return img[static_cast<size_t>(std::lround(px.v)) * CameraConfig::kWidthPx +
+               static_cast<size_t>(std::lround(px.u))];
   };
   // rod midpoint is dark, a point beside it is wall, the cart body is dark grey
   EXPECT_LT(at({-0.2 - 0.25 * std::sin(0.1), 0.25 * std::cos(0.1), 0}), 0.15f);
@@ -157,7 +158,8 @@ TEST(CameraSensor, NoiseFollowsShotAndReadNoise) {
   cv::meanStdDev(diff, mean, stddev);
   const double level = cv::mean(g(cv::Rect(500, 20, 100, 60)))[0];
   const double e = (level - cam.noise.dark_offset_dn) / 255.0 * cam.noise.full_well_e;
-  const double expected_dn = std::sqrt(e + cam.noise.read_noise_e * cam.noise.read_noise_e) * 255.0 / cam.noise.full_well_e;
+  const double expected_dn =
+      std::sqrt(e + cam.noise.read_noise_e * cam.noise.read_noise_e) * 255.0 / cam.noise.full_well_e;
   // quantization adds 1/12 DN² of variance
   EXPECT_NEAR(stddev[0], std::sqrt(expected_dn * expected_dn + 1.0 / 12), 0.15 * expected_dn);
   // zero-mean noise; the clean frame's own rounding (up to 0.5 DN) is what remains
