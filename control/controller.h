@@ -58,6 +58,22 @@ class ControllerLaw {
   virtual LawOutput Compute(std::int64_t k, int d, const Vector& x_measured, const InputLog& log) const = 0;
 };
 
+// What the registered laws share: the design's discretization and extended system
+// for the prediction (13), and the gain they apply.
+class GainLaw : public ControllerLaw {
+ protected:
+  GainLaw(const Design& d, Matrix K) : disc_(d.disc), ext_(d.ext), K_(std::move(K)) {}
+  Discretization disc_;
+  ExtendedSystem ext_;
+  Matrix K_;
+};
+
+// the factory of a law constructed from the design, for ControllerInfo::make
+template <class Law>
+std::unique_ptr<ControllerLaw> MakeLaw(const Design& design) {
+  return std::make_unique<Law>(design);
+}
+
 class SampledController {
  public:
   SampledController(std::unique_ptr<ControllerLaw> law, int m, int N1);

@@ -6,20 +6,16 @@
 namespace twin::control {
 namespace {
 
-class Lqr : public ControllerLaw {
+class Lqr : public GainLaw {
  public:
-  explicit Lqr(const Design& d) : K_(d.K_lqr) {}
+  explicit Lqr(const Design& d) : GainLaw(d, d.K_lqr) {}
   LawOutput Compute(std::int64_t, int, const Vector& x, const InputLog&) const override { return {K_ * x, x}; }
-
- private:
-  Matrix K_;
 };
 
 }  // namespace
 
 ControllerInfo LqrController() {
-  return {"lqr", "(96): the continuous LQR gain on the newest measurement", true,
-          [](const Design& d) -> std::unique_ptr<ControllerLaw> { return std::make_unique<Lqr>(d); }};
+  return {"lqr", "(96): the continuous LQR gain on the newest measurement", true, &MakeLaw<Lqr>};
 }
 
 }  // namespace twin::control

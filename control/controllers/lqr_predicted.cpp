@@ -8,9 +8,9 @@
 namespace twin::control {
 namespace {
 
-class LqrPredicted : public ControllerLaw {
+class LqrPredicted : public GainLaw {
  public:
-  explicit LqrPredicted(const Design& d) : disc_(d.disc), ext_(d.ext), K_(d.K_lqr) {}
+  explicit LqrPredicted(const Design& d) : GainLaw(d, d.K_lqr) {}
   LawOutput Compute(std::int64_t k, int d, const Vector& x, const InputLog& log) const override {
     // PredictState indexes the log from the target instant: [u_k; u_{k-1}; ...]
     const int steps = d + 1;
@@ -22,18 +22,12 @@ class LqrPredicted : public ControllerLaw {
     out.u = K_ * out.x_used;
     return out;
   }
-
- private:
-  Discretization disc_;
-  ExtendedSystem ext_;
-  Matrix K_;
 };
 
 }  // namespace
 
 ControllerInfo LqrPredictedController() {
-  return {"lqr_predicted", "(96)'s LQR gain on the state predicted to s_k by (13)", true,
-          [](const Design& d) -> std::unique_ptr<ControllerLaw> { return std::make_unique<LqrPredicted>(d); }};
+  return {"lqr_predicted", "(96)'s LQR gain on the state predicted to s_k by (13)", true, &MakeLaw<LqrPredicted>};
 }
 
 }  // namespace twin::control

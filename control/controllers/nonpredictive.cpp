@@ -6,26 +6,22 @@
 namespace twin::control {
 namespace {
 
-class NonPredictive : public ControllerLaw {
+class NonPredictive : public GainLaw {
  public:
-  explicit NonPredictive(const Design& d) : ext_(d.ext), K_(d.K) {}
+  explicit NonPredictive(const Design& d) : GainLaw(d, d.K) {}
   LawOutput Compute(std::int64_t k, int, const Vector& x, const InputLog& log) const override {
     LawOutput out;
     out.x_used = x;
     out.u = K_ * ExtendedState(ext_, x, log.Stacked(k, ext_.history));
     return out;
   }
-
- private:
-  ExtendedSystem ext_;
-  Matrix K_;
 };
 
 }  // namespace
 
 ControllerInfo NonPredictiveController() {
   return {"nonpredictive", "(42) with the newest measurement in place of the prediction", false,
-          [](const Design& d) -> std::unique_ptr<ControllerLaw> { return std::make_unique<NonPredictive>(d); }};
+          &MakeLaw<NonPredictive>};
 }
 
 }  // namespace twin::control

@@ -10,9 +10,9 @@
 namespace twin::control {
 namespace {
 
-class Predictor : public ControllerLaw {
+class Predictor : public GainLaw {
  public:
-  explicit Predictor(const Design& d) : disc_(d.disc), ext_(d.ext), K_(d.K) {}
+  explicit Predictor(const Design& d) : GainLaw(d, d.K) {}
   LawOutput Compute(std::int64_t k, int d, const Vector& x, const InputLog& log) const override {
     const int inputs = std::max(ext_.history, ext_.N2 + d + 1);
     const Vector history = log.Stacked(k, inputs);
@@ -21,18 +21,12 @@ class Predictor : public ControllerLaw {
     out.u = K_ * ExtendedState(ext_, out.x_used, history);
     return out;
   }
-
- private:
-  Discretization disc_;
-  ExtendedSystem ext_;
-  Matrix K_;
 };
 
 }  // namespace
 
 ControllerInfo PredictorController() {
-  return {"predictor", "(13) + (42): the gain K on the state predicted to s_{k-1}", false,
-          [](const Design& d) -> std::unique_ptr<ControllerLaw> { return std::make_unique<Predictor>(d); }};
+  return {"predictor", "(13) + (42): the gain K on the state predicted to s_{k-1}", false, &MakeLaw<Predictor>};
 }
 
 }  // namespace twin::control
