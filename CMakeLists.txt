@@ -41,6 +41,14 @@ add_subdirectory(network)
 add_subdirectory(vision)
 add_subdirectory(engine)
 
+# the helper scripts beside the executable, as installed: build/share/twin/scripts
+configure_file(scripts/plot_bench.py ${PROJECT_BINARY_DIR}/share/twin/scripts/plot_bench.py COPYONLY)
+
+# `cmake --install build --prefix DIR`: a relocatable DIR/bin/twin with its scripts and scenes
+install(TARGETS twin RUNTIME DESTINATION bin)
+install(PROGRAMS scripts/plot_bench.py DESTINATION share/twin/scripts)
+install(DIRECTORY scenes/ DESTINATION share/twin/scenes)
+
 if(TWIN_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -35,13 +35,14 @@ struct SamplingSpec {
 
   template <class V>
   void Fields(V& v) {
-    v.Required("period_s", period_s, core::Positive(), "sampling period Δ, s");
+    v.Required("period_s", period_s, core::Positive(), "sampling period Δ, s (at most 1e6)");
     v.Required("N1", N1, core::Between(1, 50), "(3): τsc(k) ≤ N1 Δ");
     v.Required("N2", N2, core::Between(1, 50), "(5): the bound of τca in periods");
     v.Required("tau_ca_nominal_s", tau_ca_nominal_s, core::NonNegative(), "τ̄ca of (4), s");
     v.Field("short_tail", short_tail, "Remark 9: leave u_{k-N1-N2-1} out of z_k");
   }
   std::optional<core::Problem> Validate() const {
+    if (period_s > 1e6) return core::Problem{"period_s", "must be at most 1e6 s (times are whole nanoseconds)"};
     if (std::string why = CheckNominalDelay(period_s, tau_ca_nominal_s, N2); !why.empty())
       return core::Problem{"tau_ca_nominal_s", why};
     return std::nullopt;

@@ -81,8 +81,13 @@ Transmission Channel::Send(std::int64_t k, Tick send_ns, Tick extra_ns) {
 
   const Tick raw_arrival = t.arrival_ns();
   if (latest_arrival_ns_ && raw_arrival < *latest_arrival_ns_) {
-    t.overtook = true;
-    if (config_.ordering == Ordering::kFifo) t.hold_ns = *latest_arrival_ns_ - raw_arrival;
+    // FIFO holds it behind the earlier one (no inversion); otherwise it overtakes
+    if (config_.ordering == Ordering::kFifo) {
+      t.held = true;
+      t.hold_ns = *latest_arrival_ns_ - raw_arrival;
+    } else {
+      t.overtook = true;
+    }
   }
   latest_arrival_ns_ = std::max(latest_arrival_ns_.value_or(raw_arrival), t.arrival_ns());
   return t;

@@ -9,8 +9,8 @@
 //
 // Ordering: `kAsSent` lets packets overtake each other (the receiver then rejects
 // stale ones, Fig. 2); `kFifo` holds a packet until every earlier one has arrived,
-// which enforces Assumption 2 (t_k strictly increasing). Both count the packets that
-// would have overtaken an earlier one.
+// which enforces Assumption 2 (t_k strictly increasing). The first counts the packets
+// that overtook an earlier one (inversions), the second those it held.
 #pragma once
 
 #include <cstdint>
@@ -130,7 +130,8 @@ struct Transmission {
   Tick network_delay_ns = 0;  // drawn delay (before FIFO holding)
   Tick hold_ns = 0;           // FIFO holding
   bool lost = false;
-  bool overtook = false;  // arrived (or would have) before an earlier-sent packet
+  bool overtook = false;  // arrived before an earlier-sent packet (an inversion)
+  bool held = false;      // FIFO: held back so as not to overtake one
   Tick arrival_ns() const { return send_ns + extra_ns + network_delay_ns + hold_ns; }
 };
 

@@ -16,6 +16,7 @@ ChannelStats Summarize(const std::vector<Transmission>& sent, ReceiverPolicy pol
       continue;
     }
     if (t.overtook) ++s.overtaking;
+    if (t.held) ++s.held;
     delivered.push_back(&t);
     delays.push_back(t.network_delay_ns);
   }

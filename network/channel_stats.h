@@ -13,6 +13,7 @@ struct ChannelStats {
   std::int64_t sent = 0;
   std::int64_t lost = 0;
   std::int64_t overtaking = 0;  // arrived before an earlier-sent packet
+  std::int64_t held = 0;        // FIFO: held back behind an earlier-sent packet
   std::int64_t rejected = 0;    // stale under the receiver policy
   std::int64_t accepted = 0;
   double delay_min_s = 0, delay_median_s = 0, delay_max_s = 0;  // network delay of delivered packets

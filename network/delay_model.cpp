@@ -21,6 +21,13 @@ void RequireNonNegative(double v, const char* name) {
   if (!(v >= 0.0)) throw NetworkError(std::string(name) + " must be ≥ 0 s (got " + FormatNumber(v) + ")");
 }
 
+double TruncatedNormalMass(double mu, double sigma, double a, double b) {
+  // the tail on the far side of the mean, so that 1 - Φ does not lose the small mass
+  const double al = (a - mu) / sigma, be = (b - mu) / sigma;
+  if (al > 0) return Phi(-al) - Phi(-be);
+  return Phi(be) - Phi(al);
+}
+
 double TruncatedNormalMean(double mu, double sigma, double a, double b) {
   const double al = (a - mu) / sigma, be = (b - mu) / sigma;
   const double Z = Phi(be) - Phi(al);

@@ -87,6 +87,8 @@ std::optional<core::Problem> ProblemMakingModel(const Config& c) {
 
 // Closed-form moments of the models, for tests and reports.
 double TruncatedNormalMean(double mu, double sigma, double a, double b);
+// P(a ≤ X ≤ b) for X ~ N(μ, σ²)
+double TruncatedNormalMass(double mu, double sigma, double a, double b);
 double TruncatedNormalVariance(double mu, double sigma, double a, double b);
 
 }  // namespace twin::network

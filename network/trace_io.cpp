@@ -93,7 +93,8 @@ Trace ReadTraceCsv(const std::string& path, const std::string& channel) {
       const std::optional<double> d = ParseWhole(d_text, ParseDouble);
       if (!d) fail("delay_s must be a number of seconds or 'lost', got '" + d_text + "'");
       if (!(*d >= 0.0)) fail("delay_s must be ≥ 0, got " + d_text);
-      e.delay_ns = static_cast<std::int64_t>(std::llround(*d * 1e9));
+      if (!(*d <= kMaxTraceDelayS)) fail("delay_s must be at most " + FormatNumber(kMaxTraceDelayS) + " s, got " + d_text);
+      e.delay_ns = SecondsToTicks(*d);
     }
     if (!trace.emplace(*k, e).second) fail("packet k = " + std::to_string(*k) + " appears twice");
   }

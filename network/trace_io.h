@@ -16,6 +16,9 @@
 
 namespace twin::network {
 
+// the longest delay a trace may hold, s (a year; a finite number of nanoseconds)
+inline constexpr double kMaxTraceDelayS = 3.15e7;
+
 struct NamedTrace {
   std::string channel;
   const Trace* trace;

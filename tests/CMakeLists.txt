@@ -27,6 +27,7 @@ twin_test(engine_tests
   engine/bullet_plant_test.cpp
   engine/closed_loop_test.cpp
   engine/bench_test.cpp
+  engine/reliability_test.cpp
 )
 target_link_libraries(engine_tests PRIVATE twin_bullet)
 target_compile_definitions(engine_tests PRIVATE TWIN_BINARY="$<TARGET_FILE:twin>")
@@ -45,3 +46,7 @@ twin_test(vision_tests vision/vision_test.cpp)
 find_package(benchmark REQUIRED)
 add_executable(twin_benchmarks benchmarks/vision_benchmark.cpp)
 target_link_libraries(twin_benchmarks PRIVATE twin_engine benchmark::benchmark twin_warnings)
+
+# an installed copy runs from another folder with its scripts and scenes
+add_test(NAME Install.RelocatableCopyRunsFromAnotherFolder
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})

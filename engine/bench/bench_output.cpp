@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -12,6 +11,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "engine/outputs/atomic_file.h"
+#include "engine/outputs/program.h"
 #include "engine/outputs/video_writer.h"
 
 namespace twin::engine {
@@ -20,11 +20,15 @@ namespace fs = std::filesystem;
 namespace {
 
 void Plots(const std::string& out_dir) {
+  const std::optional<std::string> script = FindScript("plot_bench.py");
+  if (!script) {
+    std::cerr << "warning: the plots were not drawn (plot_bench.py is not installed beside this twin)\n";
+    return;
+  }
   // Debian's interpreter, which python3-matplotlib serves, before any other on PATH
   const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string cmd = python + " '" + std::string(TWIN_SCRIPTS_DIR) + "/plot_bench.py' '" + out_dir + "'";
-  if (std::system(cmd.c_str()) != 0) {
-    std::cerr << "warning: the plots were not drawn (" << cmd << " failed; is python3-matplotlib installed?)\n";
+  if (RunProgram({python, *script, out_dir}) != 0) {
+    std::cerr << "warning: the plots were not drawn (" << *script << " failed; is python3-matplotlib installed?)\n";
   }
 }
 

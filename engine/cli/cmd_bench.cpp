@@ -8,6 +8,7 @@
 #include "engine/bench/bench_output.h"
 #include "engine/cli/cli.h"
 #include "engine/outputs/atomic_file.h"
+#include "engine/outputs/video_writer.h"
 
 namespace twin::cli {
 namespace {
@@ -54,7 +55,10 @@ Command AddBench(CLI::App& app) {
         if (args->seeds > 0) meta.overrides.push_back("bench.seeds=" + std::to_string(args->seeds));
         meta.shard = ParseShard(args->shard);
         const engine::Scene scene = engine::LoadScene(meta.scene_file, meta.overrides);
-        if (!args->video.empty()) RequireCartPendulum(scene, "a video");
+        if (!args->video.empty()) {
+          RequireCartPendulum(scene, "a video");
+          engine::CheckVideoPath(args->video, args->out);
+        }
         engine::BenchToDirectory(scene, meta, args->out, args->jobs, !args->no_plots, StderrIsTerminal());
         std::cout << "wrote " << args->out
                   << (meta.shard.count == 1 ? "/results.json and report.md" : "/runs.json (shard " + args->shard + ")")

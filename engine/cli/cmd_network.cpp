@@ -24,7 +24,7 @@ Command AddNetwork(CLI::App& app) {
   cmd->add_option("--out", args->out, "Write the realized trace (CSV, replayable)");
   cmd->add_flag("--json", args->json, "Print one JSON object instead of a table");
   return {cmd, [args] {
-            const engine::Scene scene = engine::LoadScene(args->file, args->overrides);
+            const engine::Scene scene = engine::LoadScene(args->file, args->overrides, args->samples);
             const engine::NetworkReport r = engine::ExerciseNetwork(scene, args->samples);
             if (!args->out.empty()) engine::WriteFileAtomically(args->out, r.trace_csv);
             std::cout << (args->json ? engine::NetworkReportToJson(r).dump(2) + "\n" : engine::NetworkReportToText(r));

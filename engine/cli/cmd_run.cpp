@@ -39,16 +39,18 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine:
   engine::RunOptions options;
   options.controller = scene.simulation.controller;
   if (StderrIsTerminal()) options.progress = ShowProgress;
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) throw engine::OutputError(out_dir + ": cannot create the output directory: " + ec.message());
+  // everything is checked before anything is created
   std::unique_ptr<engine::VideoWriter> writer;
   if (!video.path.empty()) {
     RequireCartPendulum(scene, "a video");
+    engine::CheckVideoPath(video.path, out_dir);
     video.label = options.controller + "  seed " + std::to_string(scene.simulation.seed);
     writer = std::make_unique<engine::VideoWriter>(video, scene.design.sampling.period_s);
     options.frame_sink = [&](const engine::FrameView& f) { writer->Add(f); };
   }
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw engine::OutputError(out_dir + ": cannot create the output directory: " + ec.message());
   const engine::RunResult r = engine::RunClosedLoop(scene, options);
   if (writer) {
     const std::string written = writer->Finish(std::string("status: ") + engine::ToString(r.status));

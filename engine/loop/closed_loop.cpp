@@ -55,6 +55,7 @@ void LoopState::SendMeasurement(SampleRecord& s, Tick sent_ns, Tick sender_delay
   }
   s.tau_sc_s = TicksToSeconds(t.arrival_ns()) - s.t_s;
   result.sensor_to_controller.overtaking += t.overtook;
+  result.sensor_to_controller.held += t.held;
   in_flight_measurements[s.k] = s.x_measured;
   queue.Push(t.arrival_ns(), EventType::kMeasurementArrival, s.k);
 }
@@ -97,15 +98,16 @@ void OnSample(LoopState& loop, const Event& e) {
 
 // s_k: u_k from the newest accepted measurement, sent to the actuator
 void OnControl(LoopState& loop, const Event& e) {
-  const control::ControlUpdate upd = loop.controller.Update(e.index, loop.newest ? &*loop.newest : nullptr);
+  const std::optional<control::Measurement>& usable = loop.newest && loop.newest->k >= e.index ? loop.previous : loop.newest;
+  const control::ControlUpdate upd = loop.controller.Update(e.index, usable ? &*usable : nullptr);
   SampleRecord& s = loop.Record(e.index);
   s.u = upd.u;
   s.d = upd.d;
   s.beyond_N1 = upd.beyond_N1;
   s.x_gain = upd.x_used;
-  if (loop.newest) {
-    s.used_k = loop.newest->k;
-    s.x_used = loop.newest->x;
+  if (usable) {
+    s.used_k = usable->k;
+    s.x_used = usable->x;
   }
   const network::Transmission t = loop.ca.Send(e.index, e.time_ns);
   LinkCounters& link = loop.result.controller_to_actuator;
@@ -116,6 +118,7 @@ void OnControl(LoopState& loop, const Event& e) {
   } else {
     s.tau_ca_s = TicksToSeconds(t.arrival_ns() - e.time_ns);
     link.overtaking += t.overtook;
+    link.held += t.held;
     loop.in_flight_commands[e.index] = upd.u;
     loop.queue.Push(t.arrival_ns(), EventType::kCommandArrival, e.index);
   }
@@ -127,6 +130,7 @@ void OnMeasurementArrival(LoopState& loop, const Event& e) {
   auto it = loop.in_flight_measurements.find(e.index);
   if (loop.sc_rx.OnArrival(e.index) == network::Verdict::kAccepted) {
     ++loop.result.sensor_to_controller.accepted;
+    loop.previous = loop.newest;
     loop.newest = control::Measurement{e.index, it->second};
   } else {
     ++loop.result.sensor_to_controller.rejected;

@@ -47,14 +47,14 @@ struct SampleRecord {
   Eigen::VectorXd u;           // u_k
   int d = -1;
   double processing_s = 0;  // D_k, or the vision compute time that entered τsc
-  bool detected = true;     // vision: the frame gave an estimate
+  bool detected = true;        // vision: the frame was taken and gave an estimate
   double tau_sc_s = -1;     // ξ_k - s_k; -1 when lost
   double tau_ca_s = -1;     // t_k - s_k; -1 when lost
   bool sc_lost = false, sc_rejected = false, ca_lost = false, ca_rejected = false, beyond_N1 = false;
 };
 
 struct LinkCounters {
-  std::int64_t sent = 0, lost = 0, accepted = 0, rejected = 0, overtaking = 0;
+  std::int64_t sent = 0, lost = 0, accepted = 0, rejected = 0, overtaking = 0, held = 0;
 };
 
 struct RunMetrics {

@@ -124,7 +124,7 @@ struct SimulationConfig {
 
   template <class V>
   void Fields(V& v) {
-    v.Field("duration_s", duration_s, core::Positive(), "simulated time, s");
+    v.Field("duration_s", duration_s, core::Positive(), "simulated time, s (at most 1e9)");
     v.Field("seed", seed, core::Between(0, 4611686018427387904.0), "the master seed of every random stream");
     v.Field("initial_state", initial_state, core::Any(), "x(0), one value per plant state (default zeros)");
     v.Field("physics_rate_hz", physics_rate_hz, core::Between(10, 1e6), "fixed physics step rate, Hz");
@@ -133,6 +133,7 @@ struct SimulationConfig {
     v.Field("divergence_norm", divergence_norm, core::Positive(), "LTI: ‖x‖ beyond this ends the run as diverged");
   }
   std::optional<core::Problem> Validate() const {
+    if (duration_s > 1e9) return core::Problem{"duration_s", "must be at most 1e9 s (times are whole nanoseconds)"};
     if (!control::FindController(controller)) {
       return core::Problem{"controller", "'" + controller + "' is not one of: " + control::ControllerNames()};
     }

@@ -34,7 +34,9 @@ struct LoopState {
   network::Receiver sc_rx, ca_rx;
   EventQueue queue;
   std::map<std::int64_t, Eigen::VectorXd> in_flight_measurements, in_flight_commands;
-  std::optional<control::Measurement> newest;
+  // the newest accepted measurement, and the one before it: a measurement that
+  // arrives at its own sampling instant (τsc = 0) is used from the next update on
+  std::optional<control::Measurement> newest, previous;
   RunResult result;
   std::unique_ptr<Sensing> sensing;
 

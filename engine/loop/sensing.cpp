@@ -61,6 +61,7 @@ class Vision : public Sensing {
   void OnTrigger(LoopState& loop, SampleRecord& s, Tick t_ns) override {
     exposure_poses_.clear();
     trigger_pose_ = loop.plant->Bodies()->Pose();
+    s.detected = false;  // until the frame is taken and gives an estimate
     for (double offset_s : subframes_) loop.queue.Push(t_ns + SecondsToTicks(offset_s), EventType::kExposure, s.k);
   }
 
@@ -78,12 +79,12 @@ class Vision : public Sensing {
     compute_s *= loop.sc_scale;
     const Tick sent_ns = SecondsToTicks(s.t_s + camera_.camera_latency_s() * loop.sc_scale);
     if (frame.state) {
+      s.detected = true;
       // the cart-pendulum's state layout of (90): [α, θ, α', θ']
       s.x_measured = Eigen::Vector4d(frame.state->alpha_m, frame.state->theta_rad, frame.state->alpha_dot_mps,
                                      frame.state->theta_dot_radps);
       loop.SendMeasurement(s, sent_ns, SecondsToTicks(compute_s), false);
     } else {
-      s.detected = false;
       ++r.frames_without_detection;
     }
     loop.EmitFrame(s, frame, trigger_pose_);

@@ -40,6 +40,7 @@ nlohmann::json StatsJson(const network::ChannelStats& s, const network::DelayBou
           {"accepted", s.accepted},
           {"rejected", s.rejected},
           {"overtaking", s.overtaking},
+          {"held", s.held},
           {"loss_rate", s.loss_rate()},
           {"reorder_rate", s.reorder_rate()},
           {"rejection_rate", s.rejection_rate()},

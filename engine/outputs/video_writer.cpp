@@ -1,5 +1,7 @@
 #include "engine/outputs/video_writer.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
@@ -52,6 +54,17 @@ std::string Partial(const std::string& path) {
   return (p.parent_path() / (p.stem().string() + ".partial" + p.extension().string())).string();
 }
 }  // namespace
+
+void CheckVideoPath(const std::string& path, const std::string& created_dir) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(path).parent_path();
+  const fs::path folder = dir.empty() ? fs::path(".") : dir;
+  if (!fs::is_directory(folder)) {
+    if (fs::absolute(folder).lexically_normal() == fs::absolute(created_dir).lexically_normal()) return;
+    throw OutputError(path + ": the folder " + folder.string() + " does not exist");
+  }
+  if (::access(folder.c_str(), W_OK) != 0) throw OutputError(path + ": the folder " + folder.string() + " is not writable");
+}
 
 VideoFile OpenVideoFile(const std::string& path, double fps, const cv::Size& size, bool mjpg_only) {
   VideoFile f;

@@ -23,6 +23,10 @@ struct VideoFile {
   std::string path, partial, codec;
   bool fell_back = false;
 };
+// Throws OutputError when the video's folder cannot be written, or does not exist and
+// is not `created_dir` (the output folder the command will create).
+void CheckVideoPath(const std::string& path, const std::string& created_dir);
+
 // `mjpg_only` skips H.264 (no warning then). Throws OutputError when no codec opens.
 VideoFile OpenVideoFile(const std::string& path, double fps, const cv::Size& size, bool mjpg_only = false);
 void CloseVideoFile(VideoFile& file);

@@ -19,6 +19,8 @@ namespace twin::engine {
 struct LtiPlantConfig {
   static constexpr const char* kTag = "type";
   static constexpr const char* kName = "lti";
+  static constexpr int kMaxStates = 40;      // the design's dense matrix functions grow as n³
+  static constexpr double kMaxEntry = 1e9;
   control::PlantModel model;
 
   template <class V>
@@ -29,6 +31,13 @@ struct LtiPlantConfig {
   }
   std::optional<core::Problem> Validate() const {
     if (model.A.rows() != model.A.cols()) return core::Problem{"A", "A must be square"};
+    if (model.A.rows() > kMaxStates) return core::Problem{"A", "at most " + std::to_string(kMaxStates) + " states"};
+    if (model.B.cols() > kMaxStates) return core::Problem{"B", "at most " + std::to_string(kMaxStates) + " inputs"};
+    for (const control::Matrix* M : {&model.A, &model.B, &model.D}) {
+      if (M->size() > 0 && !(M->cwiseAbs().maxCoeff() <= kMaxEntry)) {
+        return core::Problem{M == &model.A ? "A" : M == &model.B ? "B" : "D", "entries must lie in [-1e9, 1e9]"};
+      }
+    }
     if (model.B.rows() != model.A.rows()) {
       return core::Problem{"B", "B must have as many rows as A (" + std::to_string(model.A.rows()) + ")"};
     }

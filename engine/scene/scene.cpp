@@ -157,6 +157,43 @@ void ResolveRun(Scene& s, const SceneNode& root) {
   }
 }
 
+// a replayed trace must cover every packet the run sends: k = 0 .. last
+void CheckTrace(const SceneNode& root, const std::string& key, const network::Trace* trace, std::int64_t last) {
+  if (!trace || last < 0) return;
+  const auto begin = trace->lower_bound(0), end = trace->upper_bound(last);
+  if (std::distance(begin, end) == last + 1) return;
+  std::int64_t missing = 0;
+  for (auto it = begin; it != end && it->first == missing; ++it) ++missing;
+  Fail(root, key, "the trace has no row for k = " + std::to_string(missing) + "; the run needs k = 0.." + std::to_string(last));
+}
+
+void CheckReplayCoverage(const Scene& s, const SceneNode& root, std::optional<std::int64_t> packets) {
+  const std::int64_t last =
+      packets ? *packets - 1 : static_cast<std::int64_t>(std::floor(s.simulation.duration_s / s.design.sampling.period_s + 1e-9));
+  auto replayed = [](const network::DelayModelConfig& d) -> const network::Trace* {
+    const auto* r = std::get_if<network::ReplayDelay>(&d);
+    return r ? r->trace.get() : nullptr;
+  };
+  const std::pair<const char*, const network::ChannelConfig*> links[] = {
+      {"network.sensor_to_controller", &s.network.sensor_to_controller.channel},
+      {"network.controller_to_actuator", &s.network.controller_to_actuator.channel}};
+  for (const auto& [name, c] : links) {
+    CheckTrace(root, std::string(name) + ".delay.file", replayed(c->delay), last);
+    if (c->jitter) CheckTrace(root, std::string(name) + ".jitter.file", replayed(*c->jitter), last);
+  }
+  if (!s.vision_sensing()) {
+    CheckTrace(root, "sensing.processing_delay.file", replayed(s.sensing.processing_delay), last);
+    return;
+  }
+  // frames k = 0 .. last-1 are taken (the exposure after the last trigger ends after the run)
+  if (const auto* m = std::get_if<ModelCompute>(&s.vision.compute_time)) {
+    CheckTrace(root, "vision.compute_time.delay.file", replayed(m->delay), last - 1);
+  }
+  if (const auto* r = std::get_if<ReplayCompute>(&s.vision.compute_time)) {
+    CheckTrace(root, "vision.compute_time.file", r->trace.get(), last - 1);
+  }
+}
+
 // a scene that loads can be designed: design errors at the section that causes them
 void CheckDesign(const Scene& s, const SceneNode& root) {
   try {
@@ -177,23 +214,29 @@ void CheckDesign(const Scene& s, const SceneNode& root) {
 
 }  // namespace
 
-void ResolveScene(Scene& s, const SceneNode& root) {
+void ResolveScene(Scene& s, const SceneNode& root, std::optional<std::int64_t> packets) {
   s.design.plant = DesignModel(s.plant);
   ResolveController(s, root);
   ResolveBaseline(s, root);
   CheckSensingAndCamera(s, root);
   CheckDisturbance(s, root);
   ResolveRun(s, root);
+  CheckReplayCoverage(s, root, packets);
   CheckDesign(s, root);
 }
 
-Scene LoadScene(const std::string& file, const std::vector<std::string>& overrides) {
+Scene LoadScene(const std::string& file, const std::vector<std::string>& overrides, std::optional<std::int64_t> packets) {
   const SceneNode root = LoadSceneYaml(file, overrides);
   Scene scene;
   const ReadContext context{std::filesystem::path(file).parent_path().string()};
-  YamlReader::ReadStruct(root, scene, context);
+  try {
+    YamlReader::ReadStruct(root, scene, context);
+  } catch (const YAML::Exception& e) {
+    // a shape yaml-cpp itself cannot take (a user's file, never a crash)
+    throw SceneError(file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
   scene.file = file;
-  ResolveScene(scene, root);
+  ResolveScene(scene, root, packets);
   return scene;
 }
 

@@ -163,14 +163,17 @@ struct Scene : LoopConfig {
   }
 };
 
-// Throws SceneError naming file:line:col and the key path.
-Scene LoadScene(const std::string& file, const std::vector<std::string>& overrides = {});
+// Throws SceneError naming file:line:col and the key path. Replayed traces must cover
+// the packets k = 0 .. packets-1 a command sends (default: the run's samples,
+// k = 0 .. ⌊duration/Δ⌋).
+Scene LoadScene(const std::string& file, const std::vector<std::string>& overrides = {},
+                std::optional<std::int64_t> packets = std::nullopt);
 
 // Checks the rules between sections and fills what derives from them (the design
 // specification, the camera's bench geometry, default initial state and bench
 // controllers). LoadScene calls it; so do tools that change a loaded scene.
 // Throws SceneError located in `root` (the scene's YAML).
-void ResolveScene(Scene& scene, const SceneNode& root);
+void ResolveScene(Scene& scene, const SceneNode& root, std::optional<std::int64_t> packets = std::nullopt);
 
 // The resolved configuration (defaults filled in), as `twin validate` prints it; it
 // loads back as a scene with the same configuration.

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace twin::engine {
@@ -18,7 +19,7 @@ std::string Join(const std::vector<std::string>& items) {
 
 std::string Describe(const YAML::Node& n) {
   if (!n.IsDefined() || n.IsNull()) return "nothing";
-  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsScalar()) return "'" + ShortText(n.Scalar()) + "'";
   if (n.IsSequence()) return "a list";
   return "a map";
 }
@@ -67,12 +68,15 @@ SceneNode SceneNode::At(size_t i) const { return SceneNode(node_[i], source_, pa
 void SceneNode::AllowKeys(const std::vector<std::string>& keys) const {
   if (!node_.IsMap()) Fail("expected a map, got " + Describe(node_));
   for (auto it = node_.begin(); it != node_.end(); ++it) {
-    const std::string key = it->first.as<std::string>();
+    if (!it->first.IsScalar()) {
+      SceneNode(it->first, source_, path_).Fail("a key must be a plain name, got " + Describe(it->first));
+    }
+    const std::string key = it->first.Scalar();
     bool known = false;
     for (const std::string& k : keys) known = known || key == k;
     if (!known) {
       SceneNode(it->first, source_, path_.empty() ? key : path_ + "." + key)
-          .Fail("unknown key '" + key + "'; allowed here: " + Join(keys));
+          .Fail("unknown key '" + ShortText(key) + "'; allowed here: " + Join(keys));
     }
   }
 }
@@ -128,29 +132,70 @@ Eigen::MatrixXd SceneNode::AsMatrix() const {
   return M;
 }
 
+std::string ShortText(const std::string& text) {
+  constexpr size_t kMax = 60;
+  if (text.size() <= kMax) return text;
+  size_t cut = kMax;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 character
+  return text.substr(0, cut) + "… (" + std::to_string(text.size()) + " characters)";
+}
+
+namespace {
+
+std::string At(const std::string& where, const YAML::Mark& mark) {
+  return where + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
+// keys are plain names, each once per map; nesting is bounded
+void CheckStructure(const YAML::Node& node, const std::string& where, int depth) {
+  if (depth > 64) throw SceneError(At(where, node.Mark()) + ": the document nests deeper than 64 levels");
+  if (node.IsSequence()) {
+    for (const YAML::Node& e : node) CheckStructure(e, where, depth + 1);
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, YAML::Mark> seen;
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    if (!it->first.IsScalar()) throw SceneError(At(where, it->first.Mark()) + ": a key must be a plain name");
+    const std::string key = it->first.Scalar();
+    const auto [first, inserted] = seen.emplace(key, it->first.Mark());
+    if (!inserted) {
+      throw SceneError(At(where, it->first.Mark()) + ": duplicate key '" + ShortText(key) + "' (first at line " +
+                       std::to_string(first->second.line + 1) + ")");
+    }
+    CheckStructure(it->second, where, depth + 1);
+  }
+}
+
+// the one document of a scene file
+YAML::Node LoadDocument(std::istream& in, const std::string& where) {
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(in);
+  } catch (const YAML::Exception& e) {
+    throw SceneError(At(where, e.mark) + ": YAML syntax error: " + e.msg);
+  }
+  if (docs.size() > 1) throw SceneError(At(where, docs[1].Mark()) + ": a scene is one YAML document; a second one starts here");
+  if (docs.empty()) return YAML::Node();
+  CheckStructure(docs[0], where, 0);
+  return docs[0];
+}
+
+}  // namespace
+
 SceneNode LoadSceneYaml(const std::string& file, const std::vector<std::string>& overrides) {
   auto source = std::make_shared<SceneSource>();
   source->file = file;
   std::ifstream in(file);
   if (!in) throw SceneError(file + ": cannot open the scene file");
-  YAML::Node root;
-  try {
-    root = YAML::Load(in);
-  } catch (const YAML::Exception& e) {
-    throw SceneError(file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                     ": YAML syntax error: " + e.msg);
-  }
+  YAML::Node root = LoadDocument(in, file);
   if (!root.IsMap()) throw SceneError(file + ": a scene must be a map of sections");
   for (const std::string& o : overrides) {
     const size_t eq = o.find('=');
     if (eq == std::string::npos || eq == 0) throw SceneError("--set " + o + ": expected key.path=value");
     const std::string path = o.substr(0, eq);
-    YAML::Node value;
-    try {
-      value = YAML::Load(o.substr(eq + 1));
-    } catch (const YAML::Exception& e) {
-      throw SceneError("--set " + path + ": the value is not valid YAML: " + e.msg);
-    }
+    std::istringstream text(o.substr(eq + 1));
+    YAML::Node value = LoadDocument(text, "--set " + path);
     YAML::Node cur = root;
     std::stringstream parts(path);
     std::string part, walked;

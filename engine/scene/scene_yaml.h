@@ -67,8 +67,12 @@ class SceneNode {
   std::string path_;
 };
 
+// `text` cut to 60 characters for messages (its length said when cut)
+std::string ShortText(const std::string& text);
+
 // Loads a YAML file and applies `key.path=value` overrides (value parsed as YAML).
-// Throws SceneError for a missing file, a syntax error or a malformed override.
+// Throws SceneError for a missing file, a syntax error, more than one document, a
+// key that is not a plain name or appears twice in a map, or a malformed override.
 SceneNode LoadSceneYaml(const std::string& file, const std::vector<std::string>& overrides);
 
 }  // namespace twin::engine

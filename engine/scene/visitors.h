@@ -150,7 +150,7 @@ class YamlReader {
       }
       known += (known.empty() ? "" : ", ") + std::string(name);
     }
-    child->Fail("'" + text + "' is not one of: " + known);
+    child->Fail("'" + ShortText(text) + "' is not one of: " + known);
   }
   void Path(const char* key, std::string& value, const char*);
 
@@ -195,7 +195,7 @@ class YamlReader {
     if (n.Has(tag)) {
       const std::string name = n.Child(tag).AsString();
       ((!found && name == Ts::kName ? (v.template emplace<Ts>(), found = true) : false), ...);
-      if (!found) n.Child(tag).Fail("'" + name + "' is not one of: " + TagNames(static_cast<Variant*>(nullptr)));
+      if (!found) n.Child(tag).Fail("'" + ShortText(name) + "' is not one of: " + TagNames(static_cast<Variant*>(nullptr)));
     } else {
       ((!found && IsDefault<Ts>::value ? (v.template emplace<Ts>(), found = true) : false), ...);
       if (!found)

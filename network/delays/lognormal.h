@@ -24,6 +24,15 @@ struct LogNormalDelay {
   }
   std::optional<core::Problem> Validate() const {
     if (max_s && !(*max_s > min_s)) return core::Problem{"max_s", "must be > min_s"};
+    // rejection sampling needs the interval to hold some of the law: log(delay) is
+    // normal with μ, σ² of the constructor below
+    const double s2 = std::log(1.0 + (std_s * std_s) / (mean_s * mean_s)), mu = std::log(mean_s) - s2 / 2.0;
+    const double lo = min_s > 0 ? std::log(min_s) : -std::numeric_limits<double>::infinity();
+    const double hi = max_s ? std::log(*max_s) : std::numeric_limits<double>::infinity();
+    const double mass = TruncatedNormalMass(mu, std::sqrt(s2), lo, hi);
+    if (!(mass >= 1e-4)) {
+      return core::Problem{"", "[min_s, max_s] holds " + FormatNumber(mass) + " of the lognormal law; at least 1e-4 is needed"};
+    }
     return ProblemMakingModel(*this);
   }
 

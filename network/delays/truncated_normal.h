@@ -21,6 +21,12 @@ struct TruncatedNormalDelay {
   }
   std::optional<core::Problem> Validate() const {
     if (!(max_s > min_s)) return core::Problem{"max_s", "must be > min_s"};
+    if (!(std_s > 0)) return core::Problem{"std_s", "must be > 0"};
+    // rejection sampling needs the interval to hold some of the law
+    const double mass = TruncatedNormalMass(mean_s, std_s, min_s, max_s);
+    if (!(mass >= 1e-4)) {
+      return core::Problem{"", "[min_s, max_s] holds " + FormatNumber(mass) + " of the normal law; at least 1e-4 is needed"};
+    }
     return ProblemMakingModel(*this);
   }
 

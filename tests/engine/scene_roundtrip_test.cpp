@@ -21,9 +21,14 @@ struct Case {
 
 std::vector<Case> Cases(const TempDir& dir) {
   const std::string nipvss = SourcePath("scenes/nipvss.yaml"), section6 = SourcePath("scenes/paper_section6.yaml");
-  const std::string trace =
-      dir.Write("trace.csv", "channel,k,delay_s\nsensor_to_controller,0,0.001\nsensor_to_controller,1,lost\n");
-  const std::string compute = dir.Write("compute.csv", "channel,k,delay_s\nvision_compute,0,0.0151\n");
+  // traces that cover the default scene's 30 s at Δ = 0.02 s: packets 0..1500, frames 0..1499
+  std::string trace_text = "channel,k,delay_s\n", compute_text = "channel,k,delay_s\n";
+  for (int k = 0; k <= 1500; ++k) {
+    trace_text += "sensor_to_controller," + std::to_string(k) + (k % 7 ? ",0.001\n" : ",lost\n");
+    if (k < 1500) compute_text += "vision_compute," + std::to_string(k) + ",0.0151\n";
+  }
+  const std::string trace = dir.Write("trace.csv", trace_text);
+  const std::string compute = dir.Write("compute.csv", compute_text);
   const std::string sc = "network.sensor_to_controller.";
   return {
       {SourcePath("scenes/nipvss.yaml"), {}},

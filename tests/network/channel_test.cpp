@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 
@@ -49,6 +50,23 @@ TEST(Channel, FifoHoldsOvertakersAndKeepsArrivalsIncreasing) {
     held += sent[k].hold_ns > 0;
   }
   EXPECT_EQ(held, 5);  // x(s_{4m+2}) waits for x(s_{4m+1})
+  // held packets are counted as held, not as overtaking: deliveries have no inversion
+  const ChannelStats stats = Summarize(sent, ReceiverPolicy::kAcceptAll);
+  EXPECT_EQ(stats.overtaking, 0);
+  EXPECT_EQ(stats.held, 5);
+}
+
+TEST(Channel, SaturatedDelaysNeverArriveWithinARun) {
+  ChannelConfig c;
+  c.delay = ConstantDelay{1e10};  // beyond what a Tick holds as nanoseconds
+  Channel ch(c, 1, "ca");
+  const Transmission t = ch.Send(0, 0);
+  EXPECT_GT(t.arrival_ns(), core::SecondsToTicks(1e9));  // after the longest run
+  EXPECT_EQ(core::SecondsToTicks(1e300), core::kMaxTicks);
+  EXPECT_EQ(core::SecondsToTicks(std::numeric_limits<double>::infinity()), core::kMaxTicks);
+  EXPECT_EQ(core::SecondsToTicks(-1e300), -core::kMaxTicks);
+  // three saturated terms still fit
+  EXPECT_GT(core::kMaxTicks * 3, 0);
 }
 
 TEST(Channel, SameSeedSameTraceOtherSeedOtherTrace) {

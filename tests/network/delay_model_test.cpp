@@ -98,6 +98,9 @@ TEST(TraceIo, MalformedRowsNameTheirLine) {
   EXPECT_NE(error_for("k,delay_s\n0,0.1\n1,abc\n").find(path + ":3: delay_s must be"), std::string::npos);
   EXPECT_NE(error_for("k,delay_s\n0,0.1\nx,0.2\n").find(path + ":3: k must be an integer"), std::string::npos);
   EXPECT_NE(error_for("k,delay_s\n0,-0.1\n").find(path + ":2: delay_s must be ≥ 0"), std::string::npos);
+  // an infinite or huge delay is not a number of nanoseconds
+  EXPECT_NE(error_for("k,delay_s\n0,inf\n").find(path + ":2: delay_s must be"), std::string::npos);
+  EXPECT_NE(error_for("k,delay_s\n0,1e300\n").find(path + ":2: delay_s must be at most"), std::string::npos);
   EXPECT_NE(error_for("k,delay_s\n0,0.1\n0,0.2\n").find(path + ":3: packet k = 0 appears twice"), std::string::npos);
   EXPECT_NE(error_for("k,delay_s\n0,0.1,7\n").find(path + ":2: expected 2 columns"), std::string::npos);
   EXPECT_NE(error_for("time,delay\n").find(path + ":1: expected the header"), std::string::npos);
@@ -111,6 +114,5 @@ TEST(TraceIo, MalformedRowsNameTheirLine) {
   std::filesystem::remove(path);
 }
 
-// network/ is built on the standard library alone
 }  // namespace
 }  // namespace twin::network
