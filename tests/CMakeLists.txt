@@ -28,6 +28,8 @@ twin_test(engine_tests
   engine/closed_loop_test.cpp
   engine/bench_test.cpp
   engine/reliability_test.cpp
+  engine/scene_fuzz_test.cpp
+  engine/fault_scenes_test.cpp
 )
 target_link_libraries(engine_tests PRIVATE twin_bullet)
 target_compile_definitions(engine_tests PRIVATE TWIN_BINARY="$<TARGET_FILE:twin>")

@@ -143,7 +143,9 @@ std::string ShortText(const std::string& text) {
 namespace {
 
 std::string At(const std::string& where, const YAML::Mark& mark) {
-  return where + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+  // an empty document has no mark: its start
+  const int line = mark.line < 0 ? 0 : mark.line, column = mark.column < 0 ? 0 : mark.column;
+  return where + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1);
 }
 
 // keys are plain names, each once per map; nesting is bounded
@@ -189,7 +191,9 @@ SceneNode LoadSceneYaml(const std::string& file, const std::vector<std::string>&
   std::ifstream in(file);
   if (!in) throw SceneError(file + ": cannot open the scene file");
   YAML::Node root = LoadDocument(in, file);
-  if (!root.IsMap()) throw SceneError(file + ": a scene must be a map of sections");
+  if (!root.IsMap()) {
+    throw SceneError(At(file, root.Mark()) + ": a scene must be a map of sections, got " + Describe(root));
+  }
   for (const std::string& o : overrides) {
     const size_t eq = o.find('=');
     if (eq == std::string::npos || eq == 0) throw SceneError("--set " + o + ": expected key.path=value");
