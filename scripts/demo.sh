@@ -5,4 +5,4 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
-./build/twin run scenes/nipvss.yaml --out out/nipvss --video out/nipvss/rollout.mp4 --video-panel
+./build/twin run scenes/nipvss.yaml --out out/nipvss --force --video out/nipvss/rollout.mp4 --video-panel

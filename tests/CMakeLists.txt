@@ -52,3 +52,7 @@ target_link_libraries(twin_benchmarks PRIVATE twin_engine benchmark::benchmark t
 # an installed copy runs from another folder with its scripts and scenes
 add_test(NAME Install.RelocatableCopyRunsFromAnotherFolder
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})
+
+# SIGINT/SIGTERM leave nothing behind; --force after SIGKILL equals a clean run
+add_test(NAME Interrupt.SignalsLeaveNoPartialFiles
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh $<TARGET_FILE:twin> ${PROJECT_SOURCE_DIR}/scenes)

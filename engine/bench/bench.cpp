@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "engine/core/interrupt.h"
 #include "engine/outputs/json_types.h"
 #include "engine/outputs/run_files.h"
 #include "engine/plant/bullet_plant.h"
@@ -137,12 +138,14 @@ std::vector<BenchRun> RunBench(const Scene& scene, const Shard& shard, int worke
   std::exception_ptr failure;
   auto worker = [&]() {
     for (size_t i = next++; i < mine.size(); i = next++) {
+      if (core::StopFlag().load()) break;  // SIGINT/SIGTERM: no new runs
       try {
         BenchRun& out = runs[i];
         out.job = mine[i];
         const Scene s = SceneForJob(scene, mine[i], &out.tau_sc_bound_s, &out.N1);
         RunOptions o;
         o.controller = mine[i].controller;
+        o.stop = &core::StopFlag();
         const RunResult r = RunClosedLoop(s, o);
         out.status = ToString(r.status);
         out.end_time_s = r.end_time_s;
@@ -163,6 +166,7 @@ std::vector<BenchRun> RunBench(const Scene& scene, const Shard& shard, int worke
   for (int w = 0; w < std::max(1, workers); ++w) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
+  core::ThrowIfStopped();
   return runs;
 }
 

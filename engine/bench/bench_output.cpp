@@ -10,7 +10,9 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "engine/core/interrupt.h"
 #include "engine/outputs/atomic_file.h"
+#include "engine/outputs/output_dir.h"
 #include "engine/outputs/program.h"
 #include "engine/outputs/video_writer.h"
 
@@ -50,24 +52,36 @@ nlohmann::json MetaToJson(const BenchMeta& m) {
           {"shard", std::to_string(m.shard.index) + "/" + std::to_string(m.shard.count)}};
 }
 
-void MakeDirs(const std::string& dir) {
+// what `twin bench` and `twin merge` write in their folder
+const std::vector<std::string> kBenchFiles = {"runs.json",   "bench_meta.json",    "results.json",        "report.md",
+                                              "timeseries",  "fig7_timeseries.png", "fig8_normalized.png", "delay_margin.png"};
+
+// the output folder with its timeseries/ (see output_dir.h)
+OutputDir MakeDirs(const std::string& dir, bool force) {
+  OutputDir out(dir, kBenchFiles, force);
   std::error_code ec;
   fs::create_directories(fs::path(dir) / "timeseries", ec);
   if (ec) throw OutputError(dir + ": cannot create the output directory: " + ec.message());
+  return out;
 }
 
 }  // namespace
 
 void BenchToDirectory(const Scene& scene, const BenchMeta& meta, const std::string& out_dir, int workers, bool plots,
-                      bool show_progress) {
-  MakeDirs(out_dir);
+                      bool show_progress, bool force) {
+  const OutputDir out = MakeDirs(out_dir, force);
   auto progress = [&](int done, int total) {
     if (show_progress) std::fprintf(stderr, "\r  %d / %d runs", done, total), std::fflush(stderr);
   };
   std::vector<std::pair<std::string, std::string>> series;
-  const std::vector<BenchRun> runs =
-      RunBench(scene, meta.shard, workers, progress,
-               [&](const BenchJob& j, const std::string& csv) { series.emplace_back(j.controller, csv); });
+  std::vector<BenchRun> runs;
+  try {
+    runs = RunBench(scene, meta.shard, workers, progress,
+                    [&](const BenchJob& j, const std::string& csv) { series.emplace_back(j.controller, csv); });
+  } catch (const core::Interrupted&) {
+    out.Abandon();
+    throw;
+  }
   if (show_progress) std::fprintf(stderr, "\n");
   for (const auto& [name, csv] : series) WriteFileAtomically(out_dir + "/timeseries/" + name + ".csv", csv);
   WriteFileAtomically(out_dir + "/runs.json", RunsToJson(runs).dump(1) + "\n");
@@ -75,7 +89,7 @@ void BenchToDirectory(const Scene& scene, const BenchMeta& meta, const std::stri
   if (meta.shard.count == 1) WriteAggregates(scene, runs, out_dir, plots);
 }
 
-void MergeBenchDirectories(const std::vector<std::string>& shard_dirs, const std::string& out_dir, bool plots) {
+void MergeBenchDirectories(const std::vector<std::string>& shard_dirs, const std::string& out_dir, bool plots, bool force) {
   std::vector<BenchRun> runs;
   nlohmann::json first_meta;
   for (const std::string& dir : shard_dirs) {
@@ -91,7 +105,7 @@ void MergeBenchDirectories(const std::vector<std::string>& shard_dirs, const std
   }
   const Scene scene =
       LoadScene(first_meta["scene_file"].get<std::string>(), first_meta["overrides"].get<std::vector<std::string>>());
-  MakeDirs(out_dir);
+  MakeDirs(out_dir, force);
   for (const std::string& dir : shard_dirs) {
     if (!fs::exists(fs::path(dir) / "timeseries")) continue;
     for (const auto& e : fs::directory_iterator(fs::path(dir) / "timeseries")) {
@@ -122,7 +136,13 @@ std::string BenchVideo(const Scene& scene, const std::string& path, double speed
     RunOptions o;
     o.controller = c;
     o.frame_sink = [&](const FrameView& f) { writer.Add(f); };
+    o.stop = &core::StopFlag();
     const RunResult r = RunClosedLoop(s, o);
+    if (r.status == RunStatus::kInterrupted) {
+      writer.Abandon();
+      for (const std::string& p : parts) fs::remove(p);
+      core::ThrowIfStopped();
+    }
     parts.push_back(writer.Finish(std::string("status: ") + ToString(r.status)));
   }
   std::vector<cv::VideoCapture> inputs;

@@ -31,7 +31,7 @@ Command AddBench(CLI::App& app) {
     std::string out = "bench", shard = "0/1", video;
     int seeds = 0, jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     double video_speed = 1.0;
-    bool no_plots = false;
+    bool no_plots = false, force = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("bench", "Compare controllers over seeds and a delay sweep");
@@ -47,6 +47,7 @@ Command AddBench(CLI::App& app) {
   cmd->add_option("--video", args->video, "Also write the scene's controllers side by side on the first seed");
   cmd->add_option("--video-speed", args->video_speed, "Playback speed of that video")->check(CLI::PositiveNumber);
   cmd->add_flag("--no-plots", args->no_plots, "Skip the PNG plots");
+  cmd->add_flag("--force", args->force, "Use a non-empty --out: clear what twin bench writes there first");
   return {
       cmd, [args] {
         engine::BenchMeta meta;
@@ -59,7 +60,7 @@ Command AddBench(CLI::App& app) {
           RequireCartPendulum(scene, "a video");
           engine::CheckVideoPath(args->video, args->out);
         }
-        engine::BenchToDirectory(scene, meta, args->out, args->jobs, !args->no_plots, StderrIsTerminal());
+        engine::BenchToDirectory(scene, meta, args->out, args->jobs, !args->no_plots, StderrIsTerminal(), args->force);
         std::cout << "wrote " << args->out
                   << (meta.shard.count == 1 ? "/results.json and report.md" : "/runs.json (shard " + args->shard + ")")
                   << "\n";

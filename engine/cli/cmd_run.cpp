@@ -9,7 +9,9 @@
 
 #include "control/controller.h"
 #include "engine/cli/cli.h"
+#include "engine/core/interrupt.h"
 #include "engine/outputs/atomic_file.h"
+#include "engine/outputs/output_dir.h"
 #include "engine/outputs/run_files.h"
 #include "engine/outputs/video_writer.h"
 #include "network/trace_io.h"
@@ -35,23 +37,42 @@ void WriteRunFiles(const engine::Scene& scene, const engine::RunResult& r, const
   }
 }
 
-void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine::VideoOptions video) {
+struct RunFlags {
+  bool force = false, keep_partial = false;
+};
+
+void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine::VideoOptions video, RunFlags flags) {
   engine::RunOptions options;
   options.controller = scene.simulation.controller;
+  options.stop = &core::StopFlag();
   if (StderrIsTerminal()) options.progress = ShowProgress;
   // everything is checked before anything is created
   std::unique_ptr<engine::VideoWriter> writer;
+  std::vector<std::string> owned = {"samples.csv", "summary.json", "compute_times.csv"};
   if (!video.path.empty()) {
     RequireCartPendulum(scene, "a video");
     engine::CheckVideoPath(video.path, out_dir);
     video.label = options.controller + "  seed " + std::to_string(scene.simulation.seed);
     writer = std::make_unique<engine::VideoWriter>(video, scene.design.sampling.period_s);
     options.frame_sink = [&](const engine::FrameView& f) { writer->Add(f); };
+    const std::filesystem::path v(video.path);
+    if (std::filesystem::absolute(v.parent_path()).lexically_normal() == std::filesystem::absolute(out_dir).lexically_normal()) {
+      owned.push_back(v.filename().string());
+      owned.push_back(std::filesystem::path(v).replace_extension(".avi").filename().string());
+    }
   }
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) throw engine::OutputError(out_dir + ": cannot create the output directory: " + ec.message());
+  const engine::OutputDir out(out_dir, owned, flags.force);
   const engine::RunResult r = engine::RunClosedLoop(scene, options);
+  if (r.status == engine::RunStatus::kInterrupted) {
+    if (writer) writer->Abandon();
+    if (flags.keep_partial) {
+      WriteRunFiles(scene, r, options.controller, out_dir);
+      std::cerr << "interrupted at t = " << r.end_time_s << " s; partial results in " << out_dir << "\n";
+    } else {
+      out.Abandon();
+    }
+    core::ThrowIfStopped();
+  }
   if (writer) {
     const std::string written = writer->Finish(std::string("status: ") + engine::ToString(r.status));
     std::cout << "wrote " << written << " (" << writer->codec() << ")\n";
@@ -73,11 +94,12 @@ Command AddRun(CLI::App& app) {
     std::string out = "out";
     std::string controller;
     engine::VideoOptions video;
+    RunFlags flags;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("run", "Simulate the closed loop and write samples.csv and summary.json");
   AddSceneArgs(cmd, args.get());
-  cmd->add_option("--out", args->out, "Output directory (created if missing)")->capture_default_str();
+  cmd->add_option("--out", args->out, "Output directory (created if missing; a non-empty one needs --force)")->capture_default_str();
   cmd->add_option("--controller", args->controller, "Controller (default: the scene's): " + control::ControllerNames())
       ->check(CLI::IsMember(ControllerNameList()));
   engine::VideoOptions& video = args->video;
@@ -87,11 +109,14 @@ Command AddRun(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--video-panel", video.side_panel, "Add a side panel with the angle and cart-position traces");
   cmd->add_flag("--video-mjpg", video.mjpg, "Write MJPG in AVI (beside the given name) instead of H.264 in MP4");
+  cmd->add_flag("--force", args->flags.force, "Use a non-empty --out: clear what twin run writes there first");
+  cmd->add_flag("--keep-partial", args->flags.keep_partial,
+                "On SIGINT/SIGTERM keep samples.csv and a summary.json with status interrupted");
   return {cmd, [args] {
             std::vector<std::string> overrides = args->overrides;
             if (!args->controller.empty()) overrides.push_back("simulation.controller=" + args->controller);
             const engine::Scene scene = engine::LoadScene(args->file, overrides);
-            RunAndWrite(scene, args->out, args->video);
+            RunAndWrite(scene, args->out, args->video, args->flags);
           }};
 }
 

@@ -1,6 +1,6 @@
 // `twin`: the subcommands of cli.h. Exit codes: 0 done, 2 a user's mistake (bad
 // scene, option or path; core::UserError), with no output files written; 1 an
-// internal failure.
+// internal failure; 130 or 143 when stopped by SIGINT or SIGTERM (nothing left behind).
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <utility>
@@ -8,6 +8,7 @@
 
 #include "engine/cli/cli.h"
 #include "engine/core/error.h"
+#include "engine/core/interrupt.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"twin: digital twin of a networked visual-servo inverted pendulum"};
@@ -22,9 +23,13 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+  twin::core::InstallStopHandlers();
   try {
     for (const twin::cli::Command& c : commands)
       if (*c.cmd) c.run();
+  } catch (const twin::core::Interrupted& e) {
+    std::cerr << "twin: " << e.what() << "\n";
+    return 128 + e.signal();
   } catch (const nlohmann::json::exception& e) {
     std::cerr << "error: a bench output file is malformed: " << e.what() << "\n";
     return 2;

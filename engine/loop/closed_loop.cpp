@@ -168,13 +168,16 @@ void ScheduleStart(LoopState& loop) {
   }
 }
 
-// pops events until the end, or until the plant leaves its valid range
-void RunEvents(LoopState& loop) {
+// pops events until the end, until the plant leaves its valid range, or until stopped
+// (returns false then)
+bool RunEvents(LoopState& loop) {
+  const std::atomic<bool>* stop = loop.options.stop;
   for (;;) {
-    if (loop.queue.empty()) return;
+    if (loop.queue.empty()) return true;
+    if (stop && stop->load(std::memory_order_relaxed)) return false;
     const Event e = loop.queue.Pop();
     loop.plant->AdvanceTo(e.time_ns);
-    if (loop.plant->status() != RunStatus::kOk) return;
+    if (loop.plant->status() != RunStatus::kOk) return true;
     switch (e.type) {
       case EventType::kSample: OnSample(loop, e); break;
       case EventType::kExposure: loop.sensing->OnExposure(loop, e.index); break;
@@ -182,16 +185,17 @@ void RunEvents(LoopState& loop) {
       case EventType::kMeasurementArrival: OnMeasurementArrival(loop, e); break;
       case EventType::kCommandArrival: OnCommandArrival(loop, e); break;
       case EventType::kImpulse: OnImpulse(loop, e); break;
-      case EventType::kEnd: return;
+      case EventType::kEnd: return true;
     }
   }
 }
 
-void Finish(LoopState& loop) {
+void Finish(LoopState& loop, bool completed) {
   RunResult& r = loop.result;
   const Plant& plant = *loop.plant;
-  r.status = plant.status();
-  r.end_time_s = TicksToSeconds(r.status == RunStatus::kOk ? std::min(plant.now(), loop.end_ns) : plant.status_time());
+  r.status = completed ? plant.status() : RunStatus::kInterrupted;
+  const bool at_now = r.status == RunStatus::kOk || r.status == RunStatus::kInterrupted;
+  r.end_time_s = TicksToSeconds(at_now ? std::min(plant.now(), loop.end_ns) : plant.status_time());
   r.simulated_s = r.end_time_s;
   // a sample taken at the failure instant has no control update; drop incomplete rows
   while (!r.samples.empty() && r.samples.back().u.size() == 0) r.samples.pop_back();
@@ -208,8 +212,8 @@ RunResult RunClosedLoop(const LoopConfig& config, const RunOptions& options) {
   const double sender_max_s = loop.sensing->SenderDelayBound_s() * loop.sc_scale;
   loop.result.warnings = CheckDelayBounds(config.design.sampling, loop.sc.Bounds(), loop.ca.Bounds(), sender_max_s);
   ScheduleStart(loop);
-  RunEvents(loop);
-  Finish(loop);
+  const bool completed = RunEvents(loop);
+  Finish(loop, completed);
   if (options.progress) options.progress(1.0);
   loop.result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return std::move(loop.result);

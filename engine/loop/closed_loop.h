@@ -19,6 +19,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -100,6 +101,8 @@ struct RunOptions {
   std::function<void(const FrameView&)> frame_sink;  // may be empty
   // called now and then with the fraction done; may be empty
   std::function<void(double)> progress;
+  // when set and true, the run stops at its next event with status `interrupted`
+  const std::atomic<bool>* stop = nullptr;
 };
 
 // Every problem of the simulation itself ends in a status; a replayed trace that

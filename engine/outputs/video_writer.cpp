@@ -133,6 +133,13 @@ void VideoWriter::Add(const FrameView& f) {
   if (!file_.writer.isOpened()) file_ = OpenVideoFile(options_.path, fps_, held_.size(), options_.mjpg);
 }
 
+void VideoWriter::Abandon() {
+  if (file_.writer.isOpened()) file_.writer.release();
+  std::error_code ec;
+  if (!file_.partial.empty()) std::filesystem::remove(file_.partial, ec);
+  held_.release();
+}
+
 std::string VideoWriter::Finish(const std::string& status) {
   if (held_.empty()) return "";
   file_.writer.write(Compose(held_view_, status));

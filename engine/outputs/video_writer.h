@@ -46,6 +46,8 @@ class VideoWriter {
   void Add(const FrameView& frame);
   // writes the held last frame with the status; returns the file written
   std::string Finish(const std::string& status);
+  // an interrupted run: closes and removes the partial file
+  void Abandon();
 
   const std::string& codec() const { return file_.codec; }
 

@@ -10,6 +10,7 @@ const char* ToString(RunStatus s) {
     case RunStatus::kFell: return "fell";
     case RunStatus::kRailLimit: return "rail_limit";
     case RunStatus::kDiverged: return "diverged";
+    case RunStatus::kInterrupted: return "interrupted";
   }
   return "unknown";
 }

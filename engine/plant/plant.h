@@ -20,7 +20,8 @@ namespace twin::engine {
 
 using core::Tick;
 
-enum class RunStatus { kOk, kFell, kRailLimit, kDiverged };
+// kInterrupted: the run was stopped by a signal (SIGINT, SIGTERM) before its end
+enum class RunStatus { kOk, kFell, kRailLimit, kDiverged, kInterrupted };
 const char* ToString(RunStatus s);
 
 class CartPendulumBodies {

@@ -308,10 +308,10 @@ TEST(CliVideo, AVideoNeverChangesTheSimulation) {
   const std::string scene = testing::SourcePath("scenes/nipvss.yaml");
   for (const std::string& sensing : {std::string(kModelCompute), std::string(" --set sensing.source=ground_truth")}) {
     const std::string plain = (dir.path() / "plain").string(), filmed = (dir.path() / "filmed").string();
-    ASSERT_EQ(testing::RunCommand(kTwin + " run " + scene + sensing + " --set simulation.duration_s=1 --out " + plain)
+    ASSERT_EQ(testing::RunCommand(kTwin + " run " + scene + sensing + " --set simulation.duration_s=1 --force --out " + plain)
                   .exit_code,
               0);
-    const auto r = testing::RunCommand(kTwin + " run " + scene + sensing + " --set simulation.duration_s=1 --out " +
+    const auto r = testing::RunCommand(kTwin + " run " + scene + sensing + " --set simulation.duration_s=1 --force --out " +
                                        filmed + " --video " + filmed + "/v.mp4");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_TRUE(std::filesystem::exists(filmed + "/v.mp4"));

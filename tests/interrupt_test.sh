@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# SIGINT and SIGTERM stop `twin run`, `twin run --video` and `twin bench` cleanly:
+# exit 130 or 143 and no file left; --keep-partial keeps a summary with status
+# interrupted; a non-empty --out needs --force; after SIGKILL, a run with --force gives
+# the same result as a clean run.
+set -euo pipefail
+twin=$1
+scenes=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+
+# starts a command in the background, signals it after $1 seconds, returns its exit code
+signal_after() {
+  local delay=$1 signal=$2
+  shift 2
+  "$@" >"$work/log" 2>&1 &
+  local pid=$!
+  sleep "$delay"
+  kill "-$signal" "$pid" 2>/dev/null || true
+  local code=0
+  wait "$pid" || code=$?
+  echo "$code"
+}
+
+vision="$scenes/nipvss.yaml"
+code=$(signal_after 2 INT "$twin" run "$vision" --out "$work/run")
+[ "$code" = 130 ] || { cat "$work/log"; fail "run after SIGINT exited $code, not 130"; }
+[ ! -e "$work/run" ] || fail "run after SIGINT left $(ls -A "$work/run")"
+
+code=$(signal_after 2 TERM "$twin" run "$vision" --out "$work/video" --video "$work/video/v.mp4")
+[ "$code" = 143 ] || { cat "$work/log"; fail "run --video after SIGTERM exited $code, not 143"; }
+[ ! -e "$work/video" ] || fail "run --video after SIGTERM left $(ls -A "$work/video")"
+
+code=$(signal_after 2 INT "$twin" run "$vision" --out "$work/partial" --keep-partial)
+[ "$code" = 130 ] || fail "run --keep-partial exited $code"
+grep -q '"status": "interrupted"' "$work/partial/summary.json" || fail "no summary with status interrupted"
+grep -q '"end_time_s"' "$work/partial/summary.json" || fail "no time reached in the summary"
+
+code=$(signal_after 2 TERM "$twin" bench "$scenes/bench_nipvss.yaml" --seeds 2 --jobs 2 --out "$work/bench")
+[ "$code" = 143 ] || { cat "$work/log"; fail "bench after SIGTERM exited $code, not 143"; }
+[ ! -e "$work/bench" ] || fail "bench after SIGTERM left $(ls -A "$work/bench")"
+
+# a second run into the same folder needs --force; SIGKILL leftovers do not matter then
+fast="$scenes/bench_nipvss_fast.yaml"
+"$twin" run "$fast" --set simulation.duration_s=3 --out "$work/clean" >/dev/null
+code=$(signal_after 0.3 KILL "$twin" run "$fast" --set simulation.duration_s=3 --out "$work/killed" --video "$work/killed/v.mp4")
+[ "$code" = 137 ] || fail "SIGKILL exited $code"
+if "$twin" run "$fast" --set simulation.duration_s=3 --out "$work/clean" >/dev/null 2>"$work/log"; then
+  fail "a second run into a non-empty --out did not ask for --force"
+fi
+grep -q -- "--force" "$work/log" || fail "the error does not name --force"
+"$twin" run "$fast" --set simulation.duration_s=3 --out "$work/killed" --force >/dev/null
+cmp "$work/clean/samples.csv" "$work/killed/samples.csv" || fail "--force after SIGKILL differs from a clean run"
+if ls "$work/killed" | grep -q partial; then fail "a partial file survived --force"; fi
+echo "interrupts: 130/143 with nothing left, --keep-partial, --force after SIGKILL"
