@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# The sanitizer job: ASan + UBSan (RelWithDebInfo) over the whole test suite and short
+# runs of every shipped scene. Leaks inside Mesa's own OSMesa set-up are suppressed by
+# tests/sanitizers/lsan.supp, which names Mesa and nothing of ours.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${TWIN_SANITIZER_BUILD:-build-sanitizers}
+flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+# no -Werror: GCC 12 warns of maybe-uninitialized members in <regex> under the sanitizers
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined"
+cmake --build "$build" -j"$(nproc)"
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
+export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0"
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+# the mutation corpus is the same driver with fewer mutants under the sanitizers
+export TWIN_FUZZ_MUTANTS=${TWIN_FUZZ_MUTANTS:-300}
+ctest --test-dir "$build" --output-on-failure -j"$(nproc)"
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+for scene in scenes/*.yaml scenes/faults/*.yaml; do
+  name=$(basename "$scene" .yaml)
+  "$build/twin" run "$scene" --out "$out/$name" --set simulation.duration_s=0.5 >/dev/null
+done
+echo "sanitizers: tests and short runs of every shipped scene clean"
