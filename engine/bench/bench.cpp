@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "engine/core/interrupt.h"
+#include "engine/loop/compute_time.h"
 #include "engine/outputs/json_types.h"
 #include "engine/outputs/run_files.h"
 #include "engine/plant/bullet_plant.h"
@@ -45,16 +46,9 @@ double TauScBound(const Scene& scene) {
   double extra = network::MakeDelayModel(scene.sensing.processing_delay)->Bounds().max_s;
   if (scene.vision_sensing()) {
     const ComputeTimeConfig& c = scene.vision.compute_time;
-    double compute = 0.0;
-    if (const auto* m = std::get_if<ModelCompute>(&c)) {
-      compute = network::MakeDelayModel(m->delay)->Bounds().max_s;
-    } else if (const auto* r = std::get_if<ReplayCompute>(&c)) {
-      for (const auto& [k, e] : *r->trace) compute = std::max(compute, core::TicksToSeconds(e.delay_ns));
-    } else {
-      // a measured compute time has no bound: take its offset plus 2 ms
-      compute = std::get<MeasuredCompute>(c).offset_s + 0.002;
-    }
-    extra = scene.camera.latency_s() + compute;
+    // the strategy's own bound; a measured time has none beyond its offset: add 2 ms
+    const double margin_s = std::holds_alternative<MeasuredCompute>(c) ? 0.002 : 0.0;
+    extra = scene.camera.latency_s() + MakeComputeTime(c, scene.simulation.seed)->Bound_s() + margin_s;
   }
   return net.max_s / scene.network.sensor_to_controller.channel.scale + extra;
 }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 namespace twin::core {
 
@@ -14,6 +15,7 @@ constexpr Tick kTicksPerSecond = 1'000'000'000;
 // and two delays still fits in a Tick; scenes keep runs far shorter (1e9 s at most),
 // so a saturated delay is one that never ends within a run.
 constexpr Tick kMaxTicks = Tick{1} << 61;
+static_assert(kMaxTicks <= std::numeric_limits<Tick>::max() / 3, "a send time and two delays must fit in a Tick");
 
 inline Tick SecondsToTicks(double s) {
   if (!(s * 1e9 < static_cast<double>(kMaxTicks))) return kMaxTicks;  // also NaN

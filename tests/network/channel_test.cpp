@@ -65,8 +65,6 @@ TEST(Channel, SaturatedDelaysNeverArriveWithinARun) {
   EXPECT_EQ(core::SecondsToTicks(1e300), core::kMaxTicks);
   EXPECT_EQ(core::SecondsToTicks(std::numeric_limits<double>::infinity()), core::kMaxTicks);
   EXPECT_EQ(core::SecondsToTicks(-1e300), -core::kMaxTicks);
-  // three saturated terms still fit
-  EXPECT_GT(core::kMaxTicks * 3, 0);
 }
 
 TEST(Channel, SameSeedSameTraceOtherSeedOtherTrace) {
