@@ -76,7 +76,6 @@ Transmission Channel::Send(std::int64_t k, Tick send_ns, Tick extra_ns) {
 
   t.lost = d.lost;
   t.network_delay_ns = SecondsToTicks(std::max(d.delay_s, 0.0) * config_.scale);
-  realized_[k] = TraceEntry{t.lost, t.network_delay_ns};
   if (t.lost) return t;
 
   const Tick raw_arrival = t.arrival_ns();
@@ -93,7 +92,17 @@ Transmission Channel::Send(std::int64_t k, Tick send_ns, Tick extra_ns) {
   return t;
 }
 
+void Receiver::Forget(std::int64_t k) {
+  if (forgotten_below_ && k <= *forgotten_below_) return;
+  forgotten_below_ = k;
+  seen_.erase(seen_.begin(), std::lower_bound(seen_.begin(), seen_.end(), k));
+}
+
 Verdict Receiver::OnArrival(std::int64_t k) {
+  if (forgotten_below_ && k < *forgotten_below_) {
+    ++duplicates_;
+    return Verdict::kDuplicate;
+  }
   const auto it = std::lower_bound(seen_.begin(), seen_.end(), k);
   if (it != seen_.end() && *it == k) {
     ++duplicates_;

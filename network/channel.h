@@ -133,6 +133,8 @@ struct Transmission {
   bool overtook = false;  // arrived before an earlier-sent packet (an inversion)
   bool held = false;      // FIFO: held back so as not to overtake one
   Tick arrival_ns() const { return send_ns + extra_ns + network_delay_ns + hold_ns; }
+  // what was drawn, as the trace row the replay model reproduces exactly
+  TraceEntry drawn() const { return TraceEntry{lost, network_delay_ns}; }
 };
 
 class Channel {
@@ -147,8 +149,6 @@ class Channel {
   // bounds of the network delay (extra delays not included)
   DelayBounds Bounds() const;
   const std::string& name() const { return name_; }
-  // what was drawn, as a trace the replay model reproduces exactly
-  const Trace& realized() const { return realized_; }
 
  private:
   ChannelConfig config_;
@@ -158,18 +158,20 @@ class Channel {
   bool bad_state_ = false;
   std::optional<Tick> latest_arrival_ns_;
   std::optional<std::int64_t> last_k_;
-  Trace realized_;
 };
 
 enum class Verdict { kAccepted, kRejectedStale, kDuplicate };
 
 // Called at each arrival, in arrival order. kRejectStale is the paper's message
 // rejection: a packet older than the newest accepted one is discarded (Fig. 2).
-// A packet seen before is a duplicate under either policy.
+// A packet seen before is a duplicate under either policy. The packets seen are
+// remembered until Forget(k) says that no packet below k will arrive any more.
 class Receiver {
  public:
   explicit Receiver(ReceiverPolicy policy) : policy_(policy) {}
   Verdict OnArrival(std::int64_t k);
+  // every packet below `k` has arrived or is lost: an arrival below it is a duplicate
+  void Forget(std::int64_t k);
   std::optional<std::int64_t> newest() const { return newest_; }
   std::int64_t accepted() const { return accepted_; }
   std::int64_t rejected() const { return rejected_; }
@@ -178,7 +180,8 @@ class Receiver {
  private:
   ReceiverPolicy policy_;
   std::optional<std::int64_t> newest_;
-  std::vector<std::int64_t> seen_;  // sorted, for accept-all duplicate checks
+  std::vector<std::int64_t> seen_;  // sorted, at or above forgotten_below_
+  std::optional<std::int64_t> forgotten_below_;
   std::int64_t accepted_ = 0, rejected_ = 0, duplicates_ = 0;
 };
 

@@ -39,20 +39,23 @@ double ParseDouble(const std::string& s, size_t* used) { return std::stod(s, use
 
 }  // namespace
 
-void WriteTraceCsv(std::ostream& out, const std::vector<NamedTrace>& traces) {
-  out << "channel,k,delay_s\n";
+TraceCsvWriter::TraceCsvWriter(std::ostream& out) : out_(out) { out_ << "channel,k,delay_s\n"; }
+
+void TraceCsvWriter::Row(const std::string& channel, std::int64_t k, const TraceEntry& e) {
+  out_ << channel << ',' << k << ',';
+  if (e.lost) {
+    out_ << "lost\n";
+    return;
+  }
   char buf[64];
+  std::snprintf(buf, sizeof buf, "%" PRId64 ".%09" PRId64, e.delay_ns / 1'000'000'000, e.delay_ns % 1'000'000'000);
+  out_ << buf << '\n';
+}
+
+void WriteTraceCsv(std::ostream& out, const std::vector<NamedTrace>& traces) {
+  TraceCsvWriter writer(out);
   for (const NamedTrace& t : traces) {
-    for (const auto& [k, e] : *t.trace) {
-      out << t.channel << ',' << k << ',';
-      if (e.lost) {
-        out << "lost\n";
-      } else {
-        std::snprintf(buf, sizeof buf, "%" PRId64 ".%09" PRId64, e.delay_ns / 1'000'000'000,
-                      e.delay_ns % 1'000'000'000);
-        out << buf << '\n';
-      }
-    }
+    for (const auto& [k, e] : *t.trace) writer.Row(t.channel, k, e);
   }
 }
 

@@ -24,6 +24,17 @@ struct NamedTrace {
   const Trace* trace;
 };
 
+// Rows written as they come (a long trace need not be held in memory); the header
+// is written on construction.
+class TraceCsvWriter {
+ public:
+  explicit TraceCsvWriter(std::ostream& out);
+  void Row(const std::string& channel, std::int64_t k, const TraceEntry& e);
+
+ private:
+  std::ostream& out_;
+};
+
 void WriteTraceCsv(std::ostream& out, const std::vector<NamedTrace>& traces);
 
 // Reads the rows of `channel` (all rows when the file has no channel column).

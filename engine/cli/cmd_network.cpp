@@ -2,6 +2,7 @@
 // exercised for K packets (network_report.h).
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "engine/cli/cli.h"
 #include "engine/outputs/atomic_file.h"
@@ -25,8 +26,11 @@ Command AddNetwork(CLI::App& app) {
   cmd->add_flag("--json", args->json, "Print one JSON object instead of a table");
   return {cmd, [args] {
             const engine::Scene scene = engine::LoadScene(args->file, args->overrides, args->samples);
-            const engine::NetworkReport r = engine::ExerciseNetwork(scene, args->samples);
-            if (!args->out.empty()) engine::WriteFileAtomically(args->out, r.trace_csv);
+            std::optional<engine::AtomicFile> trace;
+            if (!args->out.empty()) trace.emplace(args->out);
+            const engine::NetworkReport r =
+                engine::ExerciseNetwork(scene, args->samples, trace ? &trace->stream() : nullptr);
+            if (trace) trace->Commit();
             std::cout << (args->json ? engine::NetworkReportToJson(r).dump(2) + "\n" : engine::NetworkReportToText(r));
           }};
 }

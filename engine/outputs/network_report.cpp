@@ -2,34 +2,55 @@
 
 #include <cmath>
 #include <iomanip>
+#include <optional>
+#include <utility>
 #include <sstream>
 
+#include "engine/core/interrupt.h"
 #include "engine/loop/delay_bounds.h"
 #include "network/trace_io.h"
 
 namespace twin::engine {
 
-NetworkReport ExerciseNetwork(const Scene& scene, std::int64_t samples) {
+NetworkReport ExerciseNetwork(const Scene& scene, std::int64_t samples, std::ostream* trace) {
   const core::Tick period_ns = core::SecondsToTicks(scene.design.sampling.period_s);
-  network::Channel sc(scene.network.sensor_to_controller.channel, scene.simulation.seed,
-                      network::SensorLinkConfig::kName);
-  network::Channel ca(scene.network.controller_to_actuator.channel, scene.simulation.seed,
-                      network::ActuatorLinkConfig::kName);
-  std::vector<network::Transmission> sc_sent, ca_sent;
+  const char* sc_name = network::SensorLinkConfig::kName;
+  const char* ca_name = network::ActuatorLinkConfig::kName;
+  auto channels = [&] {
+    return std::pair{network::Channel(scene.network.sensor_to_controller.channel, scene.simulation.seed, sc_name),
+                     network::Channel(scene.network.controller_to_actuator.channel, scene.simulation.seed, ca_name)};
+  };
+  // first pass: counters, receivers, the trace and the median's buckets
+  auto [sc, ca] = channels();
+  network::LinkSummary sc_sum(scene.network.sensor_to_controller.receiver);
+  network::LinkSummary ca_sum(scene.network.controller_to_actuator.receiver());
+  std::optional<network::TraceCsvWriter> writer;
+  if (trace) writer.emplace(*trace);
   for (std::int64_t k = 0; k < samples; ++k) {
-    sc_sent.push_back(sc.Send(k, k * period_ns));
-    ca_sent.push_back(ca.Send(k, k * period_ns));
+    const network::Transmission a = sc.Send(k, k * period_ns), b = ca.Send(k, k * period_ns);
+    sc_sum.Add(a);
+    ca_sum.Add(b);
+    if (k % 65536 == 0) core::ThrowIfStopped();  // SIGINT/SIGTERM: the trace file is removed
+    if (writer) {
+      writer->Row(sc_name, k, a.drawn());
+      writer->Row(ca_name, k, b.drawn());
+    }
   }
   NetworkReport r;
-  r.sensor_to_controller = network::Summarize(sc_sent, scene.network.sensor_to_controller.receiver);
-  r.controller_to_actuator = network::Summarize(ca_sent, scene.network.controller_to_actuator.receiver());
+  r.sensor_to_controller = sc_sum.Finish();
+  r.controller_to_actuator = ca_sum.Finish();
+  // second pass: the same draws again (a channel is a function of its seed), for the median
+  auto [sc2, ca2] = channels();
+  for (std::int64_t k = 0; k < samples; ++k) {
+    const network::Transmission a = sc2.Send(k, k * period_ns), b = ca2.Send(k, k * period_ns);
+    if (!a.lost) sc_sum.median().Collect(a.network_delay_ns);
+    if (!b.lost) ca_sum.median().Collect(b.network_delay_ns);
+  }
+  r.sensor_to_controller.delay_median_s = sc_sum.median().MedianSeconds();
+  r.controller_to_actuator.delay_median_s = ca_sum.median().MedianSeconds();
   r.sc_bounds = sc.Bounds();
   r.ca_bounds = ca.Bounds();
   r.warnings = CheckDelayBounds(scene.design.sampling, r.sc_bounds, r.ca_bounds, 0.0);
-  std::ostringstream csv;
-  network::WriteTraceCsv(
-      csv, {{network::SensorLinkConfig::kName, &sc.realized()}, {network::ActuatorLinkConfig::kName, &ca.realized()}});
-  r.trace_csv = csv.str();
   return r;
 }
 

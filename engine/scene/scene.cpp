@@ -158,21 +158,28 @@ void ResolveRun(Scene& s, const SceneNode& root) {
 }
 
 // a replayed trace must cover every packet the run sends: k = 0 .. last
-void CheckTrace(const SceneNode& root, const std::string& key, const network::Trace* trace, std::int64_t last) {
-  if (!trace || last < 0) return;
-  const auto begin = trace->lower_bound(0), end = trace->upper_bound(last);
+struct Replayed {
+  const network::Trace* trace = nullptr;
+  std::string file;
+};
+
+void CheckTrace(const SceneNode& root, const std::string& key, const Replayed& r, std::int64_t last) {
+  if (!r.trace || last < 0) return;
+  const auto begin = r.trace->lower_bound(0), end = r.trace->upper_bound(last);
   if (std::distance(begin, end) == last + 1) return;
   std::int64_t missing = 0;
   for (auto it = begin; it != end && it->first == missing; ++it) ++missing;
-  Fail(root, key, "the trace has no row for k = " + std::to_string(missing) + "; the run needs k = 0.." + std::to_string(last));
+  Fail(root, key,
+       r.file + ": the trace has no row for k = " + std::to_string(missing) + "; the run needs k = 0.." +
+           std::to_string(last));
 }
 
 void CheckReplayCoverage(const Scene& s, const SceneNode& root, std::optional<std::int64_t> packets) {
   const std::int64_t last =
       packets ? *packets - 1 : static_cast<std::int64_t>(std::floor(s.simulation.duration_s / s.design.sampling.period_s + 1e-9));
-  auto replayed = [](const network::DelayModelConfig& d) -> const network::Trace* {
+  auto replayed = [](const network::DelayModelConfig& d) {
     const auto* r = std::get_if<network::ReplayDelay>(&d);
-    return r ? r->trace.get() : nullptr;
+    return r ? Replayed{r->trace.get(), r->file} : Replayed{};
   };
   const std::pair<const char*, const network::ChannelConfig*> links[] = {
       {"network.sensor_to_controller", &s.network.sensor_to_controller.channel},
@@ -190,7 +197,7 @@ void CheckReplayCoverage(const Scene& s, const SceneNode& root, std::optional<st
     CheckTrace(root, "vision.compute_time.delay.file", replayed(m->delay), last - 1);
   }
   if (const auto* r = std::get_if<ReplayCompute>(&s.vision.compute_time)) {
-    CheckTrace(root, "vision.compute_time.file", r->trace.get(), last - 1);
+    CheckTrace(root, "vision.compute_time.file", Replayed{r->trace.get(), r->file}, last - 1);
   }
 }
 

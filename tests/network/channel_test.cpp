@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <limits>
 #include <filesystem>
 #include <fstream>
@@ -72,21 +74,17 @@ TEST(Channel, SameSeedSameTraceOtherSeedOtherTrace) {
   c.delay = UniformDelay{0.001, 0.02};
   c.loss_probability = 0.1;
   Channel a(c, 42, "sc"), b(c, 42, "sc"), other(c, 43, "sc"), other_name(c, 42, "ca");
-  SendAll(a, 500, 0.02);
-  SendAll(b, 500, 0.02);
-  SendAll(other, 500, 0.02);
-  SendAll(other_name, 500, 0.02);
-  auto same = [](const Trace& x, const Trace& y) {
+  auto same = [](const std::vector<Transmission>& x, const std::vector<Transmission>& y) {
     if (x.size() != y.size()) return false;
-    for (const auto& [k, e] : x) {
-      const auto& f = y.at(k);
-      if (e.lost != f.lost || e.delay_ns != f.delay_ns) return false;
+    for (size_t i = 0; i < x.size(); ++i) {
+      if (x[i].lost != y[i].lost || x[i].network_delay_ns != y[i].network_delay_ns) return false;
     }
     return true;
   };
-  EXPECT_TRUE(same(a.realized(), b.realized()));
-  EXPECT_FALSE(same(a.realized(), other.realized()));
-  EXPECT_FALSE(same(a.realized(), other_name.realized()));
+  const auto from_a = SendAll(a, 500, 0.02);
+  EXPECT_TRUE(same(from_a, SendAll(b, 500, 0.02)));
+  EXPECT_FALSE(same(from_a, SendAll(other, 500, 0.02)));
+  EXPECT_FALSE(same(from_a, SendAll(other_name, 500, 0.02)));
 }
 
 TEST(Channel, WrittenTraceReplaysToIdenticalDeliveries) {
@@ -99,7 +97,8 @@ TEST(Channel, WrittenTraceReplaysToIdenticalDeliveries) {
   const auto path = std::filesystem::temp_directory_path() / "twin-replay-test.csv";
   {
     std::ofstream out(path);
-    WriteTraceCsv(out, {{"sc", &original.realized()}});
+    TraceCsvWriter writer(out);
+    for (const Transmission& t : sent) writer.Row("sc", t.k, t.drawn());
   }
   ChannelConfig replay;
   ReplayDelay r;
@@ -161,6 +160,91 @@ TEST(Receiver, DuplicatesAreIgnoredAndCounted) {
   all.OnArrival(2);
   EXPECT_EQ(all.OnArrival(1), Verdict::kAccepted);
   EXPECT_EQ(all.OnArrival(1), Verdict::kDuplicate);
+}
+
+TEST(Receiver, ForgottenPacketsAreDuplicates) {
+  Receiver rx(ReceiverPolicy::kAcceptAll);
+  EXPECT_EQ(rx.OnArrival(1), Verdict::kAccepted);
+  EXPECT_EQ(rx.OnArrival(0), Verdict::kAccepted);
+  rx.Forget(2);
+  EXPECT_EQ(rx.OnArrival(1), Verdict::kDuplicate);
+  EXPECT_EQ(rx.OnArrival(3), Verdict::kAccepted);
+  EXPECT_EQ(rx.OnArrival(2), Verdict::kAccepted);
+  EXPECT_EQ(rx.duplicates(), 1);
+}
+
+// the exact median by sorting, as an independent reference
+double SortedMedianS(std::vector<Tick> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? TicksToSeconds(v[n / 2]) : 0.5 * (TicksToSeconds(v[n / 2 - 1]) + TicksToSeconds(v[n / 2]));
+}
+
+TEST(TwoPassMedian, EqualsTheSortedMedian) {
+  std::mt19937_64 gen(7);
+  std::lognormal_distribution<double> wide(std::log(5e6), 1.5);  // ns, spanning many octaves
+  for (int n : {1, 2, 3, 10, 1001, 20000}) {
+    for (int kind = 0; kind < 4; ++kind) {
+      std::vector<Tick> v;
+      for (int i = 0; i < n; ++i) {
+        switch (kind) {
+          case 0: v.push_back(static_cast<Tick>(wide(gen))); break;
+          case 1: v.push_back(Tick{4'000'000} + static_cast<Tick>(gen() % 3)); break;  // a spike in one bucket
+          case 2: v.push_back(static_cast<Tick>(gen() % 5000)); break;                 // the exact range and above
+          default: v.push_back(i % 2 ? Tick{1} << 60 : Tick{3}); break;                 // far apart
+        }
+      }
+      TwoPassMedian m;
+      for (Tick t : v) m.Count(t);
+      std::shuffle(v.begin(), v.end(), gen);  // the second pass may see another order
+      for (Tick t : v) m.Collect(t);
+      EXPECT_EQ(m.MedianSeconds(), SortedMedianS(v)) << "n = " << n << ", kind " << kind;
+    }
+  }
+}
+
+TEST(LinkSummary, StreamingEqualsDeliveringEverythingSortedByArrival) {
+  ChannelConfig c;
+  c.delay = UniformDelay{0.0, 0.09};  // up to 4.5 periods: heavy reordering
+  c.loss_probability = 0.2;
+  for (const ReceiverPolicy policy : {ReceiverPolicy::kRejectStale, ReceiverPolicy::kAcceptAll}) {
+    Channel ch(c, 3, "sc");
+    const auto sent = SendAll(ch, 20000, 0.02);
+    // reference: all deliveries sorted by (arrival, k), through a receiver that never forgets
+    std::vector<const Transmission*> delivered;
+    for (const Transmission& t : sent) {
+      if (!t.lost) delivered.push_back(&t);
+    }
+    std::sort(delivered.begin(), delivered.end(), [](const Transmission* a, const Transmission* b) {
+      return std::pair(a->arrival_ns(), a->k) < std::pair(b->arrival_ns(), b->k);
+    });
+    Receiver reference(policy);
+    std::vector<std::int64_t> expected;
+    std::vector<Tick> delays;
+    for (const Transmission* t : delivered) {
+      if (reference.OnArrival(t->k) == Verdict::kAccepted) expected.push_back(t->k);
+      delays.push_back(t->network_delay_ns);
+    }
+    std::vector<std::int64_t> accepted;
+    LinkSummary summary(policy, [&](std::int64_t k) { accepted.push_back(k); });
+    size_t most_in_flight = 0;
+    for (const Transmission& t : sent) {
+      summary.Add(t);
+      most_in_flight = std::max(most_in_flight, summary.in_flight());
+    }
+    ChannelStats s = summary.Finish();
+    EXPECT_EQ(accepted, expected);
+    EXPECT_EQ(s.rejected, reference.rejected());
+    EXPECT_GT(s.lost, 3000);
+    EXPECT_LE(most_in_flight, 6u);  // the delay spans at most 4.5 periods
+    const ChannelStats whole = Summarize(sent, policy);
+    EXPECT_EQ(whole.delay_median_s, SortedMedianS(delays));
+    EXPECT_EQ(whole.delay_min_s, TicksToSeconds(*std::min_element(delays.begin(), delays.end())));
+    EXPECT_EQ(whole.delay_max_s, TicksToSeconds(*std::max_element(delays.begin(), delays.end())));
+    if (policy == ReceiverPolicy::kRejectStale) {
+      EXPECT_GT(s.rejected, 1000);
+    }
+  }
 }
 
 }  // namespace
