@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# SIGINT and SIGTERM stop `twin run`, `twin run --video` and `twin bench` cleanly:
+# SIGINT and SIGTERM stop `twin run`, `twin run --video`, `twin bench` and `twin network` cleanly:
 # exit 130 or 143 and no file left; --keep-partial keeps a summary with status
 # interrupted; a non-empty --out needs --force; after SIGKILL, a run with --force gives
 # the same result as a clean run.
@@ -40,6 +40,11 @@ grep -q '"end_time_s"' "$work/partial/summary.json" || fail "no time reached in 
 code=$(signal_after 2 TERM "$twin" bench "$scenes/bench_nipvss.yaml" --seeds 2 --jobs 2 --out "$work/bench")
 [ "$code" = 143 ] || { cat "$work/log"; fail "bench after SIGTERM exited $code, not 143"; }
 [ ! -e "$work/bench" ] || fail "bench after SIGTERM left $(ls -A "$work/bench")"
+
+mkdir "$work/net"
+code=$(signal_after 1 INT "$twin" network "$scenes/faults/reordering_jitter.yaml" --samples 100000000 --out "$work/net/trace.csv")
+[ "$code" = 130 ] || { cat "$work/log"; fail "network after SIGINT exited $code, not 130"; }
+[ -z "$(ls -A "$work/net")" ] || fail "network after SIGINT left $(ls -A "$work/net")"
 
 # a second run into the same folder needs --force; SIGKILL leftovers do not matter then
 # (the camera in the loop with a modelled compute time: deterministic, a few seconds)
