@@ -62,7 +62,26 @@ camera:
   subframes: 4                   # motion blur over the exposure
   readout_s: 0.001
   link_rate_bps: 1.0e9           # GigE: 2.6 ms for a frame
-  noise: {enabled: true, full_well_e: 10000, read_noise_e: 12, dark_offset_dn: 2}
+  f_number: 2.8
+  lens_transmission: 0.9
+  # EMVA 1288 sensor model; values for the Sony ICX618 CCD, provisional until the
+  # camera's own EMVA 1288 data sheet replaces them
+  sensor:
+    noise: true
+    quantum_efficiency: 0.3      # near 780 nm
+    full_well_e: 23000
+    dark_noise_e: 39             # temporal dark noise, rms
+    dark_current_e_s: 300
+    dsnu_e: 10                   # typical of interline CCDs
+    prnu: 0.005
+    gain_dn_per_e: 0.178         # the full well fills the 12-bit ADC
+    black_level_dn: 32           # 12-bit DN: 2 DN in Mono8
+    pattern_seed: 1              # one physical camera
+
+light:
+  # in the camera's band; fills ~85 % of the full well with a white surface at 3 ms, f/2.8
+  irradiance_w_m2: 6.1
+  wavelength_nm: 780
 
 vision:
   canny_low: 30

@@ -7,6 +7,7 @@ find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
 add_library(twin_vision
   camera_model.cpp
   renderer.cpp
+  sensor_model.cpp
   camera_sensor.cpp
   estimator.cpp
 )
@@ -15,4 +16,4 @@ target_include_directories(twin_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_include_directories(twin_vision SYSTEM PRIVATE ${OSMESA_INCLUDE_DIR})
 target_link_libraries(twin_vision PUBLIC ${OpenCV_LIBS} PRIVATE ${OSMESA_LIBRARY} twin_warnings)
 # the per-pixel sensor loop vectorizes only when sqrt need not set errno
-set_source_files_properties(camera_sensor.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+set_source_files_properties(camera_sensor.cpp sensor_model.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -23,6 +23,13 @@ std::optional<core::Problem> CameraConfig::Validate() const {
   return std::nullopt;
 }
 
+double CameraConfig::PhotonRatePerPx(const LightConfig& light) const {
+  constexpr double kPlanck_Js = 6.62607015e-34, kLight_mps = 299792458.0;  // SI 2019, exact
+  const double photon_energy_J = kPlanck_Js * kLight_mps / (light.wavelength_nm * 1e-9);
+  const double image_irradiance_w_m2 = lens_transmission * light.irradiance_w_m2 / (4.0 * f_number * f_number);
+  return image_irradiance_w_m2 * kPixelSizeM * kPixelSizeM / photon_energy_J;
+}
+
 CameraPose LookAt(const CameraConfig& c) {
   const cv::Vec3d position(c.position_m.data()), look_at(c.look_at_m.data());
   const cv::Vec3d forward = look_at - position;

@@ -18,23 +18,9 @@
 #include <optional>
 
 #include "engine/core/fields.h"
+#include "vision/sensor_model.h"
 
 namespace twin::vision {
-
-struct SensorNoise {
-  bool enabled = true;
-  double full_well_e = 10000.0;  // electrons at white (rendered intensity 1)
-  double read_noise_e = 12.0;    // electrons, rms
-  double dark_offset_dn = 2.0;   // black level, DN
-
-  template <class V>
-  void Fields(V& v) {
-    v.Field("enabled", enabled, "shot and read noise on or off");
-    v.Field("full_well_e", full_well_e, core::Positive(), "electrons at white (rendered intensity 1)");
-    v.Field("read_noise_e", read_noise_e, core::NonNegative(), "read noise, electrons rms");
-    v.Field("dark_offset_dn", dark_offset_dn, core::Between(0, 64), "black level, DN");
-  }
-};
 
 struct CameraConfig {
   static constexpr int kWidthPx = 659;
@@ -49,8 +35,9 @@ struct CameraConfig {
   bool motion_blur = true;  // false: one render at mid-exposure
   double readout_s = 0.001;
   double link_rate_bps = 1e9;  // GigE
-  double illumination = 0.85;  // fraction of full well reached by white
-  SensorNoise noise;
+  double f_number = 2.8;
+  double lens_transmission = 0.9;
+  Emva1288Config sensor;
 
   template <class V>
   void Fields(V& v) {
@@ -58,13 +45,14 @@ struct CameraConfig {
     v.Field("focal_length_mm", focal_length_mm, core::Between(1, 100), "lens focal length, mm");
     v.Field("position_m", position_m, "camera position in the world frame, m");
     v.Field("look_at_m", look_at_m, "the point the optical axis goes through, m");
-    v.Field("exposure_s", exposure_s, core::Between(1e-5, 0.1), "exposure from the trigger s_k, s");
+    v.Field("exposure_s", exposure_s, core::Between(4e-6, 1.0), "exposure from the trigger s_k, s (the camera's 4 µs to 1 s)");
     v.Field("subframes", subframes, core::Between(1, 32), "renders averaged over the exposure (motion blur)");
     v.Field("motion_blur", motion_blur, "false: one render at mid-exposure");
     v.Field("readout_s", readout_s, core::NonNegative(), "sensor readout after the exposure, s");
     v.Field("link_rate_bps", link_rate_bps, core::Positive(), "GigE link rate, bit/s");
-    v.Field("illumination", illumination, core::Between(0.05, 1), "fraction of the full well reached by white");
-    v.Field("noise", noise, "sensor noise");
+    v.Field("f_number", f_number, core::Between(0.7, 64), "the lens's f-number N");
+    v.Field("lens_transmission", lens_transmission, core::Between(0.01, 1), "the lens's transmission T");
+    v.Field("sensor", sensor, "the sensor, after EMVA 1288 (sensor_model.h)");
   }
   std::optional<core::Problem> Validate() const;
 
@@ -73,6 +61,9 @@ struct CameraConfig {
   double cy_px() const { return (kHeightPx - 1) / 2.0; }
   double transfer_s() const { return kWidthPx * kHeightPx * 8.0 / link_rate_bps; }
   double latency_s() const { return exposure_s + readout_s + transfer_s(); }
+  // photons a pixel collects per second from a white Lambertian surface (ρ = 1) under
+  // the steady irradiance E0: T A / (4 N²) · λ / (h c) · E0 (sensor_model.h)
+  double PhotonRatePerPx(const LightConfig& light) const;
 
  private:
   int model_ = 0;  // the one camera model there is

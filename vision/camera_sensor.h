@@ -1,13 +1,14 @@
-// The camera's sensor: renders of the bench averaged over the exposure (motion blur;
-// each sub-frame with its own sub-pixel jitter, which also antialiases edges), turned
-// into electrons, given shot and read noise, and quantized to mono8:
+// The camera: renders of the bench summed over the exposure (motion blur; each
+// sub-frame with its own sub-pixel jitter, which also antialiases edges), each weighted
+// by the light's exposure integral over its part of the exposure (flicker), turned into
+// photons per pixel and digitized by the EMVA 1288 sensor model (sensor_model.h):
 //
-//   e   = I · illumination · full_well                  (I the rendered intensity)
-//   DN  = clamp(round((e + √(e + σ_read²) n) / full_well · 255 + offset), 0, 255)
+//   μ_p = Φ · Σ_i I_i ∫_{t_i}^{t_i+1} E(t) dt / E0      Φ = CameraConfig::PhotonRatePerPx
 //
-// n are standard normal draws from a table the caller fills from its random stream
-// (so vision needs no generator of its own); each frame reads the table contiguously
-// from an offset the caller draws.
+// with I the rendered radiance factor (reflectance) in [0, 1]. The temporal noise's
+// normal draws come from a table the caller fills from its random stream (so vision
+// needs no generator of its own); each frame reads it contiguously from an offset the
+// caller draws.
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -22,22 +23,26 @@ namespace twin::vision {
 class CameraSensor {
  public:
   // `normal_table` must hold at least one frame of draws (659 × 494).
-  CameraSensor(const CameraConfig& camera, const BenchGeometry& geometry, std::vector<float> normal_table);
+  CameraSensor(const CameraConfig& camera, const LightConfig& light, const BenchGeometry& geometry,
+               std::vector<float> normal_table);
 
   // sub-frame instants relative to the trigger, seconds (one at mid-exposure
   // without motion blur)
   std::vector<double> SubframeOffsets() const;
 
-  // `poses` at SubframeOffsets(); returns the mono8 frame.
-  cv::Mat Expose(const std::vector<BenchPose>& poses, std::uint32_t noise_offset);
+  // `poses` at SubframeOffsets() after the trigger at `trigger_s` (the light's clock);
+  // returns the Mono8 frame.
+  cv::Mat Expose(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset);
 
   const CameraConfig& config() const { return camera_; }
 
  private:
   CameraConfig camera_;
+  LightConfig light_;
   Renderer renderer_;
+  SensorModel sensor_;
   std::vector<float> table_;
-  std::vector<float> accum_;
+  std::vector<float> photons_, normals_;
 };
 
 }  // namespace twin::vision

@@ -148,6 +148,7 @@ struct LoopConfig {
   ActuatorConfig actuator;
   SensingConfig sensing;
   vision::CameraConfig camera;
+  vision::LightConfig light;
   VisionConfig vision;
   DisturbanceConfig disturbance;
   SimulationConfig simulation;

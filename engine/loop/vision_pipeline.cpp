@@ -13,18 +13,18 @@ std::vector<float> NormalTable(core::Rng& rng) {
 
 VisionPipeline::VisionPipeline(const LoopConfig& config, std::uint64_t seed)
     : rng_(seed, "camera/noise"),
-      sensor_(config.camera, config.vision.geometry, NormalTable(rng_)),
+      sensor_(config.camera, config.light, config.vision.geometry, NormalTable(rng_)),
       estimator_(config.camera, config.vision.geometry, config.vision.estimator) {
   // first calls pay for llvmpipe's shader compilation and OpenCV's set-up: make them
   // here, on a throwaway estimator, so the first measured compute time is a real one
   vision::Estimator warm_up(config.camera, config.vision.geometry, config.vision.estimator);
   const std::vector<vision::BenchPose> upright(sensor_.SubframeOffsets().size());
-  for (int i = 0; i < 3; ++i) warm_up.Estimate(sensor_.Expose(upright, 0));
+  for (int i = 0; i < 3; ++i) warm_up.Estimate(sensor_.Expose(upright, 0.0, 0));
 }
 
 CapturedFrame VisionPipeline::Capture(const std::vector<vision::BenchPose>& poses, double t_s) {
   CapturedFrame f;
-  f.image = sensor_.Expose(poses, static_cast<std::uint32_t>(rng_.Next()));
+  f.image = sensor_.Expose(poses, t_s, static_cast<std::uint32_t>(rng_.Next()));
   const auto start = std::chrono::steady_clock::now();
   f.detection = estimator_.Estimate(f.image);
   if (f.detection) f.state = velocity_.Update(t_s, f.detection->alpha_m, f.detection->theta_rad);

@@ -156,6 +156,7 @@ struct Scene : LoopConfig {
     v.Field("actuator", actuator, "the cart's servo drive (cart-pendulum)");
     v.Field("sensing", sensing, "how the sensor obtains x(s_k)");
     v.Field("camera", camera, "the virtual acA640-120gm (vision sensing)");
+    v.Field("light", light, "the light on the bench (vision sensing)");
     v.Field("vision", vision, "the OpenCV estimator and its compute time (vision sensing)");
     v.Field("disturbance", disturbance, "disturbances on the plant");
     v.Field("simulation", simulation, "the run");

@@ -1,4 +1,5 @@
-# Fault scene: the camera in the loop at 6 % illumination: a dark, noisy image.
+# Fault scene: the camera in the loop under 7 % of the nominal light: white reaches 6 % of
+# the full well, a dark, noisy image without the contrast the estimator needs.
 # Run by tests/engine/fault_scenes_test.cpp, which checks the run's status and counters
 # against its samples.csv.
 plant: {type: cart_pendulum}
@@ -9,6 +10,6 @@ network:
   sensor_to_controller: {delay: {model: uniform, min_s: 0.0, max_s: 0.007}}
   controller_to_actuator: {delay: {model: uniform, min_s: 0.0, max_s: 0.007}}
 sensing: {source: vision}
-camera: {illumination: 0.06}
+light: {irradiance_w_m2: 0.43}
 vision: {compute_time: {mode: model, delay: {model: uniform, min_s: 0.015, max_s: 0.016}}}
 simulation: {duration_s: 10, seed: 3, initial_state: [0, 0.05, 0, 0]}

@@ -1,4 +1,5 @@
-# Fault scene: the camera in the loop with a saturating exposure: 9 ms at full illumination and a full well of 2000 e-.
+# Fault scene: the camera in the loop with a saturating exposure: 9 ms under 7.2 W/m², so
+# white collects three full wells and the wall saturates; the cart stays below it.
 # Run by tests/engine/fault_scenes_test.cpp, which checks the run's status and counters
 # against its samples.csv.
 plant: {type: cart_pendulum}
@@ -9,6 +10,7 @@ network:
   sensor_to_controller: {delay: {model: uniform, min_s: 0.0, max_s: 0.007}}
   controller_to_actuator: {delay: {model: uniform, min_s: 0.0, max_s: 0.007}}
 sensing: {source: vision}
-camera: {illumination: 1.0, exposure_s: 0.009, noise: {full_well_e: 2000}}
+camera: {exposure_s: 0.009}
+light: {irradiance_w_m2: 7.2}
 vision: {compute_time: {mode: model, delay: {model: uniform, min_s: 0.015, max_s: 0.016}}}
 simulation: {duration_s: 10, seed: 3, initial_state: [0, 0.05, 0, 0]}

@@ -34,10 +34,10 @@ BENCHMARK(BM_RenderOneView)->Unit(benchmark::kMillisecond);
 void BM_ExposeFrame(benchmark::State& state) {
   vision::CameraConfig cam;
   cam.subframes = static_cast<int>(state.range(0));
-  vision::CameraSensor s(cam, vision::BenchGeometry{}, Normals());
+  vision::CameraSensor s(cam, vision::LightConfig{}, vision::BenchGeometry{}, Normals());
   std::uint32_t k = 0;
   for (auto _ : state) {
-    cv::Mat f = s.Expose(std::vector<vision::BenchPose>(static_cast<size_t>(cam.subframes), {0.1, 0.05}), 1000 * k);
+    cv::Mat f = s.Expose(std::vector<vision::BenchPose>(static_cast<size_t>(cam.subframes), {0.1, 0.05}), 0.0, 1000 * k);
     benchmark::DoNotOptimize(f.data);
     ++k;
   }
@@ -46,10 +46,10 @@ BENCHMARK(BM_ExposeFrame)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 
 void BM_Estimator(benchmark::State& state) {
   vision::CameraConfig cam;
-  vision::CameraSensor s(cam, vision::BenchGeometry{}, Normals());
+  vision::CameraSensor s(cam, vision::LightConfig{}, vision::BenchGeometry{}, Normals());
   std::vector<cv::Mat> frames;
   for (int i = 0; i < 16; ++i)
-    frames.push_back(s.Expose(std::vector<vision::BenchPose>(4, {0.1, 0.05 + 0.002 * i}), 1000 * i));
+    frames.push_back(s.Expose(std::vector<vision::BenchPose>(4, {0.1, 0.05 + 0.002 * i}), 0.0, 1000 * i));
   vision::Estimator est(cam, vision::BenchGeometry{}, vision::EstimatorConfig{});
   const bool tracking = state.range(0) == 1;
   size_t i = 0;
@@ -61,8 +61,8 @@ void BM_Estimator(benchmark::State& state) {
 BENCHMARK(BM_Estimator)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_Overlay(benchmark::State& state) {
-  vision::CameraSensor s(vision::CameraConfig{}, vision::BenchGeometry{}, Normals());
-  const cv::Mat img = s.Expose(std::vector<vision::BenchPose>(4, {0.1, 0.05}), 0);
+  vision::CameraSensor s(vision::CameraConfig{}, vision::LightConfig{}, vision::BenchGeometry{}, Normals());
+  const cv::Mat img = s.Expose(std::vector<vision::BenchPose>(4, {0.1, 0.05}), 0.0, 0);
   vision::Estimator est(vision::CameraConfig{}, vision::BenchGeometry{}, vision::EstimatorConfig{});
   const std::optional<vision::Detection> det = est.Estimate(img);
   engine::FrameView v;

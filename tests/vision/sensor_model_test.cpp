@@ -1,0 +1,190 @@
+// The light and the EMVA 1288 sensor model against independent derivations: the
+// photon count from radiance and étendue, the photon transfer and non-uniformities of
+// EMVA 1288 measured as its standard measures them (pairs of frames), saturation, and
+// the flicker of the light against a numerical integral.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include "vision/camera_sensor.h"
+#include "vision/sensor_model.h"
+
+namespace twin::vision {
+namespace {
+
+constexpr int kW = CameraConfig::kWidthPx, kH = CameraConfig::kHeightPx;
+constexpr size_t kN = static_cast<size_t>(kW) * kH;
+
+std::vector<float> Normals(unsigned seed, size_t n = kN) {
+  std::mt19937 gen(seed);
+  std::normal_distribution<float> d(0, 1);
+  std::vector<float> t(n);
+  for (float& x : t) x = d(gen);
+  return t;
+}
+
+TEST(Light, PhotonRateFromRadianceAndEtendue) {
+  CameraConfig cam;
+  LightConfig light;
+  // a white Lambertian surface: radiance L = E/π; the lens's aperture seen from the pixel
+  // is a cone of half-angle asin(1/(2N)), étendue A π sin², so P = T L A π sin²
+  const double L = light.irradiance_w_m2 / M_PI;
+  const double sin_half = 1.0 / (2.0 * cam.f_number);
+  const double power_W = cam.lens_transmission * L * 5.6e-6 * 5.6e-6 * M_PI * sin_half * sin_half;
+  const double photon_J = 6.62607015e-34 * 299792458.0 / 780e-9;
+  EXPECT_NEAR(cam.PhotonRatePerPx(light), power_W / photon_J, 1e-9 * power_W / photon_J);
+  // the default light fills about 85 % of the full well with white at 3 ms
+  const double white_e = cam.PhotonRatePerPx(light) * cam.exposure_s * cam.sensor.quantum_efficiency;
+  EXPECT_NEAR(white_e / cam.sensor.full_well_e, 0.85, 0.03);
+}
+
+TEST(Light, FlickerIntegralMatchesNumericalIntegration) {
+  LightConfig light;
+  light.flicker = FlickerConfig{60.0, 0.35, 0.7};
+  for (const double t0 : {0.0, 0.0031, 0.4567}) {
+    for (const double dt : {1e-4, 2e-3, 0.013}) {
+      const int steps = 100000;
+      double sum = 0;
+      for (int i = 0; i < steps; ++i) {
+        const double t = t0 + dt * (i + 0.5) / steps;  // midpoint rule
+        sum += 1.0 + 0.35 * std::cos(2 * M_PI * 120.0 * t + 0.7);
+      }
+      EXPECT_NEAR(light.RelativeExposure(t0, t0 + dt), sum * dt / steps, 1e-9 * dt) << t0 << " " << dt;
+    }
+  }
+  light.flicker->depth = 0;
+  EXPECT_NEAR(light.RelativeExposure(0.1, 0.103), 0.003, 1e-15);
+}
+
+struct PairStats {
+  double mean_dn = 0, temporal_var_dn2 = 0, spatial_var_dn2 = 0;
+};
+
+// EMVA 1288's measurement: two frames at one exposure; the temporal variance from their
+// difference, the spatial variance of their mean less the temporal part
+PairStats MeasurePair(const SensorModel& sensor, double photons, double exposure_s, unsigned seed) {
+  const std::vector<float> flat(kN, static_cast<float>(photons));
+  const std::vector<float> na = Normals(seed), nb = Normals(seed + 1);
+  std::vector<std::uint16_t> a(kN), b(kN);
+  sensor.Digitize12(flat.data(), na.data(), exposure_s, a.data());
+  sensor.Digitize12(flat.data(), nb.data(), exposure_s, b.data());
+  double sum = 0, diff2 = 0;
+  for (size_t p = 0; p < kN; ++p) {
+    sum += a[p] + b[p];
+    const double d = static_cast<double>(a[p]) - b[p];
+    diff2 += d * d;
+  }
+  PairStats s;
+  s.mean_dn = sum / (2.0 * kN);
+  s.temporal_var_dn2 = diff2 / (2.0 * kN);
+  double spatial = 0;
+  for (size_t p = 0; p < kN; ++p) {
+    const double m = 0.5 * (a[p] + b[p]) - s.mean_dn;
+    spatial += m * m;
+  }
+  s.spatial_var_dn2 = spatial / kN - s.temporal_var_dn2 / 2.0;
+  return s;
+}
+
+TEST(Emva1288, PhotonTransferMeanAndTemporalVariance) {
+  const Emva1288Config c;
+  const SensorModel sensor(c, kW, kH);
+  const double t = 0.003, dark_e = c.dark_current_e_s * t, K = c.gain_dn_per_e;
+  for (const double photons : {0.0, 2000.0, 10000.0, 30000.0, 60000.0}) {
+    const PairStats s = MeasurePair(sensor, photons, t, 11);
+    const double signal_e = c.quantum_efficiency * photons;
+    // EMVA 1288 (2.5) and (2.8): μ_y = K (μ_e + μ_d) + black; σ_y² = K² (σ_d² + μ_e + μ_d) + 1/12
+    EXPECT_NEAR(s.mean_dn, K * (signal_e + dark_e) + c.black_level_dn, 0.2) << photons;
+    const double var = K * K * (c.dark_noise_e * c.dark_noise_e + signal_e + dark_e) + 1.0 / 12.0;
+    EXPECT_NEAR(s.temporal_var_dn2, var, 0.02 * var) << photons;
+  }
+}
+
+TEST(Emva1288, NonUniformitiesAreTheConfiguredOnesAndFixedPerCamera) {
+  const Emva1288Config c;
+  const SensorModel sensor(c, kW, kH);
+  const double K = c.gain_dn_per_e;
+  // dark: DSNU alone; bright: PRNU on top of it (EMVA 1288 (2.11), (2.12))
+  const PairStats dark = MeasurePair(sensor, 0.0, 0.003, 21);
+  EXPECT_NEAR(std::sqrt(dark.spatial_var_dn2) / K, c.dsnu_e, 0.1 * c.dsnu_e);
+  const double photons = 60000.0, signal_e = c.quantum_efficiency * photons;
+  const PairStats bright = MeasurePair(sensor, photons, 0.003, 23);
+  const double prnu = std::sqrt(bright.spatial_var_dn2 - dark.spatial_var_dn2) / K / signal_e;
+  EXPECT_NEAR(prnu, c.prnu, 0.1 * c.prnu);
+  // the same camera (pattern seed) twice gives the same frame; another camera does not
+  const std::vector<float> flat(kN, 20000.0f), n = Normals(5);
+  std::vector<std::uint16_t> a(kN), b(kN), other(kN);
+  sensor.Digitize12(flat.data(), n.data(), 0.003, a.data());
+  SensorModel(c, kW, kH).Digitize12(flat.data(), n.data(), 0.003, b.data());
+  Emva1288Config c2 = c;
+  c2.pattern_seed = 2;
+  SensorModel(c2, kW, kH).Digitize12(flat.data(), n.data(), 0.003, other.data());
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, other);
+}
+
+TEST(Emva1288, SaturationAndTheMono8Cut) {
+  const Emva1288Config c;
+  const SensorModel sensor(c, kW, kH);
+  const std::vector<float> over(kN, static_cast<float>(3.0 * c.full_well_e / c.quantum_efficiency)), n = Normals(3);
+  std::vector<std::uint16_t> y12(kN);
+  std::vector<std::uint8_t> y8(kN);
+  sensor.Digitize12(over.data(), n.data(), 0.003, y12.data());
+  sensor.Digitize(over.data(), n.data(), 0.003, y8.data());
+  EXPECT_EQ(*std::min_element(y12.begin(), y12.end()), 4095);  // the full well fills the ADC
+  EXPECT_EQ(*std::min_element(y8.begin(), y8.end()), 255);
+  // an ideal sensor: Mono8 is the 12-bit value's upper 8 bits
+  Emva1288Config ideal = c;
+  ideal.noise = false;
+  const SensorModel clean(ideal, kW, kH);
+  const std::vector<float> level(kN, 5000.0f);
+  clean.Digitize12(level.data(), n.data(), 0.003, y12.data());
+  clean.Digitize(level.data(), n.data(), 0.003, y8.data());
+  const double expected12 = std::floor(c.gain_dn_per_e * (0.3 * 5000.0 + c.dark_current_e_s * 0.003) + 32.0 + 0.5);
+  EXPECT_EQ(y12[1234], expected12);
+  EXPECT_EQ(y8[1234], static_cast<int>(expected12) / 16);
+}
+
+TEST(CameraSensor, FlickerMovesFrameBrightnessAsTheExposureIntegral) {
+  CameraConfig cam;
+  cam.subframes = 1;  // one render at mid-exposure, no jitter
+  cam.exposure_s = 0.002;
+  LightConfig light;
+  light.irradiance_w_m2 = 5.0;
+  light.flicker = FlickerConfig{50.0, 0.3, 0.4};
+  CameraSensor sensor(cam, light, BenchGeometry{}, Normals(7, 1u << 19));
+  Renderer renderer(cam, BenchGeometry{});
+  const cv::Rect patch(500, 20, 100, 60);  // the wall
+  const std::vector<float>& img = renderer.Render(BenchPose{});
+  double radiance = 0;
+  for (int r = patch.y; r < patch.y + patch.height; ++r)
+    for (int u = patch.x; u < patch.x + patch.width; ++u) radiance += img[static_cast<size_t>(r) * kW + u];
+  radiance /= patch.area();
+  const Emva1288Config& c = cam.sensor;
+  const double K = c.gain_dn_per_e, rate = cam.PhotonRatePerPx(light);
+  std::vector<double> measured, predicted;
+  std::mt19937 gen(1);
+  for (int k = 0; k < 60; ++k) {
+    const double trigger = 0.0137 * k;  // not locked to the 10 ms flicker period
+    const cv::Mat f = sensor.Expose({BenchPose{}}, trigger, static_cast<std::uint32_t>(gen()));
+    measured.push_back(cv::mean(f(patch))[0]);
+    const double e = c.quantum_efficiency * rate * radiance * light.RelativeExposure(trigger, trigger + cam.exposure_s) +
+                     c.dark_current_e_s * cam.exposure_s;
+    // Mono8 keeps ⌊y12 / 16⌋ of an integer y12 spread over many DN: 7.5 / 16 below y12 / 16
+    predicted.push_back((K * e + c.black_level_dn) / 16.0 - 7.5 / 16.0);
+  }
+  auto variance = [](const std::vector<double>& x) {
+    const double m = std::accumulate(x.begin(), x.end(), 0.0) / x.size();
+    double v = 0;
+    for (double xi : x) v += (xi - m) * (xi - m);
+    return v / x.size();
+  };
+  for (size_t k = 0; k < measured.size(); ++k) EXPECT_NEAR(measured[k], predicted[k], 0.15) << k;
+  EXPECT_GT(variance(predicted), 25.0);  // the flicker is visible: several DN frame to frame
+  EXPECT_NEAR(variance(measured), variance(predicted), 0.03 * variance(predicted));
+}
+
+}  // namespace
+}  // namespace twin::vision
