@@ -42,7 +42,7 @@ twin_test(network_tests
 )
 
 set(TWIN_TEST_LIBS twin_vision)
-twin_test(vision_tests vision/vision_test.cpp vision/sensor_model_test.cpp)
+twin_test(vision_tests vision/vision_test.cpp vision/sensor_model_test.cpp vision/calibration_test.cpp)
 
 # benchmarks: built with the tests, run by hand (see README)
 find_package(benchmark REQUIRED)

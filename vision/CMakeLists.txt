@@ -1,11 +1,13 @@
 # vision: the OSMesa renderer, the virtual acA640-120gm camera and the OpenCV
 # estimator. Sees a BenchPose, never the physics engine; only renderer.cpp includes GL.
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d imgcodecs videoio)
 find_library(OSMESA_LIBRARY OSMesa REQUIRED)
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
 
 add_library(twin_vision
   camera_model.cpp
+  calibration.cpp
+  checkerboard_calibration.cpp
   renderer.cpp
   sensor_model.cpp
   camera_sensor.cpp

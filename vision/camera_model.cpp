@@ -15,6 +15,9 @@ cv::Vec3d Normalized(const cv::Vec3d& v) {
 }  // namespace
 
 std::optional<core::Problem> CameraConfig::Validate() const {
+  if (distortion.size() != 5) {
+    return core::Problem{"distortion", "expected 5 coefficients (k1, k2, p1, p2, k3), got " + std::to_string(distortion.size())};
+  }
   try {
     LookAt(*this);
   } catch (const std::invalid_argument& e) {

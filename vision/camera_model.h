@@ -1,6 +1,7 @@
 // The virtual Basler acA640-120gm: 659×494 px, 5.6 µm square pixels (Sony ICX618
 // CCD, global shutter), mono8, GigE. A pinhole camera with a lens of focal length f
-// placed at `position_m` looking at `look_at_m` (no distortion).
+// placed at `position_m` looking at `look_at_m`, with Brown–Conrady distortion
+// (calibration.h) and cos⁴ vignetting; ProjectWorld below is the undistorted pinhole.
 //
 //   u = fx X_C / Z_C + cx,  v = fy (-Y_C) / Z_C + cy,  fx = fy = f / pixel_size
 //
@@ -16,6 +17,7 @@
 #include <array>
 #include <opencv2/core/matx.hpp>
 #include <optional>
+#include <vector>
 
 #include "engine/core/fields.h"
 #include "vision/sensor_model.h"
@@ -35,6 +37,11 @@ struct CameraConfig {
   bool motion_blur = true;  // false: one render at mid-exposure
   double readout_s = 0.001;
   double link_rate_bps = 1e9;  // GigE
+  // Brown–Conrady (k1, k2, p1, p2, k3), OpenCV's order, in normalized coordinates
+  // (calibration.h): a moderate barrel distortion of a 4 mm lens on a 1/4-inch sensor,
+  // provisional until a calibration of the bench's lens replaces it
+  std::vector<double> distortion{-0.12, 0.03, 0.0, 0.0, 0.0};
+  bool vignetting = true;  // the cos⁴ fall-off of image irradiance off the axis
   double f_number = 2.8;
   double lens_transmission = 0.9;
   Emva1288Config sensor;
@@ -50,6 +57,8 @@ struct CameraConfig {
     v.Field("motion_blur", motion_blur, "false: one render at mid-exposure");
     v.Field("readout_s", readout_s, core::NonNegative(), "sensor readout after the exposure, s");
     v.Field("link_rate_bps", link_rate_bps, core::Positive(), "GigE link rate, bit/s");
+    v.Field("distortion", distortion, core::Between(-10, 10), "Brown–Conrady k1, k2, p1, p2, k3 (OpenCV's order)");
+    v.Field("vignetting", vignetting, "the cos⁴ fall-off of image irradiance off the axis");
     v.Field("f_number", f_number, core::Between(0.7, 64), "the lens's f-number N");
     v.Field("lens_transmission", lens_transmission, core::Between(0.01, 1), "the lens's transmission T");
     v.Field("sensor", sensor, "the sensor, after EMVA 1288 (sensor_model.h)");

@@ -5,7 +5,12 @@
 //
 //   μ_p = Φ · Σ_i I_i ∫_{t_i}^{t_i+1} E(t) dt / E0      Φ = CameraConfig::PhotonRatePerPx
 //
-// with I the rendered radiance factor (reflectance) in [0, 1]. The temporal noise's
+// with I the rendered radiance factor (reflectance) in [0, 1]. Optics: with distortion
+// the pinhole render covers a wider field (every output pixel's undistorted direction,
+// plus a margin, so no black border) and one precomputed cv::remap (bilinear) moves it
+// to the distorted image: output pixel (u, v) samples the render at K' Undistort(u, v);
+// then cos⁴ of the chief ray's angle scales the photons (natural vignetting). The
+// temporal noise's
 // normal draws come from a table the caller fills from its random stream (so vision
 // needs no generator of its own); each frame reads it contiguously from an offset the
 // caller draws.
@@ -15,6 +20,7 @@
 #include <vector>
 
 #include "vision/bench_pose.h"
+#include "vision/calibration.h"
 #include "vision/camera_model.h"
 #include "vision/renderer.h"
 
@@ -33,16 +39,32 @@ class CameraSensor {
   // `poses` at SubframeOffsets() after the trigger at `trigger_s` (the light's clock);
   // returns the Mono8 frame.
   cv::Mat Expose(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset);
+  // a checkerboard target (calibration), static over the exposure, p_C = R p_B + t,
+  // rendered with kBoardSamples jittered samples (antialiasing)
+  static constexpr int kBoardSamples = 16;
+  cv::Mat ExposeBoard(const Checkerboard& board, const cv::Matx33d& R_CB, const cv::Vec3d& t_CB, double trigger_s,
+                      std::uint32_t noise_offset);
 
   const CameraConfig& config() const { return camera_; }
 
  private:
+  struct Optics {
+    RenderView view;         // the pinhole render
+    bool remap = false;      // distortion: map_u, map_v from the output pixel into the render
+    cv::Mat map_u, map_v;    // CV_32F, output size
+    cv::Mat cos4;            // CV_32F, output size: relative illumination
+  };
+  static Optics MakeOptics(const CameraConfig& camera);
+  template <class RenderFn>
+  cv::Mat ExposeWith(int subframes, double trigger_s, std::uint32_t noise_offset, RenderFn render);
+
   CameraConfig camera_;
   LightConfig light_;
+  Optics optics_;
   Renderer renderer_;
   SensorModel sensor_;
   std::vector<float> table_;
-  std::vector<float> photons_, normals_;
+  cv::Mat wide_, photons_;  // CV_32F: render size, output size
 };
 
 }  // namespace twin::vision

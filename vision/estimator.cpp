@@ -7,17 +7,17 @@
 
 namespace twin::vision {
 
-Estimator::Estimator(const CameraConfig& camera, const BenchGeometry& geometry, const EstimatorConfig& config)
-    : camera_(camera), pose_(LookAt(camera)), geometry_(geometry), config_(config) {
+Estimator::Estimator(const Calibration& calibration, const BenchGeometry& geometry, const EstimatorConfig& config)
+    : calib_(calibration), geometry_(geometry), config_(config) {
   // a band across the cart body, below the pivot and above the rail
   const double y_top = -0.015, y_bottom = 0.01 - geometry.cart_height_m + 0.01;
-  band_top_ = static_cast<int>(std::ceil(ProjectWorld(camera, pose_, {0, y_top, 0}).v));
-  band_bottom_ = static_cast<int>(std::floor(ProjectWorld(camera, pose_, {0, y_bottom, 0}).v));
+  band_top_ = static_cast<int>(std::ceil(calib_.Project({0, y_top, 0}).v));
+  band_bottom_ = static_cast<int>(std::floor(calib_.Project({0, y_bottom, 0}).v));
   band_top_ = std::clamp(band_top_, 0, CameraConfig::kHeightPx - 1);
   band_bottom_ = std::clamp(band_bottom_, band_top_, CameraConfig::kHeightPx - 1);
 }
 
-std::optional<double> Estimator::CartColumn(const cv::Mat& frame) const {
+std::optional<std::pair<double, double>> Estimator::CartEdges(const cv::Mat& frame) const {
   cv::Mat profile;
   cv::reduce(frame.rowRange(band_top_, band_bottom_ + 1), profile, 0, cv::REDUCE_AVG, CV_32F);
   const float* p = profile.ptr<float>();
@@ -45,15 +45,14 @@ std::optional<double> Estimator::CartColumn(const cv::Mat& frame) const {
   // half-contrast crossings between neighbouring columns
   const double left = (best_l - 1) + (p[best_l - 1] - level) / (p[best_l - 1] - p[best_l]);
   const double right = best_r + (p[best_r] - level) / (p[best_r] - p[best_r + 1]);
-  return 0.5 * (left + right);
+  return std::make_pair(left, right);
 }
 
 double Estimator::WorldAngle(Pixel a, Pixel b) const {
-  double xa = 0, ya = 0, xb = 0, yb = 0;
-  PixelToWorldPlane(camera_, pose_, a, &xa, &ya);
-  PixelToWorldPlane(camera_, pose_, b, &xb, &yb);
-  if (yb < ya) std::swap(xa, xb), std::swap(ya, yb);
-  return std::atan2(-(xb - xa), yb - ya);
+  std::vector<cv::Point2d> w;
+  calib_.PixelsToPlane({{a.u, a.v}, {b.u, b.v}}, &w);
+  if (w[1].y < w[0].y) std::swap(w[0], w[1]);
+  return std::atan2(-(w[1].x - w[0].x), w[1].y - w[0].y);
 }
 
 std::optional<cv::Rect> Estimator::RodRegion(const Detection& det, double center, double margin) const {
@@ -61,14 +60,13 @@ std::optional<cv::Rect> Estimator::RodRegion(const Detection& det, double center
   double u0 = det.pivot.u, u1 = det.pivot.u, v0 = det.pivot.v, v1 = det.pivot.v;
   for (int i = 0; i <= 8; ++i) {
     const double phi = center - margin + 2 * margin * i / 8.0;
-    const Pixel tip = ProjectWorld(
-        camera_, pose_,
-        {det.alpha_m - geometry_.rod_length_m * std::sin(phi), geometry_.rod_length_m * std::cos(phi), 0.0});
+    const Pixel tip =
+        calib_.Project({det.alpha_m - geometry_.rod_length_m * std::sin(phi), geometry_.rod_length_m * std::cos(phi), 0.0});
     u0 = std::min(u0, tip.u), u1 = std::max(u1, tip.u), v0 = std::min(v0, tip.v), v1 = std::max(v1, tip.v);
   }
   const int pad = 6;
   // rows just above the pivot, where the rod leaves the cart
-  const double cart_top_v = ProjectWorld(camera_, pose_, {det.alpha_m, 0.01, 0.0}).v;
+  const double cart_top_v = calib_.Project({det.alpha_m, 0.01, 0.0}).v;
   cv::Rect roi(static_cast<int>(std::floor(u0)) - pad, static_cast<int>(std::floor(v0)) - pad, 0, 0);
   roi.width = static_cast<int>(std::ceil(u1)) + pad - roi.x;
   roi.height = static_cast<int>(std::floor(cart_top_v)) - 2 - roi.y;
@@ -98,17 +96,19 @@ std::optional<double> Estimator::HoughAngle(const cv::Mat& frame, const cv::Rect
 std::optional<std::pair<double, int>> Estimator::RefinedAngle(const cv::Mat& frame, const Detection& det,
                                                               double theta) const {
   // in each image row the rod crosses, the centroid of its darkness against the
-  // local background; then a least-squares line through them
-  const double scale = camera_.fx_px() / std::abs(pose_.p_WC[2]);   // px per metre near the rail plane
+  // local background; then a least-squares line through them in the rail plane
+  const double scale = calib_.K(0, 0) / calib_.depth_m();            // px per metre near the rail plane
   const double dir_u = -std::sin(theta), dir_v = -std::cos(theta);  // up the rod, in the image
   const double length_px = geometry_.rod_length_m * scale;
   const double half_px = geometry_.rod_width_m / 2 * scale / std::max(0.3, std::abs(dir_v)) + 4.0;
-  std::vector<cv::Point2f> points;
+  std::vector<cv::Point2d> points;
   const int r_first = static_cast<int>(std::ceil(det.pivot.v + 0.06 * length_px * dir_v));
   const int r_last = static_cast<int>(std::floor(det.pivot.v + (length_px - 4.0) * dir_v));
   for (int r = std::max(r_first, r_last); r >= std::max(0, std::min(r_first, r_last)); --r) {
-    const double t = (r - det.pivot.v) / dir_v;
-    const double uc = det.pivot.u + t * dir_u;
+    // the rod's expected image in this row, through the calibration (it curves with the lens)
+    const double s_m = (r - det.pivot.v) / dir_v / scale;
+    const Pixel on = calib_.Project({det.alpha_m - s_m * std::sin(theta), s_m * std::cos(theta), 0.0});
+    const double uc = on.u + (r - on.v) * dir_u / dir_v;
     const int c0 = static_cast<int>(std::floor(uc - half_px)), c1 = static_cast<int>(std::ceil(uc + half_px));
     if (c0 < 2 || c1 > frame.cols - 3 || r >= frame.rows) continue;
     const std::uint8_t* row = frame.ptr<std::uint8_t>(r);
@@ -120,25 +120,29 @@ std::optional<std::pair<double, int>> Estimator::RefinedAngle(const cv::Mat& fra
       su += w * c;
     }
     if (sw < 100.0) continue;  // no rod in this row
-    points.emplace_back(static_cast<float>(su / sw), static_cast<float>(r));
+    points.emplace_back(su / sw, static_cast<double>(r));
   }
   if (points.size() < 20) return std::nullopt;
+  std::vector<cv::Point2d> plane;
+  if (!calib_.PixelsToPlane(points, &plane)) return std::nullopt;
+  std::vector<cv::Point2f> on_plane(plane.begin(), plane.end());
   cv::Vec4f line;
-  cv::fitLine(points, line, cv::DIST_L2, 0, 0.01, 0.01);
-  const Pixel on{line[2], line[3]};
-  const Pixel further{line[2] + 100.0 * line[0], line[3] + 100.0 * line[1]};
-  return std::make_pair(WorldAngle(on, further), static_cast<int>(points.size()));
+  cv::fitLine(on_plane, line, cv::DIST_L2, 0, 1e-6, 1e-6);
+  double dx = line[0], dy = line[1];
+  if (dy < 0) dx = -dx, dy = -dy;  // pointing up the rod
+  return std::make_pair(std::atan2(-dx, dy), static_cast<int>(points.size()));
 }
 
 std::optional<Detection> Estimator::Estimate(const cv::Mat& frame) {
   CV_Assert(frame.type() == CV_8UC1 && frame.cols == CameraConfig::kWidthPx && frame.rows == CameraConfig::kHeightPx);
-  const std::optional<double> column = CartColumn(frame);
-  if (!column) return std::nullopt;
+  const auto edges = CartEdges(frame);
+  if (!edges) return std::nullopt;
   Detection det;
   const double v_band = 0.5 * (band_top_ + band_bottom_);
-  double y_unused = 0;
-  if (!PixelToWorldPlane(camera_, pose_, {*column, v_band}, &det.alpha_m, &y_unused)) return std::nullopt;
-  det.pivot = ProjectWorld(camera_, pose_, {det.alpha_m, 0.0, 0.0});
+  std::vector<cv::Point2d> on_rail;
+  if (!calib_.PixelsToPlane({{edges->first, v_band}, {edges->second, v_band}}, &on_rail)) return std::nullopt;
+  det.alpha_m = 0.5 * (on_rail[0].x + on_rail[1].x);
+  det.pivot = calib_.Project({det.alpha_m, 0.0, 0.0});
   // the rod: Hough in the region the expected angles sweep, then sub-pixel
   const double center = last_theta_.value_or(0.0);
   const double margin = last_theta_ ? config_.roi_margin_rad : config_.max_angle_rad;
@@ -150,9 +154,8 @@ std::optional<Detection> Estimator::Estimate(const cv::Mat& frame) {
   if (!refined) return std::nullopt;
   det.theta_rad = refined->first;
   det.rod_rows = refined->second;
-  det.tip = ProjectWorld(camera_, pose_,
-                         {det.alpha_m - geometry_.rod_length_m * std::sin(det.theta_rad),
-                          geometry_.rod_length_m * std::cos(det.theta_rad), 0.0});
+  det.tip = calib_.Project({det.alpha_m - geometry_.rod_length_m * std::sin(det.theta_rad),
+                            geometry_.rod_length_m * std::cos(det.theta_rad), 0.0});
   last_theta_ = det.theta_rad;
   return det;
 }

@@ -2,16 +2,20 @@
 // image position through the camera calibration, the pendulum angle from edges and the
 // Hough transform.
 //
+// Everything it knows of the camera is a Calibration (calibration.h): the true camera
+// (`ideal`, idealized) or what `twin calibrate` measured. Image points are undistorted
+// and intersected with the calibrated rail plane before any geometry is done.
+//
 //   cart   mean of a band of rows across the cart body → a dark run; its two edges
-//          located to sub-pixel by interpolating the half-contrast crossing; the mid-
-//          point mapped to the rail plane (PixelToWorldPlane) gives α
+//          located to sub-pixel by interpolating the half-contrast crossing; each edge
+//          mapped to the rail plane, their mid-point gives α
 //   angle  Canny edges in a region of interest around the rod's previous position
 //          (the pivot from this frame's cart, the angle from the last estimate ±
 //          roi_margin_rad); the Hough transform (cv::HoughLines) gives the rod's edge
 //          with the most votes in the expected angles; along it, each image row's
 //          darkness centroid across the rod locates its centre
-//          to sub-pixel; cv::fitLine (least squares) through those centres, mapped to
-//          the rail plane, gives θ
+//          to sub-pixel; those centres mapped to the rail plane and cv::fitLine (least
+//          squares) through them there give θ
 //
 // A frame without a usable detection yields no estimate (counted by the caller);
 // nothing is invented. Velocities come from VelocityByDifference: the backward
@@ -24,6 +28,7 @@
 #include <utility>
 
 #include "vision/bench_pose.h"
+#include "vision/calibration.h"
 #include "vision/camera_model.h"
 
 namespace twin::vision {
@@ -58,13 +63,14 @@ struct Detection {
 
 class Estimator {
  public:
-  Estimator(const CameraConfig& camera, const BenchGeometry& geometry, const EstimatorConfig& config);
+  Estimator(const Calibration& calibration, const BenchGeometry& geometry, const EstimatorConfig& config);
   // mono8 frame of the camera's size; no value when the cart or the rod is not found
   std::optional<Detection> Estimate(const cv::Mat& frame);
   void Reset() { last_theta_.reset(); }
 
  private:
-  std::optional<double> CartColumn(const cv::Mat& frame) const;
+  // the cart's two edges in the band, pixels
+  std::optional<std::pair<double, double>> CartEdges(const cv::Mat& frame) const;
   // the image region the rod can be in, for angles center ± margin
   std::optional<cv::Rect> RodRegion(const Detection& det, double center, double margin) const;
   // the most-voted Hough line there within the expected angles
@@ -73,8 +79,7 @@ class Estimator {
   std::optional<std::pair<double, int>> RefinedAngle(const cv::Mat& frame, const Detection& det, double theta) const;
   // world angle of an image direction a → b pointing up the rod, through the calibration
   double WorldAngle(Pixel a, Pixel b) const;
-  CameraConfig camera_;
-  CameraPose pose_;
+  Calibration calib_;
   BenchGeometry geometry_;
   EstimatorConfig config_;
   int band_top_ = 0, band_bottom_ = 0;

@@ -41,8 +41,11 @@ void Disk(double cx, double cy, double r, double z, float g) {
 }  // namespace
 
 Renderer::Renderer(const CameraConfig& camera, const BenchGeometry& geometry)
-    : ctx_(std::make_unique<Context>()), camera_(camera), pose_(LookAt(camera)), geometry_(geometry) {
-  const int w = CameraConfig::kWidthPx, h = CameraConfig::kHeightPx;
+    : Renderer(camera, geometry, RenderView::Native(camera)) {}
+
+Renderer::Renderer(const CameraConfig& camera, const BenchGeometry& geometry, const RenderView& view)
+    : ctx_(std::make_unique<Context>()), camera_(camera), view_(view), pose_(LookAt(camera)), geometry_(geometry) {
+  const int w = view_.width_px, h = view_.height_px;
   ctx_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 16, 0, 0, nullptr);
   if (!ctx_->ctx) throw RenderError("OSMesa could not create an off-screen GL context");
   rgba_.resize(static_cast<size_t>(w) * h * 4);
@@ -55,23 +58,57 @@ Renderer::Renderer(const CameraConfig& camera, const BenchGeometry& geometry)
 
 Renderer::~Renderer() = default;
 
-const std::vector<float>& Renderer::Render(const BenchPose& pose, double jitter_u_px, double jitter_v_px) {
-  const int w = CameraConfig::kWidthPx, h = CameraConfig::kHeightPx;
+void Renderer::Begin(double jitter_u_px, double jitter_v_px, float background) {
+  const int w = view_.width_px, h = view_.height_px;
   OSMesaMakeCurrent(ctx_->ctx, rgba_.data(), GL_UNSIGNED_BYTE, w, h);
   OSMesaPixelStore(OSMESA_Y_UP, 0);
   glViewport(0, 0, w, h);
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_LIGHTING);
   glShadeModel(GL_SMOOTH);
-  glClearColor(0.7f, 0.7f, 0.7f, 1.0f);
+  glClearColor(background, background, background, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT);
-
   // projection from the intrinsics: pixel centres at integer (u, v), jitter added
-  const double n = 0.05, f = 10.0, fx = camera_.fx_px();
-  const double cx = camera_.cx_px() + 0.5 + jitter_u_px, cy = camera_.cy_px() + 0.5 + jitter_v_px;
+  const double n = 0.05, f = 10.0, fx = view_.fx_px;
+  const double cx = view_.cx_px + 0.5 + jitter_u_px, cy = view_.cy_px + 0.5 + jitter_v_px;
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
   glFrustum(-cx * n / fx, (w - cx) * n / fx, -(h - cy) * n / fx, cy * n / fx, n, f);
+}
+
+const std::vector<float>& Renderer::Finish() {
+  glFinish();
+  for (size_t i = 0; i < gray_.size(); ++i) gray_[i] = rgba_[4 * i] * (1.0f / 255.0f);
+  return gray_;
+}
+
+const std::vector<float>& Renderer::RenderBoard(const Checkerboard& board, const cv::Matx33d& R_CB,
+                                                const cv::Vec3d& t_CB, double jitter_u_px, double jitter_v_px) {
+  Begin(jitter_u_px, jitter_v_px, 0.45f);
+  // OpenCV's camera frame to GL's (y up, z back): flip y and z
+  double m[16] = {0};
+  for (int r = 0; r < 3; ++r) {
+    const double sign = r == 0 ? 1.0 : -1.0;
+    for (int c = 0; c < 3; ++c) m[c * 4 + r] = sign * R_CB(r, c);
+    m[12 + r] = sign * t_CB[r];
+  }
+  m[15] = 1;
+  glMatrixMode(GL_MODELVIEW);
+  glLoadMatrixd(m);
+  const double s = board.square_m;
+  // white card with one square of margin around the (cols + 1) × (rows + 1) squares
+  Quad(-2 * s, -2 * s, (board.cols + 1) * s, (board.rows + 1) * s, 0.0, 0.90f);
+  for (int j = -1; j < board.rows; ++j) {
+    for (int i = -1; i < board.cols; ++i) {
+      if ((i + j) % 2 != 0) continue;
+      Quad(i * s, j * s, (i + 1) * s, (j + 1) * s, 0.0, 0.05f);
+    }
+  }
+  return Finish();
+}
+
+const std::vector<float>& Renderer::Render(const BenchPose& pose, double jitter_u_px, double jitter_v_px) {
+  Begin(jitter_u_px, jitter_v_px, 0.7f);
   // view: the inverse of the camera pose
   const auto& R = pose_.R_WC;
   const auto& p = pose_.p_WC;
@@ -118,10 +155,7 @@ const std::vector<float>& Renderer::Render(const BenchPose& pose, double jitter_
   glVertex3d(a + nx + dx * g.rod_length_m, ny + dy * g.rod_length_m, 0.0);
   glEnd();
   Disk(a, 0.0, 0.011, 0.0, 0.62f);
-  glFinish();
-
-  for (size_t i = 0; i < gray_.size(); ++i) gray_[i] = rgba_[4 * i] * (1.0f / 255.0f);
-  return gray_;
+  return Finish();
 }
 
 }  // namespace twin::vision

@@ -21,21 +21,45 @@ class RenderError : public std::runtime_error {
   explicit RenderError(const std::string& what) : std::runtime_error(what) {}
 };
 
+// The pinhole image a render fills: its size and intrinsics (pixel centres at integer
+// u, v). A camera with distortion renders a wider field, then remaps (camera_sensor.h).
+struct RenderView {
+  int width_px = CameraConfig::kWidthPx, height_px = CameraConfig::kHeightPx;
+  double fx_px = 0, cx_px = 0, cy_px = 0;
+  static RenderView Native(const CameraConfig& c) { return {CameraConfig::kWidthPx, CameraConfig::kHeightPx, c.fx_px(), c.cx_px(), c.cy_px()}; }
+};
+
+// A checkerboard target: cols × rows inner corners, squares of square_m, white margin
+// of one square; its corner (i, j) lies at (i s, j s, 0) in the board's frame.
+struct Checkerboard {
+  int cols = 9, rows = 6;
+  double square_m = 0.06;
+};
+
 class Renderer {
  public:
   // Throws RenderError when no OSMesa context can be created.
   Renderer(const CameraConfig& camera, const BenchGeometry& geometry);
+  Renderer(const CameraConfig& camera, const BenchGeometry& geometry, const RenderView& view);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
   // Renders one view; returns intensities in [0, 1], row-major, top row first.
   const std::vector<float>& Render(const BenchPose& pose, double jitter_u_px = 0.0, double jitter_v_px = 0.0);
+  // the board alone before a uniform grey background, at the pose p_C = R p_B + t in
+  // OpenCV's camera frame (x right, y down, z forward)
+  const std::vector<float>& RenderBoard(const Checkerboard& board, const cv::Matx33d& R_CB, const cv::Vec3d& t_CB,
+                                        double jitter_u_px = 0.0, double jitter_v_px = 0.0);
+  const RenderView& view() const { return view_; }
 
  private:
   struct Context;
   std::unique_ptr<Context> ctx_;
+  void Begin(double jitter_u_px, double jitter_v_px, float background);
+  const std::vector<float>& Finish();
   CameraConfig camera_;
+  RenderView view_;
   CameraPose pose_;
   BenchGeometry geometry_;
   std::vector<std::uint8_t> rgba_;

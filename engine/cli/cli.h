@@ -39,5 +39,6 @@ Command AddFrame(CLI::App& app);
 Command AddBench(CLI::App& app);
 Command AddMerge(CLI::App& app);
 Command AddKeys(CLI::App& app);
+Command AddCalibrate(CLI::App& app);
 
 }  // namespace twin::cli

@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "twin 0.1.0");
   const std::vector<twin::cli::Command> commands = {
       twin::cli::AddValidate(app), twin::cli::AddDesign(app), twin::cli::AddNetwork(app), twin::cli::AddRun(app),
-      twin::cli::AddFrame(app),    twin::cli::AddBench(app),  twin::cli::AddMerge(app),   twin::cli::AddKeys(app)};
+      twin::cli::AddFrame(app),    twin::cli::AddBench(app),  twin::cli::AddMerge(app),   twin::cli::AddKeys(app),
+      twin::cli::AddCalibrate(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -16,6 +16,7 @@
 #include "engine/plant/plants.h"
 #include "network/channel.h"
 #include "vision/bench_pose.h"
+#include "vision/calibration.h"
 #include "vision/camera_model.h"
 #include "vision/estimator.h"
 
@@ -100,17 +101,42 @@ struct ReplayCompute {
 
 using ComputeTimeConfig = std::variant<MeasuredCompute, ModelCompute, ReplayCompute>;
 
+// The estimator's knowledge of its camera: a calibration file written by `twin
+// calibrate` (vision/calibration.h). Without one the estimator is handed the true
+// camera: an idealized estimator.
+struct CalibrationFileConfig {
+  std::string file;
+  std::shared_ptr<const vision::Calibration> calibration;
+  template <class V>
+  void Fields(V& v) {
+    v.Path("file", file, "an OpenCV FileStorage YAML from `twin calibrate`, relative to the scene's folder");
+  }
+  std::optional<core::Problem> Validate() {
+    try {
+      calibration = std::make_shared<vision::Calibration>(vision::ReadCalibration(file));
+    } catch (const vision::CalibrationError& e) {
+      return core::Problem{"file", e.what()};
+    }
+    return std::nullopt;
+  }
+};
+
 struct VisionConfig {
   vision::EstimatorConfig estimator;
+  std::optional<CalibrationFileConfig> calibration;
   ComputeTimeConfig compute_time;
   vision::BenchGeometry geometry;  // from the plant; not a scene key
 
   template <class V>
   void Fields(V& v) {
     estimator.Fields(v);
+    v.Field("calibration", calibration, "the camera calibration the estimator uses; absent: the true camera (idealized)");
     v.Field("compute_time", compute_time, "the compute time that enters τsc");
   }
   std::optional<core::Problem> Validate() const { return estimator.Validate(); }
+  vision::Calibration EstimatorCalibration(const vision::CameraConfig& camera) const {
+    return calibration ? *calibration->calibration : vision::Calibration::Ideal(camera);
+  }
 };
 
 struct SimulationConfig {

@@ -14,10 +14,11 @@ std::vector<float> NormalTable(core::Rng& rng) {
 VisionPipeline::VisionPipeline(const LoopConfig& config, std::uint64_t seed)
     : rng_(seed, "camera/noise"),
       sensor_(config.camera, config.light, config.vision.geometry, NormalTable(rng_)),
-      estimator_(config.camera, config.vision.geometry, config.vision.estimator) {
+      estimator_(config.vision.EstimatorCalibration(config.camera), config.vision.geometry, config.vision.estimator) {
   // first calls pay for llvmpipe's shader compilation and OpenCV's set-up: make them
   // here, on a throwaway estimator, so the first measured compute time is a real one
-  vision::Estimator warm_up(config.camera, config.vision.geometry, config.vision.estimator);
+  vision::Estimator warm_up(config.vision.EstimatorCalibration(config.camera), config.vision.geometry,
+                            config.vision.estimator);
   const std::vector<vision::BenchPose> upright(sensor_.SubframeOffsets().size());
   for (int i = 0; i < 3; ++i) warm_up.Estimate(sensor_.Expose(upright, 0.0, 0));
 }

@@ -50,7 +50,7 @@ void BM_Estimator(benchmark::State& state) {
   std::vector<cv::Mat> frames;
   for (int i = 0; i < 16; ++i)
     frames.push_back(s.Expose(std::vector<vision::BenchPose>(4, {0.1, 0.05 + 0.002 * i}), 0.0, 1000 * i));
-  vision::Estimator est(cam, vision::BenchGeometry{}, vision::EstimatorConfig{});
+  vision::Estimator est(vision::Calibration::Ideal(cam), vision::BenchGeometry{}, vision::EstimatorConfig{});
   const bool tracking = state.range(0) == 1;
   size_t i = 0;
   for (auto _ : state) {
@@ -63,7 +63,7 @@ BENCHMARK(BM_Estimator)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 void BM_Overlay(benchmark::State& state) {
   vision::CameraSensor s(vision::CameraConfig{}, vision::LightConfig{}, vision::BenchGeometry{}, Normals());
   const cv::Mat img = s.Expose(std::vector<vision::BenchPose>(4, {0.1, 0.05}), 0.0, 0);
-  vision::Estimator est(vision::CameraConfig{}, vision::BenchGeometry{}, vision::EstimatorConfig{});
+  vision::Estimator est(vision::Calibration::Ideal(vision::CameraConfig{}), vision::BenchGeometry{}, vision::EstimatorConfig{});
   const std::optional<vision::Detection> det = est.Estimate(img);
   engine::FrameView v;
   v.image = &img;

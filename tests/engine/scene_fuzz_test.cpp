@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <regex>
 #include <sstream>
@@ -79,6 +80,13 @@ std::string Mutate(const std::string& scene, core::Rng& rng) {
   return Join(lines);
 }
 
+// the files the shipped scenes refer to, beside the mutants
+void CopySceneData(const TempDir& dir) {
+  std::filesystem::create_directories(dir.path() / "calibration");
+  std::filesystem::copy_file(SourcePath("scenes/calibration/acA640-120gm_4mm.yaml"),
+                             dir.path() / "calibration" / "acA640-120gm_4mm.yaml");
+}
+
 bool Located(const std::string& what, const std::string& file) {
   return std::regex_search(what, std::regex(std::regex_replace(file, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)") +
                                             R"(:[0-9]+(:[0-9]+)?: |--set [A-Za-z0-9_.\[\]]+: )"));
@@ -91,6 +99,7 @@ TEST(SceneFuzz, MutantsAreRejectedWithALocationOrRun) {
   std::vector<std::string> texts;
   for (const std::string& s : seeds) texts.push_back(ReadFile(SourcePath("scenes/" + s)));
   TempDir dir;
+  CopySceneData(dir);
   core::Rng rng(1, "fuzz/scenes");
   std::map<std::string, int> outcomes;
   for (int n = 0; n < mutants; ++n) {
@@ -175,6 +184,7 @@ TEST(TraceFuzz, MutatedTracesReplayOrAreRejectedNamingTheFileAndLine) {
     }
   }
   TempDir dir;
+  CopySceneData(dir);
   const std::string scene = dir.Write("scene.yaml", ReadFile(SourcePath("scenes/nipvss.yaml")));
   const std::vector<std::string> replay = {
       "sensing.source=ground_truth", "simulation.duration_s=0.3",

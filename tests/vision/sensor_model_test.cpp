@@ -151,6 +151,8 @@ TEST(CameraSensor, FlickerMovesFrameBrightnessAsTheExposureIntegral) {
   CameraConfig cam;
   cam.subframes = 1;  // one render at mid-exposure, no jitter
   cam.exposure_s = 0.002;
+  cam.distortion.assign(5, 0.0);  // the render's own pixels, unscaled
+  cam.vignetting = false;
   LightConfig light;
   light.irradiance_w_m2 = 5.0;
   light.flicker = FlickerConfig{50.0, 0.3, 0.4};

@@ -29,7 +29,7 @@ ErrorStats Sweep(bool noise) {
   cam.sensor.noise = noise;
   const BenchGeometry g;
   CameraSensor sensor(cam, LightConfig{}, g, Normals(3));
-  Estimator est(cam, g, EstimatorConfig{});
+  Estimator est(Calibration::Ideal(cam), g, EstimatorConfig{});
   ErrorStats s;
   int n = 0;
   std::mt19937 gen(5);
@@ -74,7 +74,7 @@ TEST(Estimator, TracksAMovingRodWithItsRegionOfInterest) {
   CameraConfig cam;
   const BenchGeometry g;
   CameraSensor sensor(cam, LightConfig{}, g, Normals(4));
-  Estimator est(cam, g, EstimatorConfig{});
+  Estimator est(Calibration::Ideal(cam), g, EstimatorConfig{});
   for (int k = 0; k < 40; ++k) {
     const BenchPose p{0.2 * std::sin(0.1 * k), 0.25 * std::sin(0.15 * k)};
     const auto d = est.Estimate(sensor.Expose(std::vector<BenchPose>(4, p), 0.0, 1000 * k));
@@ -85,7 +85,7 @@ TEST(Estimator, TracksAMovingRodWithItsRegionOfInterest) {
 
 TEST(Estimator, FramesWithoutTheBenchGiveNoEstimate) {
   CameraConfig cam;
-  Estimator est(cam, BenchGeometry{}, EstimatorConfig{});
+  Estimator est(Calibration::Ideal(cam), BenchGeometry{}, EstimatorConfig{});
   const cv::Mat blank(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_8UC1, cv::Scalar(128));
   EXPECT_FALSE(est.Estimate(blank).has_value());
   // the cart there, the rod out of the expected range: no angle is invented
