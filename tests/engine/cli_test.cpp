@@ -9,6 +9,7 @@
 #include <regex>
 
 #include "scene_test_util.h"
+#include "vision/calibration.h"
 
 namespace twin {
 namespace {
@@ -317,6 +318,39 @@ TEST(CliVideo, AVideoNeverChangesTheSimulation) {
     EXPECT_TRUE(std::filesystem::exists(filmed + "/v.mp4"));
     EXPECT_EQ(testing::ReadFile(plain + "/samples.csv"), testing::ReadFile(filmed + "/samples.csv")) << sensing;
   }
+}
+
+}  // namespace
+}  // namespace twin
+
+namespace twin {
+namespace {
+
+TEST(CliCalibrate, WritesTheShippedCalibrationAndTheSceneReadsIt) {
+  TempDir dir;
+  const std::string out = (dir.path() / "calib.yaml").string();
+  const auto r = RunCommand(kTwin + " calibrate " + SourcePath("scenes/nipvss.yaml") + " --out " + out + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  EXPECT_LE(j["rms_reprojection_error_px"].get<double>(), 0.3);
+  EXPECT_GE(j["views_used"].get<int>(), 20);
+  // the shipped file is what the command writes for the shipped camera
+  const vision::Calibration fresh = vision::ReadCalibration(out);
+  const vision::Calibration shipped = vision::ReadCalibration(SourcePath("scenes/calibration/acA640-120gm_4mm.yaml"));
+  EXPECT_LE(cv::norm(fresh.K - shipped.K), 1e-6 * cv::norm(shipped.K));
+  EXPECT_LE(cv::norm(fresh.D - shipped.D), 1e-6);
+  EXPECT_LE(cv::norm(fresh.t - shipped.t), 1e-9);
+  // a scene that names a missing or broken calibration is located, exit 2
+  const std::string bad = dir.Write("broken.yaml", "%YAML:1.0\n---\nimage_width: 659\n");
+  const auto v = RunCommand(kTwin + " validate " + SourcePath("scenes/nipvss.yaml") +
+                            " --set 'vision.calibration={file: " + bad + "}'");
+  EXPECT_EQ(v.exit_code, 2) << v.output;
+  EXPECT_NE(v.output.find("vision.calibration.file: " + bad + ": camera_matrix: missing"), std::string::npos)
+      << v.output;
+  // an output folder that does not exist is named before any work
+  const auto missing = RunCommand(kTwin + " calibrate " + SourcePath("scenes/nipvss.yaml") + " --out /nonexistent/c.yaml");
+  EXPECT_EQ(missing.exit_code, 2) << missing.output;
+  EXPECT_NE(missing.output.find("/nonexistent"), std::string::npos) << missing.output;
 }
 
 }  // namespace
