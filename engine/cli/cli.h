@@ -40,5 +40,6 @@ Command AddBench(CLI::App& app);
 Command AddMerge(CLI::App& app);
 Command AddKeys(CLI::App& app);
 Command AddCalibrate(CLI::App& app);
+Command AddVisionCheck(CLI::App& app);
 
 }  // namespace twin::cli

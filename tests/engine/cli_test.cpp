@@ -355,3 +355,25 @@ TEST(CliCalibrate, WritesTheShippedCalibrationAndTheSceneReadsIt) {
 
 }  // namespace
 }  // namespace twin
+
+namespace twin {
+namespace {
+
+TEST(CliVisionCheck, ErrorsAreSmallStillAndLagHalfTheExposureMoving) {
+  const auto r = RunCommand(kTwin + " vision-check " + SourcePath("scenes/nipvss.yaml") + " --grid 5 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json rows = nlohmann::json::parse(r.output);
+  ASSERT_EQ(rows.size(), 5u);
+  EXPECT_EQ(rows[0]["condition"], "still");
+  EXPECT_EQ(rows[0]["misses"], 0);
+  EXPECT_LT(rows[0]["theta_rms_rad"].get<double>(), 1e-3);
+  EXPECT_LT(rows[0]["alpha_rms_m"].get<double>(), 1e-3);
+  // a frame integrates the exposure: against the trigger it lags by half of it,
+  // θ̇ t_exp / 2 = 3 rad/s × 1.5 ms = 4.5 mrad
+  EXPECT_EQ(rows[4]["condition"], "moving 1 m/s, 3 rad/s, against the trigger");
+  EXPECT_NEAR(rows[4]["theta_bias_rad"].get<double>(), 3.0 * 0.003 / 2, 3e-4);
+  EXPECT_LT(std::abs(rows[3]["theta_bias_rad"].get<double>()), 3e-4);  // none against mid-exposure
+}
+
+}  // namespace
+}  // namespace twin

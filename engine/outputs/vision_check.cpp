@@ -1,0 +1,116 @@
+#include "engine/outputs/vision_check.h"
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "engine/core/random.h"
+#include "vision/camera_sensor.h"
+#include "vision/estimator.h"
+
+namespace twin::engine {
+namespace {
+
+struct Accumulator {
+  VisionCheckRow row;
+  double st = 0, st2 = 0, sa = 0, sa2 = 0;
+  void Add(double e_theta, double e_alpha) {
+    ++row.frames;
+    st += e_theta, st2 += e_theta * e_theta, sa += e_alpha, sa2 += e_alpha * e_alpha;
+    row.theta_max_rad = std::max(row.theta_max_rad, std::abs(e_theta));
+    row.alpha_max_m = std::max(row.alpha_max_m, std::abs(e_alpha));
+  }
+  VisionCheckRow Finish() {
+    const int n = row.frames;
+    if (n > 0) {
+      row.theta_bias_rad = st / n, row.theta_rms_rad = std::sqrt(st2 / n);
+      row.alpha_bias_m = sa / n, row.alpha_rms_m = std::sqrt(sa2 / n);
+    }
+    return row;
+  }
+};
+
+}  // namespace
+
+std::vector<VisionCheckRow> RunVisionCheck(const Scene& scene, int grid, bool true_camera) {
+  core::Rng rng(scene.simulation.seed, "camera/noise");
+  std::vector<float> table(1u << 19);
+  for (float& x : table) x = static_cast<float>(rng.Normal());
+  vision::CameraSensor sensor(scene.camera, scene.light, scene.vision.geometry, std::move(table));
+  vision::Estimator estimator(
+      true_camera ? vision::Calibration::Ideal(scene.camera) : scene.vision.EstimatorCalibration(scene.camera),
+      scene.vision.geometry, scene.vision.estimator);
+  const std::vector<double> offsets = sensor.SubframeOffsets();
+  const double mid_s = scene.camera.exposure_s / 2;
+  // still; moving at a typical balancing speed; moving fast (a disturbance being rejected)
+  struct Motion {
+    const char* name;
+    double alpha_dot_mps, theta_dot_radps;
+  };
+  const Motion motions[] = {{"still", 0.0, 0.0}, {"moving 0.2 m/s, 0.5 rad/s", 0.2, 0.5},
+                            {"moving 1 m/s, 3 rad/s", 1.0, 3.0}};
+  std::vector<VisionCheckRow> rows;
+  int frame = 0;
+  for (const Motion& m : motions) {
+    Accumulator at_mid, at_trigger;
+    at_mid.row.condition = std::string(m.name) + (m.alpha_dot_mps ? ", against mid-exposure" : "");
+    at_trigger.row.condition = std::string(m.name) + ", against the trigger";
+    for (int i = 0; i < grid; ++i) {
+      for (int j = 0; j < grid; ++j) {
+        const double a0 = grid > 1 ? -0.45 + 0.9 * i / (grid - 1) : 0.0;
+        const double t0 = grid > 1 ? -0.3 + 0.6 * j / (grid - 1) : 0.0;
+        std::vector<vision::BenchPose> poses;
+        for (double dt : offsets) poses.push_back({a0 + m.alpha_dot_mps * dt, t0 + m.theta_dot_radps * dt});
+        estimator.Reset();
+        const auto d = estimator.Estimate(sensor.Expose(poses, 0.0137 * frame, static_cast<std::uint32_t>(rng.Next())));
+        ++frame;
+        if (!d) {
+          ++at_mid.row.misses;
+          ++at_trigger.row.misses;
+          continue;
+        }
+        at_mid.Add(d->theta_rad - (t0 + m.theta_dot_radps * mid_s), d->alpha_m - (a0 + m.alpha_dot_mps * mid_s));
+        at_trigger.Add(d->theta_rad - t0, d->alpha_m - a0);
+      }
+    }
+    rows.push_back(at_mid.Finish());
+    if (m.alpha_dot_mps != 0.0) rows.push_back(at_trigger.Finish());
+  }
+  return rows;
+}
+
+nlohmann::json VisionCheckToJson(const std::vector<VisionCheckRow>& rows) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const VisionCheckRow& r : rows) {
+    out.push_back({{"condition", r.condition},
+                   {"frames", r.frames},
+                   {"misses", r.misses},
+                   {"theta_bias_rad", r.theta_bias_rad},
+                   {"theta_rms_rad", r.theta_rms_rad},
+                   {"theta_max_rad", r.theta_max_rad},
+                   {"alpha_bias_m", r.alpha_bias_m},
+                   {"alpha_rms_m", r.alpha_rms_m},
+                   {"alpha_max_m", r.alpha_max_m}});
+  }
+  return out;
+}
+
+std::string VisionCheckToText(const std::vector<VisionCheckRow>& rows) {
+  std::ostringstream o;
+  // θ and α take two bytes each in UTF-8: one more of setw's width
+  o << std::left << std::setw(46) << "condition" << std::right << std::setw(7) << "frames" << std::setw(7) << "miss"
+    << std::setw(13) << "θ bias" << std::setw(12) << "θ rms" << std::setw(12) << "θ max" << std::setw(11)
+    << "α bias" << std::setw(10) << "α rms" << std::setw(10) << "α max" << "\n";
+  o << std::left << std::setw(46) << "" << std::right << std::setw(14) << "" << std::setw(12) << "mrad"
+    << std::setw(11) << "mrad" << std::setw(11) << "mrad" << std::setw(10) << "mm" << std::setw(9) << "mm"
+    << std::setw(9) << "mm\n";
+  for (const VisionCheckRow& r : rows) {
+    o << std::left << std::setw(46) << r.condition << std::right << std::setw(7) << r.frames << std::setw(7)
+      << r.misses << std::fixed << std::setprecision(3) << std::setw(12) << r.theta_bias_rad * 1e3 << std::setw(11)
+      << r.theta_rms_rad * 1e3 << std::setw(11) << r.theta_max_rad * 1e3 << std::setw(10) << r.alpha_bias_m * 1e3
+      << std::setw(9) << r.alpha_rms_m * 1e3 << std::setw(9) << r.alpha_max_m * 1e3 << "\n";
+  }
+  return o.str();
+}
+
+}  // namespace twin::engine
