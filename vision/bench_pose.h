@@ -18,6 +18,7 @@ struct BenchGeometry {
   double rod_width_m = 0.012;
   double cart_width_m = 0.12;
   double cart_height_m = 0.07;  // the pivot sits 0.01 m below the cart's top edge
+  double cart_depth_m = 0.06;   // its front face is the plane z = 0, the rod in front of it
   double rail_half_length_m = 0.55;
   double rail_height_m = 0.02;
 };

@@ -38,7 +38,7 @@ Pixel Calibration::Project(const cv::Vec3d& p_W) const {
   return {K(0, 0) * d.x + K(0, 2), K(1, 1) * d.y + K(1, 2)};
 }
 
-bool Calibration::PixelsToPlane(const std::vector<cv::Point2d>& px, std::vector<cv::Point2d>* xy_W) const {
+bool Calibration::PixelsToPlane(const std::vector<cv::Point2d>& px, std::vector<cv::Point2d>* xy_W, double z_W) const {
   const std::vector<cv::Point2d> n = Undistort(px);
   const cv::Matx33d Rt = R.t();
   const cv::Vec3d origin = -(Rt * t);  // the camera centre in W
@@ -50,7 +50,7 @@ bool Calibration::PixelsToPlane(const std::vector<cv::Point2d>& px, std::vector<
       all = false;
       continue;
     }
-    const double s = -origin[2] / ray[2];
+    const double s = (z_W - origin[2]) / ray[2];
     all = all && s > 0;
     (*xy_W)[i] = {origin[0] + s * ray[0], origin[1] + s * ray[1]};
   }

@@ -41,9 +41,11 @@ struct Calibration {
   std::vector<cv::Point2d> Undistort(const std::vector<cv::Point2d>& px) const;
 
   Pixel Project(const cv::Vec3d& p_W) const;
-  // the points of the plane z = 0 seen at the pixels, (x_W, y_W); false for a ray that
-  // misses the plane in front of the camera
-  bool PixelsToPlane(const std::vector<cv::Point2d>& px, std::vector<cv::Point2d>* xy_W) const;
+  // the points of the plane z = z_W seen at the pixels, (x_W, y_W); false for a ray
+  // that misses the plane in front of the camera
+  bool PixelsToPlane(const std::vector<cv::Point2d>& px, std::vector<cv::Point2d>* xy_W, double z_W = 0.0) const;
+  // the camera's centre in W
+  cv::Vec3d Centre() const { return -(R.t() * t); }
   bool PixelToPlane(Pixel px, double* x_W, double* y_W) const;
   // distance of the plane's origin along the optical axis, m
   double depth_m() const { return t[2]; }

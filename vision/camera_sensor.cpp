@@ -74,7 +74,7 @@ CameraSensor::CameraSensor(const CameraConfig& camera, const LightConfig& light,
     : camera_(camera),
       light_(light),
       optics_(MakeOptics(camera)),
-      renderer_(camera, geometry, optics_.view),
+      renderer_(camera, geometry, optics_.view, light),
       sensor_(camera.sensor, CameraConfig::kWidthPx, CameraConfig::kHeightPx),
       table_(std::move(normal_table)) {
   if (table_.size() < static_cast<size_t>(CameraConfig::kWidthPx) * CameraConfig::kHeightPx) {

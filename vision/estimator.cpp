@@ -139,9 +139,17 @@ std::optional<Detection> Estimator::Estimate(const cv::Mat& frame) {
   if (!edges) return std::nullopt;
   Detection det;
   const double v_band = 0.5 * (band_top_ + band_bottom_);
-  std::vector<cv::Point2d> on_rail;
-  if (!calib_.PixelsToPlane({{edges->first, v_band}, {edges->second, v_band}}, &on_rail)) return std::nullopt;
-  det.alpha_m = 0.5 * (on_rail[0].x + on_rail[1].x);
+  // the cart is a box: off the camera's axis its silhouette's inner edge is the back
+  // edge of the side face it shows (z = −depth), the outer one the front face's (z = 0)
+  std::vector<cv::Point2d> front, back;
+  const std::vector<cv::Point2d> px = {{edges->first, v_band}, {edges->second, v_band}};
+  if (!calib_.PixelsToPlane(px, &front) || !calib_.PixelsToPlane(px, &back, -geometry_.cart_depth_m))
+    return std::nullopt;
+  const double half = geometry_.cart_width_m / 2, camera_x = calib_.Centre()[0];
+  const double guess = 0.5 * (front[0].x + front[1].x);
+  const double left = camera_x < guess - half ? back[0].x : front[0].x;
+  const double right = camera_x > guess + half ? back[1].x : front[1].x;
+  det.alpha_m = 0.5 * (left + right);
   det.pivot = calib_.Project({det.alpha_m, 0.0, 0.0});
   // the rod: Hough in the region the expected angles sweep, then sub-pixel
   const double center = last_theta_.value_or(0.0);

@@ -8,7 +8,8 @@
 //
 //   cart   mean of a band of rows across the cart body → a dark run; its two edges
 //          located to sub-pixel by interpolating the half-contrast crossing; each edge
-//          mapped to the rail plane, their mid-point gives α
+//          mapped to the plane of the box edge it is (the front face's, z = 0, or the
+//          back of a side face the camera sees, z = −depth); their mid-point gives α
 //   angle  Canny edges in a region of interest around the rod's previous position
 //          (the pivot from this frame's cart, the angle from the last estimate ±
 //          roi_margin_rad); the Hough transform (cv::HoughLines) gives the rod's edge

@@ -5,6 +5,7 @@
 #include <GL/osmesa.h>
 
 #include <cmath>
+#include <utility>
 
 namespace twin::vision {
 
@@ -17,6 +18,7 @@ struct Renderer::Context {
 
 namespace {
 
+// an unlit quad in the plane z (the checkerboard)
 void Quad(double x0, double y0, double x1, double y1, double z, float g) {
   glColor3f(g, g, g);
   glBegin(GL_QUADS);
@@ -27,24 +29,88 @@ void Quad(double x0, double y0, double x1, double y1, double z, float g) {
   glEnd();
 }
 
-void Disk(double cx, double cy, double r, double z, float g) {
-  glColor3f(g, g, g);
+struct V3 {
+  double x, y, z;
+};
+V3 operator+(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+V3 operator*(double s, V3 a) { return {s * a.x, s * a.y, s * a.z}; }
+
+// a lit parallelogram o + s·du + t·dv (s, t in [0, 1]) of reflectance ρ, divided
+// nu × nv so that per-vertex lighting follows the lamp's fall-off
+void Panel(V3 o, V3 du, V3 dv, V3 normal, int nu, int nv, float rho) {
+  glColor3f(rho, rho, rho);
+  glNormal3d(normal.x, normal.y, normal.z);
+  glBegin(GL_QUADS);
+  for (int i = 0; i < nu; ++i) {
+    for (int j = 0; j < nv; ++j) {
+      const double s0 = double(i) / nu, s1 = double(i + 1) / nu, t0 = double(j) / nv, t1 = double(j + 1) / nv;
+      for (const auto& [s, t] : {std::pair{s0, t0}, {s1, t0}, {s1, t1}, {s0, t1}}) {
+        const V3 p = o + s * du + t * dv;
+        glVertex3d(p.x, p.y, p.z);
+      }
+    }
+  }
+  glEnd();
+}
+
+// the visible faces of an axis-aligned box (front, top, bottom, sides; the camera is in front)
+void Box(V3 lo, V3 hi, float rho) {
+  const V3 dx{hi.x - lo.x, 0, 0}, dy{0, hi.y - lo.y, 0}, dz{0, 0, hi.z - lo.z};
+  const int nx = 1 + static_cast<int>(dx.x / 0.02), ny = 1 + static_cast<int>(dy.y / 0.02), nz = 1 + static_cast<int>(dz.z / 0.02);
+  Panel({lo.x, lo.y, hi.z}, dx, dy, {0, 0, 1}, nx, ny, rho);        // front
+  Panel({lo.x, hi.y, lo.z}, dx, dz, {0, 1, 0}, nx, nz, rho);        // top
+  Panel({lo.x, lo.y, lo.z}, dx, dz, {0, -1, 0}, nx, nz, rho);       // bottom
+  Panel({lo.x, lo.y, lo.z}, dz, dy, {-1, 0, 0}, nz, ny, rho);       // left
+  Panel({hi.x, lo.y, lo.z}, dz, dy, {1, 0, 0}, nz, ny, rho);        // right
+}
+
+// a cylinder from `base` along the unit vector `axis` (in the plane z = const)
+void Cylinder(V3 base, V3 axis, double radius, double length, float rho) {
+  constexpr int kSides = 24, kRings = 25;
+  const V3 side{-axis.y, axis.x, 0.0}, front{0, 0, 1};
+  glColor3f(rho, rho, rho);
+  glBegin(GL_QUADS);
+  for (int k = 0; k < kSides; ++k) {
+    const double a0 = 2 * M_PI * k / kSides, a1 = 2 * M_PI * (k + 1) / kSides;
+    for (int j = 0; j < kRings; ++j) {
+      const double l0 = length * j / kRings, l1 = length * (j + 1) / kRings;
+      for (const auto& [ang, l] : {std::pair{a0, l0}, {a1, l0}, {a1, l1}, {a0, l1}}) {
+        const V3 n = std::cos(ang) * side + std::sin(ang) * front;
+        const V3 p = base + l * axis + radius * n;
+        glNormal3d(n.x, n.y, n.z);
+        glVertex3d(p.x, p.y, p.z);
+      }
+    }
+  }
+  glEnd();
+}
+
+// a disk facing the camera (+z)
+void Cap(V3 centre, double radius, float rho) {
+  glColor3f(rho, rho, rho);
+  glNormal3d(0, 0, 1);
   glBegin(GL_TRIANGLE_FAN);
-  glVertex3d(cx, cy, z);
+  glVertex3d(centre.x, centre.y, centre.z);
   for (int i = 0; i <= 24; ++i) {
     const double a = 2 * M_PI * i / 24;
-    glVertex3d(cx + r * std::cos(a), cy + r * std::sin(a), z);
+    glVertex3d(centre.x + radius * std::cos(a), centre.y + radius * std::sin(a), centre.z);
   }
   glEnd();
 }
 
 }  // namespace
 
-Renderer::Renderer(const CameraConfig& camera, const BenchGeometry& geometry)
-    : Renderer(camera, geometry, RenderView::Native(camera)) {}
+Renderer::Renderer(const CameraConfig& camera, const BenchGeometry& geometry, const LightConfig& light)
+    : Renderer(camera, geometry, RenderView::Native(camera), light) {}
 
-Renderer::Renderer(const CameraConfig& camera, const BenchGeometry& geometry, const RenderView& view)
-    : ctx_(std::make_unique<Context>()), camera_(camera), view_(view), pose_(LookAt(camera)), geometry_(geometry) {
+Renderer::Renderer(const CameraConfig& camera, const BenchGeometry& geometry, const RenderView& view,
+                   const LightConfig& light)
+    : ctx_(std::make_unique<Context>()),
+      camera_(camera),
+      view_(view),
+      light_(light),
+      pose_(LookAt(camera)),
+      geometry_(geometry) {
   const int w = view_.width_px, h = view_.height_px;
   ctx_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 16, 0, 0, nullptr);
   if (!ctx_->ctx) throw RenderError("OSMesa could not create an off-screen GL context");
@@ -65,15 +131,44 @@ void Renderer::Begin(double jitter_u_px, double jitter_v_px, float background) {
   glViewport(0, 0, w, h);
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_LIGHTING);
+  glDisable(GL_COLOR_MATERIAL);
   glShadeModel(GL_SMOOTH);
   glClearColor(background, background, background, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT);
-  // projection from the intrinsics: pixel centres at integer (u, v), jitter added
-  const double n = 0.05, f = 10.0, fx = view_.fx_px;
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  // projection from the intrinsics: pixel centres at integer (u, v), jitter added; the
+  // near plane far enough for the 16-bit depth buffer to resolve 0.1 mm at the bench
+  const double n = 0.3, f = 10.0, fx = view_.fx_px;
   const double cx = view_.cx_px + 0.5 + jitter_u_px, cy = view_.cy_px + 0.5 + jitter_v_px;
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
   glFrustum(-cx * n / fx, (w - cx) * n / fx, -(h - cy) * n / fx, cy * n / fx, n, f);
+}
+
+void Renderer::SetUpLighting() {
+  // I = ρ (a + (1 − a) cos i (d0 / d)²): ambient a from the light model, the lamp's
+  // diffuse share with quadratic attenuation normalized at the bench's origin
+  const auto& L = light_.position_m;
+  const double d0_2 = L[0] * L[0] + L[1] * L[1] + L[2] * L[2];
+  const float ambient[4] = {float(light_.ambient), float(light_.ambient), float(light_.ambient), 1.0f};
+  const float diffuse[4] = {float(1 - light_.ambient), float(1 - light_.ambient), float(1 - light_.ambient), 1.0f};
+  const float none[4] = {0, 0, 0, 1};
+  const float position[4] = {float(L[0]), float(L[1]), float(L[2]), 1.0f};  // in W: set under the view matrix
+  glEnable(GL_LIGHTING);
+  glEnable(GL_LIGHT0);
+  glLightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
+  glLightfv(GL_LIGHT0, GL_AMBIENT, none);
+  glLightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
+  glLightfv(GL_LIGHT0, GL_SPECULAR, none);
+  glLightfv(GL_LIGHT0, GL_POSITION, position);
+  glLightf(GL_LIGHT0, GL_CONSTANT_ATTENUATION, 0.0f);
+  glLightf(GL_LIGHT0, GL_LINEAR_ATTENUATION, 0.0f);
+  glLightf(GL_LIGHT0, GL_QUADRATIC_ATTENUATION, static_cast<float>(1.0 / d0_2));
+  glEnable(GL_COLOR_MATERIAL);
+  glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+  glEnable(GL_NORMALIZE);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
 }
 
 const std::vector<float>& Renderer::Finish() {
@@ -121,40 +216,26 @@ const std::vector<float>& Renderer::Render(const BenchPose& pose, double jitter_
   glMatrixMode(GL_MODELVIEW);
   glLoadMatrixd(view);
 
+  SetUpLighting();
   const BenchGeometry& g = geometry_;
-  // wall with a soft light from above
-  glBegin(GL_QUADS);
-  glColor3f(0.80f, 0.80f, 0.80f);
-  glVertex3d(-3, 3, -0.2);
-  glVertex3d(3, 3, -0.2);
-  glColor3f(0.66f, 0.66f, 0.66f);
-  glVertex3d(3, -0.12, -0.2);
-  glVertex3d(-3, -0.12, -0.2);
-  glEnd();
-  // bench top edge below the rail
-  Quad(-3, -3, 3, -0.12, -0.1, 0.42f);
-  // rail and its end stops
+  // the wall and the table's front, finely divided for the lamp's fall-off
+  Panel({-3, -0.12, -0.2}, {6, 0, 0}, {0, 3.12, 0}, {0, 0, 1}, 60, 32, 0.80f);
+  Panel({-3, -1.0, -0.1}, {6, 0, 0}, {0, 0.88, 0}, {0, 0, 1}, 60, 8, 0.42f);
+  // the rail behind the cart and its end stops
   const double rail_top = -g.cart_height_m + 0.01 + 0.005;
-  Quad(-g.rail_half_length_m, rail_top - g.rail_height_m, g.rail_half_length_m, rail_top, -0.02, 0.50f);
-  for (double s : {-1.0, 1.0}) {
-    const double x = s * g.rail_half_length_m;
-    Quad(x - 0.015, rail_top - g.rail_height_m - 0.02, x + 0.015, rail_top + 0.02, -0.015, 0.30f);
+  Box({-g.rail_half_length_m, rail_top - g.rail_height_m, -0.05}, {g.rail_half_length_m, rail_top, -0.03}, 0.50f);
+  for (double side : {-1.0, 1.0}) {
+    const double x = side * g.rail_half_length_m;
+    Box({x - 0.015, rail_top - g.rail_height_m - 0.02, -0.045}, {x + 0.015, rail_top + 0.02, -0.015}, 0.30f);
   }
-  // cart: its top edge 0.01 m above the pivot
+  // the cart: its front face the plane z = 0, its top edge 0.01 m above the pivot
   const double a = pose.cart_position_m;
-  Quad(a - g.cart_width_m / 2, 0.01 - g.cart_height_m, a + g.cart_width_m / 2, 0.01, 0.0, 0.24f);
-  // rod from the pivot along (-sin θ, cos θ)
-  const double th = pose.pendulum_angle_rad;
-  const double dx = -std::sin(th), dy = std::cos(th);
-  const double nx = dy * g.rod_width_m / 2, ny = -dx * g.rod_width_m / 2;
-  glColor3f(0.06f, 0.06f, 0.06f);
-  glBegin(GL_QUADS);
-  glVertex3d(a + nx, ny, 0.0);
-  glVertex3d(a - nx, -ny, 0.0);
-  glVertex3d(a - nx + dx * g.rod_length_m, -ny + dy * g.rod_length_m, 0.0);
-  glVertex3d(a + nx + dx * g.rod_length_m, ny + dy * g.rod_length_m, 0.0);
-  glEnd();
-  Disk(a, 0.0, 0.011, 0.0, 0.62f);
+  Box({a - g.cart_width_m / 2, 0.01 - g.cart_height_m, -g.cart_depth_m}, {a + g.cart_width_m / 2, 0.01, 0.0}, 0.24f);
+  // the rod: a cylinder from the pivot along (−sin θ, cos θ), touching the cart's front
+  const double th = pose.pendulum_angle_rad, r = g.rod_width_m / 2;
+  Cylinder({a, 0.0, r}, {-std::sin(th), std::cos(th), 0.0}, r, g.rod_length_m, 0.06f);
+  // the pivot's cap in front of the rod
+  Cap({a, 0.0, 2 * r + 0.003}, 0.011, 0.62f);
   return Finish();
 }
 

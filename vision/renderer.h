@@ -1,9 +1,12 @@
 // Off-screen rendering of the bench with OSMesa (software GL; no display, no EGL).
-// The only code of the project that includes GL. Draws, back to front, a wall with a
-// light gradient, the rail with its end stops, the cart, the pendulum rod and the
-// pivot, from a BenchPose (the moving parts in the plane z = 0, in painter's order); the camera's intrinsics and pose
-// set the projection, and a sub-pixel jitter shifts it (sub-frames with different jitter antialias edges). Cost: ~1 ms
-// a frame at 659×494 on llvmpipe (see the README for measurements).
+// The only code of the project that includes GL. Draws the bench in 3D with a depth
+// buffer: the wall (z = −0.2 m) and the table's front, the rail and its end stops
+// behind the cart, the cart as a box whose front face is the plane z = 0, the rod as a
+// cylinder in front of it (its axis in the plane z = r) and the pivot's cap, lit by the
+// scene's lamp and ambient light with Lambertian (diffuse) reflection (sensor_model.h:
+// LightConfig), per vertex on finely divided surfaces. The output is the radiance
+// factor I in [0, 1]. The camera's intrinsics and pose set the projection, and a
+// sub-pixel jitter shifts it (sub-frames with different jitter antialias edges).
 #pragma once
 
 #include <cstdint>
@@ -39,16 +42,17 @@ struct Checkerboard {
 class Renderer {
  public:
   // Throws RenderError when no OSMesa context can be created.
-  Renderer(const CameraConfig& camera, const BenchGeometry& geometry);
-  Renderer(const CameraConfig& camera, const BenchGeometry& geometry, const RenderView& view);
+  Renderer(const CameraConfig& camera, const BenchGeometry& geometry, const LightConfig& light = {});
+  Renderer(const CameraConfig& camera, const BenchGeometry& geometry, const RenderView& view,
+           const LightConfig& light = {});
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
   // Renders one view; returns intensities in [0, 1], row-major, top row first.
   const std::vector<float>& Render(const BenchPose& pose, double jitter_u_px = 0.0, double jitter_v_px = 0.0);
-  // the board alone before a uniform grey background, at the pose p_C = R p_B + t in
-  // OpenCV's camera frame (x right, y down, z forward)
+  // the board alone before a uniform grey background, evenly lit (its reflectances), at
+  // the pose p_C = R p_B + t in OpenCV's camera frame (x right, y down, z forward)
   const std::vector<float>& RenderBoard(const Checkerboard& board, const cv::Matx33d& R_CB, const cv::Vec3d& t_CB,
                                         double jitter_u_px = 0.0, double jitter_v_px = 0.0);
   const RenderView& view() const { return view_; }
@@ -57,9 +61,11 @@ class Renderer {
   struct Context;
   std::unique_ptr<Context> ctx_;
   void Begin(double jitter_u_px, double jitter_v_px, float background);
+  void SetUpLighting();
   const std::vector<float>& Finish();
   CameraConfig camera_;
   RenderView view_;
+  LightConfig light_;
   CameraPose pose_;
   BenchGeometry geometry_;
   std::vector<std::uint8_t> rgba_;

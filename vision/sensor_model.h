@@ -29,6 +29,7 @@
 // current 300 e⁻/s, η = 0.3 near 780 nm; DSNU and PRNU typical of interline CCDs.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -50,9 +51,17 @@ struct FlickerConfig {
   }
 };
 
+// One lamp, a point source, plus the room's diffuse light: a Lambertian surface of
+// reflectance ρ at distance d from the lamp, its normal at angle i to the lamp, has
+// the radiance factor
+//   I = ρ (a + (1 − a) max(0, cos i) (d0 / d)²)
+// of a surface at the bench's origin facing the lamp (d0 its distance); a is the
+// ambient fraction. E0 is the irradiance such a surface receives.
 struct LightConfig {
   double irradiance_w_m2 = 6.1;  // E0 at the bench in the camera's band
   double wavelength_nm = 780.0;  // the band's effective wavelength
+  std::array<double, 3> position_m{0.4, 1.2, 1.6};  // the lamp: above the bench, beside the camera
+  double ambient = 0.35;                            // the room's share of E0
   std::optional<FlickerConfig> flicker;
 
   template <class V>
@@ -60,10 +69,17 @@ struct LightConfig {
     v.Field("irradiance_w_m2", irradiance_w_m2, core::Between(0, 1e4),
             "mean irradiance at the bench in the camera's band, W/m²");
     v.Field("wavelength_nm", wavelength_nm, core::Between(200, 1200), "effective wavelength of the band, nm");
+    v.Field("position_m", position_m, "the lamp's position in the world frame, m");
+    v.Field("ambient", ambient, core::Probability(), "the diffuse (room) share of the irradiance");
     v.Field("flicker", flicker, "mains flicker of the light");
   }
   // ∫ E(t) dt / E0 over [t0_s, t1_s], s
   double RelativeExposure(double t0_s, double t1_s) const;
+  std::optional<core::Problem> Validate() const {
+    const double d2 = position_m[0] * position_m[0] + position_m[1] * position_m[1] + position_m[2] * position_m[2];
+    if (!(d2 > 0.01)) return core::Problem{"position_m", "the lamp must be at least 0.1 m from the bench's origin"};
+    return std::nullopt;
+  }
 };
 
 struct Emva1288Config {

@@ -116,10 +116,23 @@ TEST(Renderer, BodiesAppearWhereTheCameraModelProjectsThem) {
     return img[static_cast<size_t>(std::lround(px.v)) * CameraConfig::kWidthPx +
                static_cast<size_t>(std::lround(px.u))];
   };
-  // rod midpoint is dark, a point beside it is wall, the cart body is dark grey
-  EXPECT_LT(at({-0.2 - 0.25 * std::sin(0.1), 0.25 * std::cos(0.1), 0}), 0.15f);
-  EXPECT_GT(at({-0.2 - 0.25 * std::sin(0.1) + 0.05, 0.25 * std::cos(0.1), 0}), 0.6f);
-  EXPECT_NEAR(at({-0.2 + 0.03, -0.03, 0}), 0.24f, 0.02f);
+  // rod midpoint is dark, a point beside it is wall
+  const double rod_r = BenchGeometry{}.rod_width_m / 2;
+  EXPECT_LT(at({-0.2 - 0.25 * std::sin(0.1), 0.25 * std::cos(0.1), 2 * rod_r}), 0.15f);
+  EXPECT_GT(at({-0.2 - 0.25 * std::sin(0.1) + 0.05, 0.25 * std::cos(0.1), 0}), 0.55f);
+  // the cart's front and top faces as Lambert's law lights them:
+  // I = ρ (a + (1 − a) cos i (d0 / d)²), ρ = 0.24
+  const LightConfig light;
+  const cv::Vec3d lamp(light.position_m.data());
+  auto lambert = [&](const cv::Vec3d& p, const cv::Vec3d& n) {
+    const cv::Vec3d to_lamp = lamp - p;
+    const double d = cv::norm(to_lamp), cos_i = std::max(0.0, n.dot(to_lamp) / d);
+    return 0.24 * (light.ambient + (1 - light.ambient) * cos_i * lamp.dot(lamp) / (d * d));
+  };
+  const cv::Vec3d front(-0.2 + 0.03, -0.03, 0), top(-0.2 + 0.03, 0.01, -0.03);
+  EXPECT_NEAR(at(front), lambert(front, {0, 0, 1}), 0.01);
+  EXPECT_NEAR(at(top), lambert(top, {0, 1, 0}), 0.01);
+  EXPECT_GT(std::abs(lambert(front, {0, 0, 1}) - lambert(top, {0, 1, 0})), 0.02);  // the faces differ
 }
 
 TEST(CameraModel, ProjectionRoundTripsThroughTheRailPlane) {
