@@ -15,6 +15,9 @@ cv::Vec3d Normalized(const cv::Vec3d& v) {
 }  // namespace
 
 std::optional<core::Problem> CameraConfig::Validate() const {
+  if (focus_distance_m && !(*focus_distance_m > focal_length_mm * 1e-3)) {
+    return core::Problem{"focus_distance_m", "must exceed the focal length"};
+  }
   if (distortion.size() != 5) {
     return core::Problem{"distortion", "expected 5 coefficients (k1, k2, p1, p2, k3), got " + std::to_string(distortion.size())};
   }
@@ -31,6 +34,15 @@ double CameraConfig::PhotonRatePerPx(const LightConfig& light) const {
   const double photon_energy_J = kPlanck_Js * kLight_mps / (light.wavelength_nm * 1e-9);
   const double image_irradiance_w_m2 = lens_transmission * light.irradiance_w_m2 / (4.0 * f_number * f_number);
   return image_irradiance_w_m2 * kPixelSizeM * kPixelSizeM / photon_energy_J;
+}
+
+double CameraConfig::BlurSigmaPx(const LightConfig& light) const {
+  const cv::Vec3d position(position_m.data()), look_at(look_at_m.data());
+  const double d = cv::norm(look_at - position), f = focal_length_mm * 1e-3;
+  const double d_f = focus_distance_m.value_or(d);
+  const double c = (f / f_number) * f * std::abs(d - d_f) / (d * (d_f - f));
+  const double defocus = c / 4.0, diffraction = 0.42 * light.wavelength_nm * 1e-9 * f_number;
+  return std::sqrt(defocus * defocus + diffraction * diffraction) / kPixelSizeM;
 }
 
 CameraPose LookAt(const CameraConfig& c) {

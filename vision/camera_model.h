@@ -44,6 +44,7 @@ struct CameraConfig {
   bool vignetting = true;  // the cos⁴ fall-off of image irradiance off the axis
   double f_number = 2.8;
   double lens_transmission = 0.9;
+  std::optional<double> focus_distance_m;  // absent: focused on look_at_m
   Emva1288Config sensor;
 
   template <class V>
@@ -60,6 +61,8 @@ struct CameraConfig {
     v.Field("distortion", distortion, core::Between(-10, 10), "Brown–Conrady k1, k2, p1, p2, k3 (OpenCV's order)");
     v.Field("vignetting", vignetting, "the cos⁴ fall-off of image irradiance off the axis");
     v.Field("f_number", f_number, core::Between(0.7, 64), "the lens's f-number N");
+    v.Field("focus_distance_m", focus_distance_m, core::Between(0.05, 1e4),
+            "the distance the lens is focused at, m (default: the distance to look_at_m)");
     v.Field("lens_transmission", lens_transmission, core::Between(0.01, 1), "the lens's transmission T");
     v.Field("sensor", sensor, "the sensor, after EMVA 1288 (sensor_model.h)");
   }
@@ -73,6 +76,10 @@ struct CameraConfig {
   // photons a pixel collects per second from a white Lambertian surface (ρ = 1) under
   // the steady irradiance E0: T A / (4 N²) · λ / (h c) · E0 (sensor_model.h)
   double PhotonRatePerPx(const LightConfig& light) const;
+  // the optics' blur at the rail plane as a Gaussian's σ, px: the thin lens's defocus
+  // disk of diameter c = (f/N) f |d − d_f| / (d (d_f − f)) (σ = c/4, a uniform disk's)
+  // and diffraction (the Airy core's σ ≈ 0.42 λ N), added in quadrature
+  double BlurSigmaPx(const LightConfig& light) const;
 
  private:
   int model_ = 0;  // the one camera model there is

@@ -30,7 +30,7 @@ std::pair<double, double> Jitter(int i, int n) {
 }
 }  // namespace
 
-CameraSensor::Optics CameraSensor::MakeOptics(const CameraConfig& camera) {
+CameraSensor::Optics CameraSensor::MakeOptics(const CameraConfig& camera, const LightConfig& light) {
   const int w = CameraConfig::kWidthPx, h = CameraConfig::kHeightPx;
   const Calibration truth = Calibration::Ideal(camera);
   std::vector<cv::Point2d> px;
@@ -40,6 +40,8 @@ CameraSensor::Optics CameraSensor::MakeOptics(const CameraConfig& camera) {
   const std::vector<cv::Point2d> n = truth.Undistort(px);  // undistorted normalized directions
   Optics o;
   o.remap = false;
+  const double sigma = camera.BlurSigmaPx(light);
+  o.blur_sigma_px = sigma > kMinBlurSigmaPx ? sigma : 0.0;
   for (double d : camera.distortion) o.remap = o.remap || d != 0.0;
   o.cos4.create(h, w, CV_32F);
   double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
@@ -73,7 +75,7 @@ CameraSensor::CameraSensor(const CameraConfig& camera, const LightConfig& light,
                            std::vector<float> normal_table)
     : camera_(camera),
       light_(light),
-      optics_(MakeOptics(camera)),
+      optics_(MakeOptics(camera, light)),
       renderer_(camera, geometry, optics_.view, light),
       sensor_(camera.sensor, CameraConfig::kWidthPx, CameraConfig::kHeightPx),
       table_(std::move(normal_table)) {
@@ -110,6 +112,10 @@ cv::Mat CameraSensor::ExposeWith(int subframes, double trigger_s, std::uint32_t 
     cv::remap(wide_, photons_, optics_.map_u, optics_.map_v, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
   } else {
     wide_.copyTo(photons_);
+  }
+  if (optics_.blur_sigma_px > 0) {
+    cv::GaussianBlur(photons_, photons_, cv::Size(0, 0), optics_.blur_sigma_px, optics_.blur_sigma_px,
+                     cv::BORDER_REPLICATE);
   }
   cv::multiply(photons_, optics_.cos4, photons_);
   cv::Mat frame(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_8UC1);

@@ -9,7 +9,10 @@
 // the pinhole render covers a wider field (every output pixel's undistorted direction,
 // plus a margin, so no black border) and one precomputed cv::remap (bilinear) moves it
 // to the distorted image: output pixel (u, v) samples the render at K' Undistort(u, v);
-// then cos⁴ of the chief ray's angle scales the photons (natural vignetting). The
+// then cos⁴ of the chief ray's angle scales the photons (natural vignetting) and the
+// lens's blur (defocus and diffraction, CameraConfig::BlurSigmaPx) is a Gaussian
+// filter, applied when its σ exceeds kMinBlurSigmaPx (below it the pixel's own
+// aperture, σ = 0.29 px, dominates). The
 // temporal noise's
 // normal draws come from a table the caller fills from its random stream (so vision
 // needs no generator of its own); each frame reads it contiguously from an offset the
@@ -42,6 +45,7 @@ class CameraSensor {
   // a checkerboard target (calibration), static over the exposure, p_C = R p_B + t,
   // rendered with kBoardSamples jittered samples (antialiasing)
   static constexpr int kBoardSamples = 16;
+  static constexpr double kMinBlurSigmaPx = 0.25;
   cv::Mat ExposeBoard(const Checkerboard& board, const cv::Matx33d& R_CB, const cv::Vec3d& t_CB, double trigger_s,
                       std::uint32_t noise_offset);
 
@@ -53,8 +57,9 @@ class CameraSensor {
     bool remap = false;      // distortion: map_u, map_v from the output pixel into the render
     cv::Mat map_u, map_v;    // CV_32F, output size
     cv::Mat cos4;            // CV_32F, output size: relative illumination
+    double blur_sigma_px = 0;  // 0: no blur filter
   };
-  static Optics MakeOptics(const CameraConfig& camera);
+  static Optics MakeOptics(const CameraConfig& camera, const LightConfig& light);
   template <class RenderFn>
   cv::Mat ExposeWith(int subframes, double trigger_s, std::uint32_t noise_offset, RenderFn render);
 

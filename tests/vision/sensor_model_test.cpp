@@ -190,3 +190,57 @@ TEST(CameraSensor, FlickerMovesFrameBrightnessAsTheExposureIntegral) {
 
 }  // namespace
 }  // namespace twin::vision
+
+namespace twin::vision {
+namespace {
+
+// the spread of a vertical edge's derivative across a row band; variances add under
+// convolution, so a blur's σ² is what it adds to the sharp edge's
+double EdgeSigmaPx(const cv::Mat& frame, int col0, int col1, int row0, int row1) {
+  std::vector<double> profile(static_cast<size_t>(col1 - col0), 0.0);
+  for (int r = row0; r < row1; ++r)
+    for (int c = col0; c < col1; ++c) profile[static_cast<size_t>(c - col0)] += frame.at<std::uint8_t>(r, c);
+  double w = 0, m = 0, m2 = 0;
+  for (size_t i = 1; i < profile.size(); ++i) {
+    const double d = std::abs(profile[i] - profile[i - 1]), x = i - 0.5;
+    w += d, m += d * x, m2 += d * x * x;
+  }
+  m /= w;
+  return std::sqrt(m2 / w - m * m);
+}
+
+TEST(Optics, DefocusBlursAsTheThinLensPredicts) {
+  CameraConfig cam;
+  cam.distortion.assign(5, 0.0);
+  cam.vignetting = false;
+  cam.sensor.noise = false;
+  cam.f_number = 1.4;
+  LightConfig light;
+  light.irradiance_w_m2 = 1.5;  // f/1.4 gathers 4× the light of f/2.8
+  const Checkerboard board{3, 3, 0.1};
+  const cv::Matx33d R = cv::Matx33d::eye();
+  const cv::Vec3d t(-0.1, -0.1, 1.45);  // the board at the rail plane's distance
+  std::vector<double> variance;
+  for (const double focus : {1.45, 0.6, 0.45}) {
+    cam.focus_distance_m = focus;
+    CameraSensor sensor(cam, light, BenchGeometry{}, Normals(1, 1u << 19));
+    const cv::Mat f = sensor.ExposeBoard(board, R, t, 0.0, 0);
+    // a vertical edge of the board, at x = 0.1 in its frame, in the middle of a square row
+    const int col = static_cast<int>(std::lround(cam.fx_px() * (t[0] + 0.1) / t[2] + cam.cx_px()));
+    const int row = static_cast<int>(std::lround(cam.fx_px() * (t[1] + 0.05) / t[2] + cam.cy_px()));
+    const double s = EdgeSigmaPx(f, col - 8, col + 8, row - 5, row + 5);
+    variance.push_back(s * s);
+    if (focus == 1.45) {
+      EXPECT_LT(cam.BlurSigmaPx(light), CameraSensor::kMinBlurSigmaPx);  // in focus: diffraction alone, about 0.1 px
+      continue;
+    }
+    const double measured = std::sqrt(variance.back() - variance.front()), predicted = cam.BlurSigmaPx(light);
+    std::cout << "focus " << focus << " m: the edge's added blur σ " << measured << " px, the thin lens's " << predicted
+              << " px\n";
+    EXPECT_NEAR(measured, predicted, 0.06);
+  }
+  EXPECT_GT(std::sqrt(variance.back() - variance.front()), 0.7);  // far out of focus: a clear blur
+}
+
+}  // namespace
+}  // namespace twin::vision
