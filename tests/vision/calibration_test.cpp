@@ -13,16 +13,12 @@
 #include "vision/checkerboard_calibration.h"
 #include "vision/estimator.h"
 
+#include "normals.h"
+
 namespace twin::vision {
 namespace {
 
-std::vector<float> Normals(unsigned seed) {
-  std::mt19937 gen(seed);
-  std::normal_distribution<float> d(0, 1);
-  std::vector<float> t(1u << 19);
-  for (float& x : t) x = d(gen);
-  return t;
-}
+using testing::Normals;
 
 struct BoardView {
   cv::Matx33d R;

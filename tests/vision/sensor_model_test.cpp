@@ -11,19 +11,15 @@
 #include "vision/camera_sensor.h"
 #include "vision/sensor_model.h"
 
+#include "normals.h"
+
 namespace twin::vision {
 namespace {
 
 constexpr int kW = CameraConfig::kWidthPx, kH = CameraConfig::kHeightPx;
 constexpr size_t kN = static_cast<size_t>(kW) * kH;
 
-std::vector<float> Normals(unsigned seed, size_t n = kN) {
-  std::mt19937 gen(seed);
-  std::normal_distribution<float> d(0, 1);
-  std::vector<float> t(n);
-  for (float& x : t) x = d(gen);
-  return t;
-}
+std::vector<float> Normals(unsigned seed, size_t n = kN) { return testing::Normals(seed, n); }
 
 TEST(Light, PhotonRateFromRadianceAndEtendue) {
   CameraConfig cam;

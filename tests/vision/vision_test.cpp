@@ -8,16 +8,12 @@
 #include "vision/camera_sensor.h"
 #include "vision/estimator.h"
 
+#include "normals.h"
+
 namespace twin::vision {
 namespace {
 
-std::vector<float> Normals(unsigned seed) {
-  std::mt19937 gen(seed);
-  std::normal_distribution<float> n(0, 1);
-  std::vector<float> t(1u << 19);
-  for (float& x : t) x = n(gen);
-  return t;
-}
+using testing::Normals;
 
 struct ErrorStats {
   double rmse_alpha_m = 0, max_alpha_m = 0, rmse_theta_rad = 0, max_theta_rad = 0;
