@@ -56,7 +56,7 @@ void Panel(V3 o, V3 du, V3 dv, V3 normal, int nu, int nv, float rho) {
 // the visible faces of an axis-aligned box (front, top, bottom, sides; the camera is in front)
 void Box(V3 lo, V3 hi, float rho) {
   const V3 dx{hi.x - lo.x, 0, 0}, dy{0, hi.y - lo.y, 0}, dz{0, 0, hi.z - lo.z};
-  const int nx = 1 + static_cast<int>(dx.x / 0.02), ny = 1 + static_cast<int>(dy.y / 0.02), nz = 1 + static_cast<int>(dz.z / 0.02);
+  const int nx = 1 + static_cast<int>(dx.x / 0.05), ny = 1 + static_cast<int>(dy.y / 0.05), nz = 1 + static_cast<int>(dz.z / 0.05);
   Panel({lo.x, lo.y, hi.z}, dx, dy, {0, 0, 1}, nx, ny, rho);        // front
   Panel({lo.x, hi.y, lo.z}, dx, dz, {0, 1, 0}, nx, nz, rho);        // top
   Panel({lo.x, lo.y, lo.z}, dx, dz, {0, -1, 0}, nx, nz, rho);       // bottom
@@ -66,7 +66,7 @@ void Box(V3 lo, V3 hi, float rho) {
 
 // a cylinder from `base` along the unit vector `axis` (in the plane z = const)
 void Cylinder(V3 base, V3 axis, double radius, double length, float rho) {
-  constexpr int kSides = 24, kRings = 25;
+  constexpr int kSides = 16, kRings = 10;
   const V3 side{-axis.y, axis.x, 0.0}, front{0, 0, 1};
   glColor3f(rho, rho, rho);
   glBegin(GL_QUADS);
@@ -219,8 +219,8 @@ const std::vector<float>& Renderer::Render(const BenchPose& pose, double jitter_
   SetUpLighting();
   const BenchGeometry& g = geometry_;
   // the wall and the table's front, finely divided for the lamp's fall-off
-  Panel({-3, -0.12, -0.2}, {6, 0, 0}, {0, 3.12, 0}, {0, 0, 1}, 60, 32, 0.80f);
-  Panel({-3, -1.0, -0.1}, {6, 0, 0}, {0, 0.88, 0}, {0, 0, 1}, 60, 8, 0.42f);
+  Panel({-3, -0.12, -0.2}, {6, 0, 0}, {0, 3.12, 0}, {0, 0, 1}, 30, 16, 0.80f);
+  Panel({-3, -1.0, -0.1}, {6, 0, 0}, {0, 0.88, 0}, {0, 0, 1}, 30, 4, 0.42f);
   // the rail behind the cart and its end stops
   const double rail_top = -g.cart_height_m + 0.01 + 0.005;
   Box({-g.rail_half_length_m, rail_top - g.rail_height_m, -0.05}, {g.rail_half_length_m, rail_top, -0.03}, 0.50f);
