@@ -48,6 +48,7 @@ configure_file(scripts/plot_bench.py ${PROJECT_BINARY_DIR}/share/twin/scripts/pl
 install(TARGETS twin RUNTIME DESTINATION bin)
 install(PROGRAMS scripts/plot_bench.py DESTINATION share/twin/scripts)
 install(DIRECTORY scenes/ DESTINATION share/twin/scenes)
+install(DIRECTORY assets/ DESTINATION share/twin/assets)
 
 if(TWIN_BUILD_TESTS)
   enable_testing()

@@ -88,9 +88,9 @@ vision:
   canny_high: 90
   hough_threshold: 30
   roi_margin_rad: 0.35
-  # what `twin calibrate scenes/nipvss.yaml --out scenes/calibration/acA640-120gm_4mm.yaml`
+  # what `twin calibrate scenes/nipvss.yaml --out assets/calibration/acA640-120gm_4mm.yaml`
   # measured from 24 rendered checkerboard views: the estimator knows only this file
-  calibration: {file: calibration/acA640-120gm_4mm.yaml}
+  calibration: {file: ../assets/calibration/acA640-120gm_4mm.yaml}
   # the real pipeline's steady-clock time (median ~0.6 ms here) plus a fixed 14.5 ms
   # for the bench's slower hardware, whose image processing took 15-16 ms (VII-B);
   # {mode: model, delay: {...}} makes runs reproducible

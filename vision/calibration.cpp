@@ -57,14 +57,6 @@ bool Calibration::PixelsToPlane(const std::vector<cv::Point2d>& px, std::vector<
   return all;
 }
 
-bool Calibration::PixelToPlane(Pixel px, double* x_W, double* y_W) const {
-  std::vector<cv::Point2d> xy;
-  const bool ok = PixelsToPlane({{px.u, px.v}}, &xy);
-  *x_W = xy[0].x;
-  *y_W = xy[0].y;
-  return ok;
-}
-
 Calibration ReadCalibration(const std::string& file) {
   cv::FileStorage fs;
   try {

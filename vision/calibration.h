@@ -46,7 +46,6 @@ struct Calibration {
   bool PixelsToPlane(const std::vector<cv::Point2d>& px, std::vector<cv::Point2d>* xy_W, double z_W = 0.0) const;
   // the camera's centre in W
   cv::Vec3d Centre() const { return -(R.t() * t); }
-  bool PixelToPlane(Pixel px, double* x_W, double* y_W) const;
   // distance of the plane's origin along the optical axis, m
   double depth_m() const { return t[2]; }
 };

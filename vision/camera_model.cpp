@@ -64,21 +64,4 @@ CameraPose LookAt(const CameraConfig& c) {
   return p;
 }
 
-Pixel ProjectWorld(const CameraConfig& c, const CameraPose& pose, const cv::Vec3d& p_W) {
-  const cv::Vec3d p_C = pose.R_WC.t() * (p_W - pose.p_WC);
-  const double depth = -p_C[2];  // points in front have z < 0
-  return {c.fx_px() * p_C[0] / depth + c.cx_px(), c.fx_px() * (-p_C[1]) / depth + c.cy_px()};
-}
-
-bool PixelToWorldPlane(const CameraConfig& c, const CameraPose& pose, Pixel px, double* x_W, double* y_W) {
-  // the pixel's ray in C, then in W
-  const cv::Vec3d ray_C((px.u - c.cx_px()) / c.fx_px(), -(px.v - c.cy_px()) / c.fx_px(), -1.0);
-  const cv::Vec3d ray_W = pose.R_WC * ray_C;
-  if (std::abs(ray_W[2]) < 1e-12) return false;
-  const double s = -pose.p_WC[2] / ray_W[2];
-  *x_W = pose.p_WC[0] + s * ray_W[0];
-  *y_W = pose.p_WC[1] + s * ray_W[1];
-  return s > 0;
-}
-
 }  // namespace twin::vision

@@ -1,13 +1,13 @@
 // The virtual Basler acA640-120gm: 659×494 px, 5.6 µm square pixels (Sony ICX618
 // CCD, global shutter), mono8, GigE. A pinhole camera with a lens of focal length f
 // placed at `position_m` looking at `look_at_m`, with Brown–Conrady distortion
-// (calibration.h) and cos⁴ vignetting; ProjectWorld below is the undistorted pinhole.
+// (calibration.h) and cos⁴ vignetting:
 //
 //   u = fx X_C / Z_C + cx,  v = fy (-Y_C) / Z_C + cy,  fx = fy = f / pixel_size
 //
-// with C the camera frame (x right, y up, z backward, OpenGL style) and image v
-// pointing down. PixelToWorldPlane inverts the projection onto the rail plane z = 0:
-// the calibration used to turn image positions into cart positions and angles.
+// for the pinhole, with C the camera frame of LookAt (x right, y up, z backward,
+// OpenGL style) and image v pointing down; Calibration::Ideal gives the same camera in
+// OpenCV's conventions, with its distortion.
 //
 // Timing contract: exposure starts at the trigger s_k and lasts exposure_s; the
 // frame is then read out (readout_s) and sent over GigE (frame bytes / link rate)
@@ -98,11 +98,5 @@ CameraPose LookAt(const CameraConfig& c);
 struct Pixel {
   double u = 0, v = 0;
 };
-
-Pixel ProjectWorld(const CameraConfig& c, const CameraPose& pose, const cv::Vec3d& p_W);
-
-// The point of the plane z = 0 seen at pixel (u, v); returns false when the ray is
-// parallel to the plane.
-bool PixelToWorldPlane(const CameraConfig& c, const CameraPose& pose, Pixel px, double* x_W, double* y_W);
 
 }  // namespace twin::vision

@@ -336,7 +336,7 @@ TEST(CliCalibrate, WritesTheShippedCalibrationAndTheSceneReadsIt) {
   EXPECT_GE(j["views_used"].get<int>(), 20);
   // the shipped file is what the command writes for the shipped camera
   const vision::Calibration fresh = vision::ReadCalibration(out);
-  const vision::Calibration shipped = vision::ReadCalibration(SourcePath("scenes/calibration/acA640-120gm_4mm.yaml"));
+  const vision::Calibration shipped = vision::ReadCalibration(SourcePath("assets/calibration/acA640-120gm_4mm.yaml"));
   EXPECT_LE(cv::norm(fresh.K - shipped.K), 1e-6 * cv::norm(shipped.K));
   EXPECT_LE(cv::norm(fresh.D - shipped.D), 1e-6);
   EXPECT_LE(cv::norm(fresh.t - shipped.t), 1e-9);

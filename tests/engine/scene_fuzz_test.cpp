@@ -80,11 +80,12 @@ std::string Mutate(const std::string& scene, core::Rng& rng) {
   return Join(lines);
 }
 
-// the files the shipped scenes refer to, beside the mutants
+// the mutants go to DIR/scenes/, with the assets the shipped scenes refer to in DIR/assets/
 void CopySceneData(const TempDir& dir) {
-  std::filesystem::create_directories(dir.path() / "calibration");
-  std::filesystem::copy_file(SourcePath("scenes/calibration/acA640-120gm_4mm.yaml"),
-                             dir.path() / "calibration" / "acA640-120gm_4mm.yaml");
+  std::filesystem::create_directories(dir.path() / "scenes");
+  std::filesystem::create_directories(dir.path() / "assets" / "calibration");
+  std::filesystem::copy_file(SourcePath("assets/calibration/acA640-120gm_4mm.yaml"),
+                             dir.path() / "assets" / "calibration" / "acA640-120gm_4mm.yaml");
 }
 
 bool Located(const std::string& what, const std::string& file) {
@@ -104,7 +105,7 @@ TEST(SceneFuzz, MutantsAreRejectedWithALocationOrRun) {
   std::map<std::string, int> outcomes;
   for (int n = 0; n < mutants; ++n) {
     const std::string text = Mutate(texts[static_cast<size_t>(n) % texts.size()], rng);
-    const std::string file = dir.Write("mutant.yaml", text);
+    const std::string file = dir.Write("scenes/mutant.yaml", text);
     std::string failure;
     try {
       LoadScene(file);
@@ -185,7 +186,7 @@ TEST(TraceFuzz, MutatedTracesReplayOrAreRejectedNamingTheFileAndLine) {
   }
   TempDir dir;
   CopySceneData(dir);
-  const std::string scene = dir.Write("scene.yaml", ReadFile(SourcePath("scenes/nipvss.yaml")));
+  const std::string scene = dir.Write("scenes/scene.yaml", ReadFile(SourcePath("scenes/nipvss.yaml")));
   const std::vector<std::string> replay = {
       "sensing.source=ground_truth", "simulation.duration_s=0.3",
       "network.sensor_to_controller={delay: {model: replay, file: " + (dir.path() / "trace.csv").string() + "}}",

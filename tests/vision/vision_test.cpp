@@ -103,12 +103,13 @@ TEST(Renderer, SameSceneSameImageOnOneMachine) {
 
 TEST(Renderer, BodiesAppearWhereTheCameraModelProjectsThem) {
   CameraConfig cam;
-  const CameraPose pose = LookAt(cam);
+  cam.distortion.assign(5, 0.0);  // the renderer's own pinhole image
+  const Calibration pinhole = Calibration::Ideal(cam);
   Renderer r(cam, BenchGeometry{});
   const BenchPose p{-0.2, 0.1};
   const std::vector<float>& img = r.Render(p);
   auto at = [&](const cv::Vec3d& w) {
-    const Pixel px = ProjectWorld(cam, pose, w);
+    const Pixel px = pinhole.Project(w);
     return img[static_cast<size_t>(std::lround(px.v)) * CameraConfig::kWidthPx +
                static_cast<size_t>(std::lround(px.u))];
   };
@@ -135,15 +136,23 @@ TEST(CameraModel, ProjectionRoundTripsThroughTheRailPlane) {
   CameraConfig cam;
   cam.position_m = {0.1, 0.4, 1.3};
   cam.look_at_m = {0.0, 0.1, 0.0};  // tilted down and sideways
-  const CameraPose pose = LookAt(cam);
-  for (double x : {-0.4, 0.0, 0.3})
-    for (double y : {-0.05, 0.2, 0.45}) {
-      const Pixel px = ProjectWorld(cam, pose, {x, y, 0});
-      double xb = 0, yb = 0;
-      ASSERT_TRUE(PixelToWorldPlane(cam, pose, px, &xb, &yb));
-      EXPECT_NEAR(xb, x, 1e-12);
-      EXPECT_NEAR(yb, y, 1e-12);
-    }
+  const Calibration c = Calibration::Ideal(cam);  // with the lens's distortion
+  for (const double z : {0.0, -0.06}) {
+    for (double x : {-0.4, 0.0, 0.3})
+      for (double y : {-0.05, 0.2, 0.45}) {
+        const Pixel px = c.Project({x, y, z});
+        std::vector<cv::Point2d> back;
+        ASSERT_TRUE(c.PixelsToPlane({{px.u, px.v}}, &back, z));
+        EXPECT_NEAR(back[0].x, x, 1e-9);
+        EXPECT_NEAR(back[0].y, y, 1e-9);
+      }
+  }
+  // the pinhole: the world origin seen where the look-at ray meets the image
+  CameraConfig straight;
+  straight.distortion.assign(5, 0.0);
+  const Pixel centre = Calibration::Ideal(straight).Project({0.0, 0.2, 0.0});
+  EXPECT_NEAR(centre.u, straight.cx_px(), 1e-9);
+  EXPECT_NEAR(centre.v, straight.cy_px(), 1e-9);
   EXPECT_NEAR(cam.fx_px(), 0.004 / 5.6e-6, 1e-9);
   EXPECT_NEAR(cam.transfer_s(), 659.0 * 494 * 8 / 1e9, 1e-15);  // GigE: 2.6 ms
   CameraConfig bad;
