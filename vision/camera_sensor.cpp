@@ -30,6 +30,12 @@ std::pair<double, double> Jitter(int i, int n) {
 }
 }  // namespace
 
+std::vector<float> NormalTable(core::Rng& rng) {
+  std::vector<float> table(1u << 19);
+  for (float& x : table) x = static_cast<float>(rng.Normal());
+  return table;
+}
+
 CameraSensor::Optics CameraSensor::MakeOptics(const CameraConfig& camera, const LightConfig& light) {
   const int w = CameraConfig::kWidthPx, h = CameraConfig::kHeightPx;
   const Calibration truth = Calibration::Ideal(camera);

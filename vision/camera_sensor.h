@@ -23,11 +23,16 @@
 #include <vector>
 
 #include "vision/bench_pose.h"
+#include "engine/core/random.h"
 #include "vision/calibration.h"
 #include "vision/camera_model.h"
 #include "vision/renderer.h"
 
 namespace twin::vision {
+
+// standard normal draws for the temporal noise from the caller's stream: a table
+// longer than a frame (2^19 > 659 × 494), read from a random offset each frame
+std::vector<float> NormalTable(core::Rng& rng);
 
 class CameraSensor {
  public:

@@ -20,12 +20,6 @@ cv::Matx33d Rotation(double rx, double ry, double rz) {
   return Rz * Ry * R;
 }
 
-std::vector<float> NormalTable(core::Rng& rng) {
-  std::vector<float> table(1u << 19);
-  for (float& x : table) x = static_cast<float>(rng.Normal());
-  return table;
-}
-
 }  // namespace
 
 std::vector<cv::Point3f> BoardCorners(const Checkerboard& board) {

@@ -1,19 +1,10 @@
 #include "engine/loop/vision_pipeline.h"
 
 namespace twin::engine {
-namespace {
-
-std::vector<float> NormalTable(core::Rng& rng) {
-  std::vector<float> table(1u << 19);  // longer than a frame (325 546 px)
-  for (float& x : table) x = static_cast<float>(rng.Normal());
-  return table;
-}
-
-}  // namespace
 
 VisionPipeline::VisionPipeline(const LoopConfig& config, std::uint64_t seed)
     : rng_(seed, "camera/noise"),
-      sensor_(config.camera, config.light, config.vision.geometry, NormalTable(rng_)),
+      sensor_(config.camera, config.light, config.vision.geometry, vision::NormalTable(rng_)),
       estimator_(config.vision.EstimatorCalibration(config.camera), config.vision.geometry, config.vision.estimator) {
   // first calls pay for llvmpipe's shader compilation and OpenCV's set-up: make them
   // here, on a throwaway estimator, so the first measured compute time is a real one

@@ -34,9 +34,7 @@ struct Accumulator {
 
 std::vector<VisionCheckRow> RunVisionCheck(const Scene& scene, int grid, bool true_camera) {
   core::Rng rng(scene.simulation.seed, "camera/noise");
-  std::vector<float> table(1u << 19);
-  for (float& x : table) x = static_cast<float>(rng.Normal());
-  vision::CameraSensor sensor(scene.camera, scene.light, scene.vision.geometry, std::move(table));
+  vision::CameraSensor sensor(scene.camera, scene.light, scene.vision.geometry, vision::NormalTable(rng));
   vision::Estimator estimator(
       true_camera ? vision::Calibration::Ideal(scene.camera) : scene.vision.EstimatorCalibration(scene.camera),
       scene.vision.geometry, scene.vision.estimator);

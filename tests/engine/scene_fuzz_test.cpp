@@ -88,6 +88,16 @@ void CopySceneData(const TempDir& dir) {
                              dir.path() / "assets" / "calibration" / "acA640-120gm_4mm.yaml");
 }
 
+// prints each outcome class with its count; returns the number of mutants counted
+int PrintOutcomes(const std::map<std::string, int>& outcomes) {
+  int total = 0;
+  for (const auto& [what, count] : outcomes) {
+    std::cout << "  " << what << ": " << count << "\n";
+    total += count;
+  }
+  return total;
+}
+
 bool Located(const std::string& what, const std::string& file) {
   return std::regex_search(what, std::regex(std::regex_replace(file, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)") +
                                             R"(:[0-9]+(:[0-9]+)?: |--set [A-Za-z0-9_.\[\]]+: )"));
@@ -128,12 +138,7 @@ TEST(SceneFuzz, MutantsAreRejectedWithALocationOrRun) {
       ADD_FAILURE() << "mutant " << n << ": " << failure << "\n--- mutant ---\n" << text;
     }
   }
-  int total = 0;
-  for (const auto& [what, count] : outcomes) {
-    std::cout << "  " << what << ": " << count << "\n";
-    total += count;
-  }
-  EXPECT_EQ(total, mutants);
+  EXPECT_EQ(PrintOutcomes(outcomes), mutants);
   EXPECT_GT(outcomes["exit 2 with a location"], mutants / 4);  // the mutations do break scenes
 }
 
@@ -217,12 +222,7 @@ TEST(TraceFuzz, MutatedTracesReplayOrAreRejectedNamingTheFileAndLine) {
       ADD_FAILURE() << "trace mutant " << n << ": " << failure << "\n--- mutant ---\n" << text;
     }
   }
-  int total = 0;
-  for (const auto& [what, count] : outcomes) {
-    std::cout << "  " << what << ": " << count << "\n";
-    total += count;
-  }
-  EXPECT_EQ(total, mutants);
+  EXPECT_EQ(PrintOutcomes(outcomes), mutants);
   EXPECT_GT(outcomes["exit 2 naming the trace"], mutants / 4);
   EXPECT_GT(outcomes["replays, run ends ok"], mutants / 20);  // and many mutants are still valid traces
 }
