@@ -4,13 +4,11 @@
 # common random numbers and shards merge exactly) and a random force on the pendulum.
 plant:
   type: cart_pendulum
-  # Table I; the predictor is designed on (90) built from these values
-  # (lmg/J = 29.43, ml/J = 3.0001), which reproduces (93)-(94)
-  pendulum_mass_kg: 0.109
-  com_length_m: 0.25
-  inertia_pivot_kgm2: 0.009083
+  # Table I's pendulum, a uniform rod of 0.109 kg and 0.5 m (assets/bench/nipvss.yaml);
+  # the predictor is designed on (90) built from it (lmg/J = 29.427, ml/J = 2.9997),
+  # which reproduces (93)-(94)
+  bodies: {file: ../assets/bench/nipvss.yaml}
   gravity_mps2: 9.81
-  cart_mass_kg: 1.0
   rail_half_length_m: 0.5
 
 sampling:

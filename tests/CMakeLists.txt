@@ -25,6 +25,7 @@ twin_test(engine_tests
   engine/scene_roundtrip_test.cpp
   engine/cli_test.cpp
   engine/bullet_plant_test.cpp
+  engine/bench_bodies_test.cpp
   engine/closed_loop_test.cpp
   engine/bench_test.cpp
   engine/reliability_test.cpp

@@ -5,6 +5,8 @@
 // convention of (90).
 #pragma once
 
+#include "engine/core/bench_bodies.h"
+
 namespace twin::vision {
 
 struct BenchPose {
@@ -12,15 +14,7 @@ struct BenchPose {
   double pendulum_angle_rad = 0.0;  // θ
 };
 
-// Sizes of the drawn bench, metres.
-struct BenchGeometry {
-  double rod_length_m = 0.5;  // pivot to tip (Table I: centre of mass at 0.25 m)
-  double rod_width_m = 0.012;
-  double cart_width_m = 0.12;
-  double cart_height_m = 0.07;  // the pivot sits 0.01 m below the cart's top edge
-  double cart_depth_m = 0.06;   // its front face is the plane z = 0, the rod in front of it
-  double rail_half_length_m = 0.55;
-  double rail_height_m = 0.02;
-};
+// The bench's bodies (sizes, reflectances): engine/core/bench_bodies.h.
+using core::BenchBodies;
 
 }  // namespace twin::vision

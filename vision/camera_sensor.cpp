@@ -53,7 +53,8 @@ CameraSensor::Optics CameraSensor::MakeOptics(const CameraConfig& camera, const 
   double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
   for (size_t i = 0; i < n.size(); ++i) {
     const double r2 = n[i].x * n[i].x + n[i].y * n[i].y;
-    o.cos4.at<float>(static_cast<int>(i)) = camera.vignetting ? static_cast<float>(1.0 / ((1.0 + r2) * (1.0 + r2))) : 1.0f;
+    o.cos4.at<float>(static_cast<int>(i)) =
+        camera.vignetting ? static_cast<float>(1.0 / ((1.0 + r2) * (1.0 + r2))) : 1.0f;
     x0 = std::min(x0, n[i].x), x1 = std::max(x1, n[i].x), y0 = std::min(y0, n[i].y), y1 = std::max(y1, n[i].y);
   }
   const double fx = camera.fx_px();
@@ -77,7 +78,7 @@ CameraSensor::Optics CameraSensor::MakeOptics(const CameraConfig& camera, const 
   return o;
 }
 
-CameraSensor::CameraSensor(const CameraConfig& camera, const LightConfig& light, const BenchGeometry& geometry,
+CameraSensor::CameraSensor(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry,
                            std::vector<float> normal_table)
     : camera_(camera),
       light_(light),
@@ -138,12 +139,13 @@ cv::Mat CameraSensor::Expose(const std::vector<BenchPose>& poses, double trigger
                     });
 }
 
-cv::Mat CameraSensor::ExposeBoard(const Checkerboard& board, const cv::Matx33d& R_CB, const cv::Vec3d& t_CB,
+cv::Mat CameraSensor::ExposeBoard(const CheckerboardTarget& board, const cv::Matx33d& R_CB, const cv::Vec3d& t_CB,
                                   double trigger_s, std::uint32_t noise_offset) {
   // a static target: the sub-frames only antialias, so use enough of them
-  return ExposeWith(kBoardSamples, trigger_s, noise_offset, [&](int, double ju, double jv) -> const std::vector<float>& {
-    return renderer_.RenderBoard(board, R_CB, t_CB, ju, jv);
-  });
+  return ExposeWith(kBoardSamples, trigger_s, noise_offset,
+                    [&](int, double ju, double jv) -> const std::vector<float>& {
+                      return renderer_.RenderBoard(board, R_CB, t_CB, ju, jv);
+                    });
 }
 
 }  // namespace twin::vision

@@ -22,8 +22,8 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "vision/bench_pose.h"
 #include "engine/core/random.h"
+#include "vision/bench_pose.h"
 #include "vision/calibration.h"
 #include "vision/camera_model.h"
 #include "vision/renderer.h"
@@ -37,7 +37,7 @@ std::vector<float> NormalTable(core::Rng& rng);
 class CameraSensor {
  public:
   // `normal_table` must hold at least one frame of draws (659 × 494).
-  CameraSensor(const CameraConfig& camera, const LightConfig& light, const BenchGeometry& geometry,
+  CameraSensor(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry,
                std::vector<float> normal_table);
 
   // sub-frame instants relative to the trigger, seconds (one at mid-exposure
@@ -51,17 +51,17 @@ class CameraSensor {
   // rendered with kBoardSamples jittered samples (antialiasing)
   static constexpr int kBoardSamples = 16;
   static constexpr double kMinBlurSigmaPx = 0.25;
-  cv::Mat ExposeBoard(const Checkerboard& board, const cv::Matx33d& R_CB, const cv::Vec3d& t_CB, double trigger_s,
+  cv::Mat ExposeBoard(const CheckerboardTarget& board, const cv::Matx33d& R_CB, const cv::Vec3d& t_CB, double trigger_s,
                       std::uint32_t noise_offset);
 
   const CameraConfig& config() const { return camera_; }
 
  private:
   struct Optics {
-    RenderView view;         // the pinhole render
-    bool remap = false;      // distortion: map_u, map_v from the output pixel into the render
-    cv::Mat map_u, map_v;    // CV_32F, output size
-    cv::Mat cos4;            // CV_32F, output size: relative illumination
+    RenderView view;           // the pinhole render
+    bool remap = false;        // distortion: map_u, map_v from the output pixel into the render
+    cv::Mat map_u, map_v;      // CV_32F, output size
+    cv::Mat cos4;              // CV_32F, output size: relative illumination
     double blur_sigma_px = 0;  // 0: no blur filter
   };
   static Optics MakeOptics(const CameraConfig& camera, const LightConfig& light);

@@ -22,7 +22,7 @@ cv::Matx33d Rotation(double rx, double ry, double rz) {
 
 }  // namespace
 
-std::vector<cv::Point3f> BoardCorners(const Checkerboard& board) {
+std::vector<cv::Point3f> BoardCorners(const CheckerboardTarget& board) {
   std::vector<cv::Point3f> p;
   for (int j = 0; j < board.rows; ++j)
     for (int i = 0; i < board.cols; ++i)
@@ -30,7 +30,7 @@ std::vector<cv::Point3f> BoardCorners(const Checkerboard& board) {
   return p;
 }
 
-std::vector<cv::Point2f> FindCorners(const cv::Mat& frame, const Checkerboard& board) {
+std::vector<cv::Point2f> FindCorners(const cv::Mat& frame, const CheckerboardTarget& board) {
   std::vector<cv::Point2f> corners;
   const cv::Size size(board.cols, board.rows);
   if (!cv::findChessboardCorners(frame, size, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE))
@@ -44,9 +44,9 @@ std::vector<cv::Point2f> FindCorners(const cv::Mat& frame, const Checkerboard& b
 }
 
 CalibrationResult CalibrateWithCheckerboard(const CameraConfig& camera, const LightConfig& light,
-                                            const CalibrationOptions& o) {
+                                            const BenchBodies& bench, const CalibrationOptions& o) {
   core::Rng noise(o.seed, "calibrate/noise");
-  CameraSensor sensor(camera, light, BenchGeometry{}, NormalTable(noise));
+  CameraSensor sensor(camera, light, bench, NormalTable(noise));
   const Calibration truth = Calibration::Ideal(camera);  // only to keep the board in view
   const std::vector<cv::Point3f> object = BoardCorners(o.board);
   const cv::Vec3d centre((o.board.cols - 1) * o.board.square_m / 2, (o.board.rows - 1) * o.board.square_m / 2, 0);
@@ -57,8 +57,10 @@ CalibrationResult CalibrateWithCheckerboard(const CameraConfig& camera, const Li
   for (int attempt = 0; r.views_rendered < o.views && attempt < 50 * o.views; ++attempt) {
     // a pose that puts the board somewhere across the image, tilted up to 35°
     const double depth = poses.Uniform(0.75, 1.4);
-    const double u = poses.Uniform(0.15, 0.85) * CameraConfig::kWidthPx, v = poses.Uniform(0.15, 0.85) * CameraConfig::kHeightPx;
-    const cv::Vec3d aim = depth * cv::Vec3d((u - truth.K(0, 2)) / truth.K(0, 0), (v - truth.K(1, 2)) / truth.K(1, 1), 1.0);
+    const double u = poses.Uniform(0.15, 0.85) * CameraConfig::kWidthPx,
+                 v = poses.Uniform(0.15, 0.85) * CameraConfig::kHeightPx;
+    const cv::Vec3d aim =
+        depth * cv::Vec3d((u - truth.K(0, 2)) / truth.K(0, 0), (v - truth.K(1, 2)) / truth.K(1, 1), 1.0);
     const cv::Matx33d R = Rotation(poses.Uniform(-0.6, 0.6), poses.Uniform(-0.6, 0.6), poses.Uniform(-0.25, 0.25));
     const cv::Vec3d t = aim - R * centre;
     bool inside = true;
@@ -71,7 +73,8 @@ CalibrationResult CalibrateWithCheckerboard(const CameraConfig& camera, const Li
     }
     if (!inside) continue;
     ++r.views_rendered;
-    const cv::Mat frame = sensor.ExposeBoard(o.board, R, t, 0.1 * r.views_rendered, static_cast<std::uint32_t>(noise.Next()));
+    const cv::Mat frame =
+        sensor.ExposeBoard(o.board, R, t, 0.1 * r.views_rendered, static_cast<std::uint32_t>(noise.Next()));
     std::vector<cv::Point2f> corners = FindCorners(frame, o.board);
     if (corners.empty()) continue;
     object_points.push_back(object);

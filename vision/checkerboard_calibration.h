@@ -16,7 +16,7 @@
 namespace twin::vision {
 
 struct CalibrationOptions {
-  Checkerboard board;
+  CheckerboardTarget board;
   int views = 24;
   std::uint64_t seed = 1;  // the views' poses and the frames' noise
   // the rail-plane board: its first inner corner at (x, y) in the rail plane, the
@@ -33,13 +33,13 @@ struct CalibrationResult {
 
 // Throws CalibrationError when too few views show the board.
 CalibrationResult CalibrateWithCheckerboard(const CameraConfig& camera, const LightConfig& light,
-                                            const CalibrationOptions& options);
+                                            const BenchBodies& bench, const CalibrationOptions& options);
 
 // The board's inner corners in its frame, row-major from (0, 0)
-std::vector<cv::Point3f> BoardCorners(const Checkerboard& board);
+std::vector<cv::Point3f> BoardCorners(const CheckerboardTarget& board);
 // corners of a rendered view, sub-pixel, ordered as BoardCorners from the image's
 // top-left one; empty when the board is not found
-std::vector<cv::Point2f> FindCorners(const cv::Mat& frame, const Checkerboard& board);
+std::vector<cv::Point2f> FindCorners(const cv::Mat& frame, const CheckerboardTarget& board);
 
 // The FileStorage YAML text (camera_matrix, distortion_coefficients, image_width,
 // image_height, plane_rotation, plane_translation, rms_reprojection_error_px, ...).

@@ -2,15 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
 namespace twin::vision {
 
-Estimator::Estimator(const Calibration& calibration, const BenchGeometry& geometry, const EstimatorConfig& config)
+Estimator::Estimator(const Calibration& calibration, const BenchBodies& geometry, const EstimatorConfig& config)
     : calib_(calibration), geometry_(geometry), config_(config) {
   // a band across the cart body, below the pivot and above the rail
-  const double y_top = -0.015, y_bottom = 0.01 - geometry.cart_height_m + 0.01;
+  const double y_top = -0.015, y_bottom = geometry.cart.top_above_pivot_m - geometry.cart.height_m + 0.01;
   band_top_ = static_cast<int>(std::ceil(calib_.Project({0, y_top, 0}).v));
   band_bottom_ = static_cast<int>(std::floor(calib_.Project({0, y_bottom, 0}).v));
   band_top_ = std::clamp(band_top_, 0, CameraConfig::kHeightPx - 1);
@@ -18,14 +19,21 @@ Estimator::Estimator(const Calibration& calibration, const BenchGeometry& geomet
 }
 
 std::optional<std::pair<double, double>> Estimator::CartEdges(const cv::Mat& frame) const {
-  cv::Mat profile;
+  cv::Mat profile, background;
   cv::reduce(frame.rowRange(band_top_, band_bottom_ + 1), profile, 0, cv::REDUCE_AVG, CV_32F);
+  // the background without the cart: a closing wider than the cart removes it (and any
+  // narrower dark thing) and keeps the slow fall-off of light and vignetting, so the
+  // cart is found against what surrounds it, not against the image's brightest column
+  const int cart_px = static_cast<int>(std::ceil(geometry_.cart.width_m * calib_.K(0, 0) / calib_.depth_m()));
+  cv::morphologyEx(profile, background, cv::MORPH_CLOSE, cv::Mat::ones(1, 2 * cart_px + 1, CV_8U), cv::Point(-1, -1), 1,
+                   cv::BORDER_REPLICATE);
+  cv::divide(profile, cv::max(background, 1.0f), profile);
   const float* p = profile.ptr<float>();
   const int w = profile.cols;
   double lo = 0, hi = 0;
   cv::minMaxLoc(profile, &lo, &hi);
-  if (hi - lo < 40.0) return std::nullopt;  // no contrast: no cart in view
-  const double level = 0.5 * (lo + hi);
+  if (lo > 0.7) return std::nullopt;  // nothing darker than 70 % of its surroundings: no cart in view
+  const double level = 0.5 * (lo + 1.0);
   // the widest dark run
   int best_l = -1, best_r = -1;
   for (int i = 0; i < w;) {
@@ -60,8 +68,8 @@ std::optional<cv::Rect> Estimator::RodRegion(const Detection& det, double center
   double u0 = det.pivot.u, u1 = det.pivot.u, v0 = det.pivot.v, v1 = det.pivot.v;
   for (int i = 0; i <= 8; ++i) {
     const double phi = center - margin + 2 * margin * i / 8.0;
-    const Pixel tip =
-        calib_.Project({det.alpha_m - geometry_.rod_length_m * std::sin(phi), geometry_.rod_length_m * std::cos(phi), 0.0});
+    const Pixel tip = calib_.Project(
+        {det.alpha_m - geometry_.rod.length_m * std::sin(phi), geometry_.rod.length_m * std::cos(phi), 0.0});
     u0 = std::min(u0, tip.u), u1 = std::max(u1, tip.u), v0 = std::min(v0, tip.v), v1 = std::max(v1, tip.v);
   }
   const int pad = 6;
@@ -75,32 +83,65 @@ std::optional<cv::Rect> Estimator::RodRegion(const Detection& det, double center
   return roi;
 }
 
-std::optional<double> Estimator::HoughAngle(const cv::Mat& frame, const cv::Rect& roi, double center,
-                                            double margin) const {
+double Estimator::RodEndContrast(const cv::Mat& frame, const Detection& det, double theta) const {
+  // mean brightness just past the tip minus along the rod, sampled on the line at θ
+  // through the pivot: a rod ends at its length, a line on the wall behind it does not
+  auto mean = [&](double from, double to) {
+    double sum = 0;
+    int n = 0;
+    for (int i = 0; i < 12; ++i) {
+      const double s_m = geometry_.rod.length_m * (from + (to - from) * (i + 0.5) / 12);
+      const Pixel p = calib_.Project({det.alpha_m - s_m * std::sin(theta), s_m * std::cos(theta), 0.0});
+      const int u = static_cast<int>(std::lround(p.u)), v = static_cast<int>(std::lround(p.v));
+      if (u < 0 || v < 0 || u >= frame.cols || v >= frame.rows) continue;
+      sum += frame.at<std::uint8_t>(v, u);
+      ++n;
+    }
+    return n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN();
+  };
+  const double along = mean(0.15, 0.9), beyond = mean(1.04, 1.2);
+  return std::isnan(beyond) ? -along : beyond - along;
+}
+
+std::optional<double> Estimator::HoughAngle(const cv::Mat& frame, const cv::Rect& roi, const Detection& det,
+                                            double center, double margin) const {
   cv::Mat edges;
   cv::Canny(frame(roi), edges, config_.canny_low, config_.canny_high, 3, true);
   // the standard Hough transform: deterministic, lines ordered by votes
   std::vector<cv::Vec3f> lines;
   cv::HoughLines(edges, lines, 1.0, CV_PI / 360.0, config_.hough_threshold);
+  // the rod's edges pass the pivot at its radius: other lines (the wall's clutter, the
+  // cart's edges) do not; of the strongest few that do, the rod is the one that ends
+  // where the rod ends (a cable on the wall behind the pivot runs on)
+  const double scale = calib_.K(0, 0) / calib_.depth_m();
+  const double reach_px = geometry_.rod.diameter_m / 2 * scale + 4.0;
+  const double pu = det.pivot.u - roi.x, pv = det.pivot.v - roi.y;
+  std::optional<double> best;
+  double best_contrast = -std::numeric_limits<double>::infinity();
+  int candidates = 0;
   for (const cv::Vec3f& l : lines) {
     // (ρ, φ): the line's normal; its direction is (−sin φ, cos φ)
     const double rho = l[0], phi = l[1];
+    if (std::abs(pu * std::cos(phi) + pv * std::sin(phi) - rho) > reach_px) continue;
     const Pixel a{roi.x + rho * std::cos(phi), roi.y + rho * std::sin(phi)};
     const Pixel b{a.u - 100.0 * std::sin(phi), a.v + 100.0 * std::cos(phi)};
     const double th = WorldAngle(a, b);
-    if (std::abs(th - center) <= margin) return th;
+    if (std::abs(th - center) > margin) continue;
+    const double contrast = RodEndContrast(frame, det, th);
+    if (contrast > best_contrast) best = th, best_contrast = contrast;
+    if (++candidates == kHoughCandidates) break;
   }
-  return std::nullopt;
+  return best;
 }
 
 std::optional<std::pair<double, int>> Estimator::RefinedAngle(const cv::Mat& frame, const Detection& det,
                                                               double theta) const {
   // in each image row the rod crosses, the centroid of its darkness against the
   // local background; then a least-squares line through them in the rail plane
-  const double scale = calib_.K(0, 0) / calib_.depth_m();            // px per metre near the rail plane
+  const double scale = calib_.K(0, 0) / calib_.depth_m();           // px per metre near the rail plane
   const double dir_u = -std::sin(theta), dir_v = -std::cos(theta);  // up the rod, in the image
-  const double length_px = geometry_.rod_length_m * scale;
-  const double half_px = geometry_.rod_width_m / 2 * scale / std::max(0.3, std::abs(dir_v)) + 4.0;
+  const double length_px = geometry_.rod.length_m * scale;
+  const double half_px = geometry_.rod.diameter_m / 2 * scale / std::max(0.3, std::abs(dir_v)) + 4.0;
   std::vector<cv::Point2d> points;
   const int r_first = static_cast<int>(std::ceil(det.pivot.v + 0.06 * length_px * dir_v));
   const int r_last = static_cast<int>(std::floor(det.pivot.v + (length_px - 4.0) * dir_v));
@@ -143,9 +184,9 @@ std::optional<Detection> Estimator::Estimate(const cv::Mat& frame) {
   // edge of the side face it shows (z = −depth), the outer one the front face's (z = 0)
   std::vector<cv::Point2d> front, back;
   const std::vector<cv::Point2d> px = {{edges->first, v_band}, {edges->second, v_band}};
-  if (!calib_.PixelsToPlane(px, &front) || !calib_.PixelsToPlane(px, &back, -geometry_.cart_depth_m))
+  if (!calib_.PixelsToPlane(px, &front) || !calib_.PixelsToPlane(px, &back, -geometry_.cart.depth_m))
     return std::nullopt;
-  const double half = geometry_.cart_width_m / 2, camera_x = calib_.Centre()[0];
+  const double half = geometry_.cart.width_m / 2, camera_x = calib_.Centre()[0];
   const double guess = 0.5 * (front[0].x + front[1].x);
   const double left = camera_x < guess - half ? back[0].x : front[0].x;
   const double right = camera_x > guess + half ? back[1].x : front[1].x;
@@ -156,14 +197,14 @@ std::optional<Detection> Estimator::Estimate(const cv::Mat& frame) {
   const double margin = last_theta_ ? config_.roi_margin_rad : config_.max_angle_rad;
   const std::optional<cv::Rect> roi = RodRegion(det, center, margin);
   if (!roi) return std::nullopt;
-  const std::optional<double> rough = HoughAngle(frame, *roi, center, margin);
+  const std::optional<double> rough = HoughAngle(frame, *roi, det, center, margin);
   if (!rough) return std::nullopt;
   const auto refined = RefinedAngle(frame, det, *rough);
   if (!refined) return std::nullopt;
   det.theta_rad = refined->first;
   det.rod_rows = refined->second;
-  det.tip = calib_.Project({det.alpha_m - geometry_.rod_length_m * std::sin(det.theta_rad),
-                            geometry_.rod_length_m * std::cos(det.theta_rad), 0.0});
+  det.tip = calib_.Project({det.alpha_m - geometry_.rod.length_m * std::sin(det.theta_rad),
+                            geometry_.rod.length_m * std::cos(det.theta_rad), 0.0});
   last_theta_ = det.theta_rad;
   return det;
 }

@@ -64,7 +64,7 @@ struct Detection {
 
 class Estimator {
  public:
-  Estimator(const Calibration& calibration, const BenchGeometry& geometry, const EstimatorConfig& config);
+  Estimator(const Calibration& calibration, const BenchBodies& geometry, const EstimatorConfig& config);
   // mono8 frame of the camera's size; no value when the cart or the rod is not found
   std::optional<Detection> Estimate(const cv::Mat& frame);
   void Reset() { last_theta_.reset(); }
@@ -75,13 +75,16 @@ class Estimator {
   // the image region the rod can be in, for angles center ± margin
   std::optional<cv::Rect> RodRegion(const Detection& det, double center, double margin) const;
   // the most-voted Hough line there within the expected angles
-  std::optional<double> HoughAngle(const cv::Mat& frame, const cv::Rect& roi, double center, double margin) const;
+  static constexpr int kHoughCandidates = 8;  // lines through the pivot compared by RodEndContrast
+  std::optional<double> HoughAngle(const cv::Mat& frame, const cv::Rect& roi, const Detection& det, double center,
+                                   double margin) const;
+  double RodEndContrast(const cv::Mat& frame, const Detection& det, double theta) const;
   // the angle to sub-pixel, and the rod rows it came from
   std::optional<std::pair<double, int>> RefinedAngle(const cv::Mat& frame, const Detection& det, double theta) const;
   // world angle of an image direction a → b pointing up the rod, through the calibration
   double WorldAngle(Pixel a, Pixel b) const;
   Calibration calib_;
-  BenchGeometry geometry_;
+  BenchBodies geometry_;
   EstimatorConfig config_;
   int band_top_ = 0, band_bottom_ = 0;
   std::optional<double> last_theta_;

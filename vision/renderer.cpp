@@ -5,12 +5,15 @@
 #include <GL/osmesa.h>
 
 #include <cmath>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
 #include <utility>
 
 namespace twin::vision {
 
 struct Renderer::Context {
   OSMesaContext ctx = nullptr;
+  GLuint wall_texture = 0;
   ~Context() {
     if (ctx) OSMesaDestroyContext(ctx);
   }
@@ -18,26 +21,21 @@ struct Renderer::Context {
 
 namespace {
 
-// an unlit quad in the plane z (the checkerboard)
-void Quad(double x0, double y0, double x1, double y1, double z, float g) {
-  glColor3f(g, g, g);
-  glBegin(GL_QUADS);
-  glVertex3d(x0, y0, z);
-  glVertex3d(x1, y0, z);
-  glVertex3d(x1, y1, z);
-  glVertex3d(x0, y1, z);
-  glEnd();
-}
-
 struct V3 {
   double x, y, z;
 };
 V3 operator+(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 V3 operator*(double s, V3 a) { return {s * a.x, s * a.y, s * a.z}; }
 
+// Texture coordinates of a wall point: the image repeats every width × height from
+// (x = 0, the wall's bottom), its top row up (GL puts the first row at t = 0).
+struct TextureMap {
+  double width_m = 1, height_m = 1, bottom_m = 0;
+};
+
 // a lit parallelogram o + s·du + t·dv (s, t in [0, 1]) of reflectance ρ, divided
 // nu × nv so that per-vertex lighting follows the lamp's fall-off
-void Panel(V3 o, V3 du, V3 dv, V3 normal, int nu, int nv, float rho) {
+void Panel(V3 o, V3 du, V3 dv, V3 normal, int nu, int nv, float rho, const TextureMap* texture = nullptr) {
   glColor3f(rho, rho, rho);
   glNormal3d(normal.x, normal.y, normal.z);
   glBegin(GL_QUADS);
@@ -46,6 +44,7 @@ void Panel(V3 o, V3 du, V3 dv, V3 normal, int nu, int nv, float rho) {
       const double s0 = double(i) / nu, s1 = double(i + 1) / nu, t0 = double(j) / nv, t1 = double(j + 1) / nv;
       for (const auto& [s, t] : {std::pair{s0, t0}, {s1, t0}, {s1, t1}, {s0, t1}}) {
         const V3 p = o + s * du + t * dv;
+        if (texture) glTexCoord2d(p.x / texture->width_m, 1.0 - (p.y - texture->bottom_m) / texture->height_m);
         glVertex3d(p.x, p.y, p.z);
       }
     }
@@ -56,12 +55,13 @@ void Panel(V3 o, V3 du, V3 dv, V3 normal, int nu, int nv, float rho) {
 // the visible faces of an axis-aligned box (front, top, bottom, sides; the camera is in front)
 void Box(V3 lo, V3 hi, float rho) {
   const V3 dx{hi.x - lo.x, 0, 0}, dy{0, hi.y - lo.y, 0}, dz{0, 0, hi.z - lo.z};
-  const int nx = 1 + static_cast<int>(dx.x / 0.05), ny = 1 + static_cast<int>(dy.y / 0.05), nz = 1 + static_cast<int>(dz.z / 0.05);
-  Panel({lo.x, lo.y, hi.z}, dx, dy, {0, 0, 1}, nx, ny, rho);        // front
-  Panel({lo.x, hi.y, lo.z}, dx, dz, {0, 1, 0}, nx, nz, rho);        // top
-  Panel({lo.x, lo.y, lo.z}, dx, dz, {0, -1, 0}, nx, nz, rho);       // bottom
-  Panel({lo.x, lo.y, lo.z}, dz, dy, {-1, 0, 0}, nz, ny, rho);       // left
-  Panel({hi.x, lo.y, lo.z}, dz, dy, {1, 0, 0}, nz, ny, rho);        // right
+  const int nx = 1 + static_cast<int>(dx.x / 0.05), ny = 1 + static_cast<int>(dy.y / 0.05),
+            nz = 1 + static_cast<int>(dz.z / 0.05);
+  Panel({lo.x, lo.y, hi.z}, dx, dy, {0, 0, 1}, nx, ny, rho);   // front
+  Panel({lo.x, hi.y, lo.z}, dx, dz, {0, 1, 0}, nx, nz, rho);   // top
+  Panel({lo.x, lo.y, lo.z}, dx, dz, {0, -1, 0}, nx, nz, rho);  // bottom
+  Panel({lo.x, lo.y, lo.z}, dz, dy, {-1, 0, 0}, nz, ny, rho);  // left
+  Panel({hi.x, lo.y, lo.z}, dz, dy, {1, 0, 0}, nz, ny, rho);   // right
 }
 
 // a cylinder from `base` along the unit vector `axis` (in the plane z = const)
@@ -100,10 +100,10 @@ void Cap(V3 centre, double radius, float rho) {
 
 }  // namespace
 
-Renderer::Renderer(const CameraConfig& camera, const BenchGeometry& geometry, const LightConfig& light)
+Renderer::Renderer(const CameraConfig& camera, const BenchBodies& geometry, const LightConfig& light)
     : Renderer(camera, geometry, RenderView::Native(camera), light) {}
 
-Renderer::Renderer(const CameraConfig& camera, const BenchGeometry& geometry, const RenderView& view,
+Renderer::Renderer(const CameraConfig& camera, const BenchBodies& geometry, const RenderView& view,
                    const LightConfig& light)
     : ctx_(std::make_unique<Context>()),
       camera_(camera),
@@ -120,6 +120,29 @@ Renderer::Renderer(const CameraConfig& camera, const BenchGeometry& geometry, co
     throw RenderError("OSMesa could not bind the frame buffer");
   }
   OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 is the top row
+  if (geometry_.wall.texture) {
+    const cv::Mat image = ReadReflectanceImage(geometry_.wall.texture->file);
+    glGenTextures(1, &ctx_->wall_texture);
+    glBindTexture(GL_TEXTURE_2D, ctx_->wall_texture);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    // bilinear: a texture drawn at about the camera's footprint on the wall (the shipped
+    // one's 2.5 mm pixels against 2.3 mm) is not minified, so mipmaps would buy nothing
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, image.cols, image.rows, 0, GL_LUMINANCE, GL_UNSIGNED_BYTE, image.data);
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);  // the lit colour × the reflectance
+  }
+}
+
+cv::Mat ReadReflectanceImage(const std::string& file) {
+  if (!std::filesystem::is_regular_file(file)) throw RenderError(file + ": cannot open the file");
+  const cv::Mat image = cv::imread(file, cv::IMREAD_GRAYSCALE);
+  if (image.empty()) throw RenderError(file + ": not an image OpenCV can read (PNG, PGM, ...)");
+  if (image.cols < 2 || image.rows < 2 || image.cols > 8192 || image.rows > 8192)
+    throw RenderError(file + ": the image must be 2 to 8192 pixels on a side");
+  return image;
 }
 
 Renderer::~Renderer() = default;
@@ -146,6 +169,7 @@ void Renderer::Begin(double jitter_u_px, double jitter_v_px, float background) {
 }
 
 void Renderer::SetUpLighting() {
+  // under the current model-view matrix, which takes the lamp's position to the eye
   // I = ρ (a + (1 − a) cos i (d0 / d)²): ambient a from the light model, the lamp's
   // diffuse share with quadratic attenuation normalized at the bench's origin
   const auto& L = light_.position_m;
@@ -177,9 +201,14 @@ const std::vector<float>& Renderer::Finish() {
   return gray_;
 }
 
-const std::vector<float>& Renderer::RenderBoard(const Checkerboard& board, const cv::Matx33d& R_CB,
+const std::vector<float>& Renderer::RenderBoard(const CheckerboardTarget& board, const cv::Matx33d& R_CB,
                                                 const cv::Vec3d& t_CB, double jitter_u_px, double jitter_v_px) {
   Begin(jitter_u_px, jitter_v_px, 0.45f);
+  // lit by the scene's lamp: its position set under the view matrix, as in Render()
+  glMatrixMode(GL_MODELVIEW);
+  LoadView();
+  SetUpLighting();
+  glDisable(GL_DEPTH_TEST);  // one plane: the squares lie on the card
   // OpenCV's camera frame to GL's (y up, z back): flip y and z
   double m[16] = {0};
   for (int r = 0; r < 3; ++r) {
@@ -188,23 +217,24 @@ const std::vector<float>& Renderer::RenderBoard(const Checkerboard& board, const
     m[12 + r] = sign * t_CB[r];
   }
   m[15] = 1;
-  glMatrixMode(GL_MODELVIEW);
   glLoadMatrixd(m);
   const double s = board.square_m;
+  const V3 du{s, 0, 0}, dv{0, s, 0}, toward_camera{0, 0, -1};  // the board's z points away from the camera
   // white card with one square of margin around the (cols + 1) × (rows + 1) squares
-  Quad(-2 * s, -2 * s, (board.cols + 1) * s, (board.rows + 1) * s, 0.0, 0.90f);
+  const float white = static_cast<float>(board.white_reflectance), black = static_cast<float>(board.black_reflectance);
+  Panel({-2 * s, -2 * s, 0}, {(board.cols + 3) * s, 0, 0}, {0, (board.rows + 3) * s, 0}, toward_camera, board.cols + 3,
+        board.rows + 3, white);
   for (int j = -1; j < board.rows; ++j) {
     for (int i = -1; i < board.cols; ++i) {
       if ((i + j) % 2 != 0) continue;
-      Quad(i * s, j * s, (i + 1) * s, (j + 1) * s, 0.0, 0.05f);
+      Panel({i * s, j * s, 0}, du, dv, toward_camera, 1, 1, black);
     }
   }
   return Finish();
 }
 
-const std::vector<float>& Renderer::Render(const BenchPose& pose, double jitter_u_px, double jitter_v_px) {
-  Begin(jitter_u_px, jitter_v_px, 0.7f);
-  // view: the inverse of the camera pose
+void Renderer::LoadView() {
+  // the inverse of the camera pose
   const auto& R = pose_.R_WC;
   const auto& p = pose_.p_WC;
   double view[16] = {0};
@@ -213,29 +243,51 @@ const std::vector<float>& Renderer::Render(const BenchPose& pose, double jitter_
     view[12 + r] = -(R(0, r) * p[0] + R(1, r) * p[1] + R(2, r) * p[2]);
   }
   view[15] = 1;
-  glMatrixMode(GL_MODELVIEW);
   glLoadMatrixd(view);
+}
 
+const std::vector<float>& Renderer::Render(const BenchPose& pose, double jitter_u_px, double jitter_v_px) {
+  Begin(jitter_u_px, jitter_v_px, 0.7f);
+  glMatrixMode(GL_MODELVIEW);
+  LoadView();
   SetUpLighting();
-  const BenchGeometry& g = geometry_;
+  const BenchBodies& g = geometry_;
   // the wall and the table's front, finely divided for the lamp's fall-off
-  Panel({-3, -0.12, -0.2}, {6, 0, 0}, {0, 3.12, 0}, {0, 0, 1}, 30, 16, 0.80f);
-  Panel({-3, -1.0, -0.1}, {6, 0, 0}, {0, 0.88, 0}, {0, 0, 1}, 30, 4, 0.42f);
+  const core::WallBody& w = g.wall;
+  const V3 wall_width{2 * w.half_width_m, 0, 0}, wall_height{0, w.top_m - w.bottom_m, 0};
+  if (w.texture) {
+    const TextureMap map{w.texture->width_m, w.texture->height_m, w.bottom_m};
+    glEnable(GL_TEXTURE_2D);
+    Panel({-w.half_width_m, w.bottom_m, w.z_m}, wall_width, wall_height, {0, 0, 1}, 30, 16, 1.0f, &map);
+    glDisable(GL_TEXTURE_2D);
+  } else {
+    Panel({-w.half_width_m, w.bottom_m, w.z_m}, wall_width, wall_height, {0, 0, 1}, 30, 16, float(w.reflectance));
+  }
+  const core::TableBody& t = g.table;
+  Panel({-t.half_width_m, t.bottom_m, t.front_z_m}, {2 * t.half_width_m, 0, 0}, {0, t.top_m - t.bottom_m, 0}, {0, 0, 1},
+        30, 4, float(t.reflectance));
   // the rail behind the cart and its end stops
-  const double rail_top = -g.cart_height_m + 0.01 + 0.005;
-  Box({-g.rail_half_length_m, rail_top - g.rail_height_m, -0.05}, {g.rail_half_length_m, rail_top, -0.03}, 0.50f);
+  const core::RailBody& rail = g.rail;
+  const double rail_top = g.cart.top_above_pivot_m - g.cart.height_m + rail.top_above_cart_bottom_m;
+  const double rail_back = rail.front_z_m - rail.depth_m;
+  Box({-g.rail_half_length_m, rail_top - rail.height_m, rail_back}, {g.rail_half_length_m, rail_top, rail.front_z_m},
+      float(rail.reflectance));
+  const core::EndStops& stop = g.end_stops;
   for (double side : {-1.0, 1.0}) {
     const double x = side * g.rail_half_length_m;
-    Box({x - 0.015, rail_top - g.rail_height_m - 0.02, -0.045}, {x + 0.015, rail_top + 0.02, -0.015}, 0.30f);
+    Box({x - stop.width_m / 2, rail_top - rail.height_m - stop.beyond_rail_m, stop.front_z_m - stop.depth_m},
+        {x + stop.width_m / 2, rail_top + stop.beyond_rail_m, stop.front_z_m}, float(stop.reflectance));
   }
-  // the cart: its front face the plane z = 0, its top edge 0.01 m above the pivot
+  // the cart: its front face the plane z = 0, its top edge above the pivot
   const double a = pose.cart_position_m;
-  Box({a - g.cart_width_m / 2, 0.01 - g.cart_height_m, -g.cart_depth_m}, {a + g.cart_width_m / 2, 0.01, 0.0}, 0.24f);
+  const core::CartBody& cart = g.cart;
+  Box({a - cart.width_m / 2, cart.top_above_pivot_m - cart.height_m, -cart.depth_m},
+      {a + cart.width_m / 2, cart.top_above_pivot_m, 0.0}, float(cart.reflectance));
   // the rod: a cylinder from the pivot along (−sin θ, cos θ), touching the cart's front
-  const double th = pose.pendulum_angle_rad, r = g.rod_width_m / 2;
-  Cylinder({a, 0.0, r}, {-std::sin(th), std::cos(th), 0.0}, r, g.rod_length_m, 0.06f);
+  const double th = pose.pendulum_angle_rad, r = g.rod.diameter_m / 2;
+  Cylinder({a, 0.0, r}, {-std::sin(th), std::cos(th), 0.0}, r, g.rod.length_m, float(g.rod.reflectance));
   // the pivot's cap in front of the rod
-  Cap({a, 0.0, 2 * r + 0.003}, 0.011, 0.62f);
+  Cap({a, 0.0, 2 * r + g.pivot.gap_m}, g.pivot.radius_m, float(g.pivot.reflectance));
   return Finish();
 }
 

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <opencv2/core/mat.hpp>
 #include <stdexcept>
 #include <vector>
 
@@ -29,21 +30,23 @@ class RenderError : public std::runtime_error {
 struct RenderView {
   int width_px = CameraConfig::kWidthPx, height_px = CameraConfig::kHeightPx;
   double fx_px = 0, cx_px = 0, cy_px = 0;
-  static RenderView Native(const CameraConfig& c) { return {CameraConfig::kWidthPx, CameraConfig::kHeightPx, c.fx_px(), c.cx_px(), c.cy_px()}; }
+  static RenderView Native(const CameraConfig& c) {
+    return {CameraConfig::kWidthPx, CameraConfig::kHeightPx, c.fx_px(), c.cx_px(), c.cy_px()};
+  }
 };
 
-// A checkerboard target: cols × rows inner corners, squares of square_m, white margin
-// of one square; its corner (i, j) lies at (i s, j s, 0) in the board's frame.
-struct Checkerboard {
-  int cols = 9, rows = 6;
-  double square_m = 0.06;
-};
+// the calibration target (engine/core/bench_bodies.h)
+using core::CheckerboardTarget;
+
+// A reflectance map: an image read as 8-bit grey (g / 255 = reflectance). Throws
+// RenderError when the file cannot be read.
+cv::Mat ReadReflectanceImage(const std::string& file);
 
 class Renderer {
  public:
   // Throws RenderError when no OSMesa context can be created.
-  Renderer(const CameraConfig& camera, const BenchGeometry& geometry, const LightConfig& light = {});
-  Renderer(const CameraConfig& camera, const BenchGeometry& geometry, const RenderView& view,
+  Renderer(const CameraConfig& camera, const BenchBodies& geometry, const LightConfig& light = {});
+  Renderer(const CameraConfig& camera, const BenchBodies& geometry, const RenderView& view,
            const LightConfig& light = {});
   ~Renderer();
   Renderer(const Renderer&) = delete;
@@ -51,9 +54,9 @@ class Renderer {
 
   // Renders one view; returns intensities in [0, 1], row-major, top row first.
   const std::vector<float>& Render(const BenchPose& pose, double jitter_u_px = 0.0, double jitter_v_px = 0.0);
-  // the board alone before a uniform grey background, evenly lit (its reflectances), at
-  // the pose p_C = R p_B + t in OpenCV's camera frame (x right, y down, z forward)
-  const std::vector<float>& RenderBoard(const Checkerboard& board, const cv::Matx33d& R_CB, const cv::Vec3d& t_CB,
+  // the board alone before a uniform grey background, lit by the scene's lamp, at the
+  // pose p_C = R p_B + t in OpenCV's camera frame (x right, y down, z forward)
+  const std::vector<float>& RenderBoard(const CheckerboardTarget& board, const cv::Matx33d& R_CB, const cv::Vec3d& t_CB,
                                         double jitter_u_px = 0.0, double jitter_v_px = 0.0);
   const RenderView& view() const { return view_; }
 
@@ -61,13 +64,14 @@ class Renderer {
   struct Context;
   std::unique_ptr<Context> ctx_;
   void Begin(double jitter_u_px, double jitter_v_px, float background);
+  void LoadView();
   void SetUpLighting();
   const std::vector<float>& Finish();
   CameraConfig camera_;
   RenderView view_;
   LightConfig light_;
   CameraPose pose_;
-  BenchGeometry geometry_;
+  BenchBodies geometry_;
   std::vector<std::uint8_t> rgba_;
   std::vector<float> gray_;
 };

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "engine/cli/cli.h"
@@ -35,6 +36,8 @@ Command AddCalibrate(CLI::App& app) {
   struct Args : SceneArgs {
     std::string out;
     vision::CalibrationOptions options;
+    std::optional<int> cols, rows;
+    std::optional<double> square_m;
     bool json = false;
   };
   auto args = std::make_shared<Args>();
@@ -45,24 +48,26 @@ Command AddCalibrate(CLI::App& app) {
       ->check(CLI::Range(20, 500))
       ->capture_default_str();
   cmd->add_option("--seed", args->options.seed, "Seed of the views' poses and noise")->capture_default_str();
-  cmd->add_option("--board-cols", args->options.board.cols, "Inner corners per row")
-      ->check(CLI::Range(3, 30))
-      ->capture_default_str();
-  cmd->add_option("--board-rows", args->options.board.rows, "Inner corners per column")
-      ->check(CLI::Range(3, 30))
-      ->capture_default_str();
-  cmd->add_option("--square-m", args->options.board.square_m, "Square size, m")
-      ->check(CLI::Range(0.005, 0.5))
-      ->capture_default_str();
+  cmd->add_option("--board-cols", args->cols, "Inner corners per row (default: the bench's checkerboard)")
+      ->check(CLI::Range(3, 30));
+  cmd->add_option("--board-rows", args->rows, "Inner corners per column (default: the bench's checkerboard)")
+      ->check(CLI::Range(3, 30));
+  cmd->add_option("--square-m", args->square_m, "Square size, m (default: the bench's checkerboard)")
+      ->check(CLI::Range(0.005, 0.5));
   cmd->add_flag("--json", args->json, "Print one JSON object instead of text");
   return {cmd, [args] {
             const engine::Scene scene = engine::LoadScene(args->file, args->overrides);
             const std::filesystem::path dir = std::filesystem::path(args->out).parent_path();
             if (!dir.empty() && !std::filesystem::is_directory(dir))
               throw engine::OutputError(args->out + ": the folder " + dir.string() + " does not exist");
+            vision::CalibrationOptions options = args->options;
+            options.board = scene.vision.geometry.checkerboard;
+            if (args->cols) options.board.cols = *args->cols;
+            if (args->rows) options.board.rows = *args->rows;
+            if (args->square_m) options.board.square_m = *args->square_m;
             const vision::CalibrationResult r =
-                vision::CalibrateWithCheckerboard(scene.camera, scene.light, args->options);
-            engine::WriteFileAtomically(args->out, vision::CalibrationYaml(r, args->options));
+                vision::CalibrateWithCheckerboard(scene.camera, scene.light, scene.vision.geometry, options);
+            engine::WriteFileAtomically(args->out, vision::CalibrationYaml(r, options));
             if (args->json) {
               std::cout << ResultJson(r).dump(2) << "\n";
               return;
@@ -73,8 +78,8 @@ Command AddCalibrate(CLI::App& app) {
               << " with the board found\n"
               << "fx, fy       " << c.K(0, 0) << ", " << c.K(1, 1) << " px\n"
               << "cx, cy       " << c.K(0, 2) << ", " << c.K(1, 2) << " px\n"
-              << std::setprecision(5) << "k1 k2 p1 p2 k3  " << c.D[0] << " " << c.D[1] << " " << c.D[2] << " "
-              << c.D[3] << " " << c.D[4] << "\n"
+              << std::setprecision(5) << "k1 k2 p1 p2 k3  " << c.D[0] << " " << c.D[1] << " " << c.D[2] << " " << c.D[3]
+              << " " << c.D[4] << "\n"
               << std::setprecision(4) << "rail plane   t = [" << c.t[0] << ", " << c.t[1] << ", " << c.t[2] << "] m\n"
               << std::setprecision(3) << "RMS error    " << r.rms_px << " px (views), " << r.plane_rms_px
               << " px (rail-plane board)\n"

@@ -125,12 +125,13 @@ struct VisionConfig {
   vision::EstimatorConfig estimator;
   std::optional<CalibrationFileConfig> calibration;
   ComputeTimeConfig compute_time;
-  vision::BenchGeometry geometry;  // from the plant; not a scene key
+  vision::BenchBodies geometry;  // from the plant; not a scene key
 
   template <class V>
   void Fields(V& v) {
     estimator.Fields(v);
-    v.Field("calibration", calibration, "the camera calibration the estimator uses; absent: the true camera (idealized)");
+    v.Field("calibration", calibration,
+            "the camera calibration the estimator uses; absent: the true camera (idealized)");
     v.Field("compute_time", compute_time, "the compute time that enters τsc");
   }
   std::optional<core::Problem> Validate() const { return estimator.Validate(); }

@@ -3,6 +3,7 @@
 #include "engine/outputs/json_types.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -65,6 +66,30 @@ std::string SamplesCsv(const Scene& scene, const RunResult& r) {
 
 namespace {
 
+// the camera's estimate of x(s_k) against the truth at the trigger s_k, over the
+// frames with a detection: bias, RMS and largest error of θ and α
+nlohmann::json MeasurementError(const RunResult& r) {
+  struct Stat {
+    double sum = 0, sum2 = 0, max = 0;
+    void Add(double e) { sum += e, sum2 += e * e, max = std::max(max, std::abs(e)); }
+    nlohmann::json Json(std::int64_t n) const {
+      if (n == 0) return nullptr;
+      return {{"bias", sum / n}, {"rms", std::sqrt(sum2 / n)}, {"max", max}};
+    }
+  } theta, alpha;
+  std::int64_t n = 0;
+  for (const SampleRecord& s : r.samples) {
+    if (!s.detected || s.x_measured.size() < 2) continue;
+    ++n;
+    alpha.Add(s.x_measured(0) - s.x_true(0));
+    theta.Add(s.x_measured(1) - s.x_true(1));
+  }
+  return {{"frames", n},
+          {"against", "the true state at the trigger s_k"},
+          {"theta_rad", theta.Json(n)},
+          {"alpha_m", alpha.Json(n)}};
+}
+
 nlohmann::json VisionSummary(const Scene& scene, const RunResult& r) {
   if (!scene.vision_sensing()) return nullptr;
   const char* mode =
@@ -80,6 +105,7 @@ nlohmann::json VisionSummary(const Scene& scene, const RunResult& r) {
     j["measured_compute_s"] = {
         {"min", c.front()}, {"median", q(0.5)}, {"p90", q(0.9)}, {"p99", q(0.99)}, {"max", c.back()}};
   }
+  j["measurement_error"] = MeasurementError(r);
   return j;
 }
 

@@ -46,15 +46,18 @@ BulletCartPendulum::BulletCartPendulum(const BulletPlantOptions& options, const 
   world_->world.setGravity(btVector3(0, static_cast<btScalar>(-p.gravity_mps2), 0));
   auto body = std::make_unique<btMultiBody>(2, 0.0f, btVector3(0, 0, 0), true, false);
   // cart: a box-like mass on the prismatic joint
-  const btScalar M = static_cast<btScalar>(p.cart_mass_kg);
+  const btScalar M = static_cast<btScalar>(p.cart_mass_kg());
   body->setupPrismatic(kCart, M, btVector3(M * 0.01f, M * 0.01f, M * 0.01f), -1, btQuaternion::getIdentity(),
                        btVector3(1, 0, 0), btVector3(0, 0, 0), btVector3(0, 0, 0), true);
-  // pendulum: COM at l above the pivot when upright, J about the pivot
-  const double I_com = p.inertia_pivot_kgm2 - p.pendulum_mass_kg * p.com_length_m * p.com_length_m;
+  // pendulum: the rod of the bench description, COM at l above the pivot when upright,
+  // J about the pivot (core/bench_bodies.h); m r²/2 about its own axis
+  const double I_com = p.inertia_pivot_kgm2() - p.pendulum_mass_kg() * p.com_length_m() * p.com_length_m();
   const btScalar Ic = static_cast<btScalar>(std::max(I_com, 1e-9));
-  body->setupRevolute(kPendulum, static_cast<btScalar>(p.pendulum_mass_kg), btVector3(Ic, 1e-7f, Ic), kCart,
+  const double r = p.bench.rod.diameter_m / 2;
+  const btScalar I_axis = static_cast<btScalar>(p.pendulum_mass_kg() * r * r / 2);
+  body->setupRevolute(kPendulum, static_cast<btScalar>(p.pendulum_mass_kg()), btVector3(Ic, I_axis, Ic), kCart,
                       btQuaternion::getIdentity(), btVector3(0, 0, 1), btVector3(0, 0, 0),
-                      btVector3(0, static_cast<btScalar>(p.com_length_m), 0), true);
+                      btVector3(0, static_cast<btScalar>(p.com_length_m()), 0), true);
   body->finalizeMultiDof();
   body->setLinearDamping(0);
   body->setAngularDamping(0);
@@ -104,13 +107,13 @@ double BulletCartPendulum::PendulumEnergy() const {
   const btMultiBody& b = *world_->body;
   const CartPendulumParams& p = options_.params;
   const double th = b.getJointPos(kPendulum), w = b.getJointVel(kPendulum);
-  return 0.5 * p.inertia_pivot_kgm2 * w * w + p.pendulum_mass_kg * p.gravity_mps2 * p.com_length_m * std::cos(th);
+  return 0.5 * p.inertia_pivot_kgm2() * w * w + p.pendulum_mass_kg() * p.gravity_mps2 * p.com_length_m() * std::cos(th);
 }
 
 void BulletCartPendulum::ApplyPendulumImpulse(double angular_impulse_Nms) {
   btMultiBody& b = *world_->body;
   b.setJointVel(kPendulum, static_cast<btScalar>(b.getJointVel(kPendulum) +
-                                                 angular_impulse_Nms / options_.params.inertia_pivot_kgm2));
+                                                 angular_impulse_Nms / options_.params.inertia_pivot_kgm2()));
 }
 
 double BulletCartPendulum::DisturbanceForce(double t_s) {

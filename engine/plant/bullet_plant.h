@@ -19,6 +19,7 @@
 #include <string>
 
 #include "control/design.h"
+#include "engine/core/bench_bodies.h"
 #include "engine/core/fields.h"
 #include "engine/core/random.h"
 #include "engine/plant/actuator.h"
@@ -31,41 +32,42 @@ class btMultiBodyJointMotor;
 
 namespace twin::engine {
 
-// The NIPVSS cart-pendulum (Table I) and the bench around it.
+// A bench description file (core/bench_bodies.h), read by the scene layer.
+struct BodiesFile {
+  std::string file;
+  template <class V>
+  void Fields(V& v) {
+    v.Path("file", file, "a bench description (assets/bench/*.yaml), relative to the scene's folder");
+  }
+};
+
+// The NIPVSS cart-pendulum (Table I) and the bench around it. The pendulum's m, l and
+// J are those of the rod the bench description gives (core/bench_bodies.h).
 struct CartPendulumParams {
   static constexpr const char* kTag = "type";
   static constexpr const char* kName = "cart_pendulum";
-  double pendulum_mass_kg = 0.109;          // m
-  double com_length_m = 0.25;               // l, pivot to centre of mass
-  double inertia_pivot_kgm2 = 0.009083;     // J, about the pivot
+  std::optional<BodiesFile> bodies;         // absent: core::BenchBodies' defaults (the NIPVSS bench)
+  core::BenchBodies bench;                  // the bodies read from `bodies` (not a key)
   double gravity_mps2 = 9.81;               // g
-  double cart_mass_kg = 1.0;                // not in Table I; the servo hides it
   double rail_half_length_m = 0.5;          // travel is [-half, +half]
   double pivot_friction_Nms_per_rad = 0.0;  // viscous, at the revolute joint
 
   template <class V>
   void Fields(V& v) {
-    v.Field("pendulum_mass_kg", pendulum_mass_kg, core::Positive(), "m of Table I, kg");
-    v.Field("com_length_m", com_length_m, core::Positive(), "l: pivot to centre of mass, m");
-    v.Field("inertia_pivot_kgm2", inertia_pivot_kgm2, core::Positive(), "J about the pivot (≥ m l²), kg m²");
+    v.Field("bodies", bodies, "the bench's bodies: masses, sizes, reflectances (default: the NIPVSS bench's)");
     v.Field("gravity_mps2", gravity_mps2, core::Positive(), "g, m/s²");
-    v.Field("cart_mass_kg", cart_mass_kg, core::Positive(), "cart mass (the servo hides it), kg");
     v.Field("rail_half_length_m", rail_half_length_m, core::Positive(), "the cart travels in [-half, +half], m");
     v.Field("pivot_friction_Nms_per_rad", pivot_friction_Nms_per_rad, core::NonNegative(),
             "viscous friction at the pivot, N m s/rad");
   }
-  std::optional<core::Problem> Validate() const {
-    const double ml2 = pendulum_mass_kg * com_length_m * com_length_m;
-    if (inertia_pivot_kgm2 < ml2) {
-      return core::Problem{"inertia_pivot_kgm2",
-                           "J about the pivot must be at least m l² = " + std::to_string(ml2) + " kg m²"};
-    }
-    return std::nullopt;
-  }
+  double pendulum_mass_kg() const { return bench.rod.mass_kg; }                 // m
+  double com_length_m() const { return bench.rod.com_length_m(); }              // l
+  double inertia_pivot_kgm2() const { return bench.rod.inertia_pivot_kgm2(); }  // J
+  double cart_mass_kg() const { return bench.cart.mass_kg; }
   // (90): x = [α, θ, α', θ'], θ'' = (lmg/J) θ + (ml/J) u, u the cart acceleration
   control::PlantModel Linearized() const {
-    return control::CartPendulumModel(com_length_m * pendulum_mass_kg * gravity_mps2 / inertia_pivot_kgm2,
-                                      pendulum_mass_kg * com_length_m / inertia_pivot_kgm2);
+    return control::CartPendulumModel(com_length_m() * pendulum_mass_kg() * gravity_mps2 / inertia_pivot_kgm2(),
+                                      pendulum_mass_kg() * com_length_m() / inertia_pivot_kgm2());
   }
 };
 

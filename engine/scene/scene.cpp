@@ -1,5 +1,7 @@
 #include "engine/scene/scene.h"
 
+#include "vision/renderer.h"
+
 #include <cmath>
 #include <filesystem>
 
@@ -104,10 +106,31 @@ void CheckSensingAndCamera(Scene& s, const SceneNode& root) {
          "the exposure (" + std::to_string(s.camera.exposure_s) +
              " s) must end before the next trigger, Δ = " + std::to_string(s.design.sampling.period_s) + " s");
   }
-  // the drawn bench follows the plant: the rail beyond the travel, the rod twice l
-  const CartPendulumParams pendulum = s.cart_pendulum() ? *s.cart_pendulum() : CartPendulumParams{};
-  s.vision.geometry.rail_half_length_m = pendulum.rail_half_length_m + 0.05;
-  s.vision.geometry.rod_length_m = 2 * pendulum.com_length_m;
+}
+
+// The bench description a cart-pendulum names: read as strictly as a scene, its errors
+// located in its own file and reported at the scene key that names it.
+void ResolveBodies(Scene& s, const SceneNode& root) {
+  CartPendulumParams* p = std::get_if<CartPendulumParams>(&s.plant);
+  if (p && p->bodies) {
+    const std::string& file = p->bodies->file;
+    try {
+      const SceneNode asset = LoadSceneYaml(file, {});
+      p->bench = core::BenchBodies{};
+      YamlReader::ReadStruct(asset, p->bench, ReadContext{std::filesystem::path(file).parent_path().string()});
+      if (p->bench.wall.texture) vision::ReadReflectanceImage(p->bench.wall.texture->file);
+    } catch (const SceneError& e) {
+      Fail(root, "plant.bodies.file", e.what());
+    } catch (const vision::RenderError& e) {
+      Fail(root, "plant.bodies.file", file + ": wall.texture.file: " + e.what());
+    } catch (const YAML::Exception& e) {
+      Fail(root, "plant.bodies.file", file + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+    }
+  }
+  // the camera films the bodies the physics moves; the rail reaches beyond the travel
+  s.vision.geometry = p ? p->bench : core::BenchBodies{};
+  s.vision.geometry.rail_half_length_m =
+      (p ? p->rail_half_length_m : CartPendulumParams{}.rail_half_length_m) + s.vision.geometry.rail.overhang_m;
 }
 
 void CheckDisturbance(const Scene& s, const SceneNode& root) {
@@ -176,7 +199,8 @@ void CheckTrace(const SceneNode& root, const std::string& key, const Replayed& r
 
 void CheckReplayCoverage(const Scene& s, const SceneNode& root, std::optional<std::int64_t> packets) {
   const std::int64_t last =
-      packets ? *packets - 1 : static_cast<std::int64_t>(std::floor(s.simulation.duration_s / s.design.sampling.period_s + 1e-9));
+      packets ? *packets - 1
+              : static_cast<std::int64_t>(std::floor(s.simulation.duration_s / s.design.sampling.period_s + 1e-9));
   auto replayed = [](const network::DelayModelConfig& d) {
     const auto* r = std::get_if<network::ReplayDelay>(&d);
     return r ? Replayed{r->trace.get(), r->file} : Replayed{};
@@ -222,6 +246,7 @@ void CheckDesign(const Scene& s, const SceneNode& root) {
 }  // namespace
 
 void ResolveScene(Scene& s, const SceneNode& root, std::optional<std::int64_t> packets) {
+  ResolveBodies(s, root);
   s.design.plant = DesignModel(s.plant);
   ResolveController(s, root);
   ResolveBaseline(s, root);
@@ -232,7 +257,8 @@ void ResolveScene(Scene& s, const SceneNode& root, std::optional<std::int64_t> p
   CheckDesign(s, root);
 }
 
-Scene LoadScene(const std::string& file, const std::vector<std::string>& overrides, std::optional<std::int64_t> packets) {
+Scene LoadScene(const std::string& file, const std::vector<std::string>& overrides,
+                std::optional<std::int64_t> packets) {
   const SceneNode root = LoadSceneYaml(file, overrides);
   Scene scene;
   const ReadContext context{std::filesystem::path(file).parent_path().string()};
@@ -240,7 +266,8 @@ Scene LoadScene(const std::string& file, const std::vector<std::string>& overrid
     YamlReader::ReadStruct(root, scene, context);
   } catch (const YAML::Exception& e) {
     // a shape yaml-cpp itself cannot take (a user's file, never a crash)
-    throw SceneError(file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) + ": " + e.msg);
+    throw SceneError(file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) + ": " +
+                     e.msg);
   }
   scene.file = file;
   ResolveScene(scene, root, packets);
@@ -250,7 +277,10 @@ Scene LoadScene(const std::string& file, const std::vector<std::string>& overrid
 nlohmann::ordered_json SceneToJson(const Scene& scene) { return JsonWriter::Write(scene); }
 
 std::string SceneKeyReference() {
-  return "| key | default | allowed | what |\n|---|---|---|---|\n" + DocWriter::Document("", Scene{});
+  const std::string head = "| key | default | allowed | what |\n|---|---|---|---|\n";
+  return head + DocWriter::Document("", Scene{}) +
+         "\nA bench description (`plant.bodies.file`, e.g. `assets/bench/nipvss.yaml`):\n\n" + head +
+         DocWriter::Document("", core::BenchBodies{});
 }
 
 }  // namespace twin::engine

@@ -177,7 +177,8 @@ YAML::Node LoadDocument(std::istream& in, const std::string& where) {
   } catch (const YAML::Exception& e) {
     throw SceneError(At(where, e.mark) + ": YAML syntax error: " + e.msg);
   }
-  if (docs.size() > 1) throw SceneError(At(where, docs[1].Mark()) + ": a scene is one YAML document; a second one starts here");
+  if (docs.size() > 1)
+    throw SceneError(At(where, docs[1].Mark()) + ": a scene is one YAML document; a second one starts here");
   if (docs.empty()) return YAML::Node();
   CheckStructure(docs[0], where, 0);
   return docs[0];
@@ -189,7 +190,7 @@ SceneNode LoadSceneYaml(const std::string& file, const std::vector<std::string>&
   auto source = std::make_shared<SceneSource>();
   source->file = file;
   std::ifstream in(file);
-  if (!in) throw SceneError(file + ": cannot open the scene file");
+  if (!in) throw SceneError(file + ": cannot open the file");
   YAML::Node root = LoadDocument(in, file);
   if (!root.IsMap()) {
     throw SceneError(At(file, root.Mark()) + ": a scene must be a map of sections, got " + Describe(root));

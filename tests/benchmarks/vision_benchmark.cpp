@@ -22,7 +22,7 @@ std::vector<float> Normals() {
 }
 
 void BM_RenderOneView(benchmark::State& state) {
-  vision::Renderer r(vision::CameraConfig{}, vision::BenchGeometry{});
+  vision::Renderer r(vision::CameraConfig{}, vision::BenchBodies{});
   double th = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(r.Render({0.1, th}).data());
@@ -34,10 +34,11 @@ BENCHMARK(BM_RenderOneView)->Unit(benchmark::kMillisecond);
 void BM_ExposeFrame(benchmark::State& state) {
   vision::CameraConfig cam;
   cam.subframes = static_cast<int>(state.range(0));
-  vision::CameraSensor s(cam, vision::LightConfig{}, vision::BenchGeometry{}, Normals());
+  vision::CameraSensor s(cam, vision::LightConfig{}, vision::BenchBodies{}, Normals());
   std::uint32_t k = 0;
   for (auto _ : state) {
-    cv::Mat f = s.Expose(std::vector<vision::BenchPose>(static_cast<size_t>(cam.subframes), {0.1, 0.05}), 0.0, 1000 * k);
+    cv::Mat f =
+        s.Expose(std::vector<vision::BenchPose>(static_cast<size_t>(cam.subframes), {0.1, 0.05}), 0.0, 1000 * k);
     benchmark::DoNotOptimize(f.data);
     ++k;
   }
@@ -46,11 +47,11 @@ BENCHMARK(BM_ExposeFrame)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 
 void BM_Estimator(benchmark::State& state) {
   vision::CameraConfig cam;
-  vision::CameraSensor s(cam, vision::LightConfig{}, vision::BenchGeometry{}, Normals());
+  vision::CameraSensor s(cam, vision::LightConfig{}, vision::BenchBodies{}, Normals());
   std::vector<cv::Mat> frames;
   for (int i = 0; i < 16; ++i)
     frames.push_back(s.Expose(std::vector<vision::BenchPose>(4, {0.1, 0.05 + 0.002 * i}), 0.0, 1000 * i));
-  vision::Estimator est(vision::Calibration::Ideal(cam), vision::BenchGeometry{}, vision::EstimatorConfig{});
+  vision::Estimator est(vision::Calibration::Ideal(cam), vision::BenchBodies{}, vision::EstimatorConfig{});
   const bool tracking = state.range(0) == 1;
   size_t i = 0;
   for (auto _ : state) {
@@ -61,9 +62,10 @@ void BM_Estimator(benchmark::State& state) {
 BENCHMARK(BM_Estimator)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_Overlay(benchmark::State& state) {
-  vision::CameraSensor s(vision::CameraConfig{}, vision::LightConfig{}, vision::BenchGeometry{}, Normals());
+  vision::CameraSensor s(vision::CameraConfig{}, vision::LightConfig{}, vision::BenchBodies{}, Normals());
   const cv::Mat img = s.Expose(std::vector<vision::BenchPose>(4, {0.1, 0.05}), 0.0, 0);
-  vision::Estimator est(vision::Calibration::Ideal(vision::CameraConfig{}), vision::BenchGeometry{}, vision::EstimatorConfig{});
+  vision::Estimator est(vision::Calibration::Ideal(vision::CameraConfig{}), vision::BenchBodies{},
+                        vision::EstimatorConfig{});
   const std::optional<vision::Detection> det = est.Estimate(img);
   engine::FrameView v;
   v.image = &img;

@@ -78,8 +78,9 @@ TEST(BulletPlant, LargeSwingPeriodMatchesTheExactPendulum) {
   const double amplitude = 2.0;  // rad from hanging
   BulletCartPendulum p(o, State(0, M_PI - amplitude, 0, 0));
   const CartPendulumParams& c = o.params;
-  const double T_exact = 4 * std::sqrt(c.inertia_pivot_kgm2 / (c.pendulum_mass_kg * c.gravity_mps2 * c.com_length_m)) *
-                         EllipticK(std::sin(amplitude / 2));
+  const double T_exact =
+      4 * std::sqrt(c.inertia_pivot_kgm2() / (c.pendulum_mass_kg() * c.gravity_mps2 * c.com_length_m())) *
+      EllipticK(std::sin(amplitude / 2));
   // time three crossings of the hanging position going the same way, by interpolation
   std::vector<double> crossings;
   double prev = p.State()(1) - M_PI;

@@ -1,6 +1,11 @@
 // The `twin` binary as a user runs it: exit codes, error messages, JSON output.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
 #include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -178,6 +183,25 @@ TEST(CliRun, WritesSamplesAndSummaryDeterministically) {
     EXPECT_TRUE(summary["metrics"].contains(key)) << key;
   }
   EXPECT_GT(summary["wall_s"].get<double>(), 0.0);
+  // the camera's error against the truth at the trigger, as samples.csv has them
+  std::istringstream rows(csv);
+  std::string row;
+  std::getline(rows, row);
+  double sum2 = 0, max = 0;
+  int n = 0;
+  while (std::getline(rows, row)) {
+    std::vector<std::string> cells;
+    std::stringstream cut(row);
+    for (std::string cell; std::getline(cut, cell, ',');) cells.push_back(cell);
+    if (cells.size() < 25 || cells[24] != "1") continue;         // detected
+    const double e = std::stod(cells[7]) - std::stod(cells[3]);  // meas_theta_rad − theta_rad
+    sum2 += e * e, max = std::max(max, std::abs(e)), ++n;
+  }
+  const auto& error = summary["vision"]["measurement_error"];
+  EXPECT_EQ(error["frames"], n);
+  EXPECT_NEAR(error["theta_rad"]["rms"].get<double>(), std::sqrt(sum2 / n), 1e-8);
+  EXPECT_NEAR(error["theta_rad"]["max"].get<double>(), max, 1e-8);
+  EXPECT_GT(error["alpha_m"]["rms"].get<double>(), 0.0);
 }
 
 TEST(CliRun, AFallIsAStatusAndExitsZero) {
@@ -309,11 +333,13 @@ TEST(CliVideo, AVideoNeverChangesTheSimulation) {
   const std::string scene = testing::SourcePath("scenes/nipvss.yaml");
   for (const std::string& sensing : {std::string(kModelCompute), std::string(" --set sensing.source=ground_truth")}) {
     const std::string plain = (dir.path() / "plain").string(), filmed = (dir.path() / "filmed").string();
-    ASSERT_EQ(testing::RunCommand(kTwin + " run " + scene + sensing + " --set simulation.duration_s=1 --force --out " + plain)
-                  .exit_code,
-              0);
-    const auto r = testing::RunCommand(kTwin + " run " + scene + sensing + " --set simulation.duration_s=1 --force --out " +
-                                       filmed + " --video " + filmed + "/v.mp4");
+    ASSERT_EQ(
+        testing::RunCommand(kTwin + " run " + scene + sensing + " --set simulation.duration_s=1 --force --out " + plain)
+            .exit_code,
+        0);
+    const auto r =
+        testing::RunCommand(kTwin + " run " + scene + sensing + " --set simulation.duration_s=1 --force --out " +
+                            filmed + " --video " + filmed + "/v.mp4");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_TRUE(std::filesystem::exists(filmed + "/v.mp4"));
     EXPECT_EQ(testing::ReadFile(plain + "/samples.csv"), testing::ReadFile(filmed + "/samples.csv")) << sensing;
@@ -348,7 +374,8 @@ TEST(CliCalibrate, WritesTheShippedCalibrationAndTheSceneReadsIt) {
   EXPECT_NE(v.output.find("vision.calibration.file: " + bad + ": camera_matrix: missing"), std::string::npos)
       << v.output;
   // an output folder that does not exist is named before any work
-  const auto missing = RunCommand(kTwin + " calibrate " + SourcePath("scenes/nipvss.yaml") + " --out /nonexistent/c.yaml");
+  const auto missing =
+      RunCommand(kTwin + " calibrate " + SourcePath("scenes/nipvss.yaml") + " --out /nonexistent/c.yaml");
   EXPECT_EQ(missing.exit_code, 2) << missing.output;
   EXPECT_NE(missing.output.find("/nonexistent"), std::string::npos) << missing.output;
 }
@@ -360,7 +387,15 @@ namespace twin {
 namespace {
 
 TEST(CliVisionCheck, ErrorsAreSmallStillAndLagHalfTheExposureMoving) {
-  const auto r = RunCommand(kTwin + " vision-check " + SourcePath("scenes/nipvss.yaml") + " --grid 5 --json");
+  // before a plain wall: the shipped bench without its wall texture
+  TempDir dir;
+  std::ifstream in(SourcePath("assets/bench/nipvss.yaml"));
+  std::string asset, line;
+  while (std::getline(in, line))
+    if (line.find("texture:") == std::string::npos) asset += line + "\n";
+  const std::string plain = dir.Write("plain.yaml", asset);
+  const auto r = RunCommand(kTwin + " vision-check " + SourcePath("scenes/nipvss.yaml") +
+                            " --grid 5 --json --set plant.bodies.file=" + plain);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json rows = nlohmann::json::parse(r.output);
   ASSERT_EQ(rows.size(), 5u);
@@ -373,6 +408,20 @@ TEST(CliVisionCheck, ErrorsAreSmallStillAndLagHalfTheExposureMoving) {
   EXPECT_EQ(rows[4]["condition"], "moving 1 m/s, 3 rad/s, against the trigger");
   EXPECT_NEAR(rows[4]["theta_bias_rad"].get<double>(), 3.0 * 0.003 / 2, 3e-4);
   EXPECT_LT(std::abs(rows[3]["theta_bias_rad"].get<double>()), 3e-4);  // none against mid-exposure
+}
+
+// The shipped lab wall (a poster, a cable behind the rail) costs accuracy but no frame:
+// where the cable lies behind the pivot the rod is still told from it by where it ends
+TEST(CliVisionCheck, TheClutteredWallAddsErrorButLosesNoFrame) {
+  // the grid of 9 has the cart at α = −0.3375 m, where the cable is behind the pivot
+  const auto r = RunCommand(kTwin + " vision-check " + SourcePath("scenes/nipvss.yaml") + " --grid 9 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json rows = nlohmann::json::parse(r.output);
+  ASSERT_EQ(rows.size(), 5u);
+  for (const auto& row : rows) EXPECT_EQ(row["misses"], 0) << row["condition"];
+  EXPECT_LT(rows[0]["theta_max_rad"].get<double>(), 0.01);  // without the end test: 0.31 rad onto the cable
+  EXPECT_LT(rows[0]["theta_rms_rad"].get<double>(), 3e-3);
+  EXPECT_LT(rows[0]["alpha_rms_m"].get<double>(), 1e-3);
 }
 
 }  // namespace

@@ -56,8 +56,9 @@ std::string WithValue(const std::string& line, const std::string& value) {
 
 std::string Mutate(const std::string& scene, core::Rng& rng) {
   static const char* kTypes[] = {"[1, 2]", "{a: 1}", "abc", "", "null", "true", "[]", "{}", "[[1], [2, 3]]", "'0.1'"};
-  static const char* kNumbers[] = {"1e308", "-1e308", "0", "-1", "1e-320", "nan", ".inf", "-.inf",
-                                   "9223372036854775807", "1e10", "-0.0", "1e-9", "123456789", "0x10"};
+  static const char* kNumbers[] = {
+      "1e308", "-1e308", "0",    "-1",        "1e-320", "nan", ".inf", "-.inf", "9223372036854775807",
+      "1e10",  "-0.0",   "1e-9", "123456789", "0x10"};
   std::vector<std::string> lines = Lines(scene);
   const int edits = 1 + static_cast<int>(Pick(rng, 3));
   for (int e = 0; e < edits && !lines.empty(); ++e) {
@@ -72,8 +73,11 @@ std::string Mutate(const std::string& scene, core::Rng& rng) {
         std::string text = Join(lines);
         return text.substr(0, Pick(rng, text.size() + 1));  // truncated
       }
-      case 6: lines[i] = (Pick(rng, 2) ? std::string(1 + Pick(rng, 3), ' ') + lines[i] : lines[i].substr(std::min<size_t>(lines[i].size(), 1))); break;
-      case 7: lines[i] = Pick(rng, 2) ? WithValue(lines[i], "*nowhere") : lines[i] + " &anchor" ; break;
+      case 6:
+        lines[i] = (Pick(rng, 2) ? std::string(1 + Pick(rng, 3), ' ') + lines[i]
+                                 : lines[i].substr(std::min<size_t>(lines[i].size(), 1)));
+        break;
+      case 7: lines[i] = Pick(rng, 2) ? WithValue(lines[i], "*nowhere") : lines[i] + " &anchor"; break;
       case 8: lines[i].insert(Pick(rng, lines[i].size() + 1), 1, "{}[],:&*#!|>'\"%@`\t"[Pick(rng, 19)]); break;
     }
   }
@@ -83,9 +87,7 @@ std::string Mutate(const std::string& scene, core::Rng& rng) {
 // the mutants go to DIR/scenes/, with the assets the shipped scenes refer to in DIR/assets/
 void CopySceneData(const TempDir& dir) {
   std::filesystem::create_directories(dir.path() / "scenes");
-  std::filesystem::create_directories(dir.path() / "assets" / "calibration");
-  std::filesystem::copy_file(SourcePath("assets/calibration/acA640-120gm_4mm.yaml"),
-                             dir.path() / "assets" / "calibration" / "acA640-120gm_4mm.yaml");
+  std::filesystem::copy(SourcePath("assets"), dir.path() / "assets", std::filesystem::copy_options::recursive);
 }
 
 // prints each outcome class with its count; returns the number of mutants counted
@@ -106,7 +108,8 @@ bool Located(const std::string& what, const std::string& file) {
 TEST(SceneFuzz, MutantsAreRejectedWithALocationOrRun) {
   const char* env = std::getenv("TWIN_FUZZ_MUTANTS");
   const int mutants = env ? std::atoi(env) : 1200;
-  const std::vector<std::string> seeds = {"nipvss.yaml", "paper_section6.yaml", "bench_nipvss.yaml", "bench_nipvss_fast.yaml"};
+  const std::vector<std::string> seeds = {"nipvss.yaml", "paper_section6.yaml", "bench_nipvss.yaml",
+                                          "bench_nipvss_fast.yaml"};
   std::vector<std::string> texts;
   for (const std::string& s : seeds) texts.push_back(ReadFile(SourcePath("scenes/" + s)));
   TempDir dir;
@@ -143,8 +146,9 @@ TEST(SceneFuzz, MutantsAreRejectedWithALocationOrRun) {
 }
 
 std::string MutateTrace(const std::string& trace, core::Rng& rng) {
-  static const char* kCells[] = {"1e308", "-1e308", "-0.001", "nan", "inf", "-inf", "", "abc", "lost", "LOST",
-                                 "0x10", "1e-320", "3.2e7", "9223372036854775807", "-1", "0.5.5", " 0.001 ", "1,2"};
+  static const char* kCells[] = {"1e308", "-1e308", "-0.001",  "nan",  "inf",    "-inf",  "",
+                                 "abc",   "lost",   "LOST",    "0x10", "1e-320", "3.2e7", "9223372036854775807",
+                                 "-1",    "0.5.5",  " 0.001 ", "1,2"};
   std::vector<std::string> lines = Lines(trace);
   const int edits = 1 + static_cast<int>(Pick(rng, 3));
   for (int e = 0; e < edits && !lines.empty(); ++e) {
@@ -164,7 +168,10 @@ std::string MutateTrace(const std::string& trace, core::Rng& rng) {
         for (size_t c = 0; c < cells.size(); ++c) line += (c ? "," : "") + cells[c];
         break;
       }
-      case 4: line += Pick(rng, 2) ? ",extra" : ""; if (line.find(',') != std::string::npos && Pick(rng, 2)) line.erase(line.rfind(',')); break;
+      case 4:
+        line += Pick(rng, 2) ? ",extra" : "";
+        if (line.find(',') != std::string::npos && Pick(rng, 2)) line.erase(line.rfind(','));
+        break;
       case 5: {
         std::string text = Join(lines);
         return text.substr(0, Pick(rng, text.size() + 1));  // truncated

@@ -31,8 +31,8 @@ struct CornerErrors {
 };
 
 // corner errors of a rendered view against cv::projectPoints with the true K and D
-CornerErrors CornerErrorsPx(const CameraConfig& cam, const BoardView& view, const Checkerboard& board) {
-  CameraSensor sensor(cam, LightConfig{}, BenchGeometry{}, Normals(3));
+CornerErrors CornerErrorsPx(const CameraConfig& cam, const BoardView& view, const CheckerboardTarget& board) {
+  CameraSensor sensor(cam, LightConfig{}, BenchBodies{}, Normals(3));
   const cv::Mat frame = sensor.ExposeBoard(board, view.R, view.t, 0.0, 99);
   const std::vector<cv::Point2f> found = FindCorners(frame, board);
   EXPECT_EQ(found.size(), static_cast<size_t>(board.cols * board.rows));
@@ -64,7 +64,7 @@ BoardView Tilted() {
 // is cornerSubPix's pixel locking on edges as sharp as this lens makes them (its Airy
 // core at f/2.8 is 0.16 px rms), not a rendering offset.
 TEST(Distortion, RenderedCornersMatchProjectPoints) {
-  const Checkerboard board;
+  const CheckerboardTarget board;
   for (const bool noise : {false, true}) {
     CameraConfig cam;
     cam.sensor.noise = noise;
@@ -78,11 +78,11 @@ TEST(Distortion, RenderedCornersMatchProjectPoints) {
 
 TEST(Distortion, TheDistortionIsInTheImage) {
   // the same view without distortion in the render: its corners are far from the distorted projection
-  const Checkerboard board;
+  const CheckerboardTarget board;
   CameraConfig straight;
   straight.distortion.assign(5, 0.0);
   CameraConfig bent;
-  CameraSensor sensor(straight, LightConfig{}, BenchGeometry{}, Normals(3));
+  CameraSensor sensor(straight, LightConfig{}, BenchBodies{}, Normals(3));
   const std::vector<cv::Point2f> found = FindCorners(sensor.ExposeBoard(board, Tilted().R, Tilted().t, 0.0, 1), board);
   ASSERT_FALSE(found.empty());
   cv::Vec3d rvec;
@@ -97,19 +97,19 @@ TEST(Distortion, TheDistortionIsInTheImage) {
 
 TEST(Distortion, PlumbLineCurvesAsK1PredictsAndIsStraightUndistorted) {
   // a board near the top of the image: its top row of corners is a straight world line
-  const Checkerboard board{13, 3, 0.06};
+  const CheckerboardTarget board{13, 3, 0.06};
   CameraConfig cam;
   cam.sensor.noise = false;
   const BoardView view{cv::Matx33d::eye(), cv::Vec3d(-0.36, -0.29, 1.0)};
-  CameraSensor sensor(cam, LightConfig{}, BenchGeometry{}, Normals(3));
+  CameraSensor sensor(cam, LightConfig{}, BenchBodies{}, Normals(3));
   const std::vector<cv::Point2f> found = FindCorners(sensor.ExposeBoard(board, view.R, view.t, 0.0, 1), board);
   ASSERT_EQ(found.size(), 39u);
   const std::vector<cv::Point2f> row(found.begin(), found.begin() + 13);
   const Calibration truth = Calibration::Ideal(cam);
   std::vector<cv::Point2f> projected;
   const std::vector<cv::Point3f> corners = BoardCorners(board);
-  cv::projectPoints(std::vector<cv::Point3f>(corners.begin(), corners.begin() + 13),
-                    cv::Vec3d(0, 0, 0), view.t, truth.K, truth.D, projected);
+  cv::projectPoints(std::vector<cv::Point3f>(corners.begin(), corners.begin() + 13), cv::Vec3d(0, 0, 0), view.t,
+                    truth.K, truth.D, projected);
   // sagitta: the middle corner's distance from the chord between the end corners
   auto sagitta = [](const std::vector<cv::Point2f>& p) {
     const cv::Point2f a = p.front(), b = p.back(), m = p[p.size() / 2];
@@ -135,7 +135,7 @@ TEST(Distortion, PlumbLineCurvesAsK1PredictsAndIsStraightUndistorted) {
 TEST(Calibrate, RecoversTheCameraAndTheRailPlane) {
   const CameraConfig cam;  // with sensor noise
   const CalibrationOptions options;
-  const CalibrationResult r = CalibrateWithCheckerboard(cam, LightConfig{}, options);
+  const CalibrationResult r = CalibrateWithCheckerboard(cam, LightConfig{}, BenchBodies{}, options);
   const Calibration truth = Calibration::Ideal(cam);
   const Calibration& c = r.calibration;
   std::cout << "views " << r.views_used << "/" << r.views_rendered << ", RMS " << r.rms_px << " px; fx " << c.K(0, 0)
@@ -195,9 +195,9 @@ TEST(Calibrate, TheFileReadsBackAndBadFilesAreNamed) {
 
 TEST(Calibrate, TheEstimatorWithTheCalibrationFindsTheBench) {
   const CameraConfig cam;
-  const CalibrationResult r = CalibrateWithCheckerboard(cam, LightConfig{}, CalibrationOptions{});
-  CameraSensor sensor(cam, LightConfig{}, BenchGeometry{}, Normals(4));
-  Estimator calibrated(r.calibration, BenchGeometry{}, EstimatorConfig{});
+  const CalibrationResult r = CalibrateWithCheckerboard(cam, LightConfig{}, BenchBodies{}, CalibrationOptions{});
+  CameraSensor sensor(cam, LightConfig{}, BenchBodies{}, Normals(4));
+  Estimator calibrated(r.calibration, BenchBodies{}, EstimatorConfig{});
   double sum_a = 0, sum_t = 0;
   int n = 0;
   for (int i = 0; i < 7; ++i) {

@@ -152,8 +152,8 @@ TEST(CameraSensor, FlickerMovesFrameBrightnessAsTheExposureIntegral) {
   LightConfig light;
   light.irradiance_w_m2 = 5.0;
   light.flicker = FlickerConfig{50.0, 0.3, 0.4};
-  CameraSensor sensor(cam, light, BenchGeometry{}, Normals(7, 1u << 19));
-  Renderer renderer(cam, BenchGeometry{});
+  CameraSensor sensor(cam, light, BenchBodies{}, Normals(7, 1u << 19));
+  Renderer renderer(cam, BenchBodies{});
   const cv::Rect patch(500, 20, 100, 60);  // the wall
   const std::vector<float>& img = renderer.Render(BenchPose{});
   double radiance = 0;
@@ -168,8 +168,9 @@ TEST(CameraSensor, FlickerMovesFrameBrightnessAsTheExposureIntegral) {
     const double trigger = 0.0137 * k;  // not locked to the 10 ms flicker period
     const cv::Mat f = sensor.Expose({BenchPose{}}, trigger, static_cast<std::uint32_t>(gen()));
     measured.push_back(cv::mean(f(patch))[0]);
-    const double e = c.quantum_efficiency * rate * radiance * light.RelativeExposure(trigger, trigger + cam.exposure_s) +
-                     c.dark_current_e_s * cam.exposure_s;
+    const double e =
+        c.quantum_efficiency * rate * radiance * light.RelativeExposure(trigger, trigger + cam.exposure_s) +
+        c.dark_current_e_s * cam.exposure_s;
     // Mono8 keeps ⌊y12 / 16⌋ of an integer y12 spread over many DN: 7.5 / 16 below y12 / 16
     predicted.push_back((K * e + c.black_level_dn) / 16.0 - 7.5 / 16.0);
   }
@@ -213,13 +214,13 @@ TEST(Optics, DefocusBlursAsTheThinLensPredicts) {
   cam.f_number = 1.4;
   LightConfig light;
   light.irradiance_w_m2 = 1.5;  // f/1.4 gathers 4× the light of f/2.8
-  const Checkerboard board{3, 3, 0.1};
+  const CheckerboardTarget board{3, 3, 0.1};
   const cv::Matx33d R = cv::Matx33d::eye();
   const cv::Vec3d t(-0.1, -0.1, 1.45);  // the board at the rail plane's distance
   std::vector<double> variance;
   for (const double focus : {1.45, 0.6, 0.45}) {
     cam.focus_distance_m = focus;
-    CameraSensor sensor(cam, light, BenchGeometry{}, Normals(1, 1u << 19));
+    CameraSensor sensor(cam, light, BenchBodies{}, Normals(1, 1u << 19));
     const cv::Mat f = sensor.ExposeBoard(board, R, t, 0.0, 0);
     // a vertical edge of the board, at x = 0.1 in its frame, in the middle of a square row
     const int col = static_cast<int>(std::lround(cam.fx_px() * (t[0] + 0.1) / t[2] + cam.cx_px()));

@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <random>
 
 #include "vision/camera_sensor.h"
@@ -23,7 +25,7 @@ struct ErrorStats {
 ErrorStats Sweep(bool noise) {
   CameraConfig cam;
   cam.sensor.noise = noise;
-  const BenchGeometry g;
+  const BenchBodies g;
   CameraSensor sensor(cam, LightConfig{}, g, Normals(3));
   Estimator est(Calibration::Ideal(cam), g, EstimatorConfig{});
   ErrorStats s;
@@ -68,7 +70,7 @@ TEST(Estimator, AccuracyAcrossAnglesAndTravel) {
 
 TEST(Estimator, TracksAMovingRodWithItsRegionOfInterest) {
   CameraConfig cam;
-  const BenchGeometry g;
+  const BenchBodies g;
   CameraSensor sensor(cam, LightConfig{}, g, Normals(4));
   Estimator est(Calibration::Ideal(cam), g, EstimatorConfig{});
   for (int k = 0; k < 40; ++k) {
@@ -81,21 +83,21 @@ TEST(Estimator, TracksAMovingRodWithItsRegionOfInterest) {
 
 TEST(Estimator, FramesWithoutTheBenchGiveNoEstimate) {
   CameraConfig cam;
-  Estimator est(Calibration::Ideal(cam), BenchGeometry{}, EstimatorConfig{});
+  Estimator est(Calibration::Ideal(cam), BenchBodies{}, EstimatorConfig{});
   const cv::Mat blank(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_8UC1, cv::Scalar(128));
   EXPECT_FALSE(est.Estimate(blank).has_value());
   // the cart there, the rod out of the expected range: no angle is invented
-  CameraSensor sensor(cam, LightConfig{}, BenchGeometry{}, Normals(1));
+  CameraSensor sensor(cam, LightConfig{}, BenchBodies{}, Normals(1));
   const auto d = est.Estimate(sensor.Expose(std::vector<BenchPose>(4, BenchPose{0.0, 1.5}), 0.0, 0));
   EXPECT_FALSE(d.has_value());
 }
 
 TEST(Renderer, SameSceneSameImageOnOneMachine) {
   CameraConfig cam;
-  Renderer a(cam, BenchGeometry{});
+  Renderer a(cam, BenchBodies{});
   const std::vector<float> first = a.Render({0.1, 0.2});
   const std::vector<float> again = a.Render({0.1, 0.2});
-  Renderer b(cam, BenchGeometry{});
+  Renderer b(cam, BenchBodies{});
   EXPECT_EQ(first, again);
   EXPECT_EQ(first, b.Render({0.1, 0.2}));
   EXPECT_NE(first, b.Render({0.1, 0.21}));
@@ -105,7 +107,7 @@ TEST(Renderer, BodiesAppearWhereTheCameraModelProjectsThem) {
   CameraConfig cam;
   cam.distortion.assign(5, 0.0);  // the renderer's own pinhole image
   const Calibration pinhole = Calibration::Ideal(cam);
-  Renderer r(cam, BenchGeometry{});
+  Renderer r(cam, BenchBodies{});
   const BenchPose p{-0.2, 0.1};
   const std::vector<float>& img = r.Render(p);
   auto at = [&](const cv::Vec3d& w) {
@@ -114,7 +116,7 @@ TEST(Renderer, BodiesAppearWhereTheCameraModelProjectsThem) {
                static_cast<size_t>(std::lround(px.u))];
   };
   // rod midpoint is dark, a point beside it is wall
-  const double rod_r = BenchGeometry{}.rod_width_m / 2;
+  const double rod_r = BenchBodies{}.rod.diameter_m / 2;
   EXPECT_LT(at({-0.2 - 0.25 * std::sin(0.1), 0.25 * std::cos(0.1), 2 * rod_r}), 0.15f);
   EXPECT_GT(at({-0.2 - 0.25 * std::sin(0.1) + 0.05, 0.25 * std::cos(0.1), 0}), 0.55f);
   // the cart's front and top faces as Lambert's law lights them:
@@ -132,10 +134,46 @@ TEST(Renderer, BodiesAppearWhereTheCameraModelProjectsThem) {
   EXPECT_GT(std::abs(lambert(front, {0, 0, 1}) - lambert(top, {0, 1, 0})), 0.02);  // the faces differ
 }
 
+// The renderer draws the bench description it is given: a body's reflectance scales
+// its pixels, and a wall texture's grey levels are the wall's reflectance.
+TEST(Renderer, DrawsTheBenchDescriptionsReflectancesAndWallTexture) {
+  CameraConfig cam;
+  cam.distortion.assign(5, 0.0);
+  const Calibration pinhole = Calibration::Ideal(cam);
+  auto at = [&](const std::vector<float>& img, const cv::Vec3d& w) {
+    const Pixel px = pinhole.Project(w);
+    return img[static_cast<size_t>(std::lround(px.v)) * CameraConfig::kWidthPx +
+               static_cast<size_t>(std::lround(px.u))];
+  };
+  BenchBodies plain, bright;
+  bright.cart.reflectance = 2 * plain.cart.reflectance;
+  const cv::Vec3d cart_front(0.03, -0.03, 0);
+  const float dim_px = at(Renderer(cam, plain).Render({0, 0}), cart_front);
+  const float bright_px = at(Renderer(cam, bright).Render({0, 0}), cart_front);
+  EXPECT_NEAR(bright_px / dim_px, 2.0, 0.03);
+  // an image 8 × 2 px, grey 50 on its left half and 200 on the right, 2 m wide on the
+  // wall from x = 0: x in [0, 1) m sees 50 / 255, x in [-1, 0) m (the tile before) 200 / 255
+  const std::string file = (std::filesystem::temp_directory_path() / "twin-wall-texture-test.png").string();
+  cv::Mat image(2, 8, CV_8U, cv::Scalar(50));
+  image.colRange(4, 8).setTo(200);
+  ASSERT_TRUE(cv::imwrite(file, image));
+  BenchBodies textured;
+  textured.wall.texture = core::WallTexture{file, 2.0, 0.5};
+  const std::vector<float> with = Renderer(cam, textured).Render({0, 0});
+  const std::vector<float> without = Renderer(cam, plain).Render({0, 0});
+  for (const auto& [x, grey] : {std::pair{0.5, 50.0}, {-0.5, 200.0}}) {
+    const cv::Vec3d wall(x, 0.3, plain.wall.z_m);
+    // the lit colour is the same: the ratio is the reflectance's
+    EXPECT_NEAR(at(with, wall) / at(without, wall), grey / 255 / plain.wall.reflectance, 0.03) << "x = " << x;
+  }
+  std::filesystem::remove(file);
+  EXPECT_THROW(ReadReflectanceImage(file), RenderError);
+}
+
 TEST(CameraModel, ProjectionRoundTripsThroughTheRailPlane) {
   CameraConfig cam;
   cam.position_m = {0.1, 0.4, 1.3};
-  cam.look_at_m = {0.0, 0.1, 0.0};  // tilted down and sideways
+  cam.look_at_m = {0.0, 0.1, 0.0};                // tilted down and sideways
   const Calibration c = Calibration::Ideal(cam);  // with the lens's distortion
   for (const double z : {0.0, -0.06}) {
     for (double x : {-0.4, 0.0, 0.3})
