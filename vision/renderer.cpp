@@ -28,9 +28,9 @@ V3 operator+(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 V3 operator*(double s, V3 a) { return {s * a.x, s * a.y, s * a.z}; }
 
 // Texture coordinates of a wall point: the image repeats every width × height from
-// (x = 0, the wall's bottom), its top row up (GL puts the first row at t = 0).
+// (x = offset, the wall's bottom), its top row up (GL puts the first row at t = 0).
 struct TextureMap {
-  double width_m = 1, height_m = 1, bottom_m = 0;
+  double width_m = 1, height_m = 1, bottom_m = 0, offset_m = 0;
 };
 
 // a lit parallelogram o + s·du + t·dv (s, t in [0, 1]) of reflectance ρ, divided
@@ -44,7 +44,9 @@ void Panel(V3 o, V3 du, V3 dv, V3 normal, int nu, int nv, float rho, const Textu
       const double s0 = double(i) / nu, s1 = double(i + 1) / nu, t0 = double(j) / nv, t1 = double(j + 1) / nv;
       for (const auto& [s, t] : {std::pair{s0, t0}, {s1, t0}, {s1, t1}, {s0, t1}}) {
         const V3 p = o + s * du + t * dv;
-        if (texture) glTexCoord2d(p.x / texture->width_m, 1.0 - (p.y - texture->bottom_m) / texture->height_m);
+        if (texture)
+          glTexCoord2d((p.x - texture->offset_m) / texture->width_m,
+                       1.0 - (p.y - texture->bottom_m) / texture->height_m);
         glVertex3d(p.x, p.y, p.z);
       }
     }
@@ -256,7 +258,7 @@ const std::vector<float>& Renderer::Render(const BenchPose& pose, double jitter_
   const core::WallBody& w = g.wall;
   const V3 wall_width{2 * w.half_width_m, 0, 0}, wall_height{0, w.top_m - w.bottom_m, 0};
   if (w.texture) {
-    const TextureMap map{w.texture->width_m, w.texture->height_m, w.bottom_m};
+    const TextureMap map{w.texture->width_m, w.texture->height_m, w.bottom_m, w.texture->offset_m};
     glEnable(GL_TEXTURE_2D);
     Panel({-w.half_width_m, w.bottom_m, w.z_m}, wall_width, wall_height, {0, 0, 1}, 30, 16, 1.0f, &map);
     glDisable(GL_TEXTURE_2D);

@@ -89,9 +89,28 @@ std::vector<BenchJob> BenchJobs(const Scene& scene) {
   return jobs;
 }
 
+void RandomizeCamera(Scene& s, const CameraRandomization& r, std::uint64_t seed) {
+  core::Rng rng(seed, "bench/randomize");
+  // the draws come in a fixed order, each whether or not its range is zero
+  const double irradiance = rng.Uniform(-1, 1), phase = rng.Uniform(0, 2 * M_PI);
+  const double dx = rng.Uniform(-1, 1), dy = rng.Uniform(-1, 1), dz = rng.Uniform(-1, 1);
+  const double focal = rng.Uniform(-1, 1), wall = rng.Uniform(0, 1), shift = rng.Uniform(0, 1);
+  s.light.irradiance_w_m2 *= 1 + r.irradiance_rel * irradiance;
+  if (r.flicker_phase && s.light.flicker) s.light.flicker->phase_rad = phase;
+  s.camera.position_m[0] += r.position_mm * 1e-3 * dx;
+  s.camera.position_m[1] += r.position_mm * 1e-3 * dy;
+  s.camera.position_m[2] += r.position_mm * 1e-3 * dz;
+  s.camera.focal_length_mm *= 1 + r.focal_length_pct / 100 * focal;
+  core::WallBody& w = s.vision.geometry.wall;
+  if (!r.wall_reflectance.empty())
+    w.reflectance = r.wall_reflectance[0] + (r.wall_reflectance[1] - r.wall_reflectance[0]) * wall;
+  if (r.wall_texture_shift && w.texture) w.texture->offset_m += w.texture->width_m * shift;
+}
+
 Scene SceneForJob(const Scene& scene, const BenchJob& job, double* tau_sc_bound_s, int* N1) {
   Scene s = scene;
   s.simulation.seed = job.seed;
+  if (scene.bench.randomize_camera) RandomizeCamera(s, *scene.bench.randomize_camera, job.seed);
   s.simulation.controller = job.controller;
   const double bound = TauScBound(scene) * job.scale;
   if (job.sweep) {

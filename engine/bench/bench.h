@@ -46,7 +46,11 @@ struct BenchRun {
 
 std::vector<BenchJob> BenchJobs(const Scene& scene);
 
-// A scene for one job: seed, duration, scales and the redesigned N1 applied.
+// The camera of one seed under bench.randomize_camera (scene.h), drawn from the seed's
+// "bench/randomize" stream.
+void RandomizeCamera(Scene& s, const CameraRandomization& r, std::uint64_t seed);
+
+// A scene for one job: seed, camera draws, duration, scales and the redesigned N1 applied.
 Scene SceneForJob(const Scene& scene, const BenchJob& job, double* tau_sc_bound_s, int* N1);
 
 struct Shard {

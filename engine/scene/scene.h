@@ -125,17 +125,47 @@ struct SweepConfig {
   }
 };
 
+// Domain randomization of the camera: each seed draws, from its own stream
+// ("bench/randomize"), the light's intensity, the flicker's phase, the camera's
+// position and focal length and the wall, uniformly in the given ranges; every
+// controller sees the same draws for a seed. The estimator keeps the scene's
+// calibration, so a moved camera is a miscalibrated one.
+struct CameraRandomization {
+  double irradiance_rel = 0.0;           // E0 × (1 ± this)
+  bool flicker_phase = false;            // uniform in [0, 2π)
+  double position_mm = 0.0;              // each coordinate ± this
+  double focal_length_pct = 0.0;         // f × (1 ± this / 100)
+  std::vector<double> wall_reflectance;  // [lo, hi]; empty: the bench's
+  bool wall_texture_shift = false;       // the wall's image shifted by up to its width
+  template <class V>
+  void Fields(V& v) {
+    v.Field("irradiance_rel", irradiance_rel, core::Between(0, 0.9), "the light's irradiance × (1 ± this)");
+    v.Field("flicker_phase", flicker_phase, "draw the flicker's phase in [0, 2π)");
+    v.Field("position_mm", position_mm, core::Between(0, 100), "each camera coordinate ± this, mm");
+    v.Field("focal_length_pct", focal_length_pct, core::Between(0, 20), "the focal length × (1 ± this / 100)");
+    v.Field("wall_reflectance", wall_reflectance, core::Probability(), "[lo, hi] of the plain wall's reflectance");
+    v.Field("wall_texture_shift", wall_texture_shift, "shift the wall's image by up to its width");
+  }
+  std::optional<core::Problem> Validate() const {
+    if (!wall_reflectance.empty() && (wall_reflectance.size() != 2 || wall_reflectance[0] > wall_reflectance[1]))
+      return core::Problem{"wall_reflectance", "expected [lo, hi] with lo ≤ hi"};
+    return std::nullopt;
+  }
+};
+
 struct BenchConfig {
   int seeds = 10;
   std::uint64_t first_seed = 1;
   std::vector<std::string> controllers;  // names of control/controller.h; default: all the scene can run
   std::optional<SweepConfig> sweep;
+  std::optional<CameraRandomization> randomize_camera;
   template <class V>
   void Fields(V& v) {
     v.Field("seeds", seeds, core::Between(1, 100000), "seeds per controller");
     v.Field("first_seed", first_seed, core::Between(0, 4611686018427387904.0), "seeds first_seed, first_seed + 1, ...");
     v.Field("controllers", controllers, "registered controllers to compare (default: every one the scene can run)");
     v.Field("sweep", sweep, "a delay sweep to the point of failure");
+    v.Field("randomize_camera", randomize_camera, "per seed, draw the camera's light, pose, lens and background");
   }
 };
 

@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "scene_test_util.h"
 
@@ -29,6 +32,52 @@ TEST(Bench, MeanIntervalOnKnownValues) {
   double ss = 0, mean = -1.0 / 41;  // 21 of -1, 20 of +1
   for (double x : v) ss += (x - mean) * (x - mean);
   EXPECT_NEAR(MeanInterval(v).half_width, 2.0210753903062737 * std::sqrt(ss / 40) / std::sqrt(41.0), 1e-12);
+}
+
+// Domain randomization: a pure function of the seed, the same for every controller,
+// inside its ranges; a zero range changes nothing
+TEST(Bench, RandomizedCamerasArePerSeedAndWithinTheirRanges) {
+  const Scene scene = LoadScene(
+      SourcePath("scenes/bench_nipvss.yaml"),
+      {"bench.seeds=40", "bench.controllers=[predictor, lqr]",
+       "bench.randomize_camera={irradiance_rel: 0.2, flicker_phase: true, position_mm: 3, focal_length_pct: 1, "
+       "wall_reflectance: [0.6, 0.9], wall_texture_shift: true}",
+       "light.flicker={mains_hz: 50, depth: 0.3}"});
+  std::map<std::uint64_t, Scene> by_seed;
+  std::set<double> irradiances;
+  for (const BenchJob& j : BenchJobs(scene)) {
+    const Scene s = SceneForJob(scene, j, nullptr, nullptr);
+    const auto [it, first] = by_seed.emplace(j.seed, s);
+    if (!first) {  // the other controller of this seed: the same camera
+      EXPECT_EQ(s.camera.position_m, it->second.camera.position_m);
+      EXPECT_EQ(s.light.irradiance_w_m2, it->second.light.irradiance_w_m2);
+      EXPECT_EQ(s.vision.geometry.wall.texture->offset_m, it->second.vision.geometry.wall.texture->offset_m);
+      continue;
+    }
+    irradiances.insert(s.light.irradiance_w_m2);
+    EXPECT_LE(std::abs(s.light.irradiance_w_m2 / scene.light.irradiance_w_m2 - 1), 0.2);
+    EXPECT_GE(s.light.flicker->phase_rad, 0.0);
+    EXPECT_LT(s.light.flicker->phase_rad, 2 * M_PI);
+    for (int i = 0; i < 3; ++i) EXPECT_LE(std::abs(s.camera.position_m[i] - scene.camera.position_m[i]), 3e-3 + 1e-12);
+    EXPECT_LE(std::abs(s.camera.focal_length_mm / scene.camera.focal_length_mm - 1), 0.01 + 1e-12);
+    EXPECT_GE(s.vision.geometry.wall.reflectance, 0.6);
+    EXPECT_LE(s.vision.geometry.wall.reflectance, 0.9);
+    EXPECT_GE(s.vision.geometry.wall.texture->offset_m, 0.0);
+    EXPECT_LT(s.vision.geometry.wall.texture->offset_m, s.vision.geometry.wall.texture->width_m);
+  }
+  EXPECT_EQ(by_seed.size(), 40u);
+  EXPECT_EQ(irradiances.size(), 40u);  // every seed its own draw
+  // the same seed again: the same draws
+  Scene again = scene;
+  RandomizeCamera(again, *scene.bench.randomize_camera, 7);
+  EXPECT_EQ(again.camera.position_m, by_seed.at(7).camera.position_m);
+  EXPECT_EQ(again.camera.focal_length_mm, by_seed.at(7).camera.focal_length_mm);
+  // zero ranges leave the scene's camera as it is
+  Scene still = scene;
+  RandomizeCamera(still, CameraRandomization{}, 7);
+  EXPECT_EQ(still.camera.position_m, scene.camera.position_m);
+  EXPECT_EQ(still.light.irradiance_w_m2, scene.light.irradiance_w_m2);
+  EXPECT_EQ(still.light.flicker->phase_rad, scene.light.flicker->phase_rad);
 }
 
 TEST(Bench, ResultsNormalizeToLqrAndFindTheDelayMargin) {
