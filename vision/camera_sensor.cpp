@@ -1,5 +1,7 @@
 #include "vision/camera_sensor.h"
 
+#include <chrono>
+
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
@@ -102,6 +104,9 @@ std::vector<double> CameraSensor::SubframeOffsets() const {
 
 template <class RenderFn>
 cv::Mat CameraSensor::ExposeWith(int subframes, double trigger_s, std::uint32_t noise_offset, RenderFn render) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  double render_s = 0;
   wide_.setTo(0.0f);
   const double rate = camera_.PhotonRatePerPx(light_);
   const double slice_s = camera_.exposure_s / static_cast<double>(subframes);
@@ -109,7 +114,9 @@ cv::Mat CameraSensor::ExposeWith(int subframes, double trigger_s, std::uint32_t 
   const size_t n_wide = wide_.total();
   for (int i = 0; i < subframes; ++i) {
     const auto [ju, jv] = Jitter(i, subframes);
+    const Clock::time_point render_start = Clock::now();
     const std::vector<float>& img = render(i, ju, jv);
+    render_s += std::chrono::duration<double>(Clock::now() - render_start).count();
     // photons per unit radiance factor in this sub-frame's part of the exposure
     const double t0 = trigger_s + slice_s * static_cast<double>(i);
     const float weight = static_cast<float>(rate * light_.RelativeExposure(t0, t0 + slice_s));
@@ -127,8 +134,10 @@ cv::Mat CameraSensor::ExposeWith(int subframes, double trigger_s, std::uint32_t 
   cv::multiply(photons_, optics_.cos4, photons_);
   cv::Mat frame(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_8UC1);
   // each frame reads the table contiguously from its own offset
-  const size_t start = noise_offset % (table_.size() - photons_.total() + 1);
-  sensor_.Digitize(photons_.ptr<float>(), table_.data() + start, camera_.exposure_s, frame.ptr<std::uint8_t>());
+  const size_t offset = noise_offset % (table_.size() - photons_.total() + 1);
+  sensor_.Digitize(photons_.ptr<float>(), table_.data() + offset, camera_.exposure_s, frame.ptr<std::uint8_t>());
+  timing_.render_s += render_s;
+  timing_.sensor_s += std::chrono::duration<double>(Clock::now() - start).count() - render_s;
   return frame;
 }
 

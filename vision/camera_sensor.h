@@ -34,6 +34,12 @@ namespace twin::vision {
 // longer than a frame (2^19 > 659 × 494), read from a random offset each frame
 std::vector<float> NormalTable(core::Rng& rng);
 
+// Wall time spent so far in the exposures' renders and in the rest of the image
+// formation (sum of sub-frames, remap, blur, vignetting, EMVA 1288), seconds.
+struct ExposureTiming {
+  double render_s = 0, sensor_s = 0;
+};
+
 class CameraSensor {
  public:
   // `normal_table` must hold at least one frame of draws (659 × 494).
@@ -55,6 +61,7 @@ class CameraSensor {
                       std::uint32_t noise_offset);
 
   const CameraConfig& config() const { return camera_; }
+  const ExposureTiming& timing() const { return timing_; }
 
  private:
   struct Optics {
@@ -75,6 +82,7 @@ class CameraSensor {
   SensorModel sensor_;
   std::vector<float> table_;
   cv::Mat wide_, photons_;  // CV_32F: render size, output size
+  ExposureTiming timing_;
 };
 
 }  // namespace twin::vision

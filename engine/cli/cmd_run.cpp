@@ -2,6 +2,7 @@
 // rollout; samples.csv, summary.json and, with the camera in the loop,
 // compute_times.csv (replayable), and optionally a video.
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -25,21 +26,30 @@ std::vector<std::string> ControllerNameList() {
   return names;
 }
 
+struct RunFlags {
+  bool force = false, keep_partial = false, profile = false;
+};
+
+// with --profile the summary also gets the stages' wall times (the files' own writing
+// timed up to the summary) and the table is printed
 void WriteRunFiles(const engine::Scene& scene, const engine::RunResult& r, const std::string& controller,
-                   const std::string& out_dir) {
+                   const std::string& out_dir, bool profile = false, double video_finish_s = 0) {
+  const auto start = std::chrono::steady_clock::now();
   engine::WriteFileAtomically(out_dir + "/samples.csv", engine::SamplesCsv(scene, r));
-  engine::WriteFileAtomically(out_dir + "/summary.json", engine::SummaryJson(scene, r, controller));
   if (!r.compute_trace.empty()) {
     // the compute times this run used, replayable with vision.compute_time={mode: replay, file: ...}
     std::ostringstream csv;
     network::WriteTraceCsv(csv, {{engine::ModelCompute::kComputeChannel, &r.compute_trace}});
     engine::WriteFileAtomically(out_dir + "/compute_times.csv", csv.str());
   }
+  nlohmann::json stages;
+  if (profile) {
+    const double outputs_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    stages = engine::ProfileJson(r, outputs_s, video_finish_s);
+    std::cout << engine::ProfileTable(stages);
+  }
+  engine::WriteFileAtomically(out_dir + "/summary.json", engine::SummaryJson(scene, r, controller, stages));
 }
-
-struct RunFlags {
-  bool force = false, keep_partial = false;
-};
 
 void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine::VideoOptions video, RunFlags flags) {
   engine::RunOptions options;
@@ -56,7 +66,8 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine:
     writer = std::make_unique<engine::VideoWriter>(video, scene.design.sampling.period_s);
     options.frame_sink = [&](const engine::FrameView& f) { writer->Add(f); };
     const std::filesystem::path v(video.path);
-    if (std::filesystem::absolute(v.parent_path()).lexically_normal() == std::filesystem::absolute(out_dir).lexically_normal()) {
+    if (std::filesystem::absolute(v.parent_path()).lexically_normal() ==
+        std::filesystem::absolute(out_dir).lexically_normal()) {
       owned.push_back(v.filename().string());
       owned.push_back(std::filesystem::path(v).replace_extension(".avi").filename().string());
     }
@@ -73,12 +84,15 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine:
     }
     core::ThrowIfStopped();
   }
+  double video_finish_s = 0;
   if (writer) {
+    const auto start = std::chrono::steady_clock::now();
     const std::string written = writer->Finish(std::string("status: ") + engine::ToString(r.status));
+    video_finish_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::cout << "wrote " << written << " (" << writer->codec() << ")\n";
   }
   for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
-  WriteRunFiles(scene, r, options.controller, out_dir);
+  WriteRunFiles(scene, r, options.controller, out_dir, flags.profile, video_finish_s);
   std::cout << "status " << engine::ToString(r.status) << " at t = " << r.end_time_s << " s (" << options.controller
             << ", seed " << scene.simulation.seed << "); max |θ| = " << r.metrics.max_abs_theta_rad
             << ", SCP = " << r.metrics.SCP_m << ", SPA = " << r.metrics.SPA_rad << "; "
@@ -99,7 +113,8 @@ Command AddRun(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("run", "Simulate the closed loop and write samples.csv and summary.json");
   AddSceneArgs(cmd, args.get());
-  cmd->add_option("--out", args->out, "Output directory (created if missing; a non-empty one needs --force)")->capture_default_str();
+  cmd->add_option("--out", args->out, "Output directory (created if missing; a non-empty one needs --force)")
+      ->capture_default_str();
   cmd->add_option("--controller", args->controller, "Controller (default: the scene's): " + control::ControllerNames())
       ->check(CLI::IsMember(ControllerNameList()));
   engine::VideoOptions& video = args->video;
@@ -110,6 +125,8 @@ Command AddRun(CLI::App& app) {
   cmd->add_flag("--video-panel", video.side_panel, "Add a side panel with the angle and cart-position traces");
   cmd->add_flag("--video-mjpg", video.mjpg, "Write MJPG in AVI (beside the given name) instead of H.264 in MP4");
   cmd->add_flag("--force", args->flags.force, "Use a non-empty --out: clear what twin run writes there first");
+  cmd->add_flag("--profile", args->flags.profile,
+                "Print the wall time per stage and add it to summary.json (profile: stages_s, realtime_factor)");
   cmd->add_flag("--keep-partial", args->flags.keep_partial,
                 "On SIGINT/SIGTERM keep samples.csv and a summary.json with status interrupted");
   return {cmd, [args] {

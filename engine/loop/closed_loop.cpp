@@ -13,8 +13,12 @@ namespace twin::engine {
 
 using core::SecondsToTicks;
 using core::TicksToSeconds;
+using Clock = std::chrono::steady_clock;
+using vision::ExposureTiming;
 
 namespace {
+
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 PlantRunOptions PlantOptions(const LoopConfig& c) {
   PlantRunOptions o;
@@ -72,7 +76,9 @@ void LoopState::EmitFrame(const SampleRecord& s, const CapturedFrame& frame, con
   v.tau_sc_s = s.tau_sc_s;
   v.tau_ca_s = s.tau_ca_s;
   v.d = s.d;
+  const auto start = std::chrono::steady_clock::now();
   options.frame_sink(v);
+  video_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 namespace {
@@ -98,7 +104,8 @@ void OnSample(LoopState& loop, const Event& e) {
 
 // s_k: u_k from the newest accepted measurement, sent to the actuator
 void OnControl(LoopState& loop, const Event& e) {
-  const std::optional<control::Measurement>& usable = loop.newest && loop.newest->k >= e.index ? loop.previous : loop.newest;
+  const std::optional<control::Measurement>& usable =
+      loop.newest && loop.newest->k >= e.index ? loop.previous : loop.newest;
   const control::ControlUpdate upd = loop.controller.Update(e.index, usable ? &*usable : nullptr);
   SampleRecord& s = loop.Record(e.index);
   s.u = upd.u;
@@ -176,18 +183,36 @@ bool RunEvents(LoopState& loop) {
     if (loop.queue.empty()) return true;
     if (stop && stop->load(std::memory_order_relaxed)) return false;
     const Event e = loop.queue.Pop();
+    const Clock::time_point t0 = Clock::now();
     loop.plant->AdvanceTo(e.time_ns);
+    const Clock::time_point t1 = Clock::now();
+    StageProfile& p = loop.result.profile;
+    p.physics_s += Seconds(t1 - t0);
     if (loop.plant->status() != RunStatus::kOk) return true;
+    double* stage = &p.loop_s;
     switch (e.type) {
       case EventType::kSample: OnSample(loop, e); break;
       case EventType::kExposure: loop.sensing->OnExposure(loop, e.index); break;
-      case EventType::kControl: OnControl(loop, e); break;
-      case EventType::kMeasurementArrival: OnMeasurementArrival(loop, e); break;
-      case EventType::kCommandArrival: OnCommandArrival(loop, e); break;
-      case EventType::kImpulse: OnImpulse(loop, e); break;
+      case EventType::kControl: OnControl(loop, e), stage = &p.control_s; break;
+      case EventType::kMeasurementArrival: OnMeasurementArrival(loop, e), stage = &p.network_s; break;
+      case EventType::kCommandArrival: OnCommandArrival(loop, e), stage = &p.network_s; break;
+      case EventType::kImpulse: OnImpulse(loop, e), stage = &p.physics_s; break;
       case EventType::kEnd: return true;
     }
+    *stage += Seconds(Clock::now() - t1);
   }
+}
+
+// the loop's share is what the sensing handlers spent beyond the camera, the
+// estimator and the frame sink, which they account for themselves
+void SplitProfile(LoopState& loop) {
+  StageProfile& p = loop.result.profile;
+  const ExposureTiming camera = loop.sensing->CameraTiming();
+  p.render_s = camera.render_s;
+  p.sensor_s = camera.sensor_s;
+  for (double c : loop.result.measured_compute_s) p.estimator_s += c;
+  p.video_s = loop.video_s;
+  p.loop_s = std::max(0.0, p.loop_s - p.render_s - p.sensor_s - p.estimator_s - p.video_s);
 }
 
 void Finish(LoopState& loop, bool completed) {
@@ -213,6 +238,7 @@ RunResult RunClosedLoop(const LoopConfig& config, const RunOptions& options) {
   loop.result.warnings = CheckDelayBounds(config.design.sampling, loop.sc.Bounds(), loop.ca.Bounds(), sender_max_s);
   ScheduleStart(loop);
   const bool completed = RunEvents(loop);
+  SplitProfile(loop);
   Finish(loop, completed);
   if (options.progress) options.progress(1.0);
   loop.result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

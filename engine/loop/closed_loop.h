@@ -48,7 +48,7 @@ struct SampleRecord {
   Eigen::VectorXd u;           // u_k
   int d = -1;
   double processing_s = 0;  // D_k, or the vision compute time that entered τsc
-  bool detected = true;        // vision: the frame was taken and gave an estimate
+  bool detected = true;     // vision: the frame was taken and gave an estimate
   double tau_sc_s = -1;     // ξ_k - s_k; -1 when lost
   double tau_ca_s = -1;     // t_k - s_k; -1 when lost
   bool sc_lost = false, sc_rejected = false, ca_lost = false, ca_rejected = false, beyond_N1 = false;
@@ -67,6 +67,16 @@ struct RunMetrics {
   double final_state_norm = 0;
 };
 
+// Where a run's wall time went, seconds (`twin run --profile`): the plant's stepping,
+// the camera's renders, the rest of its image formation (vision/camera_sensor.h:
+// ExposureTiming), the estimator, the control updates, the network's deliveries and
+// the measurements' sending, the frame sink (overlay and video) and the rest of the
+// loop. Files are written after the run, by the command.
+struct StageProfile {
+  double physics_s = 0, render_s = 0, sensor_s = 0, estimator_s = 0, control_s = 0, network_s = 0, video_s = 0,
+         loop_s = 0;
+};
+
 struct RunResult {
   RunStatus status = RunStatus::kOk;
   double end_time_s = 0;  // when the run stopped (duration, or the failure time)
@@ -80,6 +90,7 @@ struct RunResult {
   network::Trace compute_trace;            // vision: the compute times used, replayable
   RunMetrics metrics;
   std::vector<std::string> warnings;
+  StageProfile profile;
 };
 
 // What a frame consumer (video, `twin frame`) sees of one camera frame. With

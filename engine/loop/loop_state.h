@@ -39,6 +39,7 @@ struct LoopState {
   std::optional<control::Measurement> newest, previous;
   RunResult result;
   std::unique_ptr<Sensing> sensing;
+  mutable double video_s = 0;  // in the frame sink
 
   SampleRecord& Record(std::int64_t k) { return result.samples[static_cast<size_t>(k)]; }
   // the sensor's packet for sample s: on the channel at sent_ns with the sender's delay

@@ -41,6 +41,9 @@ class GroundTruth : public Sensing {
     if (camera_) loop.EmitFrame(s, pending_frame_, pending_pose_);
   }
   double SenderDelayBound_s() const override { return processing_->Bounds().max_s; }
+  vision::ExposureTiming CameraTiming() const override {
+    return camera_ ? camera_->timing() : vision::ExposureTiming{};
+  }
 
  private:
   std::vector<double> noise_std_;
@@ -91,6 +94,7 @@ class Vision : public Sensing {
   }
   void AfterControl(LoopState&, const SampleRecord&) override {}
   double SenderDelayBound_s() const override { return camera_.camera_latency_s() + compute_->Bound_s(); }
+  vision::ExposureTiming CameraTiming() const override { return camera_.timing(); }
 
  private:
   VisionPipeline camera_;

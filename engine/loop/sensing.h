@@ -27,6 +27,8 @@ class Sensing {
   virtual void AfterControl(LoopState& loop, const SampleRecord& s) = 0;
   // the largest delay the sender adds before the network at scale 1, s
   virtual double SenderDelayBound_s() const = 0;
+  // the camera's render and image-formation time so far (none without a camera)
+  virtual vision::ExposureTiming CameraTiming() const { return {}; }
 };
 
 std::unique_ptr<Sensing> MakeSensing(const LoopConfig& config, bool frames_wanted);

@@ -29,6 +29,7 @@ class VisionPipeline {
   VisionPipeline(const LoopConfig& config, std::uint64_t seed);
   std::vector<double> SubframeOffsets() const { return sensor_.SubframeOffsets(); }
   double camera_latency_s() const { return sensor_.config().latency_s(); }
+  const vision::ExposureTiming& timing() const { return sensor_.timing(); }
   // `poses` at SubframeOffsets() after the trigger s_k = t_s
   CapturedFrame Capture(const std::vector<vision::BenchPose>& poses, double t_s);
 

@@ -111,7 +111,36 @@ nlohmann::json VisionSummary(const Scene& scene, const RunResult& r) {
 
 }  // namespace
 
-std::string SummaryJson(const Scene& scene, const RunResult& r, const std::string& controller) {
+constexpr const char* kProfileStages[] = {"physics", "render", "sensor", "estimator", "control",
+                                          "network", "loop",   "video",  "outputs"};
+
+nlohmann::json ProfileJson(const RunResult& r, double outputs_s, double video_finish_s) {
+  const StageProfile& p = r.profile;
+  nlohmann::json stages = {
+      {"physics", p.physics_s}, {"render", p.render_s},   {"sensor", p.sensor_s}, {"estimator", p.estimator_s},
+      {"control", p.control_s}, {"network", p.network_s}, {"loop", p.loop_s},     {"video", p.video_s + video_finish_s},
+      {"outputs", outputs_s}};
+  double total = 0;
+  for (const auto& [name, seconds] : stages.items()) total += seconds.get<double>();
+  return {{"stages_s", stages}, {"total_s", total}, {"realtime_factor", total > 0 ? r.simulated_s / total : 0.0}};
+}
+
+std::string ProfileTable(const nlohmann::json& profile) {
+  std::string out = "stage            wall s    share\n";
+  const double total = profile["total_s"].get<double>();
+  char line[96];
+  for (const char* name : kProfileStages) {
+    const double s = profile["stages_s"][name].get<double>();
+    std::snprintf(line, sizeof line, "%-12s %10.3f %7.1f %%\n", name, s, total > 0 ? 100 * s / total : 0.0);
+    out += line;
+  }
+  std::snprintf(line, sizeof line, "%-12s %10.3f   (%.2f× real time)\n", "total", total,
+                profile["realtime_factor"].get<double>());
+  return out + line;
+}
+
+std::string SummaryJson(const Scene& scene, const RunResult& r, const std::string& controller,
+                        const nlohmann::json& profile) {
   nlohmann::json j = {
       {"scene", scene.file},
       {"controller", controller},
@@ -132,6 +161,7 @@ std::string SummaryJson(const Scene& scene, const RunResult& r, const std::strin
       {"updates_without_measurement", r.updates_without_measurement},
       {"warnings", r.warnings},
   };
+  if (!profile.is_null()) j["profile"] = profile;
   return j.dump(2) + "\n";
 }
 

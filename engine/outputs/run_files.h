@@ -4,6 +4,7 @@
 // except everything with a `measured` vision compute time.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "engine/loop/closed_loop.h"
@@ -12,6 +13,15 @@
 namespace twin::engine {
 
 std::string SamplesCsv(const Scene& scene, const RunResult& r);
-std::string SummaryJson(const Scene& scene, const RunResult& r, const std::string& controller);
+// `profile`: the stages' wall times (ProfileJson) for `twin run --profile`; null: none
+std::string SummaryJson(const Scene& scene, const RunResult& r, const std::string& controller,
+                        const nlohmann::json& profile = nullptr);
+
+// Wall time per stage (closed_loop.h: StageProfile), with the files written after the
+// run (`outputs_s`) and the video's finishing (`video_finish_s`), and the real-time
+// factor: {"stages_s": {...}, "total_s", "realtime_factor"}.
+nlohmann::json ProfileJson(const RunResult& r, double outputs_s, double video_finish_s);
+// the same as a table, one stage a line with its share of the total
+std::string ProfileTable(const nlohmann::json& profile);
 
 }  // namespace twin::engine

@@ -204,6 +204,29 @@ TEST(CliRun, WritesSamplesAndSummaryDeterministically) {
   EXPECT_GT(error["alpha_m"]["rms"].get<double>(), 0.0);
 }
 
+TEST(CliRun, ProfileGivesTheWallTimePerStage) {
+  testing::TempDir dir;
+  const auto r = testing::RunCommand(kTwin + " run " + testing::SourcePath("scenes/nipvss.yaml") +
+                                     " --set simulation.duration_s=0.4 --profile --out " + dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("render"), std::string::npos) << r.output;
+  const auto summary = nlohmann::json::parse(testing::ReadFile(dir.path().string() + "/summary.json"));
+  const auto& p = summary["profile"];
+  double total = 0;
+  for (const char* stage :
+       {"physics", "render", "sensor", "estimator", "control", "network", "loop", "video", "outputs"}) {
+    ASSERT_TRUE(p["stages_s"].contains(stage)) << stage;
+    EXPECT_GE(p["stages_s"][stage].get<double>(), 0.0) << stage;
+    total += p["stages_s"][stage].get<double>();
+  }
+  EXPECT_NEAR(p["total_s"].get<double>(), total, 1e-12);
+  EXPECT_GT(p["stages_s"]["render"].get<double>(), 0.0);  // 20 frames of 4 sub-frames were drawn
+  EXPECT_GT(p["stages_s"]["estimator"].get<double>(), 0.0);
+  // the stages account for the run's wall time (the rest is the set-up before the loop)
+  EXPECT_LE(total - p["stages_s"]["outputs"].get<double>(), summary["wall_s"].get<double>());
+  EXPECT_NEAR(p["realtime_factor"].get<double>(), 0.4 / total, 1e-9);
+}
+
 TEST(CliRun, AFallIsAStatusAndExitsZero) {
   testing::TempDir dir;
   const auto r = testing::RunCommand(kTwin + " run " + testing::SourcePath("scenes/nipvss.yaml") +
