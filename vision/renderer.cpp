@@ -4,7 +4,9 @@
 #include <GL/gl.h>
 #include <GL/osmesa.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <utility>
@@ -114,6 +116,11 @@ Renderer::Renderer(const CameraConfig& camera, const BenchBodies& geometry, cons
       pose_(LookAt(camera)),
       geometry_(geometry) {
   const int w = view_.width_px, h = view_.height_px;
+  // llvmpipe rasterizes in the calling thread unless the user sets LP_NUM_THREADS: the
+  // boxes redrawn each frame are small, and worker threads would cost more in wake-ups
+  // than they save (15 % of a vision run's wall time on 2 cores); read when the first
+  // context is made
+  setenv("LP_NUM_THREADS", "0", 0);
   ctx_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 16, 0, 0, nullptr);
   if (!ctx_->ctx) throw RenderError("OSMesa could not create an off-screen GL context");
   rgba_.resize(static_cast<size_t>(w) * h * 4);
@@ -149,7 +156,7 @@ cv::Mat ReadReflectanceImage(const std::string& file) {
 
 Renderer::~Renderer() = default;
 
-void Renderer::Begin(double jitter_u_px, double jitter_v_px, float background) {
+void Renderer::Begin(double jitter_u_px, double jitter_v_px, float background, float alpha, const PixelBox* box) {
   const int w = view_.width_px, h = view_.height_px;
   OSMesaMakeCurrent(ctx_->ctx, rgba_.data(), GL_UNSIGNED_BYTE, w, h);
   OSMesaPixelStore(OSMESA_Y_UP, 0);
@@ -158,7 +165,14 @@ void Renderer::Begin(double jitter_u_px, double jitter_v_px, float background) {
   glDisable(GL_LIGHTING);
   glDisable(GL_COLOR_MATERIAL);
   glShadeModel(GL_SMOOTH);
-  glClearColor(background, background, background, 1.0f);
+  if (box) {
+    // GL's window rows count from the bottom; the buffer's row 0 is the top
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(box->col0, h - 1 - box->row1, box->col1 - box->col0 + 1, box->row1 - box->row0 + 1);
+  } else {
+    glDisable(GL_SCISSOR_TEST);
+  }
+  glClearColor(background, background, background, alpha);
   glClearDepth(1.0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   // projection from the intrinsics: pixel centres at integer (u, v), jitter added; the
@@ -248,11 +262,7 @@ void Renderer::LoadView() {
   glLoadMatrixd(view);
 }
 
-const std::vector<float>& Renderer::Render(const BenchPose& pose, double jitter_u_px, double jitter_v_px) {
-  Begin(jitter_u_px, jitter_v_px, 0.7f);
-  glMatrixMode(GL_MODELVIEW);
-  LoadView();
-  SetUpLighting();
+void Renderer::DrawWallAndTable() {
   const BenchBodies& g = geometry_;
   // the wall and the table's front, finely divided for the lamp's fall-off
   const core::WallBody& w = g.wall;
@@ -268,7 +278,10 @@ const std::vector<float>& Renderer::Render(const BenchPose& pose, double jitter_
   const core::TableBody& t = g.table;
   Panel({-t.half_width_m, t.bottom_m, t.front_z_m}, {2 * t.half_width_m, 0, 0}, {0, t.top_m - t.bottom_m, 0}, {0, 0, 1},
         30, 4, float(t.reflectance));
-  // the rail behind the cart and its end stops
+}
+
+void Renderer::DrawRailAndStops() {
+  const BenchBodies& g = geometry_;
   const core::RailBody& rail = g.rail;
   const double rail_top = g.cart.top_above_pivot_m - g.cart.height_m + rail.top_above_cart_bottom_m;
   const double rail_back = rail.front_z_m - rail.depth_m;
@@ -280,6 +293,10 @@ const std::vector<float>& Renderer::Render(const BenchPose& pose, double jitter_
     Box({x - stop.width_m / 2, rail_top - rail.height_m - stop.beyond_rail_m, stop.front_z_m - stop.depth_m},
         {x + stop.width_m / 2, rail_top + stop.beyond_rail_m, stop.front_z_m}, float(stop.reflectance));
   }
+}
+
+void Renderer::DrawMoving(const BenchPose& pose) {
+  const BenchBodies& g = geometry_;
   // the cart: its front face the plane z = 0, its top edge above the pivot
   const double a = pose.cart_position_m;
   const core::CartBody& cart = g.cart;
@@ -290,7 +307,86 @@ const std::vector<float>& Renderer::Render(const BenchPose& pose, double jitter_
   Cylinder({a, 0.0, r}, {-std::sin(th), std::cos(th), 0.0}, r, g.rod.length_m, float(g.rod.reflectance));
   // the pivot's cap in front of the rod
   Cap({a, 0.0, 2 * r + g.pivot.gap_m}, g.pivot.radius_m, float(g.pivot.reflectance));
-  return Finish();
+}
+
+Renderer::PixelBox Renderer::MovingBox(const BenchPose& pose, double jitter_u_px, double jitter_v_px) const {
+  // the render's pinhole image of points around the moving bodies, with a margin
+  const BenchBodies& g = geometry_;
+  const double a = pose.cart_position_m, th = pose.pendulum_angle_rad, r = g.rod.diameter_m / 2;
+  const double reach = std::max(r, g.pivot.radius_m);
+  const double tip_x = a - g.rod.length_m * std::sin(th), tip_y = g.rod.length_m * std::cos(th);
+  const double x0 = std::min(a - g.cart.width_m / 2, tip_x - reach),
+               x1 = std::max(a + g.cart.width_m / 2, tip_x + reach);
+  const double y0 = std::min(g.cart.top_above_pivot_m - g.cart.height_m, tip_y - reach);
+  const double y1 = std::max(g.cart.top_above_pivot_m, tip_y + reach);
+  const double z0 = -g.cart.depth_m, z1 = 2 * r + g.pivot.gap_m;
+  const int w = view_.width_px, h = view_.height_px;
+  double u0 = w, u1 = -1, v0 = h, v1 = -1;
+  for (double x : {x0, x1}) {
+    for (double y : {y0, y1}) {
+      for (double z : {z0, z1}) {
+        const cv::Vec3d c = pose_.R_WC.t() * (cv::Vec3d(x, y, z) - pose_.p_WC);
+        const double depth = -c[2];
+        if (depth < 0.3) return {0, 0, w - 1, h - 1};  // at or behind the near plane: all of it
+        const double u = view_.cx_px + jitter_u_px + view_.fx_px * c[0] / depth;
+        const double v = view_.cy_px + jitter_v_px - view_.fx_px * c[1] / depth;
+        u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+      }
+    }
+  }
+  const int margin = 3;
+  PixelBox box{static_cast<int>(std::floor(u0)) - margin, static_cast<int>(std::floor(v0)) - margin,
+               static_cast<int>(std::ceil(u1)) + margin, static_cast<int>(std::ceil(v1)) + margin};
+  box.col0 = std::clamp(box.col0, 0, w - 1), box.col1 = std::clamp(box.col1, 0, w - 1);
+  box.row0 = std::clamp(box.row0, 0, h - 1), box.row1 = std::clamp(box.row1, 0, h - 1);
+  return box;
+}
+
+const std::vector<float>& Renderer::StaticLayer(double jitter_u_px, double jitter_v_px) {
+  for (const Layer& l : layers_)
+    if (l.jitter_u_px == jitter_u_px && l.jitter_v_px == jitter_v_px) return l.gray;
+  Begin(jitter_u_px, jitter_v_px, 0.7f);
+  glMatrixMode(GL_MODELVIEW);
+  LoadView();
+  SetUpLighting();
+  DrawWallAndTable();
+  DrawRailAndStops();
+  if (layers_.size() >= kMaxLayers) layers_.erase(layers_.begin());
+  layers_.push_back({jitter_u_px, jitter_v_px, Finish()});
+  return layers_.back().gray;
+}
+
+const std::vector<float>& Renderer::RenderMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px,
+                                                 const PixelBox& box) {
+  // what moves (and the rail and stops it may pass in front of or behind) inside the
+  // box, over a transparent background, laid on the static layer inside the box
+  const std::vector<float>& layer = StaticLayer(jitter_u_px, jitter_v_px);
+  const int w = view_.width_px;
+  Begin(jitter_u_px, jitter_v_px, 0.0f, 0.0f, &box);
+  glMatrixMode(GL_MODELVIEW);
+  LoadView();
+  SetUpLighting();
+  DrawRailAndStops();
+  DrawMoving(pose);
+  glFinish();
+  glDisable(GL_SCISSOR_TEST);
+  for (int row = box.row0; row <= box.row1; ++row) {
+    const size_t first = static_cast<size_t>(row) * static_cast<size_t>(w);
+    for (int col = box.col0; col <= box.col1; ++col) {
+      const size_t i = first + static_cast<size_t>(col);
+      gray_[i] = rgba_[4 * i + 3] != 0 ? rgba_[4 * i] * (1.0f / 255.0f) : layer[i];
+    }
+  }
+  return gray_;
+}
+
+const std::vector<float>& Renderer::Render(const BenchPose& pose, double jitter_u_px, double jitter_v_px) {
+  // the static bodies drawn once per jitter, each frame only the box the moving ones
+  // cover: the same pixels as drawing everything, for the cost of a small box
+  const std::vector<float>& layer = StaticLayer(jitter_u_px, jitter_v_px);
+  const PixelBox box = MovingBox(pose, jitter_u_px, jitter_v_px);
+  std::copy(layer.begin(), layer.end(), gray_.begin());
+  return RenderMoving(pose, jitter_u_px, jitter_v_px, box);
 }
 
 }  // namespace twin::vision

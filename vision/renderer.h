@@ -60,10 +60,34 @@ class Renderer {
                                         double jitter_u_px = 0.0, double jitter_v_px = 0.0);
   const RenderView& view() const { return view_; }
 
+  // The bench in two parts (Render is both): the static bodies' image for a jitter,
+  // drawn once and kept, and the box the moving bodies cover, redrawn each time.
+  // pixels [col0, col1] × [row0, row1] of the render, row 0 at the top
+  struct PixelBox {
+    int col0 = 0, row0 = 0, col1 = 0, row1 = 0;
+  };
+  const std::vector<float>& StaticLayer(double jitter_u_px, double jitter_v_px);
+  PixelBox MovingBox(const BenchPose& pose, double jitter_u_px, double jitter_v_px) const;
+  // the image inside `box` (which must hold MovingBox's); outside it the result holds
+  // whatever an earlier render left there
+  const std::vector<float>& RenderMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px,
+                                         const PixelBox& box);
+
  private:
   struct Context;
   std::unique_ptr<Context> ctx_;
-  void Begin(double jitter_u_px, double jitter_v_px, float background);
+  // the static bodies' image for one jitter (the camera's sub-frames use a fixed set)
+  struct Layer {
+    double jitter_u_px = 0, jitter_v_px = 0;
+    std::vector<float> gray;
+  };
+  static constexpr size_t kMaxLayers = 64;
+  void Begin(double jitter_u_px, double jitter_v_px, float background, float alpha = 1.0f,
+             const PixelBox* box = nullptr);
+  void DrawWallAndTable();
+  void DrawRailAndStops();
+  void DrawMoving(const BenchPose& pose);
+
   void LoadView();
   void SetUpLighting();
   const std::vector<float>& Finish();
@@ -74,6 +98,7 @@ class Renderer {
   BenchBodies geometry_;
   std::vector<std::uint8_t> rgba_;
   std::vector<float> gray_;
+  std::vector<Layer> layers_;
 };
 
 }  // namespace twin::vision
