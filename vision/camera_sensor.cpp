@@ -102,26 +102,20 @@ std::vector<double> CameraSensor::SubframeOffsets() const {
   return t;
 }
 
-template <class RenderFn>
-cv::Mat CameraSensor::ExposeWith(int subframes, double trigger_s, std::uint32_t noise_offset, RenderFn render) {
-  using Clock = std::chrono::steady_clock;
-  const Clock::time_point start = Clock::now();
-  double render_s = 0;
-  wide_.setTo(0.0f);
+std::vector<float> CameraSensor::SubframeWeights(int subframes, double trigger_s) const {
+  // photons per unit radiance factor in each sub-frame's part of the exposure
   const double rate = camera_.PhotonRatePerPx(light_);
   const double slice_s = camera_.exposure_s / static_cast<double>(subframes);
-  float* acc = wide_.ptr<float>();
-  const size_t n_wide = wide_.total();
+  std::vector<float> w(static_cast<size_t>(subframes));
   for (int i = 0; i < subframes; ++i) {
-    const auto [ju, jv] = Jitter(i, subframes);
-    const Clock::time_point render_start = Clock::now();
-    const std::vector<float>& img = render(i, ju, jv);
-    render_s += std::chrono::duration<double>(Clock::now() - render_start).count();
-    // photons per unit radiance factor in this sub-frame's part of the exposure
     const double t0 = trigger_s + slice_s * static_cast<double>(i);
-    const float weight = static_cast<float>(rate * light_.RelativeExposure(t0, t0 + slice_s));
-    for (size_t p = 0; p < n_wide; ++p) acc[p] += weight * img[p];
+    w[static_cast<size_t>(i)] = static_cast<float>(rate * light_.RelativeExposure(t0, t0 + slice_s));
   }
+  return w;
+}
+
+cv::Mat CameraSensor::Form(std::uint32_t noise_offset) {
+  // the lens (distortion, blur, vignetting) and the sensor on the summed render
   if (optics_.remap) {
     cv::remap(wide_, photons_, optics_.map_u, optics_.map_v, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
   } else {
@@ -136,25 +130,81 @@ cv::Mat CameraSensor::ExposeWith(int subframes, double trigger_s, std::uint32_t 
   // each frame reads the table contiguously from its own offset
   const size_t offset = noise_offset % (table_.size() - photons_.total() + 1);
   sensor_.Digitize(photons_.ptr<float>(), table_.data() + offset, camera_.exposure_s, frame.ptr<std::uint8_t>());
+  return frame;
+}
+
+cv::Mat CameraSensor::Expose(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  const int n = static_cast<int>(poses.size());
+  const std::vector<float> weights = SubframeWeights(n, trigger_s);
+  // Σ_i w_i I_i, pixel by pixel in the order i = 0, 1, ...: outside every sub-frame's
+  // moving box I_i is the static layer, so that sum is kept while the weights (the
+  // light) stay the same; inside the boxes' union it is summed afresh
+  std::vector<Renderer::PixelBox> boxes;
+  Renderer::PixelBox all{optics_.view.width_px, optics_.view.height_px, -1, -1};
+  for (int i = 0; i < n; ++i) {
+    const auto [ju, jv] = Jitter(i, n);
+    boxes.push_back(renderer_.MovingBox(poses[static_cast<size_t>(i)], ju, jv));
+    all = {std::min(all.col0, boxes.back().col0), std::min(all.row0, boxes.back().row0),
+           std::max(all.col1, boxes.back().col1), std::max(all.row1, boxes.back().row1)};
+  }
+  double render_s = 0;
+  if (weights != static_weights_) {
+    const Clock::time_point t = Clock::now();
+    static_sum_.create(wide_.size(), CV_32F);
+    static_sum_.setTo(0.0f);
+    float* sum = static_sum_.ptr<float>();
+    for (int i = 0; i < n; ++i) {
+      const auto [ju, jv] = Jitter(i, n);
+      const std::vector<float>& layer = renderer_.StaticLayer(ju, jv);
+      const float w = weights[static_cast<size_t>(i)];
+      for (size_t p = 0; p < layer.size(); ++p) sum[p] += w * layer[p];
+    }
+    static_weights_ = weights;
+    render_s += std::chrono::duration<double>(Clock::now() - t).count();
+  }
+  static_sum_.copyTo(wide_);
+  float* acc = wide_.ptr<float>();
+  const int width = optics_.view.width_px;
+  for (int r = all.row0; r <= all.row1; ++r)
+    std::fill(acc + static_cast<size_t>(r) * width + all.col0, acc + static_cast<size_t>(r) * width + all.col1 + 1,
+              0.0f);
+  for (int i = 0; i < n; ++i) {
+    const auto [ju, jv] = Jitter(i, n);
+    const Renderer::PixelBox& box = boxes[static_cast<size_t>(i)];
+    const Clock::time_point t = Clock::now();
+    const std::vector<float>& layer = renderer_.StaticLayer(ju, jv);
+    const std::vector<float>& img = renderer_.RenderMoving(poses[static_cast<size_t>(i)], ju, jv, box);
+    render_s += std::chrono::duration<double>(Clock::now() - t).count();
+    const float w = weights[static_cast<size_t>(i)];
+    for (int r = all.row0; r <= all.row1; ++r) {
+      for (int c = all.col0; c <= all.col1; ++c) {
+        const size_t p = static_cast<size_t>(r) * width + c;
+        const bool inside = r >= box.row0 && r <= box.row1 && c >= box.col0 && c <= box.col1;
+        acc[p] += w * (inside ? img[p] : layer[p]);
+      }
+    }
+  }
+  cv::Mat frame = Form(noise_offset);
   timing_.render_s += render_s;
   timing_.sensor_s += std::chrono::duration<double>(Clock::now() - start).count() - render_s;
   return frame;
 }
 
-cv::Mat CameraSensor::Expose(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset) {
-  return ExposeWith(static_cast<int>(poses.size()), trigger_s, noise_offset,
-                    [&](int i, double ju, double jv) -> const std::vector<float>& {
-                      return renderer_.Render(poses[static_cast<size_t>(i)], ju, jv);
-                    });
-}
-
 cv::Mat CameraSensor::ExposeBoard(const CheckerboardTarget& board, const cv::Matx33d& R_CB, const cv::Vec3d& t_CB,
                                   double trigger_s, std::uint32_t noise_offset) {
   // a static target: the sub-frames only antialias, so use enough of them
-  return ExposeWith(kBoardSamples, trigger_s, noise_offset,
-                    [&](int, double ju, double jv) -> const std::vector<float>& {
-                      return renderer_.RenderBoard(board, R_CB, t_CB, ju, jv);
-                    });
+  const std::vector<float> weights = SubframeWeights(kBoardSamples, trigger_s);
+  wide_.setTo(0.0f);
+  float* acc = wide_.ptr<float>();
+  for (int i = 0; i < kBoardSamples; ++i) {
+    const auto [ju, jv] = Jitter(i, kBoardSamples);
+    const std::vector<float>& img = renderer_.RenderBoard(board, R_CB, t_CB, ju, jv);
+    const float w = weights[static_cast<size_t>(i)];
+    for (size_t p = 0; p < img.size(); ++p) acc[p] += w * img[p];
+  }
+  return Form(noise_offset);
 }
 
 }  // namespace twin::vision

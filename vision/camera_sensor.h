@@ -72,8 +72,8 @@ class CameraSensor {
     double blur_sigma_px = 0;  // 0: no blur filter
   };
   static Optics MakeOptics(const CameraConfig& camera, const LightConfig& light);
-  template <class RenderFn>
-  cv::Mat ExposeWith(int subframes, double trigger_s, std::uint32_t noise_offset, RenderFn render);
+  std::vector<float> SubframeWeights(int subframes, double trigger_s) const;
+  cv::Mat Form(std::uint32_t noise_offset);
 
   CameraConfig camera_;
   LightConfig light_;
@@ -82,6 +82,8 @@ class CameraSensor {
   SensorModel sensor_;
   std::vector<float> table_;
   cv::Mat wide_, photons_;  // CV_32F: render size, output size
+  cv::Mat static_sum_;      // Σ w_i of the static layers, for static_weights_
+  std::vector<float> static_weights_;
   ExposureTiming timing_;
 };
 
