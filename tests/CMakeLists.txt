@@ -49,6 +49,7 @@ twin_test(vision_tests vision/vision_test.cpp vision/sensor_model_test.cpp visio
 find_package(benchmark REQUIRED)
 add_executable(twin_benchmarks benchmarks/vision_benchmark.cpp)
 target_link_libraries(twin_benchmarks PRIVATE twin_engine benchmark::benchmark twin_warnings)
+target_compile_definitions(twin_benchmarks PRIVATE TWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # an installed copy runs from another folder with its scripts and scenes
 add_test(NAME Install.RelocatableCopyRunsFromAnotherFolder

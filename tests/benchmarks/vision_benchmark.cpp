@@ -1,17 +1,27 @@
-// Per-frame costs of the camera in the loop and of the closed loop itself (Google
-// Benchmark; not part of ctest). Run: ./build/tests/twin_benchmarks --benchmark_repetitions=5
+// Per-frame costs of the camera in the loop and of the closed loop's stages (Google
+// Benchmark; not part of ctest), on the camera of scenes/bench_nipvss.yaml as shipped
+// (every feature on) unless a benchmark's name says otherwise.
+// Run: ./build/tests/twin_benchmarks --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <random>
 
+#include "control/controller.h"
+#include "control/design.h"
 #include "engine/loop/closed_loop.h"
 #include "engine/outputs/overlay.h"
+#include "engine/scene/scene.h"
 #include "vision/camera_sensor.h"
 #include "vision/estimator.h"
 
 namespace {
 
 using namespace twin;
+
+const engine::Scene& Shipped() {
+  static const engine::Scene scene = engine::LoadScene(TWIN_SOURCE_DIR "/scenes/bench_nipvss.yaml");
+  return scene;
+}
 
 std::vector<float> Normals() {
   std::mt19937 gen(1);
@@ -21,37 +31,60 @@ std::vector<float> Normals() {
   return t;
 }
 
-void BM_RenderOneView(benchmark::State& state) {
-  vision::Renderer r(vision::CameraConfig{}, vision::BenchBodies{});
-  double th = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(r.Render({0.1, th}).data());
-    th += 1e-4;
-  }
+// the poses of a balancing pendulum over one exposure: each frame a little further
+std::vector<vision::BenchPose> Poses(int subframes, int frame) {
+  std::vector<vision::BenchPose> p;
+  for (int i = 0; i < subframes; ++i) p.push_back({0.1 + 1e-4 * frame, 0.05 + 1e-4 * (frame + 0.25 * i)});
+  return p;
 }
-BENCHMARK(BM_RenderOneView)->Unit(benchmark::kMillisecond);
 
+// one sub-frame: the static layer is kept, the moving bodies' box is drawn
+void BM_RenderSubframe(benchmark::State& state) {
+  const engine::Scene& s = Shipped();
+  vision::Renderer r(s.camera, s.vision.geometry, s.light);
+  int k = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(r.Render(Poses(1, k++)[0]).data());
+}
+BENCHMARK(BM_RenderSubframe)->Unit(benchmark::kMillisecond);
+
+// the whole bench drawn (what each sub-frame cost before the static layer was kept)
+void BM_RenderStaticLayer(benchmark::State& state) {
+  const engine::Scene& s = Shipped();
+  vision::Renderer r(s.camera, s.vision.geometry, s.light);
+  double jitter = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(r.StaticLayer(0.0, jitter += 1e-6).data());
+}
+BENCHMARK(BM_RenderStaticLayer)->Unit(benchmark::kMillisecond);
+
+// one exposure, by what is switched off: 0 nothing (as shipped), 1 sensor noise,
+// 2 distortion (no remap), 3 the wall's texture, 4 motion blur (one sub-frame), 5 flicker on
 void BM_ExposeFrame(benchmark::State& state) {
-  vision::CameraConfig cam;
-  cam.subframes = static_cast<int>(state.range(0));
-  vision::CameraSensor s(cam, vision::LightConfig{}, vision::BenchBodies{}, Normals());
-  std::uint32_t k = 0;
+  engine::Scene s = Shipped();
+  switch (state.range(0)) {
+    case 1: s.camera.sensor.noise = false; break;
+    case 2: s.camera.distortion.assign(5, 0.0); break;
+    case 3: s.vision.geometry.wall.texture.reset(); break;
+    case 4: s.camera.motion_blur = false; break;
+    case 5: s.light.flicker = vision::FlickerConfig{50.0, 0.3, 0.0}; break;
+    default: break;
+  }
+  vision::CameraSensor sensor(s.camera, s.light, s.vision.geometry, Normals());
+  const int n = static_cast<int>(sensor.SubframeOffsets().size());
+  int k = 0;
   for (auto _ : state) {
-    cv::Mat f =
-        s.Expose(std::vector<vision::BenchPose>(static_cast<size_t>(cam.subframes), {0.1, 0.05}), 0.0, 1000 * k);
+    cv::Mat f = sensor.Expose(Poses(n, k), 0.02 * k, 1000u * static_cast<std::uint32_t>(k));
     benchmark::DoNotOptimize(f.data);
     ++k;
   }
 }
-BENCHMARK(BM_ExposeFrame)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ExposeFrame)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
 
 void BM_Estimator(benchmark::State& state) {
-  vision::CameraConfig cam;
-  vision::CameraSensor s(cam, vision::LightConfig{}, vision::BenchBodies{}, Normals());
+  const engine::Scene& s = Shipped();
+  vision::CameraSensor sensor(s.camera, s.light, s.vision.geometry, Normals());
   std::vector<cv::Mat> frames;
-  for (int i = 0; i < 16; ++i)
-    frames.push_back(s.Expose(std::vector<vision::BenchPose>(4, {0.1, 0.05 + 0.002 * i}), 0.0, 1000 * i));
-  vision::Estimator est(vision::Calibration::Ideal(cam), vision::BenchBodies{}, vision::EstimatorConfig{});
+  for (int i = 0; i < 16; ++i) frames.push_back(sensor.Expose(Poses(4, 20 * i), 0.02 * i, 1000u * i));
+  vision::Estimator est(s.vision.EstimatorCalibration(s.camera), s.vision.geometry, s.vision.estimator);
   const bool tracking = state.range(0) == 1;
   size_t i = 0;
   for (auto _ : state) {
@@ -61,11 +94,27 @@ void BM_Estimator(benchmark::State& state) {
 }
 BENCHMARK(BM_Estimator)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// one update of the predictor (13)+(42) of the shipped scene's design
+void BM_ControllerUpdate(benchmark::State& state) {
+  const engine::Scene& s = Shipped();
+  control::SampledController c =
+      control::MakeController("predictor", control::DesignController(s.design), s.design.sampling.N1);
+  c.Update(0, nullptr);
+  control::Measurement m{0, control::Vector::Zero(4)};
+  std::int64_t k = 1;
+  for (auto _ : state) {
+    m.k = k - 1;  // the measurement of the sample before
+    m.x(1) = 1e-3 * static_cast<double>(k % 7);
+    benchmark::DoNotOptimize(c.Update(k++, &m));
+  }
+}
+BENCHMARK(BM_ControllerUpdate)->Unit(benchmark::kMicrosecond);
+
 void BM_Overlay(benchmark::State& state) {
-  vision::CameraSensor s(vision::CameraConfig{}, vision::LightConfig{}, vision::BenchBodies{}, Normals());
-  const cv::Mat img = s.Expose(std::vector<vision::BenchPose>(4, {0.1, 0.05}), 0.0, 0);
-  vision::Estimator est(vision::Calibration::Ideal(vision::CameraConfig{}), vision::BenchBodies{},
-                        vision::EstimatorConfig{});
+  const engine::Scene& s = Shipped();
+  vision::CameraSensor sensor(s.camera, s.light, s.vision.geometry, Normals());
+  const cv::Mat img = sensor.Expose(Poses(4, 0), 0.0, 0);
+  vision::Estimator est(s.vision.EstimatorCalibration(s.camera), s.vision.geometry, s.vision.estimator);
   const std::optional<vision::Detection> det = est.Estimate(img);
   engine::FrameView v;
   v.image = &img;
