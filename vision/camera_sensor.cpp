@@ -38,6 +38,25 @@ std::vector<float> NormalTable(core::Rng& rng) {
   return table;
 }
 
+// 16 × 16 output tiles and the range of render pixels each reads
+std::vector<CameraSensor::Optics::Tile> CameraSensor::Tiles(const cv::Mat& map_u, const cv::Mat& map_v) {
+  constexpr int kTile = 16;
+  std::vector<CameraSensor::Optics::Tile> tiles;
+  for (int r = 0; r < map_u.rows; r += kTile) {
+    for (int c = 0; c < map_u.cols; c += kTile) {
+      CameraSensor::Optics::Tile t;
+      t.out = cv::Rect(c, r, std::min(kTile, map_u.cols - c), std::min(kTile, map_u.rows - r));
+      double u0, u1, v0, v1;
+      cv::minMaxLoc(map_u(t.out), &u0, &u1);
+      cv::minMaxLoc(map_v(t.out), &v0, &v1);
+      t.u0 = static_cast<float>(u0), t.u1 = static_cast<float>(u1), t.v0 = static_cast<float>(v0),
+      t.v1 = static_cast<float>(v1);
+      tiles.push_back(t);
+    }
+  }
+  return tiles;
+}
+
 CameraSensor::Optics CameraSensor::MakeOptics(const CameraConfig& camera, const LightConfig& light) {
   const int w = CameraConfig::kWidthPx, h = CameraConfig::kHeightPx;
   const Calibration truth = Calibration::Ideal(camera);
@@ -62,6 +81,10 @@ CameraSensor::Optics CameraSensor::MakeOptics(const CameraConfig& camera, const 
   const double fx = camera.fx_px();
   if (!o.remap) {
     o.view = RenderView::Native(camera);
+    cv::Mat u(h, w, CV_32F), v(h, w, CV_32F);
+    for (int r = 0; r < h; ++r)
+      for (int c = 0; c < w; ++c) u.at<float>(r, c) = static_cast<float>(c), v.at<float>(r, c) = static_cast<float>(r);
+    o.tiles = Tiles(u, v);
     return o;
   }
   // a render wide enough for every output pixel plus a margin for the bilinear taps
@@ -77,6 +100,7 @@ CameraSensor::Optics CameraSensor::MakeOptics(const CameraConfig& camera, const 
     o.map_u.at<float>(static_cast<int>(i)) = static_cast<float>(fx * n[i].x + o.view.cx_px);
     o.map_v.at<float>(static_cast<int>(i)) = static_cast<float>(fx * n[i].y + o.view.cy_px);
   }
+  o.tiles = Tiles(o.map_u, o.map_v);
   return o;
 }
 
@@ -93,6 +117,7 @@ CameraSensor::CameraSensor(const CameraConfig& camera, const LightConfig& light,
   }
   wide_.create(optics_.view.height_px, optics_.view.width_px, CV_32F);
   photons_.create(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_32F);
+  static_photons_.create(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_32F);
 }
 
 std::vector<double> CameraSensor::SubframeOffsets() const {
@@ -114,23 +139,60 @@ std::vector<float> CameraSensor::SubframeWeights(int subframes, double trigger_s
   return w;
 }
 
-cv::Mat CameraSensor::Form(std::uint32_t noise_offset) {
-  // the lens (distortion, blur, vignetting) and the sensor on the summed render
+void CameraSensor::Lens(const cv::Mat& render, const cv::Rect& roi, cv::Mat& out) const {
+  // distortion (the remap) and vignetting of the output pixels in roi
+  if (roi.empty()) return;
   if (optics_.remap) {
-    cv::remap(wide_, photons_, optics_.map_u, optics_.map_v, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    cv::Mat part = out(roi);
+    cv::remap(render, part, optics_.map_u(roi), optics_.map_v(roi), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
   } else {
-    wide_.copyTo(photons_);
+    render(roi).copyTo(out(roi));
   }
-  if (optics_.blur_sigma_px > 0) {
-    cv::GaussianBlur(photons_, photons_, cv::Size(0, 0), optics_.blur_sigma_px, optics_.blur_sigma_px,
-                     cv::BORDER_REPLICATE);
+  cv::Mat part = out(roi);
+  cv::multiply(part, optics_.cos4(roi), part);
+}
+
+cv::Rect CameraSensor::OutputRegion(const Renderer::PixelBox& box) const {
+  // the output tiles whose render taps (bilinear: one pixel around) touch the box
+  cv::Rect roi;
+  for (const Optics::Tile& t : optics_.tiles) {
+    if (t.u1 + 1 >= box.col0 && t.u0 - 1 <= box.col1 && t.v1 + 1 >= box.row0 && t.v0 - 1 <= box.row1)
+      roi = roi.empty() ? t.out : (roi | t.out);
   }
-  cv::multiply(photons_, optics_.cos4, photons_);
+  return roi;
+}
+
+cv::Mat CameraSensor::Digitize(std::uint32_t noise_offset) {
   cv::Mat frame(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_8UC1);
   // each frame reads the table contiguously from its own offset
   const size_t offset = noise_offset % (table_.size() - photons_.total() + 1);
   sensor_.Digitize(photons_.ptr<float>(), table_.data() + offset, camera_.exposure_s, frame.ptr<std::uint8_t>());
   return frame;
+}
+
+cv::Mat CameraSensor::Form(std::uint32_t noise_offset) {
+  // the lens (distortion, blur, vignetting) and the sensor on the summed render
+  const cv::Rect all(0, 0, CameraConfig::kWidthPx, CameraConfig::kHeightPx);
+  if (optics_.blur_sigma_px > 0) {
+    // the blur before vignetting
+    if (optics_.remap) {
+      cv::remap(wide_, photons_, optics_.map_u, optics_.map_v, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    } else {
+      wide_.copyTo(photons_);
+    }
+    cv::GaussianBlur(photons_, photons_, cv::Size(0, 0), optics_.blur_sigma_px, optics_.blur_sigma_px,
+                     cv::BORDER_REPLICATE);
+    cv::multiply(photons_, optics_.cos4, photons_);
+  } else {
+    Lens(wide_, all, photons_);
+  }
+  return Digitize(noise_offset);
+}
+
+cv::Mat CameraSensor::FormOutside(const cv::Rect& roi, std::uint32_t noise_offset) {
+  // the rest of the image is the kept static one
+  Lens(wide_, roi, photons_);
+  return Digitize(noise_offset);
 }
 
 cv::Mat CameraSensor::Expose(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset) {
@@ -150,7 +212,8 @@ cv::Mat CameraSensor::Expose(const std::vector<BenchPose>& poses, double trigger
            std::max(all.col1, boxes.back().col1), std::max(all.row1, boxes.back().row1)};
   }
   double render_s = 0;
-  if (weights != static_weights_) {
+  const bool fresh = weights != static_weights_;
+  if (fresh) {
     const Clock::time_point t = Clock::now();
     static_sum_.create(wide_.size(), CV_32F);
     static_sum_.setTo(0.0f);
@@ -163,8 +226,21 @@ cv::Mat CameraSensor::Expose(const std::vector<BenchPose>& poses, double trigger
     }
     static_weights_ = weights;
     render_s += std::chrono::duration<double>(Clock::now() - t).count();
+    static_sum_.copyTo(wide_);
+    // and the static image through the lens, kept too (not with a blur, which spreads
+    // every pixel: then each frame goes through the lens whole)
+    if (optics_.blur_sigma_px == 0) {
+      Lens(static_sum_, cv::Rect(0, 0, CameraConfig::kWidthPx, CameraConfig::kHeightPx), static_photons_);
+      static_photons_.copyTo(photons_);
+    }
+  } else {
+    // undo the last frame's moving boxes
+    const cv::Rect last(last_union_.col0, last_union_.row0, last_union_.col1 - last_union_.col0 + 1,
+                        last_union_.row1 - last_union_.row0 + 1);
+    if (!last.empty()) static_sum_(last).copyTo(wide_(last));
+    if (!last_output_.empty() && optics_.blur_sigma_px == 0)
+      static_photons_(last_output_).copyTo(photons_(last_output_));
   }
-  static_sum_.copyTo(wide_);
   float* acc = wide_.ptr<float>();
   const int width = optics_.view.width_px;
   for (int r = all.row0; r <= all.row1; ++r)
@@ -186,7 +262,14 @@ cv::Mat CameraSensor::Expose(const std::vector<BenchPose>& poses, double trigger
       }
     }
   }
-  cv::Mat frame = Form(noise_offset);
+  last_union_ = all;
+  cv::Mat frame;
+  if (optics_.blur_sigma_px > 0) {
+    frame = Form(noise_offset);
+  } else {
+    last_output_ = all.col1 >= all.col0 ? OutputRegion(all) : cv::Rect();
+    frame = FormOutside(last_output_, noise_offset);
+  }
   timing_.render_s += render_s;
   timing_.sensor_s += std::chrono::duration<double>(Clock::now() - start).count() - render_s;
   return frame;
@@ -196,6 +279,7 @@ cv::Mat CameraSensor::ExposeBoard(const CheckerboardTarget& board, const cv::Mat
                                   double trigger_s, std::uint32_t noise_offset) {
   // a static target: the sub-frames only antialias, so use enough of them
   const std::vector<float> weights = SubframeWeights(kBoardSamples, trigger_s);
+  static_weights_.clear();  // the bench's kept sums no longer stand in wide_ and photons_
   wide_.setTo(0.0f);
   float* acc = wide_.ptr<float>();
   for (int i = 0; i < kBoardSamples; ++i) {

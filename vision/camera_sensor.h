@@ -70,10 +70,20 @@ class CameraSensor {
     cv::Mat map_u, map_v;      // CV_32F, output size
     cv::Mat cos4;              // CV_32F, output size: relative illumination
     double blur_sigma_px = 0;  // 0: no blur filter
+    struct Tile {
+      cv::Rect out;                          // output pixels
+      float u0 = 0, u1 = 0, v0 = 0, v1 = 0;  // the render pixels they read
+    };
+    std::vector<Tile> tiles;
   };
   static Optics MakeOptics(const CameraConfig& camera, const LightConfig& light);
+  static std::vector<Optics::Tile> Tiles(const cv::Mat& map_u, const cv::Mat& map_v);
   std::vector<float> SubframeWeights(int subframes, double trigger_s) const;
+  void Lens(const cv::Mat& render, const cv::Rect& roi, cv::Mat& out) const;
+  cv::Rect OutputRegion(const Renderer::PixelBox& box) const;
+  cv::Mat Digitize(std::uint32_t noise_offset);
   cv::Mat Form(std::uint32_t noise_offset);
+  cv::Mat FormOutside(const cv::Rect& roi, std::uint32_t noise_offset);
 
   CameraConfig camera_;
   LightConfig light_;
@@ -83,7 +93,10 @@ class CameraSensor {
   std::vector<float> table_;
   cv::Mat wide_, photons_;  // CV_32F: render size, output size
   cv::Mat static_sum_;      // Σ w_i of the static layers, for static_weights_
+  cv::Mat static_photons_;  // static_sum_ through the lens (without a blur)
   std::vector<float> static_weights_;
+  Renderer::PixelBox last_union_{0, 0, -1, -1};  // the last frame's moving boxes in wide_
+  cv::Rect last_output_;                         // and the output pixels they reached
   ExposureTiming timing_;
 };
 
