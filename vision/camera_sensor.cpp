@@ -189,8 +189,8 @@ cv::Mat CameraSensor::Form(std::uint32_t noise_offset) {
   return Digitize(noise_offset);
 }
 
-cv::Mat CameraSensor::FormOutside(const cv::Rect& roi, std::uint32_t noise_offset) {
-  // the rest of the image is the kept static one
+cv::Mat CameraSensor::FormRegion(const cv::Rect& roi, std::uint32_t noise_offset) {
+  // the output pixels in roi through the lens; the others hold the kept static image
   Lens(wide_, roi, photons_);
   return Digitize(noise_offset);
 }
@@ -268,7 +268,7 @@ cv::Mat CameraSensor::Expose(const std::vector<BenchPose>& poses, double trigger
     frame = Form(noise_offset);
   } else {
     last_output_ = all.col1 >= all.col0 ? OutputRegion(all) : cv::Rect();
-    frame = FormOutside(last_output_, noise_offset);
+    frame = FormRegion(last_output_, noise_offset);
   }
   timing_.render_s += render_s;
   timing_.sensor_s += std::chrono::duration<double>(Clock::now() - start).count() - render_s;

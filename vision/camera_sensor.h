@@ -12,11 +12,16 @@
 // then cos⁴ of the chief ray's angle scales the photons (natural vignetting) and the
 // lens's blur (defocus and diffraction, CameraConfig::BlurSigmaPx) is a Gaussian
 // filter, applied when its σ exceeds kMinBlurSigmaPx (below it the pixel's own
-// aperture, σ = 0.29 px, dominates). The
-// temporal noise's
-// normal draws come from a table the caller fills from its random stream (so vision
-// needs no generator of its own); each frame reads it contiguously from an offset the
-// caller draws.
+// aperture, σ = 0.29 px, dominates). The temporal noise's normal draws come from a
+// table the caller fills from its random stream (so vision needs no generator of its
+// own); each frame reads it contiguously from an offset the caller draws.
+//
+// Cost, not result: the static bodies' sub-frames (renderer.h: StaticLayer), their
+// weighted sum and that sum through the lens are kept while the light's weights repeat;
+// each frame sums afresh only the union of the moving bodies' boxes, in the same order,
+// and sends through the lens only the output tiles that read it, so the frame is the
+// one the whole computation gives, bit for bit (with a blur, the whole frame goes
+// through the lens).
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -83,7 +88,7 @@ class CameraSensor {
   cv::Rect OutputRegion(const Renderer::PixelBox& box) const;
   cv::Mat Digitize(std::uint32_t noise_offset);
   cv::Mat Form(std::uint32_t noise_offset);
-  cv::Mat FormOutside(const cv::Rect& roi, std::uint32_t noise_offset);
+  cv::Mat FormRegion(const cv::Rect& roi, std::uint32_t noise_offset);
 
   CameraConfig camera_;
   LightConfig light_;

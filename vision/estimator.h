@@ -6,17 +6,20 @@
 // (`ideal`, idealized) or what `twin calibrate` measured. Image points are undistorted
 // and intersected with the calibrated rail plane before any geometry is done.
 //
-//   cart   mean of a band of rows across the cart body → a dark run; its two edges
+//   cart   mean of a band of rows across the cart body, divided by its closing wider
+//          than the cart (what surrounds the cart, with the light's fall-off and the
+//          vignetting) → the widest dark run; its two edges
 //          located to sub-pixel by interpolating the half-contrast crossing; each edge
 //          mapped to the plane of the box edge it is (the front face's, z = 0, or the
 //          back of a side face the camera sees, z = −depth); their mid-point gives α
 //   angle  Canny edges in a region of interest around the rod's previous position
 //          (the pivot from this frame's cart, the angle from the last estimate ±
-//          roi_margin_rad); the Hough transform (cv::HoughLines) gives the rod's edge
-//          with the most votes in the expected angles; along it, each image row's
-//          darkness centroid across the rod locates its centre
-//          to sub-pixel; those centres mapped to the rail plane and cv::fitLine (least
-//          squares) through them there give θ
+//          roi_margin_rad); of the Hough transform's (cv::HoughLines) strongest lines
+//          in the expected angles that pass the pivot, the one that ends where the
+//          rod ends (brightest just past the tip against along the rod: a cable on the
+//          wall behind the pivot runs on); along it, each image row's darkness
+//          centroid across the rod locates its centre to sub-pixel; those centres
+//          mapped to the rail plane and cv::fitLine (least squares) through them give θ
 //
 // A frame without a usable detection yields no estimate (counted by the caller);
 // nothing is invented. Velocities come from VelocityByDifference: the backward
