@@ -4,6 +4,10 @@
 // the flicker of the light against a numerical integral.
 #include <gtest/gtest.h>
 
+#include <iostream>
+
+#include <algorithm>
+
 #include <cmath>
 #include <numeric>
 #include <random>
@@ -95,6 +99,46 @@ TEST(Emva1288, PhotonTransferMeanAndTemporalVariance) {
     EXPECT_NEAR(s.mean_dn, K * (signal_e + dark_e) + c.black_level_dn, 0.2) << photons;
     const double var = K * K * (c.dark_noise_e * c.dark_noise_e + signal_e + dark_e) + 1.0 / 12.0;
     EXPECT_NEAR(s.temporal_var_dn2, var, 0.02 * var) << photons;
+  }
+}
+
+// The photon transfer method of EMVA 1288 on flat-field pairs at 24 levels from dark to
+// beyond saturation: K is the slope of σ²_y − σ²_y.dark against μ_y − μ_y.dark (up to
+// 70 % of saturation), σ_d from the dark variance, the saturation capacity from the
+// level of largest temporal variance
+TEST(Emva1288, PhotonTransferRecoversGainDarkNoiseAndSaturation) {
+  for (const double K : {Emva1288Config{}.gain_dn_per_e, 0.15}) {
+    Emva1288Config c;
+    c.gain_dn_per_e = K;
+    const SensorModel sensor(c, kW, kH);
+    const double t = 0.003;
+    // the largest signal: the full well, or the ADC's top where it comes first
+    const double saturation_e = std::min(c.full_well_e, (4095.0 - c.black_level_dn) / K);
+    std::vector<double> mu, var;
+    for (int level = 0; level < 24; ++level) {
+      const double photons = 1.25 * saturation_e / c.quantum_efficiency * level / 23.0;
+      const PairStats st = MeasurePair(sensor, photons, t, 100 + 2 * static_cast<unsigned>(level));
+      mu.push_back(st.mean_dn);
+      var.push_back(st.temporal_var_dn2);
+    }
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int n = 0;
+    const size_t peak = static_cast<size_t>(std::max_element(var.begin(), var.end()) - var.begin());
+    for (size_t i = 1; i < mu.size(); ++i) {
+      const double x = mu[i] - mu[0], y = var[i] - var[0];
+      if (x > 0.7 * (mu[peak] - mu[0])) continue;
+      sx += x, sy += y, sxx += x * x, sxy += x * y, ++n;
+    }
+    ASSERT_GE(n, 10);
+    const double K_fit = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    EXPECT_NEAR(K_fit / K, 1.0, 0.03) << "K = " << K;
+    // σ_y.dark² = K² σ_d² + 1/12 (the dark current's 0.9 e⁻ of shot noise is 0.06 % of σ_d²)
+    const double sigma_d = std::sqrt(var[0] - 1.0 / 12.0) / K_fit;
+    EXPECT_NEAR(sigma_d / c.dark_noise_e, 1.0, 0.05) << "K = " << K;
+    const double mu_e_sat = (mu[peak] - mu[0]) / K_fit;
+    EXPECT_NEAR(mu_e_sat / saturation_e, 1.0, 0.05) << "K = " << K;
+    std::cout << "photon transfer, K = " << K << ": K fit " << K_fit << ", σ_d " << sigma_d << " e⁻, saturation "
+              << mu_e_sat << " e⁻ (expected " << saturation_e << ")\n";
   }
 }
 
