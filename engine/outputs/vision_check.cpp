@@ -1,6 +1,7 @@
 #include "engine/outputs/vision_check.h"
 
 #include <cmath>
+#include <functional>
 #include <iomanip>
 #include <sstream>
 
@@ -32,7 +33,16 @@ struct Accumulator {
 
 }  // namespace
 
-std::vector<VisionCheckRow> RunVisionCheck(const Scene& scene, int grid, bool true_camera) {
+namespace {
+
+struct Motion {
+  const char* name;
+  double alpha_dot_mps, theta_dot_radps;
+};
+
+// the grid for each motion: a row against mid-exposure and, moving, one against the trigger
+std::vector<VisionCheckRow> Measure(const Scene& scene, int grid, bool true_camera,
+                                    const std::vector<Motion>& motions) {
   core::Rng rng(scene.simulation.seed, "camera/noise");
   vision::CameraSensor sensor(scene.camera, scene.light, scene.vision.geometry, vision::NormalTable(rng));
   vision::Estimator estimator(
@@ -40,13 +50,6 @@ std::vector<VisionCheckRow> RunVisionCheck(const Scene& scene, int grid, bool tr
       scene.vision.geometry, scene.vision.estimator);
   const std::vector<double> offsets = sensor.SubframeOffsets();
   const double mid_s = scene.camera.exposure_s / 2;
-  // still; moving at a typical balancing speed; moving fast (a disturbance being rejected)
-  struct Motion {
-    const char* name;
-    double alpha_dot_mps, theta_dot_radps;
-  };
-  const Motion motions[] = {{"still", 0.0, 0.0}, {"moving 0.2 m/s, 0.5 rad/s", 0.2, 0.5},
-                            {"moving 1 m/s, 3 rad/s", 1.0, 3.0}};
   std::vector<VisionCheckRow> rows;
   int frame = 0;
   for (const Motion& m : motions) {
@@ -77,6 +80,50 @@ std::vector<VisionCheckRow> RunVisionCheck(const Scene& scene, int grid, bool tr
   return rows;
 }
 
+}  // namespace
+
+std::vector<VisionCheckRow> RunVisionCheck(const Scene& scene, int grid, bool true_camera) {
+  // still; moving at a typical balancing speed; moving fast (a disturbance being rejected)
+  return Measure(scene, grid, true_camera,
+                 {{"still", 0.0, 0.0}, {"moving 0.2 m/s, 0.5 rad/s", 0.2, 0.5}, {"moving 1 m/s, 3 rad/s", 1.0, 3.0}});
+}
+
+std::vector<VisionCheckRow> RunErrorBudget(const Scene& scene, int grid) {
+  // from an ideal camera (pinhole, in focus, noiseless, one render at mid-exposure,
+  // steady light, plain wall, the true camera known) the scene's effects one by one
+  Scene s = scene;
+  s.camera.distortion.assign(5, 0.0);
+  s.camera.focus_distance_m.reset();
+  s.camera.sensor.noise = false;
+  s.camera.motion_blur = false;
+  s.light.flicker.reset();
+  s.vision.geometry.wall.texture.reset();
+  struct Step {
+    const char* name;
+    std::function<void(Scene&)> on;
+  };
+  const std::vector<Step> steps = {
+      {"ideal", [](Scene&) {}},
+      {"+ distortion", [&](Scene& t) { t.camera.distortion = scene.camera.distortion; }},
+      {"+ defocus", [&](Scene& t) { t.camera.focus_distance_m = scene.camera.focus_distance_m; }},
+      {"+ sensor noise", [&](Scene& t) { t.camera.sensor.noise = scene.camera.sensor.noise; }},
+      {"+ motion blur", [&](Scene& t) { t.camera.motion_blur = scene.camera.motion_blur; }},
+      {"+ flicker", [&](Scene& t) { t.light.flicker = scene.light.flicker; }},
+      {"+ wall clutter", [&](Scene& t) { t.vision.geometry.wall.texture = scene.vision.geometry.wall.texture; }},
+  };
+  std::vector<VisionCheckRow> rows;
+  const std::vector<Motion> moving = {{"moving 0.2 m/s, 0.5 rad/s", 0.2, 0.5}};
+  for (const Step& step : steps) {
+    step.on(s);
+    rows.push_back(Measure(s, grid, true, moving).front());  // against mid-exposure
+    rows.back().condition = step.name;
+  }
+  // and what the estimator knows of the camera: the scene's calibration
+  rows.push_back(Measure(s, grid, false, moving).front());
+  rows.back().condition = "+ calibration from rendered views";
+  return rows;
+}
+
 nlohmann::json VisionCheckToJson(const std::vector<VisionCheckRow>& rows) {
   nlohmann::json out = nlohmann::json::array();
   for (const VisionCheckRow& r : rows) {
@@ -97,14 +144,14 @@ std::string VisionCheckToText(const std::vector<VisionCheckRow>& rows) {
   std::ostringstream o;
   // θ and α take two bytes each in UTF-8: one more of setw's width
   o << std::left << std::setw(46) << "condition" << std::right << std::setw(7) << "frames" << std::setw(7) << "miss"
-    << std::setw(13) << "θ bias" << std::setw(12) << "θ rms" << std::setw(12) << "θ max" << std::setw(11)
-    << "α bias" << std::setw(10) << "α rms" << std::setw(10) << "α max" << "\n";
-  o << std::left << std::setw(46) << "" << std::right << std::setw(14) << "" << std::setw(12) << "mrad"
-    << std::setw(11) << "mrad" << std::setw(11) << "mrad" << std::setw(10) << "mm" << std::setw(9) << "mm"
-    << std::setw(9) << "mm\n";
+    << std::setw(13) << "θ bias" << std::setw(12) << "θ rms" << std::setw(12) << "θ max" << std::setw(11) << "α bias"
+    << std::setw(10) << "α rms" << std::setw(10) << "α max"
+    << "\n";
+  o << std::left << std::setw(46) << "" << std::right << std::setw(14) << "" << std::setw(12) << "mrad" << std::setw(11)
+    << "mrad" << std::setw(11) << "mrad" << std::setw(10) << "mm" << std::setw(9) << "mm" << std::setw(9) << "mm\n";
   for (const VisionCheckRow& r : rows) {
-    o << std::left << std::setw(46) << r.condition << std::right << std::setw(7) << r.frames << std::setw(7)
-      << r.misses << std::fixed << std::setprecision(3) << std::setw(12) << r.theta_bias_rad * 1e3 << std::setw(11)
+    o << std::left << std::setw(46) << r.condition << std::right << std::setw(7) << r.frames << std::setw(7) << r.misses
+      << std::fixed << std::setprecision(3) << std::setw(12) << r.theta_bias_rad * 1e3 << std::setw(11)
       << r.theta_rms_rad * 1e3 << std::setw(11) << r.theta_max_rad * 1e3 << std::setw(10) << r.alpha_bias_m * 1e3
       << std::setw(9) << r.alpha_rms_m * 1e3 << std::setw(9) << r.alpha_max_m * 1e3 << "\n";
   }

@@ -24,6 +24,13 @@ struct VisionCheckRow {
 // `true_camera` the estimator is handed the true camera instead of the scene's calibration
 std::vector<VisionCheckRow> RunVisionCheck(const Scene& scene, int grid, bool true_camera = false);
 
+// The error budget: the moving grid (0.2 m/s, 0.5 rad/s, against mid-exposure) from an
+// ideal camera, with the scene's effects switched on in turn: distortion, defocus,
+// sensor noise, motion blur, flicker, wall clutter, then the calibration from rendered
+// views in place of the true camera (each row adds its effect to the ones above; an
+// effect the scene does not have leaves the row as the one before)
+std::vector<VisionCheckRow> RunErrorBudget(const Scene& scene, int grid);
+
 nlohmann::json VisionCheckToJson(const std::vector<VisionCheckRow>& rows);
 std::string VisionCheckToText(const std::vector<VisionCheckRow>& rows);
 

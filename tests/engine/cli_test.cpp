@@ -433,6 +433,27 @@ TEST(CliVisionCheck, ErrorsAreSmallStillAndLagHalfTheExposureMoving) {
   EXPECT_LT(std::abs(rows[3]["theta_bias_rad"].get<double>()), 3e-4);  // none against mid-exposure
 }
 
+// The error budget: the effects switched on in turn, each row a measurement of its own
+TEST(CliVisionCheck, TheBudgetSwitchesTheEffectsOnInTurn) {
+  const auto r = RunCommand(kTwin + " vision-check " + SourcePath("scenes/nipvss.yaml") + " --grid 5 --budget --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json rows = nlohmann::json::parse(r.output);
+  const std::vector<std::string> names = {
+      "ideal",         "+ distortion", "+ defocus",      "+ sensor noise",
+      "+ motion blur", "+ flicker",    "+ wall clutter", "+ calibration from rendered views"};
+  ASSERT_EQ(rows.size(), names.size());
+  for (size_t i = 0; i < names.size(); ++i) {
+    EXPECT_EQ(rows[i]["condition"], names[i]);
+    EXPECT_EQ(rows[i]["misses"], 0) << names[i];
+    EXPECT_LT(rows[i]["theta_rms_rad"].get<double>(), 3e-3) << names[i];
+  }
+  // the scene has no flicker and is in focus: those rows repeat the row before
+  EXPECT_EQ(rows[2]["theta_rms_rad"], rows[1]["theta_rms_rad"]);
+  EXPECT_EQ(rows[5]["theta_rms_rad"], rows[4]["theta_rms_rad"]);
+  // the sub-frames also antialias: with them the angle error falls
+  EXPECT_LT(rows[4]["theta_rms_rad"].get<double>(), rows[3]["theta_rms_rad"].get<double>());
+}
+
 // The shipped lab wall (a poster, a cable behind the rail) costs accuracy but no frame:
 // where the cable lies behind the pivot the rod is still told from it by where it ends
 TEST(CliVisionCheck, TheClutteredWallAddsErrorButLosesNoFrame) {
