@@ -195,6 +195,35 @@ cv::Mat CameraSensor::FormRegion(const cv::Rect& roi, std::uint32_t noise_offset
   return Digitize(noise_offset);
 }
 
+void CameraSensor::KeepStatic(const std::vector<float>& weights) {
+  // Σ_i w_i of the static layers, in the order i = 0, 1, ...
+  const int n = static_cast<int>(weights.size());
+  static_sum_.create(wide_.size(), CV_32F);
+  static_sum_.setTo(0.0f);
+  float* sum = static_sum_.ptr<float>();
+  for (int i = 0; i < n; ++i) {
+    const auto [ju, jv] = Jitter(i, n);
+    const std::vector<float>& layer = renderer_.StaticLayer(ju, jv);
+    const float w = weights[static_cast<size_t>(i)];
+    for (size_t p = 0; p < layer.size(); ++p) sum[p] += w * layer[p];
+  }
+  static_weights_ = weights;
+  static_sum_.copyTo(wide_);
+  // and the static image through the lens, kept too (not with a blur, which spreads
+  // every pixel: then each frame goes through the lens whole)
+  if (optics_.blur_sigma_px == 0) {
+    Lens(static_sum_, cv::Rect(0, 0, CameraConfig::kWidthPx, CameraConfig::kHeightPx), static_photons_);
+    static_photons_.copyTo(photons_);
+  }
+}
+
+void CameraSensor::UndoLastBoxes() {
+  const cv::Rect last(last_union_.col0, last_union_.row0, last_union_.col1 - last_union_.col0 + 1,
+                      last_union_.row1 - last_union_.row0 + 1);
+  if (!last.empty()) static_sum_(last).copyTo(wide_(last));
+  if (!last_output_.empty() && optics_.blur_sigma_px == 0) static_photons_(last_output_).copyTo(photons_(last_output_));
+}
+
 cv::Mat CameraSensor::Expose(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset) {
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
@@ -212,34 +241,12 @@ cv::Mat CameraSensor::Expose(const std::vector<BenchPose>& poses, double trigger
            std::max(all.col1, boxes.back().col1), std::max(all.row1, boxes.back().row1)};
   }
   double render_s = 0;
-  const bool fresh = weights != static_weights_;
-  if (fresh) {
+  if (weights != static_weights_) {
     const Clock::time_point t = Clock::now();
-    static_sum_.create(wide_.size(), CV_32F);
-    static_sum_.setTo(0.0f);
-    float* sum = static_sum_.ptr<float>();
-    for (int i = 0; i < n; ++i) {
-      const auto [ju, jv] = Jitter(i, n);
-      const std::vector<float>& layer = renderer_.StaticLayer(ju, jv);
-      const float w = weights[static_cast<size_t>(i)];
-      for (size_t p = 0; p < layer.size(); ++p) sum[p] += w * layer[p];
-    }
-    static_weights_ = weights;
+    KeepStatic(weights);
     render_s += std::chrono::duration<double>(Clock::now() - t).count();
-    static_sum_.copyTo(wide_);
-    // and the static image through the lens, kept too (not with a blur, which spreads
-    // every pixel: then each frame goes through the lens whole)
-    if (optics_.blur_sigma_px == 0) {
-      Lens(static_sum_, cv::Rect(0, 0, CameraConfig::kWidthPx, CameraConfig::kHeightPx), static_photons_);
-      static_photons_.copyTo(photons_);
-    }
   } else {
-    // undo the last frame's moving boxes
-    const cv::Rect last(last_union_.col0, last_union_.row0, last_union_.col1 - last_union_.col0 + 1,
-                        last_union_.row1 - last_union_.row0 + 1);
-    if (!last.empty()) static_sum_(last).copyTo(wide_(last));
-    if (!last_output_.empty() && optics_.blur_sigma_px == 0)
-      static_photons_(last_output_).copyTo(photons_(last_output_));
+    UndoLastBoxes();
   }
   float* acc = wide_.ptr<float>();
   const int width = optics_.view.width_px;

@@ -89,6 +89,8 @@ class CameraSensor {
   cv::Mat Digitize(std::uint32_t noise_offset);
   cv::Mat Form(std::uint32_t noise_offset);
   cv::Mat FormRegion(const cv::Rect& roi, std::uint32_t noise_offset);
+  void KeepStatic(const std::vector<float>& weights);  // static_sum_, static_photons_ for these weights
+  void UndoLastBoxes();  // wide_ and photons_ back to the kept static ones where the last frame changed them
 
   CameraConfig camera_;
   LightConfig light_;
