@@ -111,7 +111,8 @@ bench:
   seeds: 10
   first_seed: 1
   controllers: [predictor, lqr, nonpredictive, lqr_predicted]
+  # τsc scaled (τca too with actuator: true), the predictor redesigned for each bound
   sweep:
-    scales: [1, 2, 3, 4, 5]
-    actuator: false
+    axes:
+      - {key: delay_scale, values: [1, 2, 3, 4, 5], actuator: false}
     duration_s: 10

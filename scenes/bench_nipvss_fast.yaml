@@ -109,7 +109,8 @@ bench:
   seeds: 20
   first_seed: 1
   controllers: [predictor, lqr, nonpredictive, lqr_predicted]
+  # τsc scaled (τca too with actuator: true), the predictor redesigned for each bound
   sweep:
-    scales: [1, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10, 12, 16]
-    actuator: false
+    axes:
+      - {key: delay_scale, values: [1, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10, 12, 16], actuator: false}
     duration_s: 10

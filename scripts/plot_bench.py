@@ -1,9 +1,13 @@
 #!/usr/bin/env python3
 """Plots of a `twin bench` directory: Fig. 7 style time series of the first seed,
-Fig. 8 style indices normalized to LQR, and survival against the swept delay bound.
+Fig. 8 style indices normalized to LQR with 95% confidence intervals, survival
+against the swept delay bound, each index against each swept key (one key at a
+time) with 95% confidence bands, heat maps of two-key grids, and the survival curve
+of a margin search.
 Usage: plot_bench.py DIR  (reads DIR/results.json and DIR/timeseries/*.csv)"""
 import csv
 import json
+import math
 import os
 import sys
 
@@ -43,15 +47,18 @@ def main(out_dir):
     fig.savefig(os.path.join(out_dir, "fig7_timeseries.png"), dpi=120)
     plt.close(fig)
 
-    # Fig. 8: MCP, SCP, MPA, SPA normalized to LQR
+    # Fig. 8: MCP, SCP, MPA, SPA normalized to LQR; the interval of a ratio of means
+    # to first order: r·√((h_c/m_c)² + (h_lqr/m_lqr)²), h the 95% half-widths
     indices = ["MCP_m", "SCP_m", "MPA_rad", "SPA_rad"]
     if all("normalized_to_lqr" in results["controllers"][c] for c in controllers):
+        lqr = results["controllers"]["lqr"]["metrics"]
         fig, ax = plt.subplots(figsize=(7, 4))
         width = 0.8 / len(controllers)
         for i, name in enumerate(controllers):
-            norm = results["controllers"][name]["normalized_to_lqr"]
-            values = [norm[k] if norm[k] is not None else 0 for k in indices]
-            ax.bar([j + i * width for j in range(4)], values, width, label=name)
+            c = results["controllers"][name]
+            values = [c["normalized_to_lqr"][k] or 0 for k in indices]
+            errors = [ratio_error(v, c["metrics"][k], lqr[k]) for v, k in zip(values, indices)]
+            ax.bar([j + i * width for j in range(4)], values, width, yerr=errors, capsize=3, label=name)
         ax.set_xticks([j + width * (len(controllers) - 1) / 2 for j in range(4)])
         ax.set_xticklabels(["MCP", "SCP", "MPA", "SPA"])
         ax.axhline(1.0, color="k", linewidth=0.8)
@@ -61,12 +68,16 @@ def main(out_dir):
         fig.savefig(os.path.join(out_dir, "fig8_normalized.png"), dpi=120)
         plt.close(fig)
 
-    # survival against the swept τsc bound
-    if any(results["controllers"][c].get("sweep") for c in controllers):
+    sweeps = {c: results["controllers"][c].get("sweep", []) for c in controllers}
+    first = sweeps[controllers[0]]
+
+    # survival against the swept τsc bound (the delay_scale axis alone)
+    delay = [i for i, p in enumerate(first) if list(p["settings"].keys()) == ["delay_scale"]]
+    if delay:
         fig, ax = plt.subplots(figsize=(7, 4))
         for name in controllers:
-            sweep = results["controllers"][name].get("sweep", [])
-            ax.plot([p["tau_sc_bound_s"] * 1e3 for p in sweep], [p["survival"] for p in sweep], marker="o", label=name)
+            pts = sorted((sweeps[name][i] for i in delay), key=lambda p: p["tau_sc_bound_s"])
+            ax.plot([p["tau_sc_bound_s"] * 1e3 for p in pts], [p["survival"] for p in pts], marker="o", label=name)
         ax.set_xlabel("bound of τsc (ms)")
         ax.set_ylabel("fraction of seeds that survive")
         ax.set_ylim(-0.05, 1.05)
@@ -75,6 +86,116 @@ def main(out_dir):
         fig.tight_layout()
         fig.savefig(os.path.join(out_dir, "delay_margin.png"), dpi=120)
         plt.close(fig)
+
+    # each index against each key swept alone, mean ± 95% CI over seeds
+    keys = []
+    for p in first:
+        if len(p["settings"]) == 1 and list(p["settings"])[0] not in keys:
+            keys.append(list(p["settings"])[0])
+    for key in keys:
+        idx = [i for i, p in enumerate(first) if list(p["settings"].keys()) == [key]]
+        labels = [first[i]["settings"][key] for i in idx]
+        xs = numeric(labels)
+        fig, axes = plt.subplots(1, 5, figsize=(17, 3.6))
+        for name in controllers:
+            pts = [sweeps[name][i] for i in idx]
+            for ax, m in zip(axes, indices):
+                mean = [abs(p["metrics"][m]["mean"]) for p in pts]
+                half = [p["metrics"][m]["ci95"] for p in pts]
+                ax.plot(xs, mean, marker="o", label=name)
+                ax.fill_between(xs, [a - h for a, h in zip(mean, half)], [a + h for a, h in zip(mean, half)], alpha=0.2)
+            axes[4].plot(xs, [p["survival"] for p in pts], marker="o", label=name)
+        for ax, m in zip(axes, indices + ["survival"]):
+            ax.set_title(m)
+            ax.set_xlabel(key)
+            ax.grid(alpha=0.3)
+            if not all(is_number(v) for v in labels):
+                ax.set_xticks(xs)
+                ax.set_xticklabels(labels, rotation=30)
+        axes[4].set_ylim(-0.05, 1.05)
+        axes[0].legend(fontsize=8)
+        fig.tight_layout()
+        os.makedirs(os.path.join(out_dir, "sweep"), exist_ok=True)
+        fig.savefig(os.path.join(out_dir, "sweep", safe(key) + ".png"), dpi=110)
+        plt.close(fig)
+
+    # heat maps of a two-key grid: SCP and SPA of each controller normalized to LQR
+    if first and all(len(p["settings"]) == 2 for p in first) and "lqr" in controllers:
+        k1, k2 = list(first[0]["settings"].keys())
+        v1 = unique([p["settings"][k1] for p in first])
+        v2 = unique([p["settings"][k2] for p in first])
+        others = [c for c in controllers if c != "lqr"] or controllers
+        fig, axes = plt.subplots(2, len(others), figsize=(4.5 * len(others), 7), squeeze=False)
+        for col, name in enumerate(others):
+            for row, m in enumerate(["SCP_m", "SPA_rad"]):
+                grid = [[math.nan] * len(v2) for _ in v1]
+                for p in sweeps[name]:
+                    r = p.get("normalized_to_lqr", {}).get(m)
+                    grid[v1.index(p["settings"][k1])][v2.index(p["settings"][k2])] = r if r is not None else math.nan
+                ax = axes[row][col]
+                im = ax.imshow(grid, origin="lower", aspect="auto", cmap="coolwarm", vmin=0, vmax=2)
+                ax.set_xticks(range(len(v2)))
+                ax.set_xticklabels(v2, rotation=30)
+                ax.set_yticks(range(len(v1)))
+                ax.set_yticklabels(v1)
+                ax.set_xlabel(k2)
+                ax.set_ylabel(k1)
+                ax.set_title(name + ": " + m + " / LQR")
+                fig.colorbar(im, ax=ax)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out_dir, "grid_heatmap.png"), dpi=110)
+        plt.close(fig)
+
+    # the survival curve of a margin search
+    if any("margin" in results["controllers"][c] for c in controllers):
+        fig, ax = plt.subplots(figsize=(7, 4))
+        for name in controllers:
+            g = results["controllers"][name]["margin"]
+            xs = [p["value"] for p in g["survival"]]
+            ys = [p["fraction"] for p in g["survival"]]
+            ax.step(xs, ys, where="post", marker="o", label=name + (" (censored: %d)" % g["censored"] if g["censored"] else ""))
+        ax.set_xlabel(results["controllers"][controllers[0]]["margin"]["key"])
+        ax.set_ylabel("fraction of seeds whose margin reaches it")
+        ax.set_ylim(-0.05, 1.05)
+        ax.grid(alpha=0.3)
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(os.path.join(out_dir, "margin_survival.png"), dpi=120)
+        plt.close(fig)
+
+
+def ratio_error(ratio, metric, base):
+    m, b = abs(metric["mean"]), abs(base["mean"])
+    if not m or not b:
+        return 0.0
+    return ratio * math.sqrt((metric["ci95"] / m) ** 2 + (base["ci95"] / b) ** 2)
+
+
+def is_number(text):
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
+
+
+def numeric(labels):
+    """the values as numbers where they all are; else their positions"""
+    if all(is_number(v) for v in labels):
+        return [float(v) for v in labels]
+    return list(range(len(labels)))
+
+
+def unique(values):
+    out = []
+    for v in values:
+        if v not in out:
+            out.append(v)
+    return out
+
+
+def safe(key):
+    return "".join(ch if ch.isalnum() or ch in "._-" else "_" for ch in key)
 
 
 if __name__ == "__main__":

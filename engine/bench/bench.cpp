@@ -24,8 +24,17 @@
 
 namespace twin::engine {
 
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(BenchJob, index, sweep, scale, controller, seed)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(BenchRun, job, status, end_time_s, wall_s, tau_sc_bound_s, N1, metrics)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Setting, key, value)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(BenchJob, index, kind, point, settings, controller, seed)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(MarginTrial, value, survived)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(BenchRun, job, status, end_time_s, wall_s, tau_sc_bound_s, N1, metrics, trials,
+                                   margin, margin_end)
+
+double BenchJob::scale() const {
+  for (const Setting& s : settings)
+    if (s.key == kDelayScaleKey) return std::stod(s.value);
+  return 1.0;
+}
 
 namespace {
 
@@ -73,19 +82,42 @@ Interval MeanInterval(const std::vector<double>& v) {
   return out;
 }
 
+std::vector<std::vector<Setting>> SweepPoints(const SweepConfig& sweep) {
+  std::vector<std::vector<Setting>> points;
+  if (sweep.mode == SweepMode::kOneAtATime) {
+    for (const SweepAxis& a : sweep.axes)
+      for (const std::string& v : a.Values()) points.push_back({{a.key, v}});
+    return points;
+  }
+  points.push_back({});
+  for (const SweepAxis& a : sweep.axes) {
+    std::vector<std::vector<Setting>> next;
+    for (const std::vector<Setting>& p : points)
+      for (const std::string& v : a.Values()) {
+        next.push_back(p);
+        next.back().push_back({a.key, v});
+      }
+    points = std::move(next);
+  }
+  return points;
+}
+
 std::vector<BenchJob> BenchJobs(const Scene& scene) {
   std::vector<BenchJob> jobs;
   const BenchConfig& b = scene.bench;
-  auto add = [&](bool sweep, double scale) {
+  auto add = [&](const std::string& kind, int point, const std::vector<Setting>& settings) {
     for (const std::string& c : b.controllers)
       for (int i = 0; i < b.seeds; ++i) {
-        jobs.push_back(
-            {static_cast<std::int64_t>(jobs.size()), sweep, scale, c, b.first_seed + static_cast<std::uint64_t>(i)});
+        jobs.push_back({static_cast<std::int64_t>(jobs.size()), kind, point, settings, c,
+                        b.first_seed + static_cast<std::uint64_t>(i)});
       }
   };
-  add(false, 1.0);
-  if (b.sweep)
-    for (double f : b.sweep->scales) add(true, f);
+  add("nominal", -1, {});
+  if (b.sweep) {
+    const std::vector<std::vector<Setting>> points = SweepPoints(*b.sweep);
+    for (size_t p = 0; p < points.size(); ++p) add("sweep", static_cast<int>(p), points[p]);
+  }
+  if (b.margin) add("margin", -1, {});
   return jobs;
 }
 
@@ -107,16 +139,14 @@ void RandomizeCamera(Scene& s, const CameraRandomization& r, std::uint64_t seed)
   if (r.wall_texture_shift && w.texture) w.texture->offset_m += w.texture->width_m * shift;
 }
 
-Scene SceneForJob(const Scene& scene, const BenchJob& job, double* tau_sc_bound_s, int* N1) {
-  Scene s = scene;
-  s.simulation.seed = job.seed;
-  if (scene.bench.randomize_camera) RandomizeCamera(s, *scene.bench.randomize_camera, job.seed);
-  s.simulation.controller = job.controller;
-  const double bound = TauScBound(scene) * job.scale;
-  if (job.sweep) {
-    s.simulation.duration_s = scene.bench.sweep->duration_s;
-    s.network.sensor_to_controller.channel.scale *= job.scale;
-    if (scene.bench.sweep->actuator) s.network.controller_to_actuator.channel.scale *= job.scale;
+namespace {
+
+// τsc (and with `actuator`, τca) × f, and the predictor redesigned for the scaled bound
+void ScaleDelays(Scene& s, double f, bool actuator, double* tau_sc_bound_s, int* N1) {
+  const double bound = TauScBound(s) * f;
+  if (f != 1.0) {
+    s.network.sensor_to_controller.channel.scale *= f;
+    if (actuator) s.network.controller_to_actuator.channel.scale *= f;
     control::DesignSpec& d = s.design;
     const int needed = std::max(d.sampling.N1, static_cast<int>(std::ceil(bound / d.sampling.period_s - 1e-9)));
     const int added = needed - d.sampling.N1;
@@ -135,7 +165,73 @@ Scene SceneForJob(const Scene& scene, const BenchJob& job, double* tau_sc_bound_
   }
   if (tau_sc_bound_s) *tau_sc_bound_s = bound;
   if (N1) *N1 = s.design.sampling.N1;
+}
+
+// the scene with `settings` applied for seed `seed`
+Scene SceneWith(const Scene& scene, const std::vector<Setting>& settings, bool scale_actuator, const BenchJob& job,
+                double duration_s, double* tau_sc_bound_s, int* N1) {
+  std::vector<std::string> overrides = scene.overrides;
+  double f = 1.0;
+  for (const Setting& st : settings) {
+    if (st.key == kDelayScaleKey) {
+      f = std::stod(st.value);
+    } else {
+      overrides.push_back(st.key + "=" + st.value);
+    }
+  }
+  Scene s = overrides.size() == scene.overrides.size() ? scene : LoadScene(scene.file, overrides);
+  s.bench = scene.bench;
+  s.simulation.seed = job.seed;
+  if (scene.bench.randomize_camera) RandomizeCamera(s, *scene.bench.randomize_camera, job.seed);
+  s.simulation.controller = job.controller;
+  s.simulation.duration_s = duration_s;
+  ScaleDelays(s, f, scale_actuator, tau_sc_bound_s, N1);
   return s;
+}
+
+std::string Number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", v);
+  return text;
+}
+
+}  // namespace
+
+Scene SceneForJob(const Scene& scene, const BenchJob& job, double* tau_sc_bound_s, int* N1) {
+  double duration_s = scene.simulation.duration_s;
+  bool scale_actuator = false;
+  if (job.kind == "sweep") {
+    duration_s = scene.bench.sweep->duration_s;
+    for (const SweepAxis& a : scene.bench.sweep->axes)
+      if (a.key == kDelayScaleKey) scale_actuator = a.actuator;
+  }
+  if (job.kind == "margin") duration_s = scene.bench.margin->duration_s;
+  return SceneWith(scene, job.settings, scale_actuator, job, duration_s, tau_sc_bound_s, N1);
+}
+
+void SearchMargin(const MarginConfig& m, const std::function<bool(double)>& survives, BenchRun& out) {
+  auto trial = [&](double v) {
+    const bool ok = survives(v);
+    out.trials.push_back({v, ok});
+    return ok;
+  };
+  if (!trial(m.lo)) {
+    out.margin = m.lo;
+    out.margin_end = "below_lo";
+    return;
+  }
+  if (trial(m.hi)) {
+    out.margin = m.hi;
+    out.margin_end = "censored";
+    return;
+  }
+  double lo = m.lo, hi = m.hi;
+  while (hi - lo > m.tolerance) {
+    const double mid = 0.5 * (lo + hi);
+    (trial(mid) ? lo : hi) = mid;
+  }
+  out.margin = lo;
+  out.margin_end = "found";
 }
 
 std::vector<BenchRun> RunBench(const Scene& scene, const Shard& shard, int workers,
@@ -155,17 +251,36 @@ std::vector<BenchRun> RunBench(const Scene& scene, const Shard& shard, int worke
       try {
         BenchRun& out = runs[i];
         out.job = mine[i];
-        const Scene s = SceneForJob(scene, mine[i], &out.tau_sc_bound_s, &out.N1);
         RunOptions o;
         o.controller = mine[i].controller;
         o.stop = &core::StopFlag();
+        if (mine[i].kind == "margin") {
+          const MarginConfig& m = *scene.bench.margin;
+          SearchMargin(
+              m,
+              [&](double v) {
+                BenchJob trial = mine[i];
+                trial.settings = {{m.key, Number(v)}};
+                const Scene s = SceneWith(scene, trial.settings, m.actuator, trial, m.duration_s, nullptr, nullptr);
+                const RunResult r = RunClosedLoop(s, o);
+                out.wall_s += r.wall_s;
+                core::ThrowIfStopped();
+                return r.status == RunStatus::kOk;
+              },
+              out);
+          out.status = "ok";
+          std::lock_guard<std::mutex> lock(mutex);
+          if (progress) progress(++done, static_cast<int>(mine.size()));
+          continue;
+        }
+        const Scene s = SceneForJob(scene, mine[i], &out.tau_sc_bound_s, &out.N1);
         const RunResult r = RunClosedLoop(s, o);
         out.status = ToString(r.status);
         out.end_time_s = r.end_time_s;
         out.wall_s = r.wall_s;
         out.metrics = r.metrics;
         std::lock_guard<std::mutex> lock(mutex);
-        if (!mine[i].sweep && mine[i].seed == scene.bench.first_seed && samples_of)
+        if (mine[i].kind == "nominal" && mine[i].seed == scene.bench.first_seed && samples_of)
           samples_of(mine[i], SamplesCsv(s, r));
         if (progress) progress(++done, static_cast<int>(mine.size()));
       } catch (...) {
@@ -200,7 +315,8 @@ std::vector<BenchRun> MatchedRuns(const Scene& scene, const std::vector<BenchRun
   }
   for (size_t i = 0; i < runs.size(); ++i) {
     if (runs[i].job.index != jobs[i].index || runs[i].job.seed != jobs[i].seed ||
-        runs[i].job.controller != jobs[i].controller) {
+        runs[i].job.controller != jobs[i].controller || runs[i].job.kind != jobs[i].kind ||
+        runs[i].job.point != jobs[i].point) {
       throw std::runtime_error("run " + std::to_string(i) + " does not match job " + std::to_string(jobs[i].index) +
                                " of this scene (shards of another scene or seed count?)");
     }
@@ -208,38 +324,109 @@ std::vector<BenchRun> MatchedRuns(const Scene& scene, const std::vector<BenchRun
   return runs;
 }
 
-// the sweep of one controller: survival per scale; the margin is the last scale
-// every seed survives
-void SweepResults(const Scene& scene, const std::vector<BenchRun>& runs, const std::string& c, nlohmann::json& jc) {
-  std::vector<double> scales = scene.bench.sweep ? scene.bench.sweep->scales : std::vector<double>{};
-  std::sort(scales.begin(), scales.end());
+nlohmann::json MetricsJson(const std::vector<const BenchRun*>& runs, std::vector<double>* means) {
+  nlohmann::json out;
+  std::vector<std::vector<double>> values(std::size(kMetricNames));
+  for (const BenchRun* r : runs) {
+    const std::vector<double> v = MetricValues(r->metrics);
+    for (size_t i = 0; i < v.size(); ++i) values[i].push_back(v[i]);
+  }
+  for (size_t i = 0; i < values.size(); ++i) {
+    const Interval iv = MeanInterval(values[i]);
+    out[kMetricNames[i]] = {{"mean", iv.mean}, {"ci95", iv.half_width}};
+    if (means) means->push_back(iv.mean);
+  }
+  return out;
+}
+
+nlohmann::json SurvivalJson(const std::vector<const BenchRun*>& runs) {
+  std::vector<double> survival;
+  for (const BenchRun* r : runs) survival.push_back(r->survived() ? 1.0 : 0.0);
+  const Interval s = MeanInterval(survival);
+  return {{"mean", s.mean}, {"ci95", s.half_width}};
+}
+
+// the sweep of one controller: metrics and survival per point; the delay margin is
+// the last scale of the delay_scale axis (alone) that every seed survives
+void SweepResults(const Scene& scene, const std::vector<BenchRun>& runs, const std::string& c, nlohmann::json& jc,
+                  std::vector<std::vector<double>>& point_means) {
+  if (!scene.bench.sweep) return;
+  const std::vector<std::vector<Setting>> points = SweepPoints(*scene.bench.sweep);
   nlohmann::json sweep = nlohmann::json::array();
-  double margin_s = 0, margin_scale = 0;
-  bool failed = false;
-  for (double f : scales) {
-    int ok = 0, n = 0, N1 = 0;
-    double bound = 0;
-    for (const BenchRun& r : runs) {
-      if (!r.job.sweep || r.job.controller != c || r.job.scale != f) continue;
-      ++n;
-      ok += r.survived();
-      bound = r.tau_sc_bound_s;
-      N1 = r.N1;
-    }
-    sweep.push_back(
-        {{"scale", f}, {"tau_sc_bound_s", bound}, {"N1", N1}, {"survival", n ? static_cast<double>(ok) / n : 0.0}});
-    if (!failed && n > 0 && ok == n) {
-      margin_s = bound;
-      margin_scale = f;
-    } else {
-      failed = true;
-    }
+  std::vector<std::pair<double, size_t>> delay_points;  // (scale, point) of delay_scale alone
+  for (size_t p = 0; p < points.size(); ++p) {
+    std::vector<const BenchRun*> mine;
+    for (const BenchRun& r : runs)
+      if (r.job.kind == "sweep" && r.job.controller == c && r.job.point == static_cast<int>(p)) mine.push_back(&r);
+    nlohmann::ordered_json settings;
+    for (const Setting& st : points[p]) settings[st.key] = st.value;
+    int ok = 0;
+    for (const BenchRun* r : mine) ok += r->survived();
+    nlohmann::json e = {{"point", p},
+                        {"settings", settings},
+                        {"tau_sc_bound_s", mine.empty() ? 0.0 : mine[0]->tau_sc_bound_s},
+                        {"N1", mine.empty() ? 0 : mine[0]->N1},
+                        {"survival", mine.empty() ? 0.0 : static_cast<double>(ok) / mine.size()}};
+    point_means.emplace_back();
+    e["metrics"] = MetricsJson(mine, &point_means.back());
+    sweep.push_back(e);
+    if (points[p].size() == 1 && points[p][0].key == kDelayScaleKey)
+      delay_points.emplace_back(std::stod(points[p][0].value), p);
   }
   jc["sweep"] = sweep;
-  if (!scales.empty()) {
-    jc["delay_margin_s"] = margin_scale > 0 ? nlohmann::json(margin_s) : nlohmann::json(nullptr);
-    jc["delay_margin_scale"] = margin_scale > 0 ? nlohmann::json(margin_scale) : nlohmann::json(nullptr);
+  if (delay_points.empty()) return;
+  std::sort(delay_points.begin(), delay_points.end());
+  double margin_s = 0, margin_scale = 0;
+  for (const auto& [f, p] : delay_points) {
+    if (sweep[p]["survival"].get<double>() < 1.0) break;
+    margin_s = sweep[p]["tau_sc_bound_s"].get<double>();
+    margin_scale = f;
   }
+  jc["delay_margin_s"] = margin_scale > 0 ? nlohmann::json(margin_s) : nlohmann::json(nullptr);
+  jc["delay_margin_scale"] = margin_scale > 0 ? nlohmann::json(margin_scale) : nlohmann::json(nullptr);
+}
+
+// the margins of one controller over seeds: median and minimum (a censored seed
+// counts as hi, a seed below lo as lo) and the survival curve: at each seed's margin,
+// the fraction of seeds whose margin reaches it
+void MarginResults(const Scene& scene, const std::vector<BenchRun>& runs, const std::string& c, nlohmann::json& jc) {
+  if (!scene.bench.margin) return;
+  std::vector<double> margins;
+  int censored = 0, below = 0;
+  nlohmann::json per_seed = nlohmann::json::array();
+  for (const BenchRun& r : runs) {
+    if (r.job.kind != "margin" || r.job.controller != c) continue;
+    margins.push_back(r.margin);
+    censored += r.margin_end == "censored";
+    below += r.margin_end == "below_lo";
+    per_seed.push_back(
+        {{"seed", r.job.seed}, {"margin", r.margin}, {"end", r.margin_end}, {"trials", r.trials.size()}});
+  }
+  std::vector<double> sorted = margins;
+  std::sort(sorted.begin(), sorted.end());
+  const size_t n = sorted.size();
+  const double median = n == 0 ? 0.0 : n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+  nlohmann::json survival = nlohmann::json::array();
+  for (size_t i = 0; i < n; ++i)
+    if (i == 0 || sorted[i] != sorted[i - 1])
+      survival.push_back({{"value", sorted[i]}, {"fraction", static_cast<double>(n - i) / n}});
+  jc["margin"] = {{"key", scene.bench.margin->key},
+                  {"median", median},
+                  {"median_censored", 2 * censored > static_cast<int>(n)},
+                  {"min", n ? sorted.front() : 0.0},
+                  {"censored", censored},
+                  {"below_lo", below},
+                  {"survival", survival},
+                  {"per_seed", per_seed}};
+}
+
+nlohmann::json Normalized(const std::vector<double>& m, const std::vector<double>& lqr) {
+  nlohmann::json norm;
+  for (size_t i = 0; i < 4; ++i) {
+    const double base = std::abs(lqr[i]);
+    norm[kMetricNames[i]] = base > 0 ? nlohmann::json(std::abs(m[i]) / base) : nlohmann::json(nullptr);
+  }
+  return norm;
 }
 
 }  // namespace
@@ -251,35 +438,25 @@ nlohmann::json BenchResults(const Scene& scene, const std::vector<BenchRun>& run
   out["seeds"] = scene.bench.seeds;
   out["first_seed"] = scene.bench.first_seed;
   out["duration_s"] = scene.simulation.duration_s;
-  std::map<std::string, std::vector<double>> means;  // controller → metric means (for normalization)
+  std::map<std::string, std::vector<double>> means;                     // controller → metric means
+  std::map<std::string, std::vector<std::vector<double>>> point_means;  // controller → point → means
   for (const std::string& name : scene.bench.controllers) {
-    std::vector<std::vector<double>> values(std::size(kMetricNames));
-    std::vector<double> survival;
-    for (const BenchRun& r : runs) {
-      if (r.job.sweep || r.job.controller != name) continue;
-      const std::vector<double> v = MetricValues(r.metrics);
-      for (size_t i = 0; i < v.size(); ++i) values[i].push_back(v[i]);
-      survival.push_back(r.survived() ? 1.0 : 0.0);
-    }
+    std::vector<const BenchRun*> mine;
+    for (const BenchRun& r : runs)
+      if (r.job.kind == "nominal" && r.job.controller == name) mine.push_back(&r);
     nlohmann::json& jc = out["controllers"][name];
-    for (size_t i = 0; i < values.size(); ++i) {
-      const Interval iv = MeanInterval(values[i]);
-      jc["metrics"][kMetricNames[i]] = {{"mean", iv.mean}, {"ci95", iv.half_width}};
-      means[name].push_back(iv.mean);
-    }
-    const Interval s = MeanInterval(survival);
-    jc["survival"] = {{"mean", s.mean}, {"ci95", s.half_width}};
-    SweepResults(scene, runs, name, jc);
+    jc["metrics"] = MetricsJson(mine, &means[name]);
+    jc["survival"] = SurvivalJson(mine);
+    SweepResults(scene, runs, name, jc, point_means[name]);
+    MarginResults(scene, runs, name, jc);
   }
   // Fig. 8: the four indices relative to the LQR baseline (absolute values of the means)
   if (means.count("lqr")) {
     for (auto& [name, m] : means) {
-      nlohmann::json norm;
-      for (size_t i = 0; i < 4; ++i) {
-        const double base = std::abs(means["lqr"][i]);
-        norm[kMetricNames[i]] = base > 0 ? nlohmann::json(std::abs(m[i]) / base) : nlohmann::json(nullptr);
-      }
-      out["controllers"][name]["normalized_to_lqr"] = norm;
+      out["controllers"][name]["normalized_to_lqr"] = Normalized(m, means["lqr"]);
+      for (size_t p = 0; p < point_means[name].size(); ++p)
+        out["controllers"][name]["sweep"][p]["normalized_to_lqr"] =
+            Normalized(point_means[name][p], point_means["lqr"][p]);
     }
   }
   return out;
@@ -325,14 +502,43 @@ std::string BenchReport(const Scene& scene, const nlohmann::json& results, const
     for (size_t i = 0; i < lqr_wins.size(); ++i) o << (i ? ", " : "") << lqr_wins[i];
     o << "\n";
   }
-  if (scene.bench.sweep && !scene.bench.sweep->scales.empty()) {
-    o << "\n## Delay sweep (τsc" << (scene.bench.sweep->actuator ? " and τca" : "") << " scaled; "
+  if (scene.bench.sweep) {
+    o << "\n## Sweep (" << (scene.bench.sweep->mode == SweepMode::kGrid ? "grid" : "one key at a time") << ", "
       << scene.bench.sweep->duration_s
-      << " s runs)\n\n| controller | delay margin τsc bound (s) | scale | survival by scale |\n|---|---|---|---|\n";
+      << " s runs; mean over seeds; normalized to LQR at the same point)\n\n| point | controller | survival | SCP_m "
+         "| SPA_rad | MCP/LQR | SCP/LQR | MPA/LQR | SPA/LQR |\n|---|---|---|---|---|---|---|---|---|\n";
+    const auto& controllers = results["controllers"];
+    const size_t n_points = controllers.begin()->at("sweep").size();
+    for (size_t p = 0; p < n_points; ++p) {
+      for (const auto& [name, c] : controllers.items()) {
+        const auto& e = c["sweep"][p];
+        std::string label;
+        for (const auto& [k, v] : e["settings"].items())
+          label += (label.empty() ? "" : ", ") + k + " = " + v.get<std::string>();
+        o << "| " << label << " | " << name << " | " << e["survival"].get<double>() << " | "
+          << e["metrics"]["SCP_m"]["mean"].get<double>() << " | " << e["metrics"]["SPA_rad"]["mean"].get<double>()
+          << " |";
+        for (const char* m : {"MCP_m", "SCP_m", "MPA_rad", "SPA_rad"}) {
+          const nlohmann::json v = e.contains("normalized_to_lqr") ? e["normalized_to_lqr"][m] : nlohmann::json();
+          o << " " << (v.is_null() ? std::string("–") : std::to_string(v.get<double>()).substr(0, 6)) << " |";
+        }
+        o << "\n";
+      }
+    }
+    if (controllers.begin()->contains("delay_margin_s")) {
+      o << "\n| controller | delay margin: τsc bound every seed survives (s) | delay scale |\n|---|---|---|\n";
+      for (const auto& [name, c] : controllers.items())
+        o << "| " << name << " | " << c["delay_margin_s"] << " | " << c["delay_margin_scale"] << " |\n";
+    }
+  }
+  if (const auto& m = scene.bench.margin) {
+    o << "\n## Margin of " << m->key << " (bisection in [" << m->lo << ", " << m->hi << "] to " << m->tolerance << ", "
+      << m->duration_s
+      << " s runs)\n\n| controller | median | min | censored at hi | below lo |\n|---|---|---|---|---|\n";
     for (const auto& [name, c] : results["controllers"].items()) {
-      o << "| " << name << " | " << c["delay_margin_s"] << " | " << c["delay_margin_scale"] << " | ";
-      for (const auto& p : c["sweep"]) o << p["scale"].get<double>() << ": " << p["survival"].get<double>() << " ";
-      o << "|\n";
+      const auto& g = c["margin"];
+      o << "| " << name << " | " << (g["median_censored"].get<bool>() ? "≥ " : "") << g["median"].get<double>() << " | "
+        << g["min"].get<double>() << " | " << g["censored"] << " | " << g["below_lo"] << " |\n";
     }
   }
   double wall = 0;

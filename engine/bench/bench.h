@@ -5,13 +5,20 @@
 // Jobs, numbered in a fixed order so shards (--shard i/N: jobs j with j mod N = i)
 // and `twin merge` reproduce one run exactly:
 //   nominal   for each controller, each seed: the scene as it is
-//   sweep     for each scale f, controller, seed: τsc (and optionally τca) × f, run for
-//             sweep.duration_s, the predictor designed with N1 = ⌈f · bound(τsc) / Δ⌉
-//             (extra poles at 0 for the added history)
+//   sweep     for each point of bench.sweep (grid: every combination of the axes, the
+//             first axis slowest; one_at_a_time: each axis's values alone), each
+//             controller, each seed: the scene with the point's keys set (reloaded
+//             from its file, so every rule and the design apply), run for
+//             sweep.duration_s; a delay_scale f scales τsc (and optionally τca) and
+//             redesigns the predictor with N1 = ⌈f · bound(τsc) / Δ⌉ (extra poles at 0
+//             for the added history)
+//   margin    for each controller, each seed: a bisection over bench.margin.key in
+//             [lo, hi] for the largest value that survives margin.duration_s
+// Every point and trial uses the same seeds: common random numbers.
 // Metrics per run are those of `twin run`; per controller the mean with a 95%
 // confidence interval (Student t over seeds), the Section VII indices normalized to
-// the LQR baseline (Fig. 8), and the delay margin: the largest swept τsc bound that
-// every seed survives.
+// the LQR baseline (Fig. 8) at the nominal scene and at every sweep point, and the
+// delay margin: the largest swept τsc bound that every seed survives.
 #pragma once
 
 #include <cstdint>
@@ -25,12 +32,24 @@
 
 namespace twin::engine {
 
+struct Setting {
+  std::string key, value;  // a scene key path (or delay_scale) and its value as YAML
+};
+
 struct BenchJob {
   std::int64_t index = 0;
-  bool sweep = false;
-  double scale = 1.0;
-  std::string controller;  // a name of control/controller.h
+  std::string kind = "nominal";   // nominal | sweep | margin
+  int point = -1;                 // sweep: the point's index in SweepPoints
+  std::vector<Setting> settings;  // sweep: the point's values
+  std::string controller;         // a name of control/controller.h
   std::uint64_t seed = 1;
+  double scale() const;  // the point's delay_scale (1 without)
+};
+
+// one run of a margin search
+struct MarginTrial {
+  double value = 0;
+  bool survived = false;
 };
 
 struct BenchRun {
@@ -41,8 +60,16 @@ struct BenchRun {
   double tau_sc_bound_s = 0;  // the swept bound of τsc
   int N1 = 0;
   RunMetrics metrics;
+  // margin: the search's runs, the largest surviving value found and how it ended
+  // ("found", "censored": hi survived, "below_lo": lo failed)
+  std::vector<MarginTrial> trials;
+  double margin = 0;
+  std::string margin_end;
   bool survived() const { return status == "ok"; }
 };
+
+// The points of a sweep, each the settings of its axes.
+std::vector<std::vector<Setting>> SweepPoints(const SweepConfig& sweep);
 
 std::vector<BenchJob> BenchJobs(const Scene& scene);
 
@@ -50,8 +77,13 @@ std::vector<BenchJob> BenchJobs(const Scene& scene);
 // "bench/randomize" stream.
 void RandomizeCamera(Scene& s, const CameraRandomization& r, std::uint64_t seed);
 
-// A scene for one job: seed, camera draws, duration, scales and the redesigned N1 applied.
+// A scene for one job: its settings, seed, camera draws, duration, scales and the
+// redesigned N1 applied. Throws SceneError if a setting does not load.
 Scene SceneForJob(const Scene& scene, const BenchJob& job, double* tau_sc_bound_s, int* N1);
+
+// The bisection of bench.margin: `survives(value)` runs one trial. The first trials
+// are lo and hi; then the midpoint of the bracket until hi - lo ≤ tolerance.
+void SearchMargin(const MarginConfig& m, const std::function<bool(double)>& survives, BenchRun& out);
 
 struct Shard {
   int index = 0, count = 1;

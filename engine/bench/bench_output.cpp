@@ -53,8 +53,10 @@ nlohmann::json MetaToJson(const BenchMeta& m) {
 }
 
 // what `twin bench` and `twin merge` write in their folder
-const std::vector<std::string> kBenchFiles = {"runs.json",   "bench_meta.json",    "results.json",        "report.md",
-                                              "timeseries",  "fig7_timeseries.png", "fig8_normalized.png", "delay_margin.png"};
+const std::vector<std::string> kBenchFiles = {"runs.json",           "bench_meta.json",    "results.json",
+                                              "report.md",           "timeseries",         "fig7_timeseries.png",
+                                              "fig8_normalized.png", "delay_margin.png",   "sweep",
+                                              "grid_heatmap.png",    "margin_survival.png"};
 
 // the output folder with its timeseries/ (see output_dir.h)
 OutputDir MakeDirs(const std::string& dir, bool force) {
@@ -89,7 +91,8 @@ void BenchToDirectory(const Scene& scene, const BenchMeta& meta, const std::stri
   if (meta.shard.count == 1) WriteAggregates(scene, runs, out_dir, plots);
 }
 
-void MergeBenchDirectories(const std::vector<std::string>& shard_dirs, const std::string& out_dir, bool plots, bool force) {
+void MergeBenchDirectories(const std::vector<std::string>& shard_dirs, const std::string& out_dir, bool plots,
+                           bool force) {
   std::vector<BenchRun> runs;
   nlohmann::json first_meta;
   for (const std::string& dir : shard_dirs) {

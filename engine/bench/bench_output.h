@@ -3,7 +3,9 @@
 //   bench_meta.json   the scene file and overrides the runs came from, and the shard
 //   timeseries/*.csv  samples of the first seed's nominal run per controller
 //   results.json      aggregates (bench.h), report.md, and the PNG plots drawn by
-//                     scripts/plot_bench.py, once all jobs are in (unsharded, or merged)
+//                     scripts/plot_bench.py, once all jobs are in (unsharded, or merged):
+//                     fig7_timeseries, fig8_normalized, delay_margin, sweep/KEY.png
+//                     per key swept alone, grid_heatmap (two-key grids), margin_survival
 #pragma once
 
 #include <string>

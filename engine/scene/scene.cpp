@@ -3,9 +3,35 @@
 #include "vision/renderer.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 namespace twin::engine {
+
+std::optional<core::Problem> SweepAxis::Validate() const {
+  const bool listed = !values.empty(), stepped = from || to || steps > 0;
+  if (listed == stepped) return core::Problem{"", "give either 'values' or 'from', 'to' and 'steps'"};
+  if (stepped && !(from && to && steps >= 2)) return core::Problem{"", "'from', 'to' and 'steps' (≥ 2) go together"};
+  if (stepped && spacing == Spacing::kLog && !(*from > 0 && *to > 0))
+    return core::Problem{"spacing", "log spacing needs from > 0 and to > 0"};
+  if (key.rfind("bench", 0) == 0 || key == "simulation.seed")
+    return core::Problem{"key", "'" + key + "' cannot be swept (the bench sets it)"};
+  return std::nullopt;
+}
+
+std::vector<std::string> SweepAxis::Values() const {
+  if (!values.empty()) return values;
+  std::vector<std::string> out;
+  for (int i = 0; i < steps; ++i) {
+    const double u = static_cast<double>(i) / (steps - 1);
+    const double v = spacing == Spacing::kLog ? *from * std::pow(*to / *from, u) : *from + (*to - *from) * u;
+    char text[32];
+    std::snprintf(text, sizeof text, "%.12g", v);
+    out.emplace_back(text);
+  }
+  return out;
+}
+
 namespace {
 
 using control::Matrix;
@@ -257,8 +283,53 @@ void ResolveScene(Scene& s, const SceneNode& root, std::optional<std::int64_t> p
   CheckDesign(s, root);
 }
 
-Scene LoadScene(const std::string& file, const std::vector<std::string>& overrides,
-                std::optional<std::int64_t> packets) {
+namespace {
+
+Scene LoadOne(const std::string& file, const std::vector<std::string>& overrides, std::optional<std::int64_t> packets,
+              SceneNode* root_out);
+
+std::string Setting(const std::string& key, const std::string& value) { return key + "=" + value; }
+
+// every value of a sweep or margin must give a scene that loads: its errors are
+// reported at the axis that asks for it
+void CheckBenchKeys(const Scene& s, const SceneNode& root) {
+  auto check = [&](const std::string& at, const std::string& key, const std::string& value, bool numeric) {
+    if (key == kDelayScaleKey) {
+      char* end = nullptr;
+      const double f = std::strtod(value.c_str(), &end);
+      if (end == value.c_str() || *end != '\0' || !(f > 0)) Fail(root, at, "a delay scale must be a number > 0");
+      return;
+    }
+    std::vector<std::string> o = s.overrides;
+    o.push_back(Setting(key, value));
+    try {
+      LoadOne(s.file, o, std::nullopt, nullptr);
+    } catch (const core::UserError& e) {
+      Fail(root, at, "with " + Setting(key, value) + ": " + e.what());
+    }
+    if (numeric) {
+      char* end = nullptr;
+      std::strtod(value.c_str(), &end);
+      if (end == value.c_str()) Fail(root, at, "'" + key + "' is not a numeric key");
+    }
+  };
+  if (s.bench.sweep) {
+    for (size_t i = 0; i < s.bench.sweep->axes.size(); ++i) {
+      const SweepAxis& a = s.bench.sweep->axes[i];
+      for (const std::string& v : a.Values()) check("bench.sweep.axes", a.key, v, false);
+    }
+  }
+  if (const auto& m = s.bench.margin) {
+    char lo[32], hi[32];
+    std::snprintf(lo, sizeof lo, "%.17g", m->lo);
+    std::snprintf(hi, sizeof hi, "%.17g", m->hi);
+    check("bench.margin.lo", m->key, lo, true);
+    check("bench.margin.hi", m->key, hi, true);
+  }
+}
+
+Scene LoadOne(const std::string& file, const std::vector<std::string>& overrides, std::optional<std::int64_t> packets,
+              SceneNode* root_out) {
   const SceneNode root = LoadSceneYaml(file, overrides);
   Scene scene;
   const ReadContext context{std::filesystem::path(file).parent_path().string()};
@@ -270,7 +341,19 @@ Scene LoadScene(const std::string& file, const std::vector<std::string>& overrid
                      e.msg);
   }
   scene.file = file;
+  scene.overrides = overrides;
   ResolveScene(scene, root, packets);
+  if (root_out) *root_out = root;
+  return scene;
+}
+
+}  // namespace
+
+Scene LoadScene(const std::string& file, const std::vector<std::string>& overrides,
+                std::optional<std::int64_t> packets) {
+  SceneNode root(YAML::Node(), nullptr, "");
+  Scene scene = LoadOne(file, overrides, packets, &root);
+  CheckBenchKeys(scene, root);
   return scene;
 }
 

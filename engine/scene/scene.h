@@ -112,16 +112,77 @@ struct NoBaseline {
 
 using BaselineSection = std::variant<LqrBaseline, NoBaseline>;
 
-// `twin bench` (see bench.h)
+// `twin bench` (see bench.h): sweeps and margins over scene keys. A key is a dotted
+// path as `--set` takes it, or `delay_scale`: τsc (with `actuator`, τca too) × the
+// value, the predictor redesigned with N1 = ⌈scale · bound(τsc) / Δ⌉ for it.
+inline constexpr const char* kDelayScaleKey = "delay_scale";
+
+enum class Spacing { kLinear, kLog };
+
+struct SweepAxis {
+  std::string key;
+  std::vector<std::string> values;  // as written (numbers or names)
+  std::optional<double> from, to;
+  int steps = 0;
+  Spacing spacing = Spacing::kLinear;
+  bool actuator = false;
+  template <class V>
+  void Fields(V& v) {
+    v.Required("key", key, "a scene key path (as --set takes it) or delay_scale");
+    v.Field("values", values, "the values, as they would be written in the scene");
+    v.Field("from", from, core::Any(), "first of `steps` values (with to and steps)");
+    v.Field("to", to, core::Any(), "last of `steps` values");
+    v.Field("steps", steps, core::Between(0, 1000), "number of values from `from` to `to`");
+    v.Enum("spacing", spacing, {{Spacing::kLinear, "linear"}, {Spacing::kLog, "log"}},
+           "linear or log (geometric) steps from `from` to `to`");
+    v.Field("actuator", actuator, "delay_scale: scale τca as well");
+  }
+  std::optional<core::Problem> Validate() const;
+  std::vector<std::string> Values() const;  // as listed, or the generated steps
+};
+
+enum class SweepMode { kGrid, kOneAtATime };
+
 struct SweepConfig {
-  std::vector<double> scales;  // of τsc
-  bool actuator = false;       // scale τca as well
+  SweepMode mode = SweepMode::kOneAtATime;
+  std::vector<SweepAxis> axes;
   double duration_s = 10.0;
   template <class V>
   void Fields(V& v) {
-    v.Required("scales", scales, core::Positive(), "factors on τsc (each > 0)");
-    v.Field("actuator", actuator, "scale τca as well");
+    v.Enum("mode", mode, {{SweepMode::kGrid, "grid"}, {SweepMode::kOneAtATime, "one_at_a_time"}},
+           "grid: every combination of the axes; one_at_a_time: each axis alone from the nominal scene");
+    v.Required("axes", axes, "the swept keys: {key, values} or {key, from, to, steps, spacing}");
     v.Field("duration_s", duration_s, core::Positive(), "length of each sweep run, s");
+  }
+  std::optional<core::Problem> Validate() const {
+    if (axes.empty()) return core::Problem{"axes", "give at least one axis"};
+    for (size_t i = 0; i < axes.size(); ++i)
+      for (size_t j = 0; j < i; ++j)
+        if (axes[i].key == axes[j].key) return core::Problem{"axes", "'" + axes[i].key + "' is swept twice"};
+    return std::nullopt;
+  }
+};
+
+// The largest value of `key` a run survives, per controller and seed, by bisection
+// between lo (expected to survive) and hi, to within `tolerance`: a seed that
+// survives hi is censored there, one that fails at lo has no margin in [lo, hi].
+struct MarginConfig {
+  std::string key;
+  double lo = 0, hi = 1, tolerance = 0.01;
+  bool actuator = false;
+  double duration_s = 10.0;
+  template <class V>
+  void Fields(V& v) {
+    v.Required("key", key, "a numeric scene key path or delay_scale");
+    v.Required("lo", lo, core::Any(), "lower end of the search");
+    v.Required("hi", hi, core::Any(), "upper end of the search (> lo)");
+    v.Required("tolerance", tolerance, core::Positive(), "the search stops when hi - lo ≤ this");
+    v.Field("actuator", actuator, "delay_scale: scale τca as well");
+    v.Field("duration_s", duration_s, core::Positive(), "length of each run of the search, s");
+  }
+  std::optional<core::Problem> Validate() const {
+    if (!(hi > lo)) return core::Problem{"hi", "must be > lo"};
+    return std::nullopt;
   }
 };
 
@@ -158,19 +219,22 @@ struct BenchConfig {
   std::uint64_t first_seed = 1;
   std::vector<std::string> controllers;  // names of control/controller.h; default: all the scene can run
   std::optional<SweepConfig> sweep;
+  std::optional<MarginConfig> margin;
   std::optional<CameraRandomization> randomize_camera;
   template <class V>
   void Fields(V& v) {
     v.Field("seeds", seeds, core::Between(1, 100000), "seeds per controller");
     v.Field("first_seed", first_seed, core::Between(0, 4611686018427387904.0), "seeds first_seed, first_seed + 1, ...");
     v.Field("controllers", controllers, "registered controllers to compare (default: every one the scene can run)");
-    v.Field("sweep", sweep, "a delay sweep to the point of failure");
+    v.Field("sweep", sweep, "runs over a grid of scene keys (or τsc scaled) for `sweep.duration_s` each");
+    v.Field("margin", margin, "the largest value of a key each seed survives, by bisection");
     v.Field("randomize_camera", randomize_camera, "per seed, draw the camera's light, pose, lens and background");
   }
 };
 
 struct Scene : LoopConfig {
   std::string file;
+  std::vector<std::string> overrides;  // the `key=value`s it was loaded with
   ControllerSection controller;
   BaselineSection baseline = NoBaseline{};
   BenchConfig bench;

@@ -82,15 +82,16 @@ TEST(Bench, RandomizedCamerasArePerSeedAndWithinTheirRanges) {
 
 TEST(Bench, ResultsNormalizeToLqrAndFindTheDelayMargin) {
   Scene scene = LoadScene(SourcePath("scenes/bench_nipvss_fast.yaml"),
-                          {"bench.seeds=2", "bench.controllers=[predictor, lqr]", "bench.sweep={scales: [1, 2, 3]}"});
+                          {"bench.seeds=2", "bench.controllers=[predictor, lqr]",
+                           "bench.sweep={axes: [{key: delay_scale, values: [1, 2, 3]}]}"});
   std::vector<BenchRun> runs;
   for (const BenchJob& j : BenchJobs(scene)) {
     BenchRun r;
     r.job = j;
-    r.tau_sc_bound_s = 0.023 * j.scale;
+    r.tau_sc_bound_s = 0.023 * j.scale();
     const bool predictor = j.controller == "predictor";
     // the predictor survives everything; LQR fails at scale 2 on one seed
-    r.status = (!predictor && j.sweep && j.scale >= 2 && (j.scale == 3 || j.seed == 1)) ? "fell" : "ok";
+    r.status = (!predictor && j.kind == "sweep" && j.scale() >= 2 && (j.scale() == 3 || j.seed == 1)) ? "fell" : "ok";
     r.metrics.SCP_m = predictor ? 0.05 : 0.1;
     r.metrics.SPA_rad = predictor ? 0.02 : 0.01;
     r.metrics.MCP_m = j.seed == 1 ? -0.01 : 0.03;  // mean 0.01 for both
@@ -114,8 +115,8 @@ TEST(Bench, ResultsNormalizeToLqrAndFindTheDelayMargin) {
 TEST(Bench, SweepRedesignsThePredictorForTheLongerDelay) {
   const Scene scene = LoadScene(SourcePath("scenes/bench_nipvss_fast.yaml"));
   BenchJob j;
-  j.sweep = true;
-  j.scale = 3.0;
+  j.kind = "sweep";
+  j.settings = {{"delay_scale", "3"}};
   double bound = 0;
   int N1 = 0;
   const Scene s = SceneForJob(scene, j, &bound, &N1);
@@ -130,7 +131,8 @@ TEST(Bench, MergedShardsEqualTheUnshardedRun) {
   twin::testing::TempDir dir;
   const std::string scene = SourcePath("scenes/bench_nipvss_fast.yaml");
   const std::string common =
-      " --seeds 3 --set simulation.duration_s=3 --set 'bench.sweep={scales: [1, 4], duration_s: 2}' --jobs 2";
+      " --seeds 3 --set simulation.duration_s=3 --set 'bench.sweep={axes: [{key: delay_scale, values: [1, 4]}], "
+      "duration_s: 2}' --jobs 2";
   const std::string whole = (dir.path() / "whole").string();
   ASSERT_EQ(RunCommand(kTwin + " bench " + scene + common + " --out " + whole).exit_code, 0);
   std::string shards;

@@ -108,7 +108,7 @@ TEST(SceneRoundTrip, ReadmeHoldsTheGeneratedKeyReference) {
       << "README's key reference is out of date: replace it with the output of `twin keys`";
   // every section is there, and each tagged alternative
   for (const char* key : {"`plant (type: lti).A`", "`network.sensor_to_controller.delay (model: replay).file`",
-                          "`vision.compute_time (mode: model).delay.model`", "`bench.sweep.scales`",
+                          "`vision.compute_time (mode: model).delay.model`", "`bench.sweep.axes[].key`",
                           "`simulation.controller`", "`rod.mass_kg`", "`wall.texture.file`"}) {
     EXPECT_NE(reference.find(key), std::string::npos) << key;
   }
