@@ -127,12 +127,106 @@ TEST(Bench, SweepRedesignsThePredictorForTheLongerDelay) {
   EXPECT_DOUBLE_EQ(s.simulation.duration_s, scene.bench.sweep->duration_s);
 }
 
+// A margin search on the linear plant of Section VI, along the amplitude of w(t): the
+// bisection lands within its tolerance of the largest value a fine grid finds to survive.
+TEST(Bench, BisectionMarginEqualsAFineGridSearch) {
+  const Scene scene = LoadScene(
+      SourcePath("scenes/paper_section6.yaml"),
+      {"disturbance.w={amplitude: [1], frequency_rad_s: 2}", "simulation.divergence_norm=12", "bench.seeds=2",
+       "bench.controllers=[predictor]", "bench.margin={key: disturbance.w.amplitude, lo: 0, hi: 40, tolerance: 0.05}"});
+  const std::vector<BenchRun> runs = RunBench(scene, Shard{}, 2, nullptr, nullptr);
+  int searched = 0;
+  for (const BenchRun& r : runs) {
+    if (r.job.kind != "margin") continue;
+    ++searched;
+    ASSERT_EQ(r.margin_end, "found");
+    // lo survives, hi fails, then the bracket halves until it is within the tolerance
+    EXPECT_EQ(r.trials.size(), 2u + static_cast<size_t>(std::ceil(std::log2(40 / 0.05))));
+    // the grid: the last amplitude before the first failure, in steps of 0.01
+    double grid = -1;
+    for (int i = 0; i <= 4000; ++i) {
+      BenchJob j = r.job;
+      j.settings = {{"disturbance.w.amplitude", std::to_string(0.01 * i)}};
+      const Scene s = SceneForJob(scene, j, nullptr, nullptr);
+      RunOptions o;
+      o.controller = j.controller;
+      if (RunClosedLoop(s, o).status != RunStatus::kOk) break;
+      grid = 0.01 * i;
+    }
+    ASSERT_GT(grid, 0.5);
+    EXPECT_LE(std::abs(r.margin - grid), 0.05 + 0.01) << "bisection " << r.margin << ", grid " << grid;
+    EXPECT_LE(r.margin, grid + 0.01);  // the bisection's answer survives
+  }
+  EXPECT_EQ(searched, 2);
+  const nlohmann::json res = BenchResults(scene, runs);
+  const auto& m = res["controllers"]["predictor"]["margin"];
+  EXPECT_EQ(m["censored"].get<int>(), 0);
+  EXPECT_DOUBLE_EQ(m["min"].get<double>(), std::min(runs[2].margin, runs[3].margin));
+  // a search whose hi survives is censored, one whose lo fails is below lo
+  BenchRun censored, below;
+  MarginConfig c;
+  c.lo = 1;
+  c.hi = 2;
+  SearchMargin(
+      c, [](double) { return true; }, censored);
+  SearchMargin(
+      c, [](double) { return false; }, below);
+  EXPECT_EQ(censored.margin_end, "censored");
+  EXPECT_EQ(censored.margin, 2.0);
+  EXPECT_EQ(below.margin_end, "below_lo");
+  EXPECT_EQ(below.trials.size(), 1u);
+}
+
+TEST(Bench, SweepPointsOfAGridAndOfOneKeyAtATime) {
+  SweepConfig s;
+  s.axes.resize(2);
+  s.axes[0].key = "a";
+  s.axes[0].values = {"1", "2"};
+  s.axes[1].key = "b";
+  s.axes[1].from = 0.001;
+  s.axes[1].to = 0.1;
+  s.axes[1].steps = 3;
+  s.axes[1].spacing = Spacing::kLog;
+  EXPECT_EQ(s.axes[1].Values(), (std::vector<std::string>{"0.001", "0.01", "0.1"}));
+  const auto one = SweepPoints(s);
+  ASSERT_EQ(one.size(), 5u);
+  EXPECT_EQ(one[2].size(), 1u);
+  EXPECT_EQ(one[2][0].key, "b");
+  s.mode = SweepMode::kGrid;
+  const auto grid = SweepPoints(s);
+  ASSERT_EQ(grid.size(), 6u);  // the first axis slowest
+  EXPECT_EQ(grid[1][0].value, "1");
+  EXPECT_EQ(grid[1][1].value, "0.01");
+  EXPECT_EQ(grid[3][0].value, "2");
+}
+
+// a value that does not load is reported at the axis, naming the key and the value
+TEST(Bench, ASweptValueMustLoad) {
+  const std::string scene = SourcePath("scenes/bench_nipvss_fast.yaml");
+  try {
+    LoadScene(scene, {"bench.sweep={axes: [{key: actuator.lag_s, values: [0, -1]}]}"});
+    FAIL() << "a negative lag loaded";
+  } catch (const SceneError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("bench.sweep.axes"), std::string::npos) << what;
+    EXPECT_NE(what.find("actuator.lag_s=-1"), std::string::npos) << what;
+  }
+  EXPECT_THROW(LoadScene(scene, {"bench.sweep={axes: [{key: actuator.no_such_key, values: [1]}]}"}), SceneError);
+  EXPECT_THROW(LoadScene(scene, {"bench.sweep={axes: [{key: delay_scale, values: [0]}]}"}), SceneError);
+  EXPECT_THROW(LoadScene(scene, {"bench.sweep={axes: [{key: delay_scale, values: [1], from: 1, to: 2, steps: 2}]}"}),
+               SceneError);
+  EXPECT_THROW(LoadScene(scene, {"bench.margin={key: sensing.source, lo: 0, hi: 1, tolerance: 0.1}"}), SceneError);
+}
+
+// a two-key grid and a margin search, sharded and merged: byte for byte the unsharded run
 TEST(Bench, MergedShardsEqualTheUnshardedRun) {
   twin::testing::TempDir dir;
   const std::string scene = SourcePath("scenes/bench_nipvss_fast.yaml");
   const std::string common =
-      " --seeds 3 --set simulation.duration_s=3 --set 'bench.sweep={axes: [{key: delay_scale, values: [1, 4]}], "
-      "duration_s: 2}' --jobs 2";
+      " --seeds 3 --set simulation.duration_s=3 --set 'bench.controllers=[predictor, lqr]'"
+      " --set 'bench.sweep={mode: grid, axes: [{key: delay_scale, values: [1, 4]}, {key: actuator.lag_s, values: [0, "
+      "0.02]}], duration_s: 2}' --set 'bench.margin={key: delay_scale, lo: 1, hi: 12, tolerance: 0.5, duration_s: 2}'"
+      " --jobs 2";
   const std::string whole = (dir.path() / "whole").string();
   ASSERT_EQ(RunCommand(kTwin + " bench " + scene + common + " --out " + whole).exit_code, 0);
   std::string shards;
@@ -150,7 +244,9 @@ TEST(Bench, MergedShardsEqualTheUnshardedRun) {
   const std::string a = twin::testing::ReadFile(whole + "/results.json");
   EXPECT_GT(a.size(), 500u);
   EXPECT_EQ(a, twin::testing::ReadFile(merged + "/results.json"));
-  for (const char* png : {"fig7_timeseries.png", "fig8_normalized.png", "delay_margin.png"}) {
+  EXPECT_NE(a.find("\"actuator.lag_s\": \"0.02\""), std::string::npos);
+  EXPECT_NE(a.find("\"margin\""), std::string::npos);
+  for (const char* png : {"fig7_timeseries.png", "fig8_normalized.png", "grid_heatmap.png", "margin_survival.png"}) {
     EXPECT_TRUE(std::filesystem::exists(whole + "/" + png)) << png;
     EXPECT_TRUE(std::filesystem::exists(merged + "/" + png)) << png;
   }
