@@ -31,6 +31,7 @@ twin_test(engine_tests
   engine/reliability_test.cpp
   engine/scene_fuzz_test.cpp
   engine/fault_scenes_test.cpp
+  engine/model_ingredients_test.cpp
 )
 target_link_libraries(engine_tests PRIVATE twin_bullet)
 target_compile_definitions(engine_tests PRIVATE TWIN_BINARY="$<TARGET_FILE:twin>")

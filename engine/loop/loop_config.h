@@ -31,10 +31,22 @@ namespace twin::engine {
 // name here and its strategy in a sensing_NAME.cpp (MakeSensing dispatches on it).
 enum class SensingSource { kGroundTruth, kVision };
 
+// The velocities the controller gets (cart-pendulum, x = [α, θ, α', θ']):
+//   source      what the source gives: ground truth the true α', θ' (plus noise), the
+//               camera the backward difference of its estimates
+//   difference  (q_k - q_j) / (t_k - t_j) of the measured positions of successive
+//               measurements: lags by Δ/2, amplifies position noise by √2/Δ
+//   filtered    that difference through a first-order low-pass of cut-off f_c,
+//               v_k = a v_j + (1 - a) d_k with a = exp(-2π f_c (t_k - t_j)): less noise,
+//               a further lag of about 1/(2π f_c)
+enum class VelocityEstimate { kSource, kDifference, kFiltered };
+
 struct SensingConfig {
   SensingSource source = SensingSource::kGroundTruth;
   network::DelayModelConfig processing_delay;  // ground truth: D(t)
   std::vector<double> noise_std;               // ground truth: per state; empty: none
+  VelocityEstimate velocity = VelocityEstimate::kSource;
+  double velocity_cutoff_hz = 10.0;
 
   template <class V>
   void Fields(V& v) {
@@ -44,6 +56,13 @@ struct SensingConfig {
             "ground truth: the processing time D(t) before sending (a delay model)");
     v.Field("noise_std", noise_std, core::NonNegative(),
             "ground truth: Gaussian noise added per state (one per state)");
+    v.Enum("velocity", velocity,
+           {{VelocityEstimate::kSource, "source"},
+            {VelocityEstimate::kDifference, "difference"},
+            {VelocityEstimate::kFiltered, "filtered"}},
+           "the controller's α', θ': as the source gives them, the backward difference of the positions, or it "
+           "low-passed");
+    v.Field("velocity_cutoff_hz", velocity_cutoff_hz, core::Positive(), "filtered: the low-pass cut-off f_c, Hz");
   }
   std::optional<core::Problem> Validate() {
     if (auto p = network::LoadReplay(processing_delay, "processing"))

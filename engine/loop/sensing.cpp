@@ -1,11 +1,30 @@
 #include "engine/loop/sensing.h"
 
 #include <cassert>
+#include <cmath>
 
 #include "engine/core/random.h"
 #include "engine/loop/compute_time.h"
 
 namespace twin::engine {
+
+void VelocityEstimator::Apply(double t_s, Eigen::VectorXd& x) {
+  if (mode_ == VelocityEstimate::kSource) return;
+  const Eigen::Vector2d q = x.head<2>();
+  Eigen::Vector2d v = Eigen::Vector2d::Zero();
+  if (has_last_ && t_s > t_) {
+    const double h = t_s - t_;
+    const Eigen::Vector2d d = (q - q_) / h;
+    const double a = mode_ == VelocityEstimate::kFiltered ? std::exp(-2 * M_PI * cutoff_hz_ * h) : 0.0;
+    v = a * v_ + (1 - a) * d;
+  }
+  has_last_ = true;
+  t_ = t_s;
+  q_ = q;
+  v_ = v;
+  x.segment<2>(2) = v;
+}
+
 namespace {
 
 using core::SecondsToTicks;
@@ -16,7 +35,8 @@ class GroundTruth : public Sensing {
       : noise_std_(sensing.noise_std),
         processing_(network::MakeDelayModel(sensing.processing_delay)),
         processing_rng_(config.simulation.seed, "sensing/processing"),
-        noise_rng_(config.simulation.seed, "sensing/noise") {
+        noise_rng_(config.simulation.seed, "sensing/noise"),
+        velocity_(sensing.velocity, sensing.velocity_cutoff_hz) {
     if (frames_wanted) camera_ = std::make_unique<VisionPipeline>(config, config.simulation.seed);
   }
 
@@ -25,6 +45,7 @@ class GroundTruth : public Sensing {
     for (size_t i = 0; i < noise_std_.size(); ++i) {
       if (noise_std_[i] > 0) s.x_measured(static_cast<Eigen::Index>(i)) += noise_rng_.Normal(0.0, noise_std_[i]);
     }
+    velocity_.Apply(s.t_s, s.x_measured);
     const network::DelayDraw p = processing_->Draw(s.k, processing_rng_);
     s.processing_s = p.delay_s;
     loop.SendMeasurement(s, t_ns, SecondsToTicks(p.delay_s * loop.sc_scale), p.lost);
@@ -49,6 +70,7 @@ class GroundTruth : public Sensing {
   std::vector<double> noise_std_;
   std::unique_ptr<network::DelayModel> processing_;
   core::Rng processing_rng_, noise_rng_;
+  VelocityEstimator velocity_;
   std::unique_ptr<VisionPipeline> camera_;  // frames for people only
   CapturedFrame pending_frame_;             // rendered at s_k, shown after the update
   vision::BenchPose pending_pose_;
@@ -59,7 +81,8 @@ class Vision : public Sensing {
   explicit Vision(const LoopConfig& config)
       : camera_(config, config.simulation.seed),
         compute_(MakeComputeTime(config.vision.compute_time, config.simulation.seed)),
-        subframes_(camera_.SubframeOffsets()) {}
+        subframes_(camera_.SubframeOffsets()),
+        velocity_(config.sensing.velocity, config.sensing.velocity_cutoff_hz) {}
 
   void OnTrigger(LoopState& loop, SampleRecord& s, Tick t_ns) override {
     exposure_poses_.clear();
@@ -86,6 +109,7 @@ class Vision : public Sensing {
       // the cart-pendulum's state layout of (90): [α, θ, α', θ']
       s.x_measured = Eigen::Vector4d(frame.state->alpha_m, frame.state->theta_rad, frame.state->alpha_dot_mps,
                                      frame.state->theta_dot_radps);
+      velocity_.Apply(s.t_s, s.x_measured);
       loop.SendMeasurement(s, sent_ns, SecondsToTicks(compute_s), false);
     } else {
       ++r.frames_without_detection;
@@ -100,6 +124,7 @@ class Vision : public Sensing {
   VisionPipeline camera_;
   std::unique_ptr<ComputeTime> compute_;
   std::vector<double> subframes_;
+  VelocityEstimator velocity_;
   std::vector<vision::BenchPose> exposure_poses_;
   vision::BenchPose trigger_pose_;
 };

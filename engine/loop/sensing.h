@@ -33,4 +33,20 @@ class Sensing {
 
 std::unique_ptr<Sensing> MakeSensing(const LoopConfig& config, bool frames_wanted);
 
+// sensing.velocity (loop_config.h) on the measurements of one run, in their order
+class VelocityEstimator {
+ public:
+  VelocityEstimator(VelocityEstimate mode, double cutoff_hz) : mode_(mode), cutoff_hz_(cutoff_hz) {}
+  // replaces x's velocities [2], [3] by the estimate from its positions [0], [1] at t_s;
+  // the first measurement has zero velocity
+  void Apply(double t_s, Eigen::VectorXd& x);
+
+ private:
+  VelocityEstimate mode_;
+  double cutoff_hz_;
+  bool has_last_ = false;
+  double t_ = 0;
+  Eigen::Vector2d q_ = Eigen::Vector2d::Zero(), v_ = Eigen::Vector2d::Zero();
+};
+
 }  // namespace twin::engine

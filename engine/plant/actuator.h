@@ -4,20 +4,25 @@
 // Stepped once per physics step: Step(dt) returns the acceleration for that step.
 #pragma once
 
+#include <optional>
+
 #include "engine/core/fields.h"
 
 namespace twin::engine {
 
 struct ActuatorConfig {
-  double lag_s = 0.0;            // 0: the cart follows u at once
-  double max_accel_mps2 = 30.0;  // |a| limit
-  double max_speed_mps = 3.0;    // |α'| limit
+  double lag_s = 0.0;                 // 0: the cart follows u at once
+  double max_accel_mps2 = 30.0;       // |a| limit
+  double max_speed_mps = 3.0;         // |α'| limit
+  std::optional<double> max_force_N;  // the drive's force limit (Bullet plant); none: stiff
 
   template <class V>
   void Fields(V& v) {
     v.Field("lag_s", lag_s, core::NonNegative(), "first-order lag of the drive, s (0: the cart follows u at once)");
     v.Field("max_accel_mps2", max_accel_mps2, core::Positive(), "acceleration limit, m/s²");
     v.Field("max_speed_mps", max_speed_mps, core::Positive(), "cart speed limit, m/s");
+    v.Field("max_force_N", max_force_N, core::NonNegative(),
+            "the drive's force limit on the cart, N (absent: a stiff servo)");
   }
 };
 

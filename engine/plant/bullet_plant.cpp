@@ -19,12 +19,15 @@ struct BulletCartPendulum::World {
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
   std::unique_ptr<btMultiBody> body;
   std::unique_ptr<btMultiBodyJointMotor> servo;
+  std::unique_ptr<btMultiBodyJointMotor> pivot_coulomb, rail_coulomb;  // target speed 0
   // Bullet solves multibody constraints per simulation island, and islands are made
   // of collision objects: each link gets a small collider that collides with nothing
   btSphereShape marker{0.01};
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   ~World() {
     world.removeMultiBodyConstraint(servo.get());
+    for (auto* m : {pivot_coulomb.get(), rail_coulomb.get()})
+      if (m) world.removeMultiBodyConstraint(m);
     for (auto& c : colliders) world.removeCollisionObject(c.get());
     world.removeMultiBody(body.get());
   }
@@ -78,6 +81,14 @@ BulletCartPendulum::BulletCartPendulum(const BulletPlantOptions& options, const 
   }
   world_->servo = std::make_unique<btMultiBodyJointMotor>(body.get(), kCart, 0, static_cast<btScalar>(x0(2)), 1e4f);
   world_->world.addMultiBodyConstraint(world_->servo.get());
+  if (p.pivot_coulomb_Nm > 0) {
+    world_->pivot_coulomb = std::make_unique<btMultiBodyJointMotor>(body.get(), kPendulum, 0, 0, 0);
+    world_->world.addMultiBodyConstraint(world_->pivot_coulomb.get());
+  }
+  if (p.rail_coulomb_N > 0) {
+    world_->rail_coulomb = std::make_unique<btMultiBodyJointMotor>(body.get(), kCart, 0, 0, 0);
+    world_->world.addMultiBodyConstraint(world_->rail_coulomb.get());
+  }
   world_->body = std::move(body);
 }
 
@@ -135,10 +146,16 @@ void BulletCartPendulum::Step(Tick dt_ns) {
   const double v = b.getJointVel(kCart);
   const double a = actuator_.Step(dt, v);
   world_->servo->setVelocityTarget(static_cast<btScalar>(v + a * dt));
-  if (options_.params.pivot_friction_Nms_per_rad > 0) {
-    b.addJointTorque(kPendulum,
-                     static_cast<btScalar>(-options_.params.pivot_friction_Nms_per_rad * b.getJointVel(kPendulum)));
-  }
+  if (options_.actuator.max_force_N)
+    world_->servo->setMaxAppliedImpulse(static_cast<btScalar>(*options_.actuator.max_force_N * dt));
+  const CartPendulumParams& p = options_.params;
+  if (p.pivot_friction_Nms_per_rad > 0)
+    b.addJointTorque(kPendulum, static_cast<btScalar>(-p.pivot_friction_Nms_per_rad * b.getJointVel(kPendulum)));
+  if (p.rail_viscous_Ns_per_m > 0)
+    b.addJointTorque(kCart, static_cast<btScalar>(-p.rail_viscous_Ns_per_m * b.getJointVel(kCart)));
+  if (world_->pivot_coulomb)
+    world_->pivot_coulomb->setMaxAppliedImpulse(static_cast<btScalar>(p.pivot_coulomb_Nm * dt));
+  if (world_->rail_coulomb) world_->rail_coulomb->setMaxAppliedImpulse(static_cast<btScalar>(p.rail_coulomb_N * dt));
   const double f = DisturbanceForce(core::TicksToSeconds(now_));
   if (f != 0.0) b.addLinkForce(kPendulum, btVector3(static_cast<btScalar>(f), 0, 0));
   world_->world.stepSimulation(static_cast<btScalar>(dt), 0);

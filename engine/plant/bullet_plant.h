@@ -7,9 +7,18 @@
 //
 // The servo drive is a velocity motor on the cart joint: each physics step asks for
 // the cart speed v + a·dt, where a comes from the Actuator (lag and limits), so the
-// cart follows the commanded acceleration. Fixed physics step (1 kHz by default);
-// an event between grid points splits the step there. Forces on the pendulum
-// (friction, disturbances) are applied before every step, as Bullet clears them.
+// cart follows the commanded acceleration, with at most actuator.max_force_N (its
+// impulse bound per step is F·dt; without the key, 10⁴ N s per step: stiff). Fixed
+// physics step (1 kHz by default); an event between grid points splits the step there.
+// Friction, each applied before every step as Bullet clears forces:
+//   pivot   viscous  τ = -b_p θ'              (pivot_friction_Nms_per_rad)
+//           Coulomb  |τ| ≤ T_c, opposing θ'  (pivot_coulomb_Nm)
+//   rail    viscous  F = -b_r α'              (rail_viscous_Ns_per_m)
+//           Coulomb  |F| ≤ F_c, opposing α'  (rail_coulomb_N)
+// Coulomb friction is a joint motor with target velocity 0 and impulse bound T_c·dt
+// (F_c·dt): it sticks while the other torques stay below T_c and slides at ∓T_c
+// otherwise, without the chatter of -T_c·sign(θ') at θ' ≈ 0. On the rail the servo
+// overrides it unless max_force_N limits the drive: a stiff servo rejects rail friction.
 #pragma once
 
 #include <cstdint>
@@ -51,6 +60,12 @@ struct CartPendulumParams {
   double gravity_mps2 = 9.81;               // g
   double rail_half_length_m = 0.5;          // travel is [-half, +half]
   double pivot_friction_Nms_per_rad = 0.0;  // viscous, at the revolute joint
+  double pivot_coulomb_Nm = 0.0;            // Coulomb, at the revolute joint
+  double rail_viscous_Ns_per_m = 0.0;       // viscous, on the rail
+  double rail_coulomb_N = 0.0;              // Coulomb, on the rail
+  // the predictor and the default baseline are designed on (90) with these factors on
+  // lmg/J and ml/J (design-model error; the plant keeps the bodies' values)
+  double design_lmg_over_J_factor = 1.0, design_ml_over_J_factor = 1.0;
 
   template <class V>
   void Fields(V& v) {
@@ -59,6 +74,13 @@ struct CartPendulumParams {
     v.Field("rail_half_length_m", rail_half_length_m, core::Positive(), "the cart travels in [-half, +half], m");
     v.Field("pivot_friction_Nms_per_rad", pivot_friction_Nms_per_rad, core::NonNegative(),
             "viscous friction at the pivot, N m s/rad");
+    v.Field("pivot_coulomb_Nm", pivot_coulomb_Nm, core::NonNegative(), "Coulomb friction torque at the pivot, N m");
+    v.Field("rail_viscous_Ns_per_m", rail_viscous_Ns_per_m, core::NonNegative(), "viscous friction on the rail, N s/m");
+    v.Field("rail_coulomb_N", rail_coulomb_N, core::NonNegative(), "Coulomb friction force on the rail, N");
+    v.Field("design_lmg_over_J_factor", design_lmg_over_J_factor, core::Between(0.1, 10),
+            "the design model's lmg/J is the plant's × this (model error)");
+    v.Field("design_ml_over_J_factor", design_ml_over_J_factor, core::Between(0.1, 10),
+            "the design model's ml/J is the plant's × this (model error)");
   }
   double pendulum_mass_kg() const { return bench.rod.mass_kg; }                 // m
   double com_length_m() const { return bench.rod.com_length_m(); }              // l
@@ -68,6 +90,12 @@ struct CartPendulumParams {
   control::PlantModel Linearized() const {
     return control::CartPendulumModel(com_length_m() * pendulum_mass_kg() * gravity_mps2 / inertia_pivot_kgm2(),
                                       pendulum_mass_kg() * com_length_m() / inertia_pivot_kgm2());
+  }
+  // the model the controllers are designed on: (90) with the design-model error
+  control::PlantModel DesignModel() const {
+    return control::CartPendulumModel(
+        design_lmg_over_J_factor * com_length_m() * pendulum_mass_kg() * gravity_mps2 / inertia_pivot_kgm2(),
+        design_ml_over_J_factor * pendulum_mass_kg() * com_length_m() / inertia_pivot_kgm2());
   }
 };
 

@@ -19,7 +19,7 @@ namespace twin::engine {
 struct LtiPlantConfig {
   static constexpr const char* kTag = "type";
   static constexpr const char* kName = "lti";
-  static constexpr int kMaxStates = 40;      // the design's dense matrix functions grow as n³
+  static constexpr int kMaxStates = 40;  // the design's dense matrix functions grow as n³
   static constexpr double kMaxEntry = 1e9;
   control::PlantModel model;
 

@@ -16,7 +16,7 @@ const char* ToString(RunStatus s) {
 }
 
 control::PlantModel DesignModel(const PlantConfig& plant) {
-  if (const auto* p = std::get_if<CartPendulumParams>(&plant)) return p->Linearized();
+  if (const auto* p = std::get_if<CartPendulumParams>(&plant)) return p->DesignModel();
   return std::get<LtiPlantConfig>(plant).model;
 }
 

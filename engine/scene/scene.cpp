@@ -127,6 +127,8 @@ void CheckSensingAndCamera(Scene& s, const SceneNode& root) {
   if (!noise.empty() && static_cast<Eigen::Index>(noise.size()) != n) {
     Fail(root, "sensing.noise_std", "expected " + std::to_string(n) + " values, one per plant state");
   }
+  if (s.sensing.velocity != VelocityEstimate::kSource && !s.cart_pendulum())
+    Fail(root, "sensing.velocity", "a velocity estimate needs the cart-pendulum's state [α, θ, α', θ']");
   if (s.vision_sensing() && s.camera.exposure_s >= s.design.sampling.period_s) {
     Fail(root, "camera.exposure_s",
          "the exposure (" + std::to_string(s.camera.exposure_s) +
