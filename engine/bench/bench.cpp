@@ -113,11 +113,14 @@ std::vector<BenchJob> BenchJobs(const Scene& scene) {
       }
   };
   add("nominal", -1, {});
-  if (b.sweep) {
-    const std::vector<std::vector<Setting>> points = SweepPoints(*b.sweep);
-    for (size_t p = 0; p < points.size(); ++p) add("sweep", static_cast<int>(p), points[p]);
+  const std::vector<std::vector<Setting>> points =
+      b.sweep ? SweepPoints(*b.sweep) : std::vector<std::vector<Setting>>{};
+  for (size_t p = 0; p < points.size(); ++p) add("sweep", static_cast<int>(p), points[p]);
+  if (b.margin) {
+    add("margin", -1, {});
+    if (b.margin->at_sweep_points)
+      for (size_t p = 0; p < points.size(); ++p) add("margin", static_cast<int>(p), points[p]);
   }
-  if (b.margin) add("margin", -1, {});
   return jobs;
 }
 
@@ -260,8 +263,12 @@ std::vector<BenchRun> RunBench(const Scene& scene, const Shard& shard, int worke
               m,
               [&](double v) {
                 BenchJob trial = mine[i];
-                trial.settings = {{m.key, Number(v)}};
-                const Scene s = SceneWith(scene, trial.settings, m.actuator, trial, m.duration_s, nullptr, nullptr);
+                trial.settings.push_back({m.key, Number(v)});
+                bool scale_actuator = m.key == kDelayScaleKey && m.actuator;
+                if (scene.bench.sweep)
+                  for (const SweepAxis& a : scene.bench.sweep->axes)
+                    if (a.key == kDelayScaleKey && trial.point >= 0) scale_actuator = a.actuator;
+                const Scene s = SceneWith(scene, trial.settings, scale_actuator, trial, m.duration_s, nullptr, nullptr);
                 const RunResult r = RunClosedLoop(s, o);
                 out.wall_s += r.wall_s;
                 core::ThrowIfStopped();
@@ -389,13 +396,12 @@ void SweepResults(const Scene& scene, const std::vector<BenchRun>& runs, const s
 // the margins of one controller over seeds: median and minimum (a censored seed
 // counts as hi, a seed below lo as lo) and the survival curve: at each seed's margin,
 // the fraction of seeds whose margin reaches it
-void MarginResults(const Scene& scene, const std::vector<BenchRun>& runs, const std::string& c, nlohmann::json& jc) {
-  if (!scene.bench.margin) return;
+nlohmann::json MarginResults(const Scene& scene, const std::vector<BenchRun>& runs, const std::string& c, int point) {
   std::vector<double> margins;
   int censored = 0, below = 0;
   nlohmann::json per_seed = nlohmann::json::array();
   for (const BenchRun& r : runs) {
-    if (r.job.kind != "margin" || r.job.controller != c) continue;
+    if (r.job.kind != "margin" || r.job.controller != c || r.job.point != point) continue;
     margins.push_back(r.margin);
     censored += r.margin_end == "censored";
     below += r.margin_end == "below_lo";
@@ -410,14 +416,14 @@ void MarginResults(const Scene& scene, const std::vector<BenchRun>& runs, const 
   for (size_t i = 0; i < n; ++i)
     if (i == 0 || sorted[i] != sorted[i - 1])
       survival.push_back({{"value", sorted[i]}, {"fraction", static_cast<double>(n - i) / n}});
-  jc["margin"] = {{"key", scene.bench.margin->key},
-                  {"median", median},
-                  {"median_censored", 2 * censored > static_cast<int>(n)},
-                  {"min", n ? sorted.front() : 0.0},
-                  {"censored", censored},
-                  {"below_lo", below},
-                  {"survival", survival},
-                  {"per_seed", per_seed}};
+  return {{"key", scene.bench.margin->key},
+          {"median", median},
+          {"median_censored", 2 * censored > static_cast<int>(n)},
+          {"min", n ? sorted.front() : 0.0},
+          {"censored", censored},
+          {"below_lo", below},
+          {"survival", survival},
+          {"per_seed", per_seed}};
 }
 
 nlohmann::json Normalized(const std::vector<double>& m, const std::vector<double>& lqr) {
@@ -448,7 +454,12 @@ nlohmann::json BenchResults(const Scene& scene, const std::vector<BenchRun>& run
     jc["metrics"] = MetricsJson(mine, &means[name]);
     jc["survival"] = SurvivalJson(mine);
     SweepResults(scene, runs, name, jc, point_means[name]);
-    MarginResults(scene, runs, name, jc);
+    if (const auto& m = scene.bench.margin) {
+      jc["margin"] = MarginResults(scene, runs, name, -1);
+      if (m->at_sweep_points)
+        for (size_t p = 0; p < jc["sweep"].size(); ++p)
+          jc["sweep"][p]["margin"] = MarginResults(scene, runs, name, static_cast<int>(p));
+    }
   }
   // Fig. 8: the four indices relative to the LQR baseline (absolute values of the means)
   if (means.count("lqr")) {
@@ -506,7 +517,8 @@ std::string BenchReport(const Scene& scene, const nlohmann::json& results, const
     o << "\n## Sweep (" << (scene.bench.sweep->mode == SweepMode::kGrid ? "grid" : "one key at a time") << ", "
       << scene.bench.sweep->duration_s
       << " s runs; mean over seeds; normalized to LQR at the same point)\n\n| point | controller | survival | SCP_m "
-         "| SPA_rad | MCP/LQR | SCP/LQR | MPA/LQR | SPA/LQR |\n|---|---|---|---|---|---|---|---|---|\n";
+         "| SPA_rad | MCP/LQR | SCP/LQR | MPA/LQR | SPA/LQR | margin median (min) "
+         "|\n|---|---|---|---|---|---|---|---|---|---|\n";
     const auto& controllers = results["controllers"];
     const size_t n_points = controllers.begin()->at("sweep").size();
     for (size_t p = 0; p < n_points; ++p) {
@@ -521,6 +533,13 @@ std::string BenchReport(const Scene& scene, const nlohmann::json& results, const
         for (const char* m : {"MCP_m", "SCP_m", "MPA_rad", "SPA_rad"}) {
           const nlohmann::json v = e.contains("normalized_to_lqr") ? e["normalized_to_lqr"][m] : nlohmann::json();
           o << " " << (v.is_null() ? std::string("–") : std::to_string(v.get<double>()).substr(0, 6)) << " |";
+        }
+        if (e.contains("margin")) {
+          const auto& g = e["margin"];
+          o << " " << (g["median_censored"].get<bool>() ? "≥ " : "") << g["median"].get<double>() << " ("
+            << g["min"].get<double>() << ") |";
+        } else {
+          o << " – |";
         }
         o << "\n";
       }

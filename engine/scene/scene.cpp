@@ -325,6 +325,9 @@ void CheckBenchKeys(const Scene& s, const SceneNode& root) {
     char lo[32], hi[32];
     std::snprintf(lo, sizeof lo, "%.17g", m->lo);
     std::snprintf(hi, sizeof hi, "%.17g", m->hi);
+    if (m->at_sweep_points && s.bench.sweep)
+      for (const SweepAxis& a : s.bench.sweep->axes)
+        if (a.key == m->key) Fail(root, "bench.margin.key", "'" + m->key + "' is also a sweep axis");
     check("bench.margin.lo", m->key, lo, true);
     check("bench.margin.hi", m->key, hi, true);
   }

@@ -171,6 +171,7 @@ struct MarginConfig {
   double lo = 0, hi = 1, tolerance = 0.01;
   bool actuator = false;
   double duration_s = 10.0;
+  bool at_sweep_points = false;
   template <class V>
   void Fields(V& v) {
     v.Required("key", key, "a numeric scene key path or delay_scale");
@@ -179,6 +180,7 @@ struct MarginConfig {
     v.Required("tolerance", tolerance, core::Positive(), "the search stops when hi - lo ≤ this");
     v.Field("actuator", actuator, "delay_scale: scale τca as well");
     v.Field("duration_s", duration_s, core::Positive(), "length of each run of the search, s");
+    v.Field("at_sweep_points", at_sweep_points, "search at every point of bench.sweep too, not only the nominal scene");
   }
   std::optional<core::Problem> Validate() const {
     if (!(hi > lo)) return core::Problem{"hi", "must be > lo"};
