@@ -182,7 +182,7 @@ Scene SceneWith(const Scene& scene, const std::vector<Setting>& settings, bool s
       overrides.push_back(st.key + "=" + st.value);
     }
   }
-  Scene s = overrides.size() == scene.overrides.size() ? scene : LoadScene(scene.file, overrides);
+  Scene s = overrides.size() == scene.overrides.size() ? scene : LoadScenePoint(scene.file, overrides);
   s.bench = scene.bench;
   s.simulation.seed = job.seed;
   if (scene.bench.randomize_camera) RandomizeCamera(s, *scene.bench.randomize_camera, job.seed);

@@ -34,7 +34,7 @@ Command AddBench(CLI::App& app) {
     bool no_plots = false, force = false;
   };
   auto args = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand("bench", "Compare controllers over seeds and a delay sweep");
+  CLI::App* cmd = app.add_subcommand("bench", "Compare controllers over seeds, sweeps of scene keys and margins");
   AddSceneArgs(cmd, args.get());
   cmd->add_option("--out", args->out, "Output directory")->capture_default_str();
   cmd->add_option("--seeds", args->seeds, "Number of seeds (default: the scene's bench.seeds)")

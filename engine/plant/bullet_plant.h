@@ -63,8 +63,9 @@ struct CartPendulumParams {
   double pivot_coulomb_Nm = 0.0;            // Coulomb, at the revolute joint
   double rail_viscous_Ns_per_m = 0.0;       // viscous, on the rail
   double rail_coulomb_N = 0.0;              // Coulomb, on the rail
-  // the predictor and the default baseline are designed on (90) with these factors on
-  // lmg/J and ml/J (design-model error; the plant keeps the bodies' values)
+  // the predictor and the baseline are designed on (90) with these factors on lmg/J and
+  // ml/J (design-model error; the plant keeps the bodies' values; a baseline with its
+  // own model has the factors applied to that model)
   double design_lmg_over_J_factor = 1.0, design_ml_over_J_factor = 1.0;
 
   template <class V>
@@ -78,9 +79,9 @@ struct CartPendulumParams {
     v.Field("rail_viscous_Ns_per_m", rail_viscous_Ns_per_m, core::NonNegative(), "viscous friction on the rail, N s/m");
     v.Field("rail_coulomb_N", rail_coulomb_N, core::NonNegative(), "Coulomb friction force on the rail, N");
     v.Field("design_lmg_over_J_factor", design_lmg_over_J_factor, core::Between(0.1, 10),
-            "the design model's lmg/J is the plant's × this (model error)");
+            "the controllers' design models (predictor's and baseline's): lmg/J × this (model error)");
     v.Field("design_ml_over_J_factor", design_ml_over_J_factor, core::Between(0.1, 10),
-            "the design model's ml/J is the plant's × this (model error)");
+            "the controllers' design models: ml/J × this (model error)");
   }
   double pendulum_mass_kg() const { return bench.rod.mass_kg; }                 // m
   double com_length_m() const { return bench.rod.com_length_m(); }              // l

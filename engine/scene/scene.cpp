@@ -98,7 +98,10 @@ void ResolveBaseline(Scene& s, const SceneNode& root) {
         Fail(root, "baseline.model", "the cart-pendulum's baseline model is {lmg_over_J, ml_over_J}");
       if (!m.lmg_over_J) Fail(root, "baseline.model", "missing required key 'lmg_over_J'");
       if (!m.ml_over_J) Fail(root, "baseline.model", "missing required key 'ml_over_J'");
-      b.model = control::CartPendulumModel(*m.lmg_over_J, *m.ml_over_J);
+      // the design-model error applies to the baseline's own model too
+      const CartPendulumParams& p = *s.cart_pendulum();
+      b.model = control::CartPendulumModel(*m.lmg_over_J * p.design_lmg_over_J_factor,
+                                           *m.ml_over_J * p.design_ml_over_J_factor);
     } else {
       if (m.lmg_over_J || m.ml_over_J) Fail(root, "baseline.model", "an LTI plant's baseline model is {A, B}");
       if (m.A.rows() != m.A.cols() || m.A.rows() == 0) Fail(root, "baseline.model.A", "A must be square");
@@ -360,6 +363,10 @@ Scene LoadScene(const std::string& file, const std::vector<std::string>& overrid
   Scene scene = LoadOne(file, overrides, packets, &root);
   CheckBenchKeys(scene, root);
   return scene;
+}
+
+Scene LoadScenePoint(const std::string& file, const std::vector<std::string>& overrides) {
+  return LoadOne(file, overrides, std::nullopt, nullptr);
 }
 
 nlohmann::ordered_json SceneToJson(const Scene& scene) { return JsonWriter::Write(scene); }

@@ -266,6 +266,10 @@ struct Scene : LoopConfig {
 Scene LoadScene(const std::string& file, const std::vector<std::string>& overrides = {},
                 std::optional<std::int64_t> packets = std::nullopt);
 
+// The same without loading the scene once per value of its bench.sweep and
+// bench.margin (which LoadScene does to check them): for the bench's own points.
+Scene LoadScenePoint(const std::string& file, const std::vector<std::string>& overrides);
+
 // Checks the rules between sections and fills what derives from them (the design
 // specification, the camera's bench geometry, default initial state and bench
 // controllers). LoadScene calls it; so do tools that change a loaded scene.

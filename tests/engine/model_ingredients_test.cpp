@@ -142,6 +142,10 @@ TEST(ModelIngredients, ADesignModelErrorChangesTheDesignNotThePlant) {
   // (90): A(3,1) = lmg/J, B(3) = ml/J
   EXPECT_NEAR(wrong.design.plant.A(3, 1), 1.2 * nominal.design.plant.A(3, 1), 1e-12);
   EXPECT_NEAR(wrong.design.plant.B(3, 0), 0.9 * nominal.design.plant.B(3, 0), 1e-12);
+  // the baseline's own model (29.4, 3.0) carries the same error
+  EXPECT_NEAR(wrong.design.baseline.model.A(3, 1), 1.2 * 29.4, 1e-12);
+  EXPECT_NEAR(wrong.design.baseline.model.B(3, 0), 0.9 * 3.0, 1e-12);
+  EXPECT_NEAR(nominal.design.baseline.model.A(3, 1), 29.4, 1e-12);
   const control::PlantModel plant = wrong.cart_pendulum()->Linearized();
   EXPECT_NEAR(plant.A(3, 1), nominal.design.plant.A(3, 1), 1e-12);
   const control::Design a = control::DesignController(nominal.design), b = control::DesignController(wrong.design);
