@@ -48,8 +48,8 @@ twin_test(vision_tests vision/vision_test.cpp vision/sensor_model_test.cpp visio
 
 # benchmarks: built with the tests, run by hand (see README)
 find_package(benchmark REQUIRED)
-add_executable(twin_benchmarks benchmarks/vision_benchmark.cpp)
-target_link_libraries(twin_benchmarks PRIVATE twin_engine benchmark::benchmark twin_warnings)
+add_executable(twin_benchmarks benchmarks/vision_benchmark.cpp benchmarks/loop_benchmark.cpp)
+target_link_libraries(twin_benchmarks PRIVATE twin_engine benchmark::benchmark twin_warnings twin_bullet)
 target_compile_definitions(twin_benchmarks PRIVATE TWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # an installed copy runs from another folder with its scripts and scenes

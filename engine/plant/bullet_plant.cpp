@@ -137,6 +137,10 @@ double BulletCartPendulum::DisturbanceForce(double t_s) {
     }
     return held_force_N_;
   }
+  if (const auto* f = std::get_if<BandLimitedForce>(&options_.force)) {
+    if (!band_limited_) band_limited_.emplace(*f);
+    return band_limited_->At(now_, force_rng_);
+  }
   return 0.0;
 }
 

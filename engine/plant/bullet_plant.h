@@ -144,6 +144,7 @@ class BulletCartPendulum : public Plant, public CartPendulumBodies {
   core::Rng force_rng_;
   double held_force_N_ = 0.0;
   Tick next_force_draw_ = 0;
+  std::optional<GaussMarkovForce> band_limited_;
 
   struct World;
   std::unique_ptr<World> world_;

@@ -3,18 +3,24 @@
 //   force      a horizontal force on the pendulum's centre of mass (cart-pendulum):
 //              none, sine (amplitude sin(ω t + φ)), or random (zero-mean Gaussian
 //              with standard deviation amplitude_N, redrawn every hold_s from the
-//              stream "disturbance/force")
+//              stream "disturbance/force"), or band_limited (a first-order Gauss-Markov
+//              process: zero mean, standard deviation amplitude_N, power spectrum
+//              ∝ 1 / (1 + (f / bandwidth_hz)²), autocorrelation e^{-2π bandwidth_hz |τ|};
+//              stepped exactly, f ← a f + amplitude_N √(1 - a²) ξ with a = e^{-2π B h})
 //   w          w(t) = amplitude ⊙ sin(ω t + φ) through D of (73), as (84)'s 0.2 sin 2t
 //              (LTI plants)
 // Adding a force kind: its struct here and its type in ForceConfig; the Bullet plant
 // draws it in DisturbanceForce.
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <variant>
 #include <vector>
 
 #include "engine/core/fields.h"
+#include "engine/core/random.h"
+#include "engine/core/tick.h"
 
 namespace twin::engine {
 
@@ -59,7 +65,42 @@ struct RandomForce {
   }
 };
 
-using ForceConfig = std::variant<NoForce, SineForce, RandomForce>;
+struct BandLimitedForce {
+  static constexpr const char* kTag = "type";
+  static constexpr const char* kName = "band_limited";
+  double amplitude_N = 0.0, bandwidth_hz = 5.0;
+  template <class V>
+  void Fields(V& v) {
+    v.Field("amplitude_N", amplitude_N, core::NonNegative(), "standard deviation, N");
+    v.Field("bandwidth_hz", bandwidth_hz, core::Between(1e-3, 1e5), "corner frequency of its spectrum, Hz");
+  }
+};
+
+using ForceConfig = std::variant<NoForce, SineForce, RandomForce, BandLimitedForce>;
+
+// The band_limited force's process at non-decreasing times; the first value is drawn
+// from its stationary distribution N(0, amplitude²).
+class GaussMarkovForce {
+ public:
+  explicit GaussMarkovForce(const BandLimitedForce& config) : config_(config) {}
+  double At(core::Tick t_ns, core::Rng& rng) {
+    if (!started_) {
+      f_N_ = rng.Normal(0.0, config_.amplitude_N);
+      started_ = true;
+    } else if (t_ns > t_ns_) {
+      const double a = std::exp(-2 * M_PI * config_.bandwidth_hz * core::TicksToSeconds(t_ns - t_ns_));
+      f_N_ = a * f_N_ + config_.amplitude_N * std::sqrt(1 - a * a) * rng.Normal(0.0, 1.0);
+    }
+    t_ns_ = t_ns;
+    return f_N_;
+  }
+
+ private:
+  BandLimitedForce config_;
+  bool started_ = false;
+  core::Tick t_ns_ = 0;
+  double f_N_ = 0.0;
+};
 
 struct SineDisturbanceConfig {
   static constexpr const char* kTag = "type";

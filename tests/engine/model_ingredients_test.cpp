@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "engine/core/random.h"
 #include "engine/loop/sensing.h"
 #include "engine/plant/bullet_plant.h"
 #include "engine/scene/scene.h"
@@ -110,6 +111,29 @@ TEST(ModelIngredients, ViscousRailFrictionDecaysAFreeCart) {
   const double v = cart.State()(2);
   EXPECT_LE(v, 0.2 * std::exp(-2.0 * 0.4 / (M + m)) + 1e-4);
   EXPECT_GE(v, 0.2 * std::exp(-2.0 * 0.4 / M) - 1e-4);
+}
+
+// The band-limited force: standard deviation amplitude_N and autocorrelation
+// e^{-2π B τ}, measured over 2·10⁵ steps of 1 ms (B = 5 Hz: correlation time 32 ms)
+TEST(ModelIngredients, BandLimitedForceHasItsVarianceAndCorrelation) {
+  BandLimitedForce c;
+  c.amplitude_N = 0.3;
+  c.bandwidth_hz = 5.0;
+  GaussMarkovForce f(c);
+  core::Rng rng(3, "test/force");
+  const int n = 200000, lag = 20;  // 20 ms
+  std::vector<double> x(n);
+  for (int i = 0; i < n; ++i) x[i] = f.At(SecondsToTicks(i * 1e-3), rng);
+  double mean = 0, var = 0, cov = 0;
+  for (double v : x) mean += v / n;
+  for (int i = 0; i < n; ++i) var += (x[i] - mean) * (x[i] - mean) / n;
+  for (int i = 0; i + lag < n; ++i) cov += (x[i] - mean) * (x[i + lag] - mean) / (n - lag);
+  // the estimates' standard errors with 2e5 samples of a 32 ms process: ~2 % for σ
+  EXPECT_NEAR(std::sqrt(var), 0.3, 0.3 * 0.04);
+  EXPECT_NEAR(cov / var, std::exp(-2 * M_PI * 5.0 * 0.020), 0.03);
+  EXPECT_NEAR(mean, 0.0, 0.3 * 0.05);
+  // the same time twice gives the same force (the plant splits steps at events)
+  EXPECT_EQ(f.At(SecondsToTicks((n - 1) * 1e-3), rng), x.back());
 }
 
 TEST(ModelIngredients, VelocityEstimatesFollowTheirDifferenceEquations) {
