@@ -19,7 +19,7 @@ export TWIN_FUZZ_MUTANTS=${TWIN_FUZZ_MUTANTS:-300}
 ctest --test-dir "$build" --output-on-failure -j"$(nproc)"
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-for scene in scenes/*.yaml scenes/faults/*.yaml; do
+for scene in scenes/*.yaml scenes/faults/*.yaml scenes/studies/*.yaml; do
   name=$(basename "$scene" .yaml)
   "$build/twin" run "$scene" --out "$out/$name" --set simulation.duration_s=0.5 >/dev/null
 done

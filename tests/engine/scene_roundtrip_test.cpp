@@ -35,6 +35,13 @@ std::vector<Case> Cases(const TempDir& dir) {
       {SourcePath("scenes/paper_section6.yaml"), {}},
       {SourcePath("scenes/bench_nipvss.yaml"), {}},
       {SourcePath("scenes/bench_nipvss_fast.yaml"), {}},
+      {SourcePath("scenes/studies/ingredients.yaml"), {}},
+      {SourcePath("scenes/studies/fig8_grid.yaml"), {}},
+      // model ingredients
+      {nipvss,
+       {"plant.pivot_coulomb_Nm=0.002", "plant.rail_coulomb_N=1", "plant.rail_viscous_Ns_per_m=0.5",
+        "plant.design_ml_over_J_factor=0.9", "actuator.max_force_N=20", "sensing.velocity=filtered",
+        "sensing.velocity_cutoff_hz=8", "disturbance.force={type: band_limited, amplitude_N: 0.05, bandwidth_hz: 3}"}},
       // delay models
       {nipvss, {sc + "delay={model: constant, value_s: 0.004}"}},
       {nipvss, {sc + "delay={model: pattern, values_s: [0.001, 0.002]}"}},
