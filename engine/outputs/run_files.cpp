@@ -3,6 +3,7 @@
 #include "engine/outputs/json_types.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -17,10 +18,12 @@ std::vector<std::string> StateNames(const Scene& scene) {
   return names;
 }
 
+// as printf's %.9g (std::to_chars' general format with a precision is specified so),
+// without printf's format parsing
 void Num(std::string& out, double v) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  out += buf;
+  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 9);
+  out.append(buf, r.ptr);
 }
 
 void Vec(std::string& out, const Eigen::VectorXd& v, Eigen::Index n) {
