@@ -183,7 +183,6 @@ Scene SceneWith(const Scene& scene, const std::vector<Setting>& settings, bool s
     }
   }
   Scene s = overrides.size() == scene.overrides.size() ? scene : LoadScenePoint(scene.file, overrides);
-  s.bench = scene.bench;
   s.simulation.seed = job.seed;
   if (scene.bench.randomize_camera) RandomizeCamera(s, *scene.bench.randomize_camera, job.seed);
   s.simulation.controller = job.controller;

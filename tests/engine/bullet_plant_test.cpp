@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "plant_test_util.h"
+
 #include <cmath>
 #include <unsupported/Eigen/MatrixFunctions>
 
@@ -10,19 +12,8 @@ namespace twin::engine {
 namespace {
 
 using core::SecondsToTicks;
-
-Eigen::VectorXd State(double alpha, double theta, double alpha_dot, double theta_dot) {
-  Eigen::VectorXd x(4);
-  x << alpha, theta, alpha_dot, theta_dot;
-  return x;
-}
-
-BulletPlantOptions Options() {
-  BulletPlantOptions o;
-  o.fall_angle_rad = 100;  // let it swing
-  o.params.rail_half_length_m = 100;
-  return o;
-}
+using twin::testing::State;
+using twin::testing::SwingOptions;
 
 // complete elliptic integral of the first kind by the arithmetic-geometric mean
 double EllipticK(double k) {
@@ -36,7 +27,7 @@ double EllipticK(double k) {
 }
 
 TEST(BulletPlant, CartFollowsTheCommandedAcceleration) {
-  BulletCartPendulum p(Options(), State(0, 0.01, 0, 0));
+  BulletCartPendulum p(SwingOptions(), State(0, 0.01, 0, 0));
   p.SetInput(Eigen::VectorXd::Constant(1, 0.8));
   p.AdvanceTo(SecondsToTicks(0.25));
   EXPECT_NEAR(p.State()(2), 0.8 * 0.25, 1e-9);
@@ -44,7 +35,7 @@ TEST(BulletPlant, CartFollowsTheCommandedAcceleration) {
 }
 
 TEST(BulletPlant, SmallMotionsFollowTheLinearizedModel90) {
-  const BulletPlantOptions o = Options();
+  const BulletPlantOptions o = SwingOptions();
   BulletCartPendulum p(o, State(0, 0, 0, 0));
   const control::PlantModel lin = o.params.Linearized();
   // 0.5 s pulse of 0.02 m/s², then 0.3 s coasting; exact solution of (90) alongside
@@ -74,7 +65,7 @@ TEST(BulletPlant, SmallMotionsFollowTheLinearizedModel90) {
 }
 
 TEST(BulletPlant, LargeSwingPeriodMatchesTheExactPendulum) {
-  const BulletPlantOptions o = Options();
+  const BulletPlantOptions o = SwingOptions();
   const double amplitude = 2.0;  // rad from hanging
   BulletCartPendulum p(o, State(0, M_PI - amplitude, 0, 0));
   const CartPendulumParams& c = o.params;
@@ -98,7 +89,7 @@ TEST(BulletPlant, LargeSwingPeriodMatchesTheExactPendulum) {
 }
 
 TEST(BulletPlant, EnergyDriftsLessThanOnePercentOver20s) {
-  BulletCartPendulum p(Options(), State(0, M_PI - 1.0, 0.3, 0));
+  BulletCartPendulum p(SwingOptions(), State(0, M_PI - 1.0, 0.3, 0));
   const double E0 = p.PendulumEnergy();
   const double E_bottom = -0.109 * 9.81 * 0.25;  // reference: hanging at rest
   double worst = 0;

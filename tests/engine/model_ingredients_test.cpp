@@ -5,6 +5,8 @@
 // changes the design but not the plant.
 #include <gtest/gtest.h>
 
+#include "plant_test_util.h"
+
 #include <cmath>
 
 #include "engine/core/random.h"
@@ -17,25 +19,14 @@ namespace twin::engine {
 namespace {
 
 using core::SecondsToTicks;
-
-Eigen::VectorXd State(double alpha, double theta, double alpha_dot, double theta_dot) {
-  Eigen::VectorXd x(4);
-  x << alpha, theta, alpha_dot, theta_dot;
-  return x;
-}
-
-BulletPlantOptions Options() {
-  BulletPlantOptions o;
-  o.fall_angle_rad = 100;  // hanging is allowed
-  o.params.rail_half_length_m = 100;
-  return o;
-}
+using twin::testing::State;
+using twin::testing::SwingOptions;
 
 // The hanging pendulum (θ = π + φ, cart held) with Coulomb torque T_c: J φ'' = -k φ ∓ T_c,
 // k = m g l. Each half swing, of length π √(J/k) exactly, turns about ±c = ±T_c/k, so
 // the turning points are φ_{n+1} = -(φ_n ∓ 2c); it sticks at the first with |φ| ≤ c.
 TEST(ModelIngredients, PivotCoulombFrictionStopsASlowSwingWhenPredicted) {
-  BulletPlantOptions o = Options();
+  BulletPlantOptions o = SwingOptions();
   const CartPendulumParams& p = o.params;
   const double k = p.pendulum_mass_kg() * p.gravity_mps2 * p.com_length_m();
   const double J = p.inertia_pivot_kgm2();
@@ -75,7 +66,7 @@ TEST(ModelIngredients, PivotCoulombFrictionStopsASlowSwingWhenPredicted) {
 // (F_c - F_max) / M_eff and stops after v0 M_eff / (F_c - F_max), M_eff between the
 // cart's mass and the cart's plus the pendulum's (the hanging rod lags the cart).
 TEST(ModelIngredients, ALimitedDriveLosesToRailFriction) {
-  BulletPlantOptions o = Options();
+  BulletPlantOptions o = SwingOptions();
   o.params.rail_coulomb_N = 3.0;
   const double v0 = 0.2;
   {
@@ -101,7 +92,7 @@ TEST(ModelIngredients, ALimitedDriveLosesToRailFriction) {
 
 // viscous rail friction against a free cart (no drive force): v = v0 e^{-b t / M_eff}
 TEST(ModelIngredients, ViscousRailFrictionDecaysAFreeCart) {
-  BulletPlantOptions o = Options();
+  BulletPlantOptions o = SwingOptions();
   o.params.rail_viscous_Ns_per_m = 2.0;
   o.actuator.max_force_N = 0.0;
   BulletCartPendulum cart(o, State(0, M_PI, 0.2, 0));
