@@ -78,14 +78,8 @@ def main(out_dir):
         for name in controllers:
             pts = sorted((sweeps[name][i] for i in delay), key=lambda p: p["tau_sc_bound_s"])
             ax.plot([p["tau_sc_bound_s"] * 1e3 for p in pts], [p["survival"] for p in pts], marker="o", label=name)
-        ax.set_xlabel("bound of τsc (ms)")
-        ax.set_ylabel("fraction of seeds that survive")
-        ax.set_ylim(-0.05, 1.05)
-        ax.grid(alpha=0.3)
-        ax.legend()
-        fig.tight_layout()
-        fig.savefig(os.path.join(out_dir, "delay_margin.png"), dpi=120)
-        plt.close(fig)
+        save_fraction_plot(fig, ax, "bound of τsc (ms)", "fraction of seeds that survive",
+                           os.path.join(out_dir, "delay_margin.png"))
 
     # each index against each key swept alone, mean ± 95% CI over seeds
     keys = []
@@ -154,14 +148,20 @@ def main(out_dir):
             xs = [p["value"] for p in g["survival"]]
             ys = [p["fraction"] for p in g["survival"]]
             ax.step(xs, ys, where="post", marker="o", label=name + (" (censored: %d)" % g["censored"] if g["censored"] else ""))
-        ax.set_xlabel(results["controllers"][controllers[0]]["margin"]["key"])
-        ax.set_ylabel("fraction of seeds whose margin reaches it")
-        ax.set_ylim(-0.05, 1.05)
-        ax.grid(alpha=0.3)
-        ax.legend()
-        fig.tight_layout()
-        fig.savefig(os.path.join(out_dir, "margin_survival.png"), dpi=120)
-        plt.close(fig)
+        save_fraction_plot(fig, ax, results["controllers"][controllers[0]]["margin"]["key"],
+                           "fraction of seeds whose margin reaches it", os.path.join(out_dir, "margin_survival.png"))
+
+
+def save_fraction_plot(fig, ax, xlabel, ylabel, path):
+    """labels, a 0..1 axis, grid and legend; writes and closes the figure"""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_ylim(-0.05, 1.05)
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
 
 
 def ratio_error(ratio, metric, base):

@@ -291,7 +291,23 @@ void ResolveScene(Scene& s, const SceneNode& root, std::optional<std::int64_t> p
 namespace {
 
 Scene LoadOne(const std::string& file, const std::vector<std::string>& overrides, std::optional<std::int64_t> packets,
-              SceneNode* root_out);
+              SceneNode* root_out) {
+  const SceneNode root = LoadSceneYaml(file, overrides);
+  Scene scene;
+  const ReadContext context{std::filesystem::path(file).parent_path().string()};
+  try {
+    YamlReader::ReadStruct(root, scene, context);
+  } catch (const YAML::Exception& e) {
+    // a shape yaml-cpp itself cannot take (a user's file, never a crash)
+    throw SceneError(file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) + ": " +
+                     e.msg);
+  }
+  scene.file = file;
+  scene.overrides = overrides;
+  ResolveScene(scene, root, packets);
+  if (root_out) *root_out = root;
+  return scene;
+}
 
 std::string Setting(const std::string& key, const std::string& value) { return key + "=" + value; }
 
@@ -334,25 +350,6 @@ void CheckBenchKeys(const Scene& s, const SceneNode& root) {
     check("bench.margin.lo", m->key, lo, true);
     check("bench.margin.hi", m->key, hi, true);
   }
-}
-
-Scene LoadOne(const std::string& file, const std::vector<std::string>& overrides, std::optional<std::int64_t> packets,
-              SceneNode* root_out) {
-  const SceneNode root = LoadSceneYaml(file, overrides);
-  Scene scene;
-  const ReadContext context{std::filesystem::path(file).parent_path().string()};
-  try {
-    YamlReader::ReadStruct(root, scene, context);
-  } catch (const YAML::Exception& e) {
-    // a shape yaml-cpp itself cannot take (a user's file, never a crash)
-    throw SceneError(file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) + ": " +
-                     e.msg);
-  }
-  scene.file = file;
-  scene.overrides = overrides;
-  ResolveScene(scene, root, packets);
-  if (root_out) *root_out = root;
-  return scene;
 }
 
 }  // namespace
