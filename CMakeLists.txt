@@ -34,6 +34,14 @@ endforeach()
 target_include_directories(twin_bullet SYSTEM INTERFACE ${BULLET_INCLUDE_DIR})
 target_compile_definitions(twin_bullet INTERFACE BT_USE_DOUBLE_PRECISION)
 
+# A module: a shared object the twin opens when a command first needs it
+# (engine/core/module.h), in lib/twin beside the executable and installed to lib/twin.
+function(twin_module target)
+  set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/twin)
+  target_link_options(${target} PRIVATE -Wl,--no-undefined)
+  install(TARGETS ${target} LIBRARY DESTINATION lib/twin)
+endfunction()
+
 # dependencies point one way: engine's layers -> {control, network, vision} -> engine/core
 add_subdirectory(engine/core)
 add_subdirectory(control)

@@ -10,6 +10,10 @@ endfunction()
 set(TWIN_TEST_LIBS)
 twin_test(layers_tests layers_test.cpp)
 
+# the tests read images and videos back with OpenCV's own codecs, which the twin does
+# not link (it writes PNG with libpng and video through its module)
+find_package(OpenCV REQUIRED COMPONENTS imgcodecs videoio)
+
 set(TWIN_TEST_LIBS twin_control)
 twin_test(control_tests
   control/discretize_test.cpp
@@ -33,7 +37,7 @@ twin_test(engine_tests
   engine/fault_scenes_test.cpp
   engine/model_ingredients_test.cpp
 )
-target_link_libraries(engine_tests PRIVATE twin_bullet)
+target_link_libraries(engine_tests PRIVATE twin_bullet opencv_imgcodecs opencv_videoio)
 target_compile_definitions(engine_tests PRIVATE TWIN_BINARY="$<TARGET_FILE:twin>")
 add_dependencies(engine_tests twin)
 
@@ -45,6 +49,7 @@ twin_test(network_tests
 
 set(TWIN_TEST_LIBS twin_vision)
 twin_test(vision_tests vision/vision_test.cpp vision/sensor_model_test.cpp vision/calibration_test.cpp)
+target_link_libraries(vision_tests PRIVATE opencv_imgcodecs)
 
 # benchmarks: built with the tests, run by hand (see README)
 find_package(benchmark REQUIRED)

@@ -1,6 +1,7 @@
 // Every library's includes point one way: each folder may include its own headers,
-// the layers below it, and the outside libraries it is allowed (GL in the renderer
-// only, Bullet in the plant only). Fails naming the file and the include line.
+// the layers below it, and the outside libraries it is allowed (GL in the renderer's
+// module only, OpenCV's video I/O in the video module only, its image codecs nowhere,
+// Bullet in the plant only). Fails naming the file and the include line.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -26,10 +27,10 @@ const std::map<std::string, Layer>& Layers() {
     return a;
   };
   static const std::map<std::string, Layer> layers{
-      {"engine/core", {{"engine/core"}, {}}},
+      {"engine/core", {{"engine/core"}, {"dlfcn.h"}}},
       {"network", {{"network", "engine/core"}, {}}},
       {"control", {{"control", "engine/core"}, {"Eigen"}}},
-      {"vision", {{"vision", "engine/core"}, {"Eigen", "opencv2", "GL"}}},
+      {"vision", {{"vision", "engine/core"}, {"Eigen", "opencv2", "GL", "png.h"}}},
       {"engine/plant", {{"engine/plant", "engine/core", "control", "network", "vision"}, {"Eigen", "bullet"}}},
       {"engine/loop",
        {{"engine/loop", "engine/plant", "engine/core", "control", "network", "vision"}, {"Eigen", "opencv2"}}},
@@ -99,8 +100,13 @@ TEST(Layers, EveryIncludePointsDownward) {
           EXPECT_TRUE(layer.external.count(family) || layer.external.count(family.substr(0, family.find('/'))))
               << rel << ": " << line;
           if (family == "GL") {
-            EXPECT_EQ(rel, "vision/renderer.cpp") << "only the renderer includes GL: " << line;
+            EXPECT_EQ(rel, "vision/renderer_gl.cpp") << "only the renderer's module includes GL: " << line;
           }
+          // the modules a command opens only when it renders or writes video (engine/core/module.h)
+          if (line.find("opencv2/videoio") != std::string::npos) {
+            EXPECT_EQ(rel, "engine/outputs/video_ffmpeg.cpp") << "only the video module includes videoio: " << line;
+          }
+          EXPECT_EQ(line.find("opencv2/imgcodecs"), std::string::npos) << rel << ": PNG files go through libpng";
           if (family == "bullet") {
             EXPECT_EQ(rel, "engine/plant/bullet_plant.cpp") << "only the Bullet plant includes Bullet: " << line;
           }

@@ -1,6 +1,11 @@
-# vision: the OSMesa renderer, the virtual acA640-120gm camera and the OpenCV
-# estimator. Sees a BenchPose, never the physics engine; only renderer.cpp includes GL.
-find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d imgcodecs videoio)
+# vision: the renderer, the virtual acA640-120gm camera and the OpenCV estimator. Sees
+# a BenchPose, never the physics engine. Two libraries:
+# - twin_vision, linked into the twin: OpenCV's core, imgproc and calib3d and libpng;
+# - twin_gl, the OSMesa drawing (renderer_gl.cpp, the only code that includes GL), a
+#   module opened on the first render (engine/core/module.h), so that commands which
+#   never render do not load OSMesa and LLVM.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)
+find_package(PNG REQUIRED)
 find_library(OSMESA_LIBRARY OSMesa REQUIRED)
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
 
@@ -8,6 +13,7 @@ add_library(twin_vision
   camera_model.cpp
   calibration.cpp
   checkerboard_calibration.cpp
+  png_file.cpp
   renderer.cpp
   sensor_model.cpp
   camera_sensor.cpp
@@ -15,7 +21,15 @@ add_library(twin_vision
 )
 target_include_directories(twin_vision PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(twin_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_include_directories(twin_vision SYSTEM PRIVATE ${OSMESA_INCLUDE_DIR})
-target_link_libraries(twin_vision PUBLIC ${OpenCV_LIBS} PRIVATE ${OSMESA_LIBRARY} twin_warnings)
+target_link_libraries(twin_vision PUBLIC opencv_core opencv_imgproc opencv_calib3d PRIVATE PNG::PNG ${CMAKE_DL_LIBS}
+                      twin_warnings)
 # the per-pixel sensor loop vectorizes only when sqrt need not set errno
 set_source_files_properties(camera_sensor.cpp sensor_model.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+
+add_library(twin_gl MODULE renderer_gl.cpp)
+target_include_directories(twin_gl PRIVATE ${PROJECT_SOURCE_DIR})
+target_include_directories(twin_gl SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${OSMESA_INCLUDE_DIR})
+target_link_libraries(twin_gl PRIVATE opencv_core ${OSMESA_LIBRARY} twin_warnings)
+twin_module(twin_gl)
+# whatever renders needs the module built
+add_dependencies(twin_vision twin_gl)

@@ -1,312 +1,60 @@
 #include "vision/renderer.h"
 
-#define GL_GLEXT_PROTOTYPES
-#include <GL/gl.h>
-#include <GL/osmesa.h>
-
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
-#include <utility>
+
+#include "engine/core/module.h"
+#include "vision/png_file.h"
 
 namespace twin::vision {
-
-struct Renderer::Context {
-  OSMesaContext ctx = nullptr;
-  GLuint wall_texture = 0;
-  ~Context() {
-    if (ctx) OSMesaDestroyContext(ctx);
-  }
-};
-
 namespace {
 
-struct V3 {
-  double x, y, z;
-};
-V3 operator+(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-V3 operator*(double s, V3 a) { return {s * a.x, s * a.y, s * a.z}; }
-
-// Texture coordinates of a wall point: the image repeats every width × height from
-// (x = offset, the wall's bottom), its top row up (GL puts the first row at t = 0).
-struct TextureMap {
-  double width_m = 1, height_m = 1, bottom_m = 0, offset_m = 0;
-};
-
-// a lit parallelogram o + s·du + t·dv (s, t in [0, 1]) of reflectance ρ, divided
-// nu × nv so that per-vertex lighting follows the lamp's fall-off
-void Panel(V3 o, V3 du, V3 dv, V3 normal, int nu, int nv, float rho, const TextureMap* texture = nullptr) {
-  glColor3f(rho, rho, rho);
-  glNormal3d(normal.x, normal.y, normal.z);
-  glBegin(GL_QUADS);
-  for (int i = 0; i < nu; ++i) {
-    for (int j = 0; j < nv; ++j) {
-      const double s0 = double(i) / nu, s1 = double(i + 1) / nu, t0 = double(j) / nv, t1 = double(j + 1) / nv;
-      for (const auto& [s, t] : {std::pair{s0, t0}, {s1, t0}, {s1, t1}, {s0, t1}}) {
-        const V3 p = o + s * du + t * dv;
-        if (texture)
-          glTexCoord2d((p.x - texture->offset_m) / texture->width_m,
-                       1.0 - (p.y - texture->bottom_m) / texture->height_m);
-        glVertex3d(p.x, p.y, p.z);
-      }
-    }
-  }
-  glEnd();
-}
-
-// the visible faces of an axis-aligned box (front, top, bottom, sides; the camera is in front)
-void Box(V3 lo, V3 hi, float rho) {
-  const V3 dx{hi.x - lo.x, 0, 0}, dy{0, hi.y - lo.y, 0}, dz{0, 0, hi.z - lo.z};
-  const int nx = 1 + static_cast<int>(dx.x / 0.05), ny = 1 + static_cast<int>(dy.y / 0.05),
-            nz = 1 + static_cast<int>(dz.z / 0.05);
-  Panel({lo.x, lo.y, hi.z}, dx, dy, {0, 0, 1}, nx, ny, rho);   // front
-  Panel({lo.x, hi.y, lo.z}, dx, dz, {0, 1, 0}, nx, nz, rho);   // top
-  Panel({lo.x, lo.y, lo.z}, dx, dz, {0, -1, 0}, nx, nz, rho);  // bottom
-  Panel({lo.x, lo.y, lo.z}, dz, dy, {-1, 0, 0}, nz, ny, rho);  // left
-  Panel({hi.x, lo.y, lo.z}, dz, dy, {1, 0, 0}, nz, ny, rho);   // right
-}
-
-// a cylinder from `base` along the unit vector `axis` (in the plane z = const)
-void Cylinder(V3 base, V3 axis, double radius, double length, float rho) {
-  constexpr int kSides = 16, kRings = 10;
-  const V3 side{-axis.y, axis.x, 0.0}, front{0, 0, 1};
-  glColor3f(rho, rho, rho);
-  glBegin(GL_QUADS);
-  for (int k = 0; k < kSides; ++k) {
-    const double a0 = 2 * M_PI * k / kSides, a1 = 2 * M_PI * (k + 1) / kSides;
-    for (int j = 0; j < kRings; ++j) {
-      const double l0 = length * j / kRings, l1 = length * (j + 1) / kRings;
-      for (const auto& [ang, l] : {std::pair{a0, l0}, {a1, l0}, {a1, l1}, {a0, l1}}) {
-        const V3 n = std::cos(ang) * side + std::sin(ang) * front;
-        const V3 p = base + l * axis + radius * n;
-        glNormal3d(n.x, n.y, n.z);
-        glVertex3d(p.x, p.y, p.z);
-      }
-    }
-  }
-  glEnd();
-}
-
-// a disk facing the camera (+z)
-void Cap(V3 centre, double radius, float rho) {
-  glColor3f(rho, rho, rho);
-  glNormal3d(0, 0, 1);
-  glBegin(GL_TRIANGLE_FAN);
-  glVertex3d(centre.x, centre.y, centre.z);
-  for (int i = 0; i <= 24; ++i) {
-    const double a = 2 * M_PI * i / 24;
-    glVertex3d(centre.x + radius * std::cos(a), centre.y + radius * std::sin(a), centre.z);
-  }
-  glEnd();
+std::unique_ptr<GlScene> MakeGlScene(const GlSceneSetup& setup) {
+  static MakeGlSceneFn* const make = core::ModuleFunction<MakeGlSceneFn>(kGlModule, kMakeGlSceneSymbol);
+  std::string error;
+  std::unique_ptr<GlScene> scene(make(setup, &error));
+  if (!scene) throw RenderError(error);
+  return scene;
 }
 
 }  // namespace
+
+cv::Mat ReadReflectanceImage(const std::string& file) {
+  if (!std::filesystem::is_regular_file(file)) throw RenderError(file + ": cannot open the file");
+  std::string error;
+  const cv::Mat image = ReadPngGray(file, &error);
+  if (image.empty()) throw RenderError(file + ": not a PNG image (" + error + ")");
+  if (image.cols < 2 || image.rows < 2 || image.cols > 8192 || image.rows > 8192)
+    throw RenderError(file + ": the image must be 2 to 8192 pixels on a side");
+  return image;
+}
 
 Renderer::Renderer(const CameraConfig& camera, const BenchBodies& geometry, const LightConfig& light)
     : Renderer(camera, geometry, RenderView::Native(camera), light) {}
 
 Renderer::Renderer(const CameraConfig& camera, const BenchBodies& geometry, const RenderView& view,
                    const LightConfig& light)
-    : ctx_(std::make_unique<Context>()),
-      camera_(camera),
-      view_(view),
-      light_(light),
-      pose_(LookAt(camera)),
-      geometry_(geometry) {
-  const int w = view_.width_px, h = view_.height_px;
-  // llvmpipe rasterizes in the calling thread unless the user sets LP_NUM_THREADS: the
-  // boxes redrawn each frame are small, and worker threads would cost more in wake-ups
-  // than they save (15 % of a vision run's wall time on 2 cores); read when the first
-  // context is made
-  setenv("LP_NUM_THREADS", "0", 0);
-  ctx_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 16, 0, 0, nullptr);
-  if (!ctx_->ctx) throw RenderError("OSMesa could not create an off-screen GL context");
-  rgba_.resize(static_cast<size_t>(w) * h * 4);
-  gray_.resize(static_cast<size_t>(w) * h);
-  if (!OSMesaMakeCurrent(ctx_->ctx, rgba_.data(), GL_UNSIGNED_BYTE, w, h)) {
-    throw RenderError("OSMesa could not bind the frame buffer");
-  }
-  OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 is the top row
-  if (geometry_.wall.texture) {
-    const cv::Mat image = ReadReflectanceImage(geometry_.wall.texture->file);
-    glGenTextures(1, &ctx_->wall_texture);
-    glBindTexture(GL_TEXTURE_2D, ctx_->wall_texture);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    // bilinear: a texture drawn at about the camera's footprint on the wall (the shipped
-    // one's 2.5 mm pixels against 2.3 mm) is not minified, so mipmaps would buy nothing
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, image.cols, image.rows, 0, GL_LUMINANCE, GL_UNSIGNED_BYTE, image.data);
-    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);  // the lit colour × the reflectance
-  }
-}
-
-cv::Mat ReadReflectanceImage(const std::string& file) {
-  if (!std::filesystem::is_regular_file(file)) throw RenderError(file + ": cannot open the file");
-  const cv::Mat image = cv::imread(file, cv::IMREAD_GRAYSCALE);
-  if (image.empty()) throw RenderError(file + ": not an image OpenCV can read (PNG, PGM, ...)");
-  if (image.cols < 2 || image.rows < 2 || image.cols > 8192 || image.rows > 8192)
-    throw RenderError(file + ": the image must be 2 to 8192 pixels on a side");
-  return image;
+    : view_(view), geometry_(geometry), pose_(LookAt(camera)) {
+  GlSceneSetup setup{view, light, pose_, geometry, {}};
+  if (geometry.wall.texture) setup.wall_texture = ReadReflectanceImage(geometry.wall.texture->file);
+  gl_ = MakeGlScene(setup);
+  gray_.resize(static_cast<size_t>(view_.width_px) * static_cast<size_t>(view_.height_px));
 }
 
 Renderer::~Renderer() = default;
 
-void Renderer::Begin(double jitter_u_px, double jitter_v_px, float background, float alpha, const PixelBox* box) {
-  const int w = view_.width_px, h = view_.height_px;
-  OSMesaMakeCurrent(ctx_->ctx, rgba_.data(), GL_UNSIGNED_BYTE, w, h);
-  OSMesaPixelStore(OSMESA_Y_UP, 0);
-  glViewport(0, 0, w, h);
-  glDisable(GL_DEPTH_TEST);
-  glDisable(GL_LIGHTING);
-  glDisable(GL_COLOR_MATERIAL);
-  glShadeModel(GL_SMOOTH);
-  if (box) {
-    // GL's window rows count from the bottom; the buffer's row 0 is the top
-    glEnable(GL_SCISSOR_TEST);
-    glScissor(box->col0, h - 1 - box->row1, box->col1 - box->col0 + 1, box->row1 - box->row0 + 1);
-  } else {
-    glDisable(GL_SCISSOR_TEST);
-  }
-  glClearColor(background, background, background, alpha);
-  glClearDepth(1.0);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  // projection from the intrinsics: pixel centres at integer (u, v), jitter added; the
-  // near plane far enough for the 16-bit depth buffer to resolve 0.1 mm at the bench
-  const double n = 0.3, f = 10.0, fx = view_.fx_px;
-  const double cx = view_.cx_px + 0.5 + jitter_u_px, cy = view_.cy_px + 0.5 + jitter_v_px;
-  glMatrixMode(GL_PROJECTION);
-  glLoadIdentity();
-  glFrustum(-cx * n / fx, (w - cx) * n / fx, -(h - cy) * n / fx, cy * n / fx, n, f);
+namespace {
+// the red channel of an RGBA render as intensities (the bodies are grey)
+void ToIntensity(const std::uint8_t* rgba, std::vector<float>& gray) {
+  for (size_t i = 0; i < gray.size(); ++i) gray[i] = rgba[4 * i] * (1.0f / 255.0f);
 }
-
-void Renderer::SetUpLighting() {
-  // under the current model-view matrix, which takes the lamp's position to the eye
-  // I = ρ (a + (1 − a) cos i (d0 / d)²): ambient a from the light model, the lamp's
-  // diffuse share with quadratic attenuation normalized at the bench's origin
-  const auto& L = light_.position_m;
-  const double d0_2 = L[0] * L[0] + L[1] * L[1] + L[2] * L[2];
-  const float ambient[4] = {float(light_.ambient), float(light_.ambient), float(light_.ambient), 1.0f};
-  const float diffuse[4] = {float(1 - light_.ambient), float(1 - light_.ambient), float(1 - light_.ambient), 1.0f};
-  const float none[4] = {0, 0, 0, 1};
-  const float position[4] = {float(L[0]), float(L[1]), float(L[2]), 1.0f};  // in W: set under the view matrix
-  glEnable(GL_LIGHTING);
-  glEnable(GL_LIGHT0);
-  glLightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
-  glLightfv(GL_LIGHT0, GL_AMBIENT, none);
-  glLightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
-  glLightfv(GL_LIGHT0, GL_SPECULAR, none);
-  glLightfv(GL_LIGHT0, GL_POSITION, position);
-  glLightf(GL_LIGHT0, GL_CONSTANT_ATTENUATION, 0.0f);
-  glLightf(GL_LIGHT0, GL_LINEAR_ATTENUATION, 0.0f);
-  glLightf(GL_LIGHT0, GL_QUADRATIC_ATTENUATION, static_cast<float>(1.0 / d0_2));
-  glEnable(GL_COLOR_MATERIAL);
-  glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
-  glEnable(GL_NORMALIZE);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LEQUAL);
-}
-
-const std::vector<float>& Renderer::Finish() {
-  glFinish();
-  for (size_t i = 0; i < gray_.size(); ++i) gray_[i] = rgba_[4 * i] * (1.0f / 255.0f);
-  return gray_;
-}
+}  // namespace
 
 const std::vector<float>& Renderer::RenderBoard(const CheckerboardTarget& board, const cv::Matx33d& R_CB,
                                                 const cv::Vec3d& t_CB, double jitter_u_px, double jitter_v_px) {
-  Begin(jitter_u_px, jitter_v_px, 0.45f);
-  // lit by the scene's lamp: its position set under the view matrix, as in Render()
-  glMatrixMode(GL_MODELVIEW);
-  LoadView();
-  SetUpLighting();
-  glDisable(GL_DEPTH_TEST);  // one plane: the squares lie on the card
-  // OpenCV's camera frame to GL's (y up, z back): flip y and z
-  double m[16] = {0};
-  for (int r = 0; r < 3; ++r) {
-    const double sign = r == 0 ? 1.0 : -1.0;
-    for (int c = 0; c < 3; ++c) m[c * 4 + r] = sign * R_CB(r, c);
-    m[12 + r] = sign * t_CB[r];
-  }
-  m[15] = 1;
-  glLoadMatrixd(m);
-  const double s = board.square_m;
-  const V3 du{s, 0, 0}, dv{0, s, 0}, toward_camera{0, 0, -1};  // the board's z points away from the camera
-  // white card with one square of margin around the (cols + 1) × (rows + 1) squares
-  const float white = static_cast<float>(board.white_reflectance), black = static_cast<float>(board.black_reflectance);
-  Panel({-2 * s, -2 * s, 0}, {(board.cols + 3) * s, 0, 0}, {0, (board.rows + 3) * s, 0}, toward_camera, board.cols + 3,
-        board.rows + 3, white);
-  for (int j = -1; j < board.rows; ++j) {
-    for (int i = -1; i < board.cols; ++i) {
-      if ((i + j) % 2 != 0) continue;
-      Panel({i * s, j * s, 0}, du, dv, toward_camera, 1, 1, black);
-    }
-  }
-  return Finish();
-}
-
-void Renderer::LoadView() {
-  // the inverse of the camera pose
-  const auto& R = pose_.R_WC;
-  const auto& p = pose_.p_WC;
-  double view[16] = {0};
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) view[c * 4 + r] = R(c, r);  // column-major R'
-    view[12 + r] = -(R(0, r) * p[0] + R(1, r) * p[1] + R(2, r) * p[2]);
-  }
-  view[15] = 1;
-  glLoadMatrixd(view);
-}
-
-void Renderer::DrawWallAndTable() {
-  const BenchBodies& g = geometry_;
-  // the wall and the table's front, finely divided for the lamp's fall-off
-  const core::WallBody& w = g.wall;
-  const V3 wall_width{2 * w.half_width_m, 0, 0}, wall_height{0, w.top_m - w.bottom_m, 0};
-  if (w.texture) {
-    const TextureMap map{w.texture->width_m, w.texture->height_m, w.bottom_m, w.texture->offset_m};
-    glEnable(GL_TEXTURE_2D);
-    Panel({-w.half_width_m, w.bottom_m, w.z_m}, wall_width, wall_height, {0, 0, 1}, 30, 16, 1.0f, &map);
-    glDisable(GL_TEXTURE_2D);
-  } else {
-    Panel({-w.half_width_m, w.bottom_m, w.z_m}, wall_width, wall_height, {0, 0, 1}, 30, 16, float(w.reflectance));
-  }
-  const core::TableBody& t = g.table;
-  Panel({-t.half_width_m, t.bottom_m, t.front_z_m}, {2 * t.half_width_m, 0, 0}, {0, t.top_m - t.bottom_m, 0}, {0, 0, 1},
-        30, 4, float(t.reflectance));
-}
-
-void Renderer::DrawRailAndStops() {
-  const BenchBodies& g = geometry_;
-  const core::RailBody& rail = g.rail;
-  const double rail_top = g.cart.top_above_pivot_m - g.cart.height_m + rail.top_above_cart_bottom_m;
-  const double rail_back = rail.front_z_m - rail.depth_m;
-  Box({-g.rail_half_length_m, rail_top - rail.height_m, rail_back}, {g.rail_half_length_m, rail_top, rail.front_z_m},
-      float(rail.reflectance));
-  const core::EndStops& stop = g.end_stops;
-  for (double side : {-1.0, 1.0}) {
-    const double x = side * g.rail_half_length_m;
-    Box({x - stop.width_m / 2, rail_top - rail.height_m - stop.beyond_rail_m, stop.front_z_m - stop.depth_m},
-        {x + stop.width_m / 2, rail_top + stop.beyond_rail_m, stop.front_z_m}, float(stop.reflectance));
-  }
-}
-
-void Renderer::DrawMoving(const BenchPose& pose) {
-  const BenchBodies& g = geometry_;
-  // the cart: its front face the plane z = 0, its top edge above the pivot
-  const double a = pose.cart_position_m;
-  const core::CartBody& cart = g.cart;
-  Box({a - cart.width_m / 2, cart.top_above_pivot_m - cart.height_m, -cart.depth_m},
-      {a + cart.width_m / 2, cart.top_above_pivot_m, 0.0}, float(cart.reflectance));
-  // the rod: a cylinder from the pivot along (−sin θ, cos θ), touching the cart's front
-  const double th = pose.pendulum_angle_rad, r = g.rod.diameter_m / 2;
-  Cylinder({a, 0.0, r}, {-std::sin(th), std::cos(th), 0.0}, r, g.rod.length_m, float(g.rod.reflectance));
-  // the pivot's cap in front of the rod
-  Cap({a, 0.0, 2 * r + g.pivot.gap_m}, g.pivot.radius_m, float(g.pivot.reflectance));
+  ToIntensity(gl_->DrawBoard(board, R_CB, t_CB, jitter_u_px, jitter_v_px), gray_);
+  return gray_;
 }
 
 Renderer::PixelBox Renderer::MovingBox(const BenchPose& pose, double jitter_u_px, double jitter_v_px) const {
@@ -345,14 +93,10 @@ Renderer::PixelBox Renderer::MovingBox(const BenchPose& pose, double jitter_u_px
 const std::vector<float>& Renderer::StaticLayer(double jitter_u_px, double jitter_v_px) {
   for (const Layer& l : layers_)
     if (l.jitter_u_px == jitter_u_px && l.jitter_v_px == jitter_v_px) return l.gray;
-  Begin(jitter_u_px, jitter_v_px, 0.7f);
-  glMatrixMode(GL_MODELVIEW);
-  LoadView();
-  SetUpLighting();
-  DrawWallAndTable();
-  DrawRailAndStops();
   if (layers_.size() >= kMaxLayers) layers_.erase(layers_.begin());
-  layers_.push_back({jitter_u_px, jitter_v_px, Finish()});
+  Layer layer{jitter_u_px, jitter_v_px, std::vector<float>(gray_.size())};
+  ToIntensity(gl_->DrawStatic(jitter_u_px, jitter_v_px), layer.gray);
+  layers_.push_back(std::move(layer));
   return layers_.back().gray;
 }
 
@@ -361,20 +105,13 @@ const std::vector<float>& Renderer::RenderMoving(const BenchPose& pose, double j
   // what moves (and the rail and stops it may pass in front of or behind) inside the
   // box, over a transparent background, laid on the static layer inside the box
   const std::vector<float>& layer = StaticLayer(jitter_u_px, jitter_v_px);
+  const std::uint8_t* rgba = gl_->DrawMoving(pose, jitter_u_px, jitter_v_px, box);
   const int w = view_.width_px;
-  Begin(jitter_u_px, jitter_v_px, 0.0f, 0.0f, &box);
-  glMatrixMode(GL_MODELVIEW);
-  LoadView();
-  SetUpLighting();
-  DrawRailAndStops();
-  DrawMoving(pose);
-  glFinish();
-  glDisable(GL_SCISSOR_TEST);
   for (int row = box.row0; row <= box.row1; ++row) {
     const size_t first = static_cast<size_t>(row) * static_cast<size_t>(w);
     for (int col = box.col0; col <= box.col1; ++col) {
       const size_t i = first + static_cast<size_t>(col);
-      gray_[i] = rgba_[4 * i + 3] != 0 ? rgba_[4 * i] * (1.0f / 255.0f) : layer[i];
+      gray_[i] = rgba[4 * i + 3] != 0 ? rgba[4 * i] * (1.0f / 255.0f) : layer[i];
     }
   }
   return gray_;

@@ -1,12 +1,10 @@
-// Off-screen rendering of the bench with OSMesa (software GL; no display, no EGL).
-// The only code of the project that includes GL. Draws the bench in 3D with a depth
-// buffer: the wall (z = −0.2 m) and the table's front, the rail and its end stops
-// behind the cart, the cart as a box whose front face is the plane z = 0, the rod as a
-// cylinder in front of it (its axis in the plane z = r) and the pivot's cap, lit by the
-// scene's lamp and ambient light with Lambertian (diffuse) reflection (sensor_model.h:
-// LightConfig), per vertex on finely divided surfaces. The output is the radiance
-// factor I in [0, 1]. The camera's intrinsics and pose set the projection, and a
-// sub-pixel jitter shifts it (sub-frames with different jitter antialias edges).
+// Off-screen rendering of the bench: the intensities a render sees, drawn by the OSMesa
+// module (gl_scene.h, renderer_gl.cpp: the 3D bodies, the lamp and ambient light with
+// Lambertian reflection), which is opened on the first Renderer made. The output is
+// the radiance factor I in [0, 1]. The camera's intrinsics and pose set the
+// projection, and a sub-pixel jitter shifts it (sub-frames with different jitter
+// antialias edges). The static bodies' image is kept per jitter; each frame redraws
+// only the box the moving bodies cover and lays it on the kept image.
 #pragma once
 
 #include <cstdint>
@@ -17,6 +15,7 @@
 
 #include "vision/bench_pose.h"
 #include "vision/camera_model.h"
+#include "vision/gl_scene.h"
 
 namespace twin::vision {
 
@@ -25,26 +24,14 @@ class RenderError : public std::runtime_error {
   explicit RenderError(const std::string& what) : std::runtime_error(what) {}
 };
 
-// The pinhole image a render fills: its size and intrinsics (pixel centres at integer
-// u, v). A camera with distortion renders a wider field, then remaps (camera_sensor.h).
-struct RenderView {
-  int width_px = CameraConfig::kWidthPx, height_px = CameraConfig::kHeightPx;
-  double fx_px = 0, cx_px = 0, cy_px = 0;
-  static RenderView Native(const CameraConfig& c) {
-    return {CameraConfig::kWidthPx, CameraConfig::kHeightPx, c.fx_px(), c.cx_px(), c.cy_px()};
-  }
-};
-
-// the calibration target (engine/core/bench_bodies.h)
-using core::CheckerboardTarget;
-
-// A reflectance map: an image read as 8-bit grey (g / 255 = reflectance). Throws
-// RenderError when the file cannot be read.
+// A reflectance map: a PNG read as 8-bit grey (g / 255 = reflectance; colour converted
+// as OpenCV's imread does). Throws RenderError when the file cannot be read.
 cv::Mat ReadReflectanceImage(const std::string& file);
 
 class Renderer {
  public:
-  // Throws RenderError when no OSMesa context can be created.
+  // Throws RenderError when no OSMesa context can be created, and core::ModuleError
+  // when the OSMesa module is not installed.
   Renderer(const CameraConfig& camera, const BenchBodies& geometry, const LightConfig& light = {});
   Renderer(const CameraConfig& camera, const BenchBodies& geometry, const RenderView& view,
            const LightConfig& light = {});
@@ -62,10 +49,7 @@ class Renderer {
 
   // The bench in two parts (Render is both): the static bodies' image for a jitter,
   // drawn once and kept, and the box the moving bodies cover, redrawn each time.
-  // pixels [col0, col1] × [row0, row1] of the render, row 0 at the top
-  struct PixelBox {
-    int col0 = 0, row0 = 0, col1 = 0, row1 = 0;
-  };
+  using PixelBox = vision::PixelBox;
   const std::vector<float>& StaticLayer(double jitter_u_px, double jitter_v_px);
   PixelBox MovingBox(const BenchPose& pose, double jitter_u_px, double jitter_v_px) const;
   // the image inside `box` (which must hold MovingBox's); outside it the result holds
@@ -74,29 +58,17 @@ class Renderer {
                                          const PixelBox& box);
 
  private:
-  struct Context;
-  std::unique_ptr<Context> ctx_;
   // the static bodies' image for one jitter (the camera's sub-frames use a fixed set)
   struct Layer {
     double jitter_u_px = 0, jitter_v_px = 0;
     std::vector<float> gray;
   };
   static constexpr size_t kMaxLayers = 64;
-  void Begin(double jitter_u_px, double jitter_v_px, float background, float alpha = 1.0f,
-             const PixelBox* box = nullptr);
-  void DrawWallAndTable();
-  void DrawRailAndStops();
-  void DrawMoving(const BenchPose& pose);
 
-  void LoadView();
-  void SetUpLighting();
-  const std::vector<float>& Finish();
-  CameraConfig camera_;
   RenderView view_;
-  LightConfig light_;
-  CameraPose pose_;
   BenchBodies geometry_;
-  std::vector<std::uint8_t> rgba_;
+  CameraPose pose_;
+  std::unique_ptr<GlScene> gl_;
   std::vector<float> gray_;
   std::vector<Layer> layers_;
 };

@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "engine/core/interrupt.h"
 #include "engine/outputs/atomic_file.h"
@@ -148,9 +148,12 @@ std::string BenchVideo(const Scene& scene, const std::string& path, double speed
     }
     parts.push_back(writer.Finish(std::string("status: ") + ToString(r.status)));
   }
-  std::vector<cv::VideoCapture> inputs;
-  for (const std::string& p : parts) inputs.emplace_back(p, cv::CAP_FFMPEG);
-  const double fps = inputs.front().get(cv::CAP_PROP_FPS);
+  std::vector<std::unique_ptr<VideoDecoder>> inputs;
+  for (const std::string& p : parts) {
+    inputs.push_back(OpenVideoDecoder(p));
+    if (!inputs.back()) throw OutputError(p + ": cannot read back the video just written");
+  }
+  const double fps = inputs.front()->fps();
   std::vector<cv::Mat> last(inputs.size());
   cv::Mat frame, row;
   VideoFile out;
@@ -158,15 +161,15 @@ std::string BenchVideo(const Scene& scene, const std::string& path, double speed
   for (;;) {
     bool any = false;
     for (size_t i = 0; i < inputs.size(); ++i) {
-      if (inputs[i].read(frame)) {
+      if (inputs[i]->Read(frame)) {
         last[i] = frame.clone();
         any = true;
       }
     }
     if (!any) break;
     cv::hconcat(last, row);
-    if (!out.writer.isOpened()) out = OpenVideoFile(path, fps, row.size());
-    out.writer.write(row);
+    if (!out.encoder) out = OpenVideoFile(path, fps, row.size());
+    out.encoder->Write(row);
   }
   CloseVideoFile(out);
   for (const std::string& p : parts) fs::remove(p);

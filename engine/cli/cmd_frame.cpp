@@ -3,11 +3,11 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
-#include <opencv2/imgcodecs.hpp>
 
 #include "engine/cli/cli.h"
 #include "engine/outputs/atomic_file.h"
 #include "engine/outputs/overlay.h"
+#include "vision/png_file.h"
 
 namespace twin::cli {
 namespace {
@@ -32,8 +32,7 @@ void WriteFrame(const SceneArgs& args, double t_s, const std::string& out) {
                               " at t = " + std::to_string(r.end_time_s) +
                               " s) before the frame at t = " + std::to_string(k * period_s) + " s");
   }
-  std::vector<unsigned char> png;
-  cv::imencode(".png", image, png);
+  const std::vector<unsigned char> png = vision::EncodePng(image);
   engine::WriteFileAtomically(out, std::string(png.begin(), png.end()));
   std::cout << "wrote " << out << " (t = " << k * period_s << " s, status " << engine::ToString(r.status) << ")\n";
 }

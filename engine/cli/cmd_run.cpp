@@ -73,7 +73,15 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine:
     }
   }
   const engine::OutputDir out(out_dir, owned, flags.force);
-  const engine::RunResult r = engine::RunClosedLoop(scene, options);
+  engine::RunResult r;
+  try {
+    r = engine::RunClosedLoop(scene, options);
+  } catch (...) {
+    // a run that could not start or fails inside (no renderer, say) leaves nothing
+    if (writer) writer->Abandon();
+    out.Abandon();
+    throw;
+  }
   if (r.status == engine::RunStatus::kInterrupted) {
     if (writer) writer->Abandon();
     if (flags.keep_partial) {

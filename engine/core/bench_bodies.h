@@ -100,12 +100,12 @@ struct EndStops {
 
 // an image on the wall, repeated every width_m × height_m from (x = offset_m, the wall's bottom)
 struct WallTexture {
-  std::string file;  // PNG/PGM, grey level = reflectance × 255
+  std::string file;  // a PNG, grey level = reflectance × 255 (colour made grey as OpenCV does)
   double width_m = 1.0, height_m = 0.5;
   double offset_m = 0.0;  // the image's left edge at x = offset_m (and every width_m from it)
   template <class V>
   void Fields(V& v) {
-    v.Path("file", file, "an image, grey level / 255 = reflectance, relative to this file's folder");
+    v.Path("file", file, "a PNG image, grey level / 255 = reflectance, relative to this file's folder");
     v.Field("width_m", width_m, Positive(), "the image's width on the wall, m");
     v.Field("height_m", height_m, Positive(), "the image's height on the wall, m");
     v.Field("offset_m", offset_m, Between(-100, 100), "its left edge at x = offset_m, m");

@@ -63,7 +63,8 @@ void CheckVideoPath(const std::string& path, const std::string& created_dir) {
     if (fs::absolute(folder).lexically_normal() == fs::absolute(created_dir).lexically_normal()) return;
     throw OutputError(path + ": the folder " + folder.string() + " does not exist");
   }
-  if (::access(folder.c_str(), W_OK) != 0) throw OutputError(path + ": the folder " + folder.string() + " is not writable");
+  if (::access(folder.c_str(), W_OK) != 0)
+    throw OutputError(path + ": the folder " + folder.string() + " is not writable");
 }
 
 VideoFile OpenVideoFile(const std::string& path, double fps, const cv::Size& size, bool mjpg_only) {
@@ -72,10 +73,7 @@ VideoFile OpenVideoFile(const std::string& path, double fps, const cv::Size& siz
   f.partial = Partial(path);
   f.codec = "H.264";
   if (!mjpg_only) {
-    if (f.writer.open(f.partial, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps, size, true) &&
-        f.writer.isOpened()) {
-      return f;
-    }
+    if ((f.encoder = OpenVideoEncoder(f.partial, "avc1", fps, size))) return f;
     std::filesystem::remove(f.partial);
     f.fell_back = true;
   }
@@ -85,15 +83,15 @@ VideoFile OpenVideoFile(const std::string& path, double fps, const cv::Size& siz
   if (!mjpg_only) {
     std::cerr << "warning: H.264 is not available in OpenCV's FFmpeg backend here; writing MJPG to " << f.path << "\n";
   }
-  if (!f.writer.open(f.partial, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, size, true) ||
-      !f.writer.isOpened()) {
+  if (!(f.encoder = OpenVideoEncoder(f.partial, "MJPG", fps, size))) {
     throw OutputError(path + ": cannot open a video for writing (neither H.264/MP4 nor MJPG/AVI)");
   }
   return f;
 }
 
 void CloseVideoFile(VideoFile& f) {
-  f.writer.release();
+  if (f.encoder) f.encoder->Close();
+  f.encoder.reset();
   std::error_code ec;
   std::filesystem::rename(f.partial, f.path, ec);
   if (ec) throw OutputError(f.path + ": cannot move the video into place: " + ec.message());
@@ -122,7 +120,7 @@ void VideoWriter::Add(const FrameView& f) {
   alpha_.push_back(f.true_pose.cart_position_m);
   theta_est_.push_back(f.detection && f.detection->has_value() ? (**f.detection).theta_rad
                                                                : f.true_pose.pendulum_angle_rad);
-  if (!held_.empty()) file_.writer.write(held_);
+  if (!held_.empty()) file_.encoder->Write(held_);
   // keep what the held frame needs: the view points into the loop's buffers
   held_image_ = f.image->clone();
   held_detection_ = f.detection ? *f.detection : std::nullopt;
@@ -130,11 +128,12 @@ void VideoWriter::Add(const FrameView& f) {
   held_view_.image = &held_image_;
   held_view_.detection = &held_detection_;
   held_ = Compose(held_view_, "");
-  if (!file_.writer.isOpened()) file_ = OpenVideoFile(options_.path, fps_, held_.size(), options_.mjpg);
+  if (!file_.encoder) file_ = OpenVideoFile(options_.path, fps_, held_.size(), options_.mjpg);
 }
 
 void VideoWriter::Abandon() {
-  if (file_.writer.isOpened()) file_.writer.release();
+  if (file_.encoder) file_.encoder->Close();
+  file_.encoder.reset();
   std::error_code ec;
   if (!file_.partial.empty()) std::filesystem::remove(file_.partial, ec);
   held_.release();
@@ -142,7 +141,7 @@ void VideoWriter::Abandon() {
 
 std::string VideoWriter::Finish(const std::string& status) {
   if (held_.empty()) return "";
-  file_.writer.write(Compose(held_view_, status));
+  file_.encoder->Write(Compose(held_view_, status));
   held_.release();
   CloseVideoFile(file_);
   return file_.path;

@@ -1,4 +1,5 @@
-// Videos of rollouts through OpenCV's FFmpeg backend: H.264 in MP4 when the backend
+// Videos of rollouts through OpenCV's FFmpeg backend (video_codec.h, a module opened on
+// the first video): H.264 in MP4 when the backend
 // can encode it, else MJPG in AVI (with a warning naming the file actually written).
 // Each frame is the camera image the controller's measurement came from with the
 // overlay of overlay.h, and optionally a side panel with the angle and cart-position
@@ -8,18 +9,19 @@
 #pragma once
 
 #include <memory>
-#include <opencv2/videoio.hpp>
+#include <opencv2/core/mat.hpp>
 #include <string>
 #include <vector>
 
 #include "engine/loop/closed_loop.h"
+#include "engine/outputs/video_codec.h"
 
 namespace twin::engine {
 
 // An open video file: H.264/MP4 at `path`, or MJPG/AVI beside it when H.264 cannot be
 // encoded here. Written as NAME.partial.EXT and renamed by CloseVideoFile().
 struct VideoFile {
-  cv::VideoWriter writer;
+  std::unique_ptr<VideoEncoder> encoder;  // null until opened and after closing
   std::string path, partial, codec;
   bool fell_back = false;
 };

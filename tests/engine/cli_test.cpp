@@ -254,6 +254,33 @@ TEST(CliRun, BadSceneWritesNothing) {
 namespace twin {
 namespace {
 
+// The renderer's OSMesa and OpenCV's video and image I/O are modules opened on first
+// use (engine/core/module.h): the executable does not link them, a command that does
+// not render runs without them, and one that renders says which module is missing.
+TEST(CliModules, OnlyACommandThatRendersOpensTheRendererModule) {
+  const auto elf = testing::RunCommand("readelf -d " + kTwin);
+  ASSERT_EQ(elf.exit_code, 0) << elf.output;
+  EXPECT_NE(elf.output.find("libopencv_core"), std::string::npos) << elf.output;
+  for (const char* lib : {"libOSMesa", "libopencv_videoio", "libopencv_imgcodecs", "libLLVM"})
+    EXPECT_EQ(elf.output.find(lib), std::string::npos) << lib << " is linked:\n" << elf.output;
+  testing::TempDir dir;
+  const std::string scene = testing::SourcePath("scenes/nipvss.yaml");
+  const std::string none = "TWIN_MODULE_DIR=" + (dir.path() / "none").string() + " ";
+  EXPECT_EQ(testing::RunCommand(none + kTwin + " validate " + scene).exit_code, 0);
+  const std::string truth = (dir.path() / "truth").string();
+  const auto t =
+      testing::RunCommand(none + kTwin + " run " + scene +
+                          " --set simulation.duration_s=0.2 --set sensing.source=ground_truth --out " + truth);
+  EXPECT_EQ(t.exit_code, 0) << t.output;
+  const std::string out = (dir.path() / "camera").string();
+  const auto r = testing::RunCommand(none + kTwin + " run " + scene + " --set simulation.duration_s=0.2 --out " + out);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("libtwin_gl.so is not installed (looked in " + (dir.path() / "none").string()),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 TEST(CliVision, AMeasuredRunReplaysExactly) {
   testing::TempDir dir;
   const std::string scene = testing::SourcePath("scenes/nipvss.yaml");

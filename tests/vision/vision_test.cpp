@@ -3,12 +3,14 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
 #include "vision/camera_sensor.h"
 #include "vision/estimator.h"
+#include "vision/png_file.h"
 
 #include "normals.h"
 
@@ -168,6 +170,57 @@ TEST(Renderer, DrawsTheBenchDescriptionsReflectancesAndWallTexture) {
   }
   std::filesystem::remove(file);
   EXPECT_THROW(ReadReflectanceImage(file), RenderError);
+}
+
+// libpng, set up as OpenCV's decoder is, reads every kind of PNG to the same grey
+// pixels as cv::imread(IMREAD_GRAYSCALE), and what EncodePng writes OpenCV reads back
+TEST(PngFile, ReadsAndWritesTheSamePixelsAsOpenCv) {
+  const std::string file = (std::filesystem::temp_directory_path() / "twin-png-test.png").string();
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> byte(0, 255), word(0, 65535);
+  auto random_image = [&](int type) {
+    cv::Mat m(37, 53, type);
+    for (int r = 0; r < m.rows; ++r) {
+      for (int c = 0; c < m.cols * m.channels(); ++c) {
+        if (m.depth() == CV_8U)
+          m.ptr<uchar>(r)[c] = static_cast<uchar>(byte(rng));
+        else
+          m.ptr<ushort>(r)[c] = static_cast<ushort>(word(rng));
+      }
+    }
+    return m;
+  };
+  for (int type : {CV_8UC1, CV_16UC1, CV_8UC3, CV_8UC4, CV_16UC3}) {
+    ASSERT_TRUE(cv::imwrite(file, random_image(type)));
+    std::string error;
+    const cv::Mat ours = ReadPngGray(file, &error);
+    const cv::Mat theirs = cv::imread(file, cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(ours.empty()) << error;
+    ASSERT_EQ(ours.size(), theirs.size());
+    EXPECT_EQ(cv::norm(ours, theirs, cv::NORM_INF), 0.0) << "type " << type;
+  }
+  // the shipped lab wall (RGBA)
+  const std::string wall = std::string(TWIN_SOURCE_DIR) + "/assets/textures/lab_wall.png";
+  std::string error;
+  EXPECT_EQ(cv::norm(ReadPngGray(wall, &error), cv::imread(wall, cv::IMREAD_GRAYSCALE), cv::NORM_INF), 0.0);
+  for (int type : {CV_8UC1, CV_8UC3}) {
+    const cv::Mat image = random_image(type);
+    const std::vector<unsigned char> png = EncodePng(image);
+    const cv::Mat back = cv::imdecode(png, cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(back.type(), image.type());
+    EXPECT_EQ(cv::norm(back, image, cv::NORM_INF), 0.0) << "type " << type;
+  }
+  EXPECT_THROW(EncodePng(random_image(CV_16UC1)), std::invalid_argument);
+  // not a PNG, and a PNG cut short
+  { std::ofstream(file) << "P5 2 2 255\n...."; }
+  EXPECT_TRUE(ReadPngGray(file, &error).empty());
+  EXPECT_EQ(error, "no PNG signature");
+  const std::vector<unsigned char> png = EncodePng(random_image(CV_8UC1));
+  { std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(png.data()), 60); }
+  error.clear();
+  EXPECT_TRUE(ReadPngGray(file, &error).empty());
+  EXPECT_FALSE(error.empty());
+  std::filesystem::remove(file);
 }
 
 TEST(CameraModel, ProjectionRoundTripsThroughTheRailPlane) {

@@ -1,0 +1,64 @@
+// What the OSMesa module draws for the renderer (renderer.h). The module is
+// renderer_gl.cpp, built as libtwin_gl.so and opened on the first render
+// (engine/core/module.h), so that commands which never render do not load OSMesa and
+// LLVM. It draws into an RGBA frame buffer of the view's size, row 0 at the top; the
+// renderer turns that into intensities and composes the layers.
+#pragma once
+
+#include <cstdint>
+#include <opencv2/core/mat.hpp>
+#include <opencv2/core/matx.hpp>
+#include <string>
+
+#include "vision/bench_pose.h"
+#include "vision/camera_model.h"
+
+namespace twin::vision {
+
+// The pinhole image a render fills: its size and intrinsics (pixel centres at integer
+// u, v). A camera with distortion renders a wider field, then remaps (camera_sensor.h).
+struct RenderView {
+  int width_px = CameraConfig::kWidthPx, height_px = CameraConfig::kHeightPx;
+  double fx_px = 0, cx_px = 0, cy_px = 0;
+  static RenderView Native(const CameraConfig& c) {
+    return {CameraConfig::kWidthPx, CameraConfig::kHeightPx, c.fx_px(), c.cx_px(), c.cy_px()};
+  }
+};
+
+// pixels [col0, col1] × [row0, row1] of a render, row 0 at the top
+struct PixelBox {
+  int col0 = 0, row0 = 0, col1 = 0, row1 = 0;
+};
+
+// the calibration target (engine/core/bench_bodies.h)
+using core::CheckerboardTarget;
+
+struct GlSceneSetup {
+  RenderView view;
+  LightConfig light;
+  CameraPose pose;
+  BenchBodies bodies;
+  cv::Mat wall_texture;  // 8-bit grey, when bodies.wall has a texture
+};
+
+// Each call draws one picture and returns the RGBA buffer (valid until the next call).
+class GlScene {
+ public:
+  virtual ~GlScene() = default;
+  // the static bodies (wall, table, rail, stops) over an opaque background
+  virtual const std::uint8_t* DrawStatic(double jitter_u_px, double jitter_v_px) = 0;
+  // inside `box` only: what moves, with the rail and stops it may pass in front of or
+  // behind, over a transparent background (alpha 0 where nothing was drawn)
+  virtual const std::uint8_t* DrawMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px,
+                                         const PixelBox& box) = 0;
+  // the board alone before a uniform grey background at p_C = R p_B + t
+  virtual const std::uint8_t* DrawBoard(const CheckerboardTarget& board, const cv::Matx33d& R_CB, const cv::Vec3d& t_CB,
+                                        double jitter_u_px, double jitter_v_px) = 0;
+};
+
+// the module's one entry point: a scene, or null with `error` set
+using MakeGlSceneFn = GlScene*(const GlSceneSetup& setup, std::string* error);
+inline constexpr const char* kGlModule = "libtwin_gl.so";
+inline constexpr const char* kMakeGlSceneSymbol = "twin_make_gl_scene";
+
+}  // namespace twin::vision
