@@ -256,6 +256,8 @@ std::vector<BenchRun> RunBench(const Scene& scene, const Shard& shard, int worke
         RunOptions o;
         o.controller = mine[i].controller;
         o.stop = &core::StopFlag();
+        // only the first seed's nominal runs write their samples
+        o.keep_samples = mine[i].kind == "nominal" && mine[i].seed == scene.bench.first_seed && samples_of;
         if (mine[i].kind == "margin") {
           const MarginConfig& m = *scene.bench.margin;
           SearchMargin(

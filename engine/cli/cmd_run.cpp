@@ -30,12 +30,26 @@ struct RunFlags {
   bool force = false, keep_partial = false, profile = false;
 };
 
+// samples.csv written row by row while the run goes (closed_loop.h: sample_sink), so
+// that a run's memory does not grow with its length; it appears when committed
+struct StreamedSamples {
+  StreamedSamples(const engine::Scene& scene, const std::string& out_dir)
+      : file(out_dir + "/samples.csv"), writer(scene, file.stream()) {}
+  void Commit() {
+    writer.Flush();
+    file.Commit();
+  }
+  engine::AtomicFile file;
+  engine::SamplesCsvWriter writer;
+};
+
 // with --profile the summary also gets the stages' wall times (the files' own writing
 // timed up to the summary) and the table is printed
 void WriteRunFiles(const engine::Scene& scene, const engine::RunResult& r, const std::string& controller,
-                   const std::string& out_dir, bool profile = false, double video_finish_s = 0) {
+                   const std::string& out_dir, StreamedSamples& samples, bool profile = false,
+                   double video_finish_s = 0) {
   const auto start = std::chrono::steady_clock::now();
-  engine::WriteFileAtomically(out_dir + "/samples.csv", engine::SamplesCsv(scene, r));
+  samples.Commit();
   if (!r.compute_trace.empty()) {
     // the compute times this run used, replayable with vision.compute_time={mode: replay, file: ...}
     std::ostringstream csv;
@@ -73,6 +87,9 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine:
     }
   }
   const engine::OutputDir out(out_dir, owned, flags.force);
+  StreamedSamples samples(scene, out_dir);
+  options.sample_sink = [&](const engine::SampleRecord& s) { samples.writer.Add(s); };
+  options.keep_samples = false;
   engine::RunResult r;
   try {
     r = engine::RunClosedLoop(scene, options);
@@ -85,7 +102,7 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine:
   if (r.status == engine::RunStatus::kInterrupted) {
     if (writer) writer->Abandon();
     if (flags.keep_partial) {
-      WriteRunFiles(scene, r, options.controller, out_dir);
+      WriteRunFiles(scene, r, options.controller, out_dir, samples);
       std::cerr << "interrupted at t = " << r.end_time_s << " s; partial results in " << out_dir << "\n";
     } else {
       out.Abandon();
@@ -100,7 +117,7 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine:
     std::cout << "wrote " << written << " (" << writer->codec() << ")\n";
   }
   for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
-  WriteRunFiles(scene, r, options.controller, out_dir, flags.profile, video_finish_s);
+  WriteRunFiles(scene, r, options.controller, out_dir, samples, flags.profile, video_finish_s);
   std::cout << "status " << engine::ToString(r.status) << " at t = " << r.end_time_s << " s (" << options.controller
             << ", seed " << scene.simulation.seed << "); max |θ| = " << r.metrics.max_abs_theta_rad
             << ", SCP = " << r.metrics.SCP_m << ", SPA = " << r.metrics.SPA_rad << "; "

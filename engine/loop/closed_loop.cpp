@@ -64,6 +64,30 @@ void LoopState::SendMeasurement(SampleRecord& s, Tick sent_ns, Tick sender_delay
   queue.Push(t.arrival_ns(), EventType::kMeasurementArrival, s.k);
 }
 
+void LoopState::Settle(bool all) {
+  // below the frontier nothing is pending: a settled sample is final
+  std::int64_t frontier = first_open_k + static_cast<std::int64_t>(open.size());
+  if (!all) {
+    if (!open.empty() && open.back().u.size() == 0) frontier = open.back().k;
+    if (!in_flight_measurements.empty()) frontier = std::min(frontier, in_flight_measurements.begin()->first);
+    if (!in_flight_commands.empty()) frontier = std::min(frontier, in_flight_commands.begin()->first);
+    if (const std::optional<std::int64_t> k = sensing->Exposing()) frontier = std::min(frontier, *k);
+  }
+  while (first_open_k < frontier) {
+    SampleRecord& s = open.front();
+    metrics.Add(s);
+    ++result.sample_count;
+    if (options.sample_sink) {
+      const Clock::time_point t0 = Clock::now();
+      options.sample_sink(s);
+      result.profile.outputs_s += Seconds(Clock::now() - t0);
+    }
+    if (options.keep_samples) result.samples.push_back(std::move(s));
+    open.pop_front();
+    ++first_open_k;
+  }
+}
+
 void LoopState::EmitFrame(const SampleRecord& s, const CapturedFrame& frame, const vision::BenchPose& true_pose) const {
   if (!options.frame_sink || s.u.size() == 0 || SecondsToTicks(s.t_s) >= end_ns) return;
   FrameView v;
@@ -89,8 +113,8 @@ void OnSample(LoopState& loop, const Event& e) {
   s.k = e.index;
   s.t_s = TicksToSeconds(e.time_ns);
   s.x_true = loop.plant->State();
-  loop.sensing->OnTrigger(loop, s, e.time_ns);
-  loop.result.samples.push_back(std::move(s));
+  loop.open.push_back(std::move(s));
+  loop.sensing->OnTrigger(loop, loop.open.back(), e.time_ns);
   const std::int64_t total = loop.end_ns / loop.period_ns + 1;
   if (loop.options.progress && e.index % std::max<std::int64_t>(1, total / 100) == 0) {
     loop.options.progress(static_cast<double>(e.index) / static_cast<double>(total));
@@ -200,6 +224,7 @@ bool RunEvents(LoopState& loop) {
       case EventType::kEnd: return true;
     }
     *stage += Seconds(Clock::now() - t1);
+    loop.Settle(false);
   }
 }
 
@@ -223,10 +248,12 @@ void Finish(LoopState& loop, bool completed) {
   r.end_time_s = TicksToSeconds(at_now ? std::min(plant.now(), loop.end_ns) : plant.status_time());
   r.simulated_s = r.end_time_s;
   // a sample taken at the failure instant has no control update; drop incomplete rows
-  while (!r.samples.empty() && r.samples.back().u.size() == 0) r.samples.pop_back();
+  while (!loop.open.empty() && loop.open.back().u.size() == 0) loop.open.pop_back();
+  loop.Settle(true);
   r.updates_beyond_N1 = loop.controller.updates_beyond_N1();
   r.updates_without_measurement = loop.controller.updates_without_measurement();
-  r.metrics = ComputeMetrics(r.samples);
+  r.metrics = loop.metrics.Metrics();
+  r.measurement_errors = loop.metrics.errors();
 }
 
 }  // namespace

@@ -19,7 +19,9 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -67,14 +69,25 @@ struct RunMetrics {
   double final_state_norm = 0;
 };
 
+// The camera's estimate of x(s_k) against the truth at the trigger s_k, over the
+// frames with a detection: sums for the bias and RMS, and the largest error.
+struct ErrorStat {
+  double sum = 0, sum2 = 0, max_abs = 0;
+  void Add(double e) { sum += e, sum2 += e * e, max_abs = std::max(max_abs, std::abs(e)); }
+};
+struct MeasurementErrors {
+  std::int64_t frames = 0;
+  ErrorStat theta_rad, alpha_m;
+};
+
 // Where a run's wall time went, seconds (`twin run --profile`): the plant's stepping,
 // the camera's renders, the rest of its image formation (vision/camera_sensor.h:
 // ExposureTiming), the estimator, the control updates, the network's deliveries and
-// the measurements' sending, the frame sink (overlay and video) and the rest of the
-// loop. Files are written after the run, by the command.
+// the measurements' sending, the frame sink (overlay and video), the sample sink
+// (samples.csv as the run goes) and the rest of the loop.
 struct StageProfile {
   double physics_s = 0, render_s = 0, sensor_s = 0, estimator_s = 0, control_s = 0, network_s = 0, video_s = 0,
-         loop_s = 0;
+         outputs_s = 0, loop_s = 0;
 };
 
 struct RunResult {
@@ -82,13 +95,16 @@ struct RunResult {
   double end_time_s = 0;  // when the run stopped (duration, or the failure time)
   double simulated_s = 0;
   double wall_s = 0;
+  // the samples in k order, unless the run was asked not to keep them (RunOptions)
   std::vector<SampleRecord> samples;
+  std::int64_t sample_count = 0;
   LinkCounters sensor_to_controller, controller_to_actuator;
   std::int64_t updates_beyond_N1 = 0, updates_without_measurement = 0;
   std::int64_t frames = 0, frames_without_detection = 0;
   std::vector<double> measured_compute_s;  // vision: the estimator's steady-clock times
   network::Trace compute_trace;            // vision: the compute times used, replayable
   RunMetrics metrics;
+  MeasurementErrors measurement_errors;
   std::vector<std::string> warnings;
   StageProfile profile;
 };
@@ -110,6 +126,11 @@ struct FrameView {
 struct RunOptions {
   std::string controller = "predictor";              // a name of control/controller.h
   std::function<void(const FrameView&)> frame_sink;  // may be empty
+  // Each sample once it is settled (every packet of it delivered or lost), in k order,
+  // while the run goes on; may be empty. With keep_samples false the result keeps none
+  // (RunResult::samples stays empty) and a run's memory does not grow with its length.
+  std::function<void(const SampleRecord&)> sample_sink;
+  bool keep_samples = true;
   // called now and then with the fraction done; may be empty
   std::function<void(double)> progress;
   // when set and true, the run stops at its next event with status `interrupted`

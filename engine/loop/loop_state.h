@@ -4,6 +4,8 @@
 // loop layer; the sensing strategies (sensing.h) act on it.
 #pragma once
 
+#include <cassert>
+#include <deque>
 #include <map>
 #include <memory>
 #include <optional>
@@ -11,6 +13,7 @@
 #include "control/controller.h"
 #include "engine/loop/closed_loop.h"
 #include "engine/loop/event_queue.h"
+#include "engine/loop/metrics.h"
 #include "engine/loop/vision_pipeline.h"
 #include "network/channel.h"
 
@@ -41,7 +44,18 @@ struct LoopState {
   std::unique_ptr<Sensing> sensing;
   mutable double video_s = 0;  // in the frame sink
 
-  SampleRecord& Record(std::int64_t k) { return result.samples[static_cast<size_t>(k)]; }
+  // the samples not yet settled, from first_open_k on: a packet of theirs is in flight,
+  // the camera is still exposing their frame, or their control update is to come
+  std::deque<SampleRecord> open;
+  std::int64_t first_open_k = 0;
+  MetricsAccumulator metrics;
+  SampleRecord& Record(std::int64_t k) {
+    assert(k >= first_open_k && "a settled sample is not changed again");
+    return open[static_cast<size_t>(k - first_open_k)];
+  }
+  // hands the settled samples (all of them with `all`) to the metrics, the sample sink
+  // and, when kept, the result
+  void Settle(bool all);
   // the sensor's packet for sample s: on the channel at sent_ns with the sender's delay
   void SendMeasurement(SampleRecord& s, Tick sent_ns, Tick sender_delay_ns, bool lost_before);
   // hands a frame to the frame sink, one per sampling period of the run (none at

@@ -5,30 +5,43 @@
 
 namespace twin::engine {
 
-RunMetrics ComputeMetrics(const std::vector<SampleRecord>& samples) {
-  RunMetrics m;
-  if (samples.empty()) return m;
-  const double n = static_cast<double>(samples.size());
-  const bool has_angle = samples.front().x_true.size() >= 2;
-  double sa = 0, sa2 = 0, st = 0, st2 = 0, su2 = 0;
-  for (const SampleRecord& s : samples) {
-    const double a = s.x_true(0), th = has_angle ? s.x_true(1) : 0.0;
-    sa += a;
-    sa2 += a * a;
-    st += th;
-    st2 += th * th;
-    su2 += s.u.squaredNorm();
-    m.max_abs_theta_rad = std::max(m.max_abs_theta_rad, std::abs(th));
+void MetricsAccumulator::Add(const SampleRecord& s) {
+  if (n_++ == 0) has_angle_ = s.x_true.size() >= 2;
+  const double a = s.x_true(0), th = has_angle_ ? s.x_true(1) : 0.0;
+  sa_ += a;
+  sa2_ += a * a;
+  st_ += th;
+  st2_ += th * th;
+  su2_ += s.u.squaredNorm();
+  max_abs_theta_ = std::max(max_abs_theta_, std::abs(th));
+  final_norm_ = s.x_true.norm();
+  if (s.detected && s.x_measured.size() >= 2) {
+    ++errors_.frames;
+    errors_.alpha_m.Add(s.x_measured(0) - s.x_true(0));
+    errors_.theta_rad.Add(s.x_measured(1) - s.x_true(1));
   }
-  m.MCP_m = sa / n;
-  m.SCP_m = std::sqrt(std::max(0.0, sa2 / n - m.MCP_m * m.MCP_m));
-  m.MPA_rad = st / n;
-  m.SPA_rad = std::sqrt(std::max(0.0, st2 / n - m.MPA_rad * m.MPA_rad));
-  m.rms_alpha_m = std::sqrt(sa2 / n);
-  m.rms_theta_rad = std::sqrt(st2 / n);
-  m.control_effort_rms = std::sqrt(su2 / n);
-  m.final_state_norm = samples.back().x_true.norm();
+}
+
+RunMetrics MetricsAccumulator::Metrics() const {
+  RunMetrics m;
+  if (n_ == 0) return m;
+  const double n = static_cast<double>(n_);
+  m.max_abs_theta_rad = max_abs_theta_;
+  m.MCP_m = sa_ / n;
+  m.SCP_m = std::sqrt(std::max(0.0, sa2_ / n - m.MCP_m * m.MCP_m));
+  m.MPA_rad = st_ / n;
+  m.SPA_rad = std::sqrt(std::max(0.0, st2_ / n - m.MPA_rad * m.MPA_rad));
+  m.rms_alpha_m = std::sqrt(sa2_ / n);
+  m.rms_theta_rad = std::sqrt(st2_ / n);
+  m.control_effort_rms = std::sqrt(su2_ / n);
+  m.final_state_norm = final_norm_;
   return m;
+}
+
+RunMetrics ComputeMetrics(const std::vector<SampleRecord>& samples) {
+  MetricsAccumulator acc;
+  for (const SampleRecord& s : samples) acc.Add(s);
+  return acc.Metrics();
 }
 
 }  // namespace twin::engine

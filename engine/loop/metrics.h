@@ -1,7 +1,10 @@
 // The Section VII indices of a run (Fig. 8): mean and standard deviation of the
 // cart position (MCP, SCP: the first state) and of the pendulum angle (MPA, SPA: the
 // second state, 0 for a one-state plant) over the samples s_k, with RMS values,
-// the largest |θ|, the RMS control effort and the final ‖x‖.
+// the largest |θ|, the RMS control effort and the final ‖x‖; and, with the camera,
+// the measurement's error against the truth at the trigger. Accumulated sample by
+// sample in k order, so that a run need not keep its samples: the same sums in the
+// same order as over the kept samples, hence the same numbers to the last bit.
 #pragma once
 
 #include <vector>
@@ -9,6 +12,19 @@
 #include "engine/loop/closed_loop.h"
 
 namespace twin::engine {
+
+class MetricsAccumulator {
+ public:
+  void Add(const SampleRecord& s);
+  RunMetrics Metrics() const;
+  const MeasurementErrors& errors() const { return errors_; }
+
+ private:
+  std::int64_t n_ = 0;
+  bool has_angle_ = false;
+  double sa_ = 0, sa2_ = 0, st_ = 0, st2_ = 0, su2_ = 0, max_abs_theta_ = 0, final_norm_ = 0;
+  MeasurementErrors errors_;
+};
 
 RunMetrics ComputeMetrics(const std::vector<SampleRecord>& samples);
 

@@ -88,12 +88,14 @@ class Vision : public Sensing {
     exposure_poses_.clear();
     trigger_pose_ = loop.plant->Bodies()->Pose();
     s.detected = false;  // until the frame is taken and gives an estimate
+    exposing_ = s.k;
     for (double offset_s : subframes_) loop.queue.Push(t_ns + SecondsToTicks(offset_s), EventType::kExposure, s.k);
   }
 
   void OnExposure(LoopState& loop, std::int64_t k) override {
     exposure_poses_.push_back(loop.plant->Bodies()->Pose());
     if (exposure_poses_.size() < subframes_.size()) return;
+    exposing_.reset();
     SampleRecord& s = loop.Record(k);
     RunResult& r = loop.result;
     const CapturedFrame frame = camera_.Capture(exposure_poses_, s.t_s);
@@ -119,8 +121,10 @@ class Vision : public Sensing {
   void AfterControl(LoopState&, const SampleRecord&) override {}
   double SenderDelayBound_s() const override { return camera_.camera_latency_s() + compute_->Bound_s(); }
   vision::ExposureTiming CameraTiming() const override { return camera_.timing(); }
+  std::optional<std::int64_t> Exposing() const override { return exposing_; }
 
  private:
+  std::optional<std::int64_t> exposing_;
   VisionPipeline camera_;
   std::unique_ptr<ComputeTime> compute_;
   std::vector<double> subframes_;

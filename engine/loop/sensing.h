@@ -29,6 +29,8 @@ class Sensing {
   virtual double SenderDelayBound_s() const = 0;
   // the camera's render and image-formation time so far (none without a camera)
   virtual vision::ExposureTiming CameraTiming() const { return {}; }
+  // the sample whose frame is still being exposed, which it will change when done
+  virtual std::optional<std::int64_t> Exposing() const { return std::nullopt; }
 };
 
 std::unique_ptr<Sensing> MakeSensing(const LoopConfig& config, bool frames_wanted);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 namespace twin::engine {
 namespace {
@@ -35,36 +36,51 @@ void Vec(std::string& out, const Eigen::VectorXd& v, Eigen::Index n) {
 
 }  // namespace
 
-std::string SamplesCsv(const Scene& scene, const RunResult& r) {
+SamplesCsvWriter::SamplesCsvWriter(const Scene& scene, std::ostream& out) : out_(out) {
   const std::vector<std::string> names = StateNames(scene);
-  const Eigen::Index n = static_cast<Eigen::Index>(names.size());
-  const Eigen::Index m = scene.design.plant.B.cols();
-  std::string out = "k,t_s";
+  n_ = static_cast<Eigen::Index>(names.size());
+  m_ = scene.design.plant.B.cols();
+  buffer_ = "k,t_s";
   for (const char* prefix : {"", "meas_", "used_", "gain_"})
-    for (const auto& name : names) out += "," + std::string(prefix) + name;
-  out += ",used_k";
-  for (Eigen::Index i = 0; i < m; ++i) out += m == 1 ? ",u" : ",u" + std::to_string(i + 1);
-  out += ",d,processing_s,tau_sc_s,tau_ca_s,detected,sc_lost,sc_rejected,ca_lost,ca_rejected,beyond_N1\n";
-  for (const SampleRecord& s : r.samples) {
-    out += std::to_string(s.k);
-    out += ',';
-    Num(out, s.t_s);
-    Vec(out, s.x_true, n);
-    Vec(out, s.x_measured, n);
-    Vec(out, s.x_used, n);
-    Vec(out, s.x_gain, n);
-    out += ',' + std::to_string(s.used_k);
-    Vec(out, s.u, m);
-    out += ',' + std::to_string(s.d) + ',';
-    Num(out, s.processing_s);
-    out += ',';
-    if (s.tau_sc_s >= 0) Num(out, s.tau_sc_s);
-    out += ',';
-    if (s.tau_ca_s >= 0) Num(out, s.tau_ca_s);
-    for (bool f : {s.detected, s.sc_lost, s.sc_rejected, s.ca_lost, s.ca_rejected, s.beyond_N1}) out += f ? ",1" : ",0";
-    out += '\n';
-  }
-  return out;
+    for (const auto& name : names) buffer_ += "," + std::string(prefix) + name;
+  buffer_ += ",used_k";
+  for (Eigen::Index i = 0; i < m_; ++i) buffer_ += m_ == 1 ? ",u" : ",u" + std::to_string(i + 1);
+  buffer_ += ",d,processing_s,tau_sc_s,tau_ca_s,detected,sc_lost,sc_rejected,ca_lost,ca_rejected,beyond_N1\n";
+}
+
+void SamplesCsvWriter::Add(const SampleRecord& s) {
+  std::string& out = buffer_;
+  out += std::to_string(s.k);
+  out += ',';
+  Num(out, s.t_s);
+  Vec(out, s.x_true, n_);
+  Vec(out, s.x_measured, n_);
+  Vec(out, s.x_used, n_);
+  Vec(out, s.x_gain, n_);
+  out += ',' + std::to_string(s.used_k);
+  Vec(out, s.u, m_);
+  out += ',' + std::to_string(s.d) + ',';
+  Num(out, s.processing_s);
+  out += ',';
+  if (s.tau_sc_s >= 0) Num(out, s.tau_sc_s);
+  out += ',';
+  if (s.tau_ca_s >= 0) Num(out, s.tau_ca_s);
+  for (bool f : {s.detected, s.sc_lost, s.sc_rejected, s.ca_lost, s.ca_rejected, s.beyond_N1}) out += f ? ",1" : ",0";
+  out += '\n';
+  if (buffer_.size() >= kFlushBytes) Flush();
+}
+
+void SamplesCsvWriter::Flush() {
+  out_.write(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+  buffer_.clear();
+}
+
+std::string SamplesCsv(const Scene& scene, const RunResult& r) {
+  std::ostringstream out;
+  SamplesCsvWriter writer(scene, out);
+  for (const SampleRecord& s : r.samples) writer.Add(s);
+  writer.Flush();
+  return out.str();
 }
 
 namespace {
@@ -72,25 +88,16 @@ namespace {
 // the camera's estimate of x(s_k) against the truth at the trigger s_k, over the
 // frames with a detection: bias, RMS and largest error of θ and α
 nlohmann::json MeasurementError(const RunResult& r) {
-  struct Stat {
-    double sum = 0, sum2 = 0, max = 0;
-    void Add(double e) { sum += e, sum2 += e * e, max = std::max(max, std::abs(e)); }
-    nlohmann::json Json(std::int64_t n) const {
-      if (n == 0) return nullptr;
-      return {{"bias", sum / n}, {"rms", std::sqrt(sum2 / n)}, {"max", max}};
-    }
-  } theta, alpha;
-  std::int64_t n = 0;
-  for (const SampleRecord& s : r.samples) {
-    if (!s.detected || s.x_measured.size() < 2) continue;
-    ++n;
-    alpha.Add(s.x_measured(0) - s.x_true(0));
-    theta.Add(s.x_measured(1) - s.x_true(1));
-  }
+  const MeasurementErrors& e = r.measurement_errors;
+  const std::int64_t n = e.frames;
+  auto json = [n](const ErrorStat& s) -> nlohmann::json {
+    if (n == 0) return nullptr;
+    return {{"bias", s.sum / n}, {"rms", std::sqrt(s.sum2 / n)}, {"max", s.max_abs}};
+  };
   return {{"frames", n},
           {"against", "the true state at the trigger s_k"},
-          {"theta_rad", theta.Json(n)},
-          {"alpha_m", alpha.Json(n)}};
+          {"theta_rad", json(e.theta_rad)},
+          {"alpha_m", json(e.alpha_m)}};
 }
 
 nlohmann::json VisionSummary(const Scene& scene, const RunResult& r) {
@@ -119,10 +126,15 @@ constexpr const char* kProfileStages[] = {"physics", "render", "sensor", "estima
 
 nlohmann::json ProfileJson(const RunResult& r, double outputs_s, double video_finish_s) {
   const StageProfile& p = r.profile;
-  nlohmann::json stages = {
-      {"physics", p.physics_s}, {"render", p.render_s},   {"sensor", p.sensor_s}, {"estimator", p.estimator_s},
-      {"control", p.control_s}, {"network", p.network_s}, {"loop", p.loop_s},     {"video", p.video_s + video_finish_s},
-      {"outputs", outputs_s}};
+  nlohmann::json stages = {{"physics", p.physics_s},
+                           {"render", p.render_s},
+                           {"sensor", p.sensor_s},
+                           {"estimator", p.estimator_s},
+                           {"control", p.control_s},
+                           {"network", p.network_s},
+                           {"loop", p.loop_s},
+                           {"video", p.video_s + video_finish_s},
+                           {"outputs", p.outputs_s + outputs_s}};
   double total = 0;
   for (const auto& [name, seconds] : stages.items()) total += seconds.get<double>();
   return {{"stages_s", stages}, {"total_s", total}, {"realtime_factor", total > 0 ? r.simulated_s / total : 0.0}};
@@ -154,7 +166,7 @@ std::string SummaryJson(const Scene& scene, const RunResult& r, const std::strin
       {"simulated_s", r.simulated_s},
       {"wall_s", r.wall_s},
       {"realtime_factor", r.wall_s > 0 ? r.simulated_s / r.wall_s : 0.0},
-      {"samples", r.samples.size()},
+      {"samples", r.sample_count},
       {"metrics", r.metrics},
       {"network",
        {{network::SensorLinkConfig::kName, r.sensor_to_controller},

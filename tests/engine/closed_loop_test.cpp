@@ -149,6 +149,51 @@ TEST(ClosedLoop, SameSeedGivesByteIdenticalSamples) {
   EXPECT_NE(a, SamplesCsv(other, RunClosedLoop(other, {})));
 }
 
+// A run that keeps no samples hands each to the sink once, in k order, only when
+// nothing can change it any more: its rows and metrics equal those of the kept
+// samples, under loss, reordering, long delays, the camera and a run that hits the
+// rail's end.
+TEST(ClosedLoop, StreamedSamplesEqualTheKeptOnes) {
+  struct Case {
+    std::string scene;
+    std::vector<std::string> overrides;
+  };
+  const std::vector<Case> cases = {
+      {"scenes/faults/reordering_jitter.yaml", {"simulation.duration_s=4"}},
+      {"scenes/faults/loss_20.yaml", {"simulation.duration_s=4"}},
+      {"scenes/faults/tau_ca_beyond_delta.yaml", {"simulation.duration_s=4"}},
+      {"scenes/paper_section6.yaml", {}},
+      {"scenes/nipvss.yaml", {"simulation.duration_s=1", kModelledCompute}},
+      {"scenes/nipvss.yaml",
+       {"simulation.duration_s=3", "sensing.source=ground_truth", "simulation.initial_state=[0, 0.3, 0, 0]"}},
+  };
+  for (const Case& c : cases) {
+    const Scene scene = LoadScene(SourcePath(c.scene), c.overrides);
+    const RunResult kept = RunClosedLoop(scene, {});
+    RunOptions o;
+    o.keep_samples = false;
+    std::vector<SampleRecord> seen;
+    o.sample_sink = [&](const SampleRecord& s) { seen.push_back(s); };
+    const RunResult streamed = RunClosedLoop(scene, o);
+    EXPECT_TRUE(streamed.samples.empty()) << c.scene;
+    ASSERT_EQ(streamed.sample_count, static_cast<std::int64_t>(kept.samples.size())) << c.scene;
+    RunResult from_sink;
+    from_sink.samples = seen;
+    EXPECT_EQ(SamplesCsv(scene, from_sink), SamplesCsv(scene, kept)) << c.scene;
+    EXPECT_EQ(streamed.status, kept.status) << c.scene;
+    if (c.overrides.size() == 3) {
+      EXPECT_EQ(kept.status, RunStatus::kRailLimit);
+    }
+    const RunMetrics a = streamed.metrics, b = kept.metrics;
+    EXPECT_EQ(a.SCP_m, b.SCP_m) << c.scene;
+    EXPECT_EQ(a.SPA_rad, b.SPA_rad) << c.scene;
+    EXPECT_EQ(a.final_state_norm, b.final_state_norm) << c.scene;
+    EXPECT_EQ(a.SPA_rad, ComputeMetrics(kept.samples).SPA_rad) << c.scene;
+    EXPECT_EQ(streamed.measurement_errors.frames, kept.measurement_errors.frames) << c.scene;
+    EXPECT_EQ(streamed.measurement_errors.theta_rad.sum2, kept.measurement_errors.theta_rad.sum2) << c.scene;
+  }
+}
+
 // with a modelled compute time no wall clock enters the loop: vision runs repeat exactly
 TEST(ClosedLoop, VisionWithModelledComputeTimeIsDeterministic) {
   const Scene scene = LoadScene(SourcePath("scenes/nipvss.yaml"), {"simulation.duration_s=1", kModelledCompute});
