@@ -30,17 +30,38 @@ struct RunFlags {
   bool force = false, keep_partial = false, profile = false;
 };
 
-// samples.csv written row by row while the run goes (closed_loop.h: sample_sink), so
-// that a run's memory does not grow with its length; it appears when committed
+// samples.csv and, with the camera, compute_times.csv (replayable with
+// vision.compute_time={mode: replay, file: ...}) written row by row while the run goes
+// (closed_loop.h: the sinks), so that a run's memory does not grow with its length;
+// they appear when committed, compute_times.csv only when it has a row
 struct StreamedSamples {
   StreamedSamples(const engine::Scene& scene, const std::string& out_dir)
-      : file(out_dir + "/samples.csv"), writer(scene, file.stream()) {}
+      : file(out_dir + "/samples.csv"), writer(scene, file.stream()) {
+    if (scene.vision_sensing()) {
+      compute_file = std::make_unique<engine::AtomicFile>(out_dir + "/compute_times.csv");
+      compute_writer = std::make_unique<network::TraceCsvWriter>(compute_file->stream());
+    }
+  }
+  void Connect(engine::RunOptions& o) {
+    o.sample_sink = [this](const engine::SampleRecord& s) { writer.Add(s); };
+    if (compute_writer) {
+      o.compute_sink = [this](std::int64_t k, const network::TraceEntry& e) {
+        compute_writer->Row(engine::ModelCompute::kComputeChannel, k, e);
+        ++compute_rows;
+      };
+    }
+    o.keep_samples = false;
+  }
   void Commit() {
     writer.Flush();
     file.Commit();
+    if (compute_rows > 0) compute_file->Commit();
   }
   engine::AtomicFile file;
   engine::SamplesCsvWriter writer;
+  std::unique_ptr<engine::AtomicFile> compute_file;
+  std::unique_ptr<network::TraceCsvWriter> compute_writer;
+  std::int64_t compute_rows = 0;
 };
 
 // with --profile the summary also gets the stages' wall times (the files' own writing
@@ -50,12 +71,6 @@ void WriteRunFiles(const engine::Scene& scene, const engine::RunResult& r, const
                    double video_finish_s = 0) {
   const auto start = std::chrono::steady_clock::now();
   samples.Commit();
-  if (!r.compute_trace.empty()) {
-    // the compute times this run used, replayable with vision.compute_time={mode: replay, file: ...}
-    std::ostringstream csv;
-    network::WriteTraceCsv(csv, {{engine::ModelCompute::kComputeChannel, &r.compute_trace}});
-    engine::WriteFileAtomically(out_dir + "/compute_times.csv", csv.str());
-  }
   nlohmann::json stages;
   if (profile) {
     const double outputs_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -88,8 +103,7 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine:
   }
   const engine::OutputDir out(out_dir, owned, flags.force);
   StreamedSamples samples(scene, out_dir);
-  options.sample_sink = [&](const engine::SampleRecord& s) { samples.writer.Add(s); };
-  options.keep_samples = false;
+  samples.Connect(options);
   engine::RunResult r;
   try {
     r = engine::RunClosedLoop(scene, options);

@@ -86,6 +86,15 @@ void LoopState::Settle(bool all) {
     open.pop_front();
     ++first_open_k;
   }
+  // no packet below the settled samples is in flight: their indices need not be
+  // remembered for telling duplicates
+  sc_rx.Forget(first_open_k);
+  ca_rx.Forget(first_open_k);
+}
+
+void LoopState::RecordCompute(std::int64_t k, const network::TraceEntry& e) {
+  if (options.compute_sink) options.compute_sink(k, e);
+  if (options.keep_samples) result.compute_trace[k] = e;
 }
 
 void LoopState::EmitFrame(const SampleRecord& s, const CapturedFrame& frame, const vision::BenchPose& true_pose) const {

@@ -102,7 +102,7 @@ struct RunResult {
   std::int64_t updates_beyond_N1 = 0, updates_without_measurement = 0;
   std::int64_t frames = 0, frames_without_detection = 0;
   std::vector<double> measured_compute_s;  // vision: the estimator's steady-clock times
-  network::Trace compute_trace;            // vision: the compute times used, replayable
+  network::Trace compute_trace;            // vision: the compute times used, replayable (when kept)
   RunMetrics metrics;
   MeasurementErrors measurement_errors;
   std::vector<std::string> warnings;
@@ -128,8 +128,13 @@ struct RunOptions {
   std::function<void(const FrameView&)> frame_sink;  // may be empty
   // Each sample once it is settled (every packet of it delivered or lost), in k order,
   // while the run goes on; may be empty. With keep_samples false the result keeps none
-  // (RunResult::samples stays empty) and a run's memory does not grow with its length.
+  // (RunResult::samples stays empty) and a run's memory does not grow with its length
+  // (but for the measured compute times, 8 bytes a frame, kept for their quantiles).
   std::function<void(const SampleRecord&)> sample_sink;
+  // vision: each frame's compute time as it is drawn, in k order (compute_times.csv)
+  std::function<void(std::int64_t k, const network::TraceEntry&)> compute_sink;
+  // false: the result keeps neither the samples nor the compute trace, only the sinks
+  // see them
   bool keep_samples = true;
   // called now and then with the fraction done; may be empty
   std::function<void(double)> progress;

@@ -54,8 +54,10 @@ struct LoopState {
     return open[static_cast<size_t>(k - first_open_k)];
   }
   // hands the settled samples (all of them with `all`) to the metrics, the sample sink
-  // and, when kept, the result
+  // and, when kept, the result; the receivers forget the settled indices
   void Settle(bool all);
+  // vision: frame k's compute time, to the compute sink and, when kept, the result
+  void RecordCompute(std::int64_t k, const network::TraceEntry& e);
   // the sensor's packet for sample s: on the channel at sent_ns with the sender's delay
   void SendMeasurement(SampleRecord& s, Tick sent_ns, Tick sender_delay_ns, bool lost_before);
   // hands a frame to the frame sink, one per sampling period of the run (none at

@@ -103,7 +103,7 @@ class Vision : public Sensing {
     r.measured_compute_s.push_back(frame.compute_s);
     double compute_s = compute_->Seconds(k, frame.compute_s);
     s.processing_s = compute_s;
-    r.compute_trace[k] = network::TraceEntry{false, SecondsToTicks(compute_s)};
+    loop.RecordCompute(k, network::TraceEntry{false, SecondsToTicks(compute_s)});
     compute_s *= loop.sc_scale;
     const Tick sent_ns = SecondsToTicks(s.t_s + camera_.camera_latency_s() * loop.sc_scale);
     if (frame.state) {
