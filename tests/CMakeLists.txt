@@ -57,6 +57,13 @@ add_executable(twin_benchmarks benchmarks/vision_benchmark.cpp benchmarks/loop_b
 target_link_libraries(twin_benchmarks PRIVATE twin_engine benchmark::benchmark twin_warnings twin_bullet)
 target_compile_definitions(twin_benchmarks PRIVATE TWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# the shipped meshes are what their script makes, and the bench that uses them loads
+add_test(NAME Assets.MeshesAreWhatTheirScriptMakesAndLoad
+         COMMAND bash -c "set -e; d=$(mktemp -d); trap 'rm -rf $d' EXIT
+           python3 ${PROJECT_SOURCE_DIR}/scripts/make_meshes.py $d
+           for f in cart_belt_clamp.obj power_supply.stl; do cmp $d/$f ${PROJECT_SOURCE_DIR}/assets/meshes/$f; done
+           $<TARGET_FILE:twin> validate ${PROJECT_SOURCE_DIR}/scenes/nipvss.yaml --set 'plant.bodies={file: ../assets/bench/nipvss_cluttered.yaml}' > /dev/null")
+
 # an installed copy runs from another folder with its scripts and scenes
 add_test(NAME Install.RelocatableCopyRunsFromAnotherFolder
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})

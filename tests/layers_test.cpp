@@ -30,7 +30,7 @@ const std::map<std::string, Layer>& Layers() {
       {"engine/core", {{"engine/core"}, {"dlfcn.h"}}},
       {"network", {{"network", "engine/core"}, {}}},
       {"control", {{"control", "engine/core"}, {"Eigen"}}},
-      {"vision", {{"vision", "engine/core"}, {"Eigen", "opencv2", "GL", "png.h"}}},
+      {"vision", {{"vision", "engine/core"}, {"Eigen", "opencv2", "GL", "png.h", "assimp"}}},
       {"engine/plant", {{"engine/plant", "engine/core", "control", "network", "vision"}, {"Eigen", "bullet"}}},
       {"engine/loop",
        {{"engine/loop", "engine/plant", "engine/core", "control", "network", "vision"}, {"Eigen", "opencv2"}}},
@@ -107,6 +107,9 @@ TEST(Layers, EveryIncludePointsDownward) {
             EXPECT_EQ(rel, "engine/outputs/video_ffmpeg.cpp") << "only the video module includes videoio: " << line;
           }
           EXPECT_EQ(line.find("opencv2/imgcodecs"), std::string::npos) << rel << ": PNG files go through libpng";
+          if (family == "assimp") {
+            EXPECT_EQ(rel, "vision/mesh_assimp.cpp") << "only the mesh module includes Assimp: " << line;
+          }
           if (family == "bullet") {
             EXPECT_EQ(rel, "engine/plant/bullet_plant.cpp") << "only the Bullet plant includes Bullet: " << line;
           }

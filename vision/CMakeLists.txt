@@ -3,7 +3,8 @@
 # - twin_vision, linked into the twin: OpenCV's core, imgproc and calib3d and libpng;
 # - twin_gl, the OSMesa drawing (renderer_gl.cpp, the only code that includes GL), a
 #   module opened on the first render (engine/core/module.h), so that commands which
-#   never render do not load OSMesa and LLVM.
+#   never render do not load OSMesa and LLVM;
+# - twin_mesh, OBJ and STL files through Assimp, a module opened on the first mesh.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)
 find_package(PNG REQUIRED)
 find_library(OSMESA_LIBRARY OSMesa REQUIRED)
@@ -18,6 +19,7 @@ add_library(twin_vision
   sensor_model.cpp
   camera_sensor.cpp
   estimator.cpp
+  mesh.cpp
 )
 target_include_directories(twin_vision PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(twin_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
@@ -31,5 +33,12 @@ target_include_directories(twin_gl PRIVATE ${PROJECT_SOURCE_DIR})
 target_include_directories(twin_gl SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${OSMESA_INCLUDE_DIR})
 target_link_libraries(twin_gl PRIVATE opencv_core ${OSMESA_LIBRARY} twin_warnings)
 twin_module(twin_gl)
-# whatever renders needs the module built
-add_dependencies(twin_vision twin_gl)
+# OBJ and STL files through Assimp, a module opened on the first mesh (mesh.h)
+find_package(assimp REQUIRED)
+add_library(twin_mesh MODULE mesh_assimp.cpp)
+target_include_directories(twin_mesh PRIVATE ${PROJECT_SOURCE_DIR})
+target_include_directories(twin_mesh SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(twin_mesh PRIVATE assimp::assimp twin_warnings)
+twin_module(twin_mesh)
+# whatever renders needs the modules built
+add_dependencies(twin_vision twin_gl twin_mesh)

@@ -12,6 +12,7 @@
 
 #include "vision/bench_pose.h"
 #include "vision/camera_model.h"
+#include "vision/mesh.h"
 
 namespace twin::vision {
 
@@ -39,16 +40,20 @@ struct GlSceneSetup {
   CameraPose pose;
   BenchBodies bodies;
   cv::Mat wall_texture;  // 8-bit grey, when bodies.wall has a texture
+  // bodies.cart.mesh and bodies.clutter's meshes, read
+  std::optional<Mesh> cart_mesh;
+  std::vector<Mesh> clutter;
 };
 
 // Each call draws one picture and returns the RGBA buffer (valid until the next call).
 class GlScene {
  public:
   virtual ~GlScene() = default;
-  // the static bodies (wall, table, rail, stops) over an opaque background
+  // the static bodies (wall, table, rail, stops, clutter) over an opaque background
   virtual const std::uint8_t* DrawStatic(double jitter_u_px, double jitter_v_px) = 0;
-  // inside `box` only: what moves, with the rail and stops it may pass in front of or
-  // behind, over a transparent background (alpha 0 where nothing was drawn)
+  // inside `box` only: what moves, with the rail, the stops and the clutter it may pass
+  // in front of or behind, over a transparent background (alpha 0 where nothing was
+  // drawn)
   virtual const std::uint8_t* DrawMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px,
                                          const PixelBox& box) = 0;
   // the board alone before a uniform grey background at p_C = R p_B + t

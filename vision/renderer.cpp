@@ -36,8 +36,13 @@ Renderer::Renderer(const CameraConfig& camera, const BenchBodies& geometry, cons
 Renderer::Renderer(const CameraConfig& camera, const BenchBodies& geometry, const RenderView& view,
                    const LightConfig& light)
     : view_(view), geometry_(geometry), pose_(LookAt(camera)) {
-  GlSceneSetup setup{view, light, pose_, geometry, {}};
+  GlSceneSetup setup{view, light, pose_, geometry, {}, {}, {}};
   if (geometry.wall.texture) setup.wall_texture = ReadReflectanceImage(geometry.wall.texture->file);
+  if (geometry.cart.mesh) {
+    setup.cart_mesh = ReadMesh(*geometry.cart.mesh);
+    cart_mesh_bounds_ = std::pair{setup.cart_mesh->lo_m, setup.cart_mesh->hi_m};
+  }
+  for (const core::ClutterBody& c : geometry.clutter) setup.clutter.push_back(ReadMesh(c.mesh));
   gl_ = MakeGlScene(setup);
   gray_.resize(static_cast<size_t>(view_.width_px) * static_cast<size_t>(view_.height_px));
 }
@@ -63,11 +68,16 @@ Renderer::PixelBox Renderer::MovingBox(const BenchPose& pose, double jitter_u_px
   const double a = pose.cart_position_m, th = pose.pendulum_angle_rad, r = g.rod.diameter_m / 2;
   const double reach = std::max(r, g.pivot.radius_m);
   const double tip_x = a - g.rod.length_m * std::sin(th), tip_y = g.rod.length_m * std::cos(th);
-  const double x0 = std::min(a - g.cart.width_m / 2, tip_x - reach),
-               x1 = std::max(a + g.cart.width_m / 2, tip_x + reach);
-  const double y0 = std::min(g.cart.top_above_pivot_m - g.cart.height_m, tip_y - reach);
-  const double y1 = std::max(g.cart.top_above_pivot_m, tip_y + reach);
-  const double z0 = -g.cart.depth_m, z1 = 2 * r + g.pivot.gap_m;
+  // the cart: its box, or its mesh's bounds
+  double cx0 = -g.cart.width_m / 2, cx1 = g.cart.width_m / 2, cy0 = g.cart.top_above_pivot_m - g.cart.height_m,
+         cy1 = g.cart.top_above_pivot_m, cz0 = -g.cart.depth_m, cz1 = 0.0;
+  if (cart_mesh_bounds_) {
+    const auto& [lo, hi] = *cart_mesh_bounds_;
+    cx0 = lo[0], cx1 = hi[0], cy0 = lo[1], cy1 = hi[1], cz0 = lo[2], cz1 = hi[2];
+  }
+  const double x0 = std::min(a + cx0, tip_x - reach), x1 = std::max(a + cx1, tip_x + reach);
+  const double y0 = std::min(cy0, tip_y - reach), y1 = std::max(cy1, tip_y + reach);
+  const double z0 = cz0, z1 = std::max(cz1, 2 * r + g.pivot.gap_m);
   const int w = view_.width_px, h = view_.height_px;
   double u0 = w, u1 = -1, v0 = h, v1 = -1;
   for (double x : {x0, x1}) {

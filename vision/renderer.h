@@ -10,7 +10,9 @@
 #include <cstdint>
 #include <memory>
 #include <opencv2/core/mat.hpp>
+#include <optional>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "vision/bench_pose.h"
@@ -68,6 +70,7 @@ class Renderer {
   RenderView view_;
   BenchBodies geometry_;
   CameraPose pose_;
+  std::optional<std::pair<cv::Vec3d, cv::Vec3d>> cart_mesh_bounds_;  // in the cart's frame
   std::unique_ptr<GlScene> gl_;
   std::vector<float> gray_;
   std::vector<Layer> layers_;

@@ -102,6 +102,24 @@ void Cap(V3 centre, double radius, float rho) {
   glEnd();
 }
 
+// a mesh of reflectance ρ shifted by dx along x, flat-shaded, lit on both sides so
+// that a file's winding does not matter (the existing bodies stay one-sided)
+void DrawMesh(const Mesh& m, float rho, double dx) {
+  glColor3f(rho, rho, rho);
+  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
+  glPushMatrix();
+  glTranslated(dx, 0.0, 0.0);
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glEnableClientState(GL_NORMAL_ARRAY);
+  glVertexPointer(3, GL_FLOAT, 0, m.xyz.data());
+  glNormalPointer(GL_FLOAT, 0, m.normals.data());
+  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(m.xyz.size() / 3));
+  glDisableClientState(GL_NORMAL_ARRAY);
+  glDisableClientState(GL_VERTEX_ARRAY);
+  glPopMatrix();
+  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);
+}
+
 class OsMesaScene final : public GlScene {
  public:
   explicit OsMesaScene(const GlSceneSetup& setup);
@@ -127,6 +145,7 @@ class OsMesaScene final : public GlScene {
   void SetUpLighting();
   void DrawWallAndTable();
   void DrawRailAndStops();
+  void DrawClutter();
   void DrawBodies(const BenchPose& pose);
   const std::uint8_t* Finish();
 
@@ -312,13 +331,22 @@ void OsMesaScene::DrawRailAndStops() {
   }
 }
 
+void OsMesaScene::DrawClutter() {
+  for (size_t i = 0; i < setup_.clutter.size(); ++i)
+    DrawMesh(setup_.clutter[i], float(setup_.bodies.clutter[i].reflectance), 0.0);
+}
+
 void OsMesaScene::DrawBodies(const BenchPose& pose) {
   const BenchBodies& g = setup_.bodies;
   // the cart: its front face the plane z = 0, its top edge above the pivot
   const double a = pose.cart_position_m;
   const core::CartBody& cart = g.cart;
-  Box({a - cart.width_m / 2, cart.top_above_pivot_m - cart.height_m, -cart.depth_m},
-      {a + cart.width_m / 2, cart.top_above_pivot_m, 0.0}, float(cart.reflectance));
+  if (setup_.cart_mesh) {
+    DrawMesh(*setup_.cart_mesh, float(cart.reflectance), a);
+  } else {
+    Box({a - cart.width_m / 2, cart.top_above_pivot_m - cart.height_m, -cart.depth_m},
+        {a + cart.width_m / 2, cart.top_above_pivot_m, 0.0}, float(cart.reflectance));
+  }
   // the rod: a cylinder from the pivot along (−sin θ, cos θ), touching the cart's front
   const double th = pose.pendulum_angle_rad, r = g.rod.diameter_m / 2;
   Cylinder({a, 0.0, r}, {-std::sin(th), std::cos(th), 0.0}, r, g.rod.length_m, float(g.rod.reflectance));
@@ -333,6 +361,7 @@ const std::uint8_t* OsMesaScene::DrawStatic(double jitter_u_px, double jitter_v_
   SetUpLighting();
   DrawWallAndTable();
   DrawRailAndStops();
+  DrawClutter();
   return Finish();
 }
 
@@ -343,6 +372,7 @@ const std::uint8_t* OsMesaScene::DrawMoving(const BenchPose& pose, double jitter
   LoadView();
   SetUpLighting();
   DrawRailAndStops();
+  DrawClutter();
   DrawBodies(pose);
   glFinish();
   glDisable(GL_SCISSOR_TEST);

@@ -17,20 +17,54 @@
 //
 // Reflectances are diffuse (Lambertian) albedos at the camera's 780 nm; a wall
 // texture is an image whose grey level g (0..255) is the reflectance g / 255.
+//
+// Shapes can come from triangle meshes (OBJ or STL, read by Assimp: vision/mesh.h):
+// the cart's own shape in place of its box, and fixed objects on the bench (clutter).
+// A mesh is seen only by the camera: the physics keeps the masses and inertia above,
+// and the estimator's bench model the cart's box sizes, as a real estimator keeps its
+// model when the real cart has a motor and clamps on it.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "engine/core/fields.h"
 
 namespace twin::core {
+
+// A triangle mesh file placed in a frame: p = scale · p_file + offset_m. Its triangles'
+// winding or normals in the file need not be consistent: they are lit on both sides.
+struct MeshPlacement {
+  std::string file;    // OBJ or STL
+  double scale = 1.0;  // metres per file unit (0.001 for a CAD export in mm)
+  std::array<double, 3> offset_m{0.0, 0.0, 0.0};
+  template <class V>
+  void Fields(V& v) {
+    v.Path("file", file, "an OBJ or STL file, relative to this file's folder");
+    v.Field("scale", scale, Between(1e-6, 1e3), "metres per unit of the file (0.001 for millimetres)");
+    v.Field("offset_m", offset_m, "added after scaling, m");
+  }
+};
+
+// a fixed object on the bench (a box, a cable tray, a monitor), in the world frame W
+struct ClutterBody {
+  MeshPlacement mesh;
+  double reflectance = 0.5;
+  template <class V>
+  void Fields(V& v) {
+    v.Field("mesh", mesh, "its shape in the world frame");
+    v.Field("reflectance", reflectance, Probability(), "diffuse reflectance");
+  }
+};
 
 struct CartBody {
   double width_m = 0.12, height_m = 0.07, depth_m = 0.06;
   double top_above_pivot_m = 0.01;
   double mass_kg = 1.0;  // not in Table I; the servo drive hides it
   double reflectance = 0.24;
+  std::optional<MeshPlacement> mesh;  // drawn instead of the box
   template <class V>
   void Fields(V& v) {
     v.Field("width_m", width_m, Positive(), "along the rail, m");
@@ -39,6 +73,9 @@ struct CartBody {
     v.Field("top_above_pivot_m", top_above_pivot_m, Between(0, 1), "its top edge above the pivot, m");
     v.Field("mass_kg", mass_kg, Positive(), "kg (not in Table I; the servo drive hides it)");
     v.Field("reflectance", reflectance, Probability(), "diffuse reflectance");
+    v.Field("mesh", mesh,
+            "the cart's shape as the camera sees it, in its frame (origin at the pivot, x along the rail, "
+            "y up, z toward the camera), drawn instead of the box");
   }
 };
 
@@ -165,6 +202,7 @@ struct BenchBodies {
   WallBody wall;
   TableBody table;
   CheckerboardTarget checkerboard;
+  std::vector<ClutterBody> clutter;
   double rail_half_length_m = 0.55;  // drawn: the travel plus rail.overhang_m (not a key)
 
   template <class V>
@@ -177,6 +215,7 @@ struct BenchBodies {
     v.Field("wall", wall, "the wall behind the bench");
     v.Field("table", table, "the table's front");
     v.Field("checkerboard", checkerboard, "the calibration target");
+    v.Field("clutter", clutter, "fixed objects on the bench, each a mesh");
   }
   std::optional<Problem> Validate() const {
     if (rod.diameter_m >= cart.width_m) return Problem{"rod.diameter_m", "the rod must be narrower than the cart"};

@@ -1,5 +1,6 @@
 #include "engine/scene/scene.h"
 
+#include "vision/mesh.h"
 #include "vision/renderer.h"
 
 #include <cmath>
@@ -150,6 +151,17 @@ void ResolveBodies(Scene& s, const SceneNode& root) {
       p->bench = core::BenchBodies{};
       YamlReader::ReadStruct(asset, p->bench, ReadContext{std::filesystem::path(file).parent_path().string()});
       if (p->bench.wall.texture) vision::ReadReflectanceImage(p->bench.wall.texture->file);
+      // a mesh is read whole, its errors located at its key in the asset
+      auto check_mesh = [](const core::MeshPlacement& m, const SceneNode& at, const std::string& key) {
+        try {
+          vision::ReadMesh(m);
+        } catch (const vision::RenderError& e) {
+          Fail(at, key, e.what());
+        }
+      };
+      if (p->bench.cart.mesh) check_mesh(*p->bench.cart.mesh, asset, "cart.mesh.file");
+      for (size_t i = 0; i < p->bench.clutter.size(); ++i)
+        check_mesh(p->bench.clutter[i].mesh, asset.Child("clutter").At(i), "mesh.file");
     } catch (const SceneError& e) {
       Fail(root, "plant.bodies.file", e.what());
     } catch (const vision::RenderError& e) {

@@ -119,15 +119,25 @@ TEST(BenchBodies, MistakesInTheAssetNameItsFileLineAndKey) {
   struct Case {
     std::string text, expect;
   };
-  for (const Case& c : {Case{"rod:\n  mass_kg: -1\n", asset + ":2:12: rod.mass_kg: must lie in"},
-                        Case{"rod:\n  colour: 3\n", asset + ":2:3: rod.colour: unknown key 'colour'"},
-                        Case{"cart: {width_m: 0.01}\n", "rod.diameter_m: the rod must be narrower than the cart"},
-                        Case{"wall:\n  texture: {file: none.png}\n", "none.png: cannot open the file"}}) {
+  std::filesystem::create_directories(dir.path() / "assets");
+  dir.Write("assets/bad.stl", "solid nothing\nthis is not an stl\n");
+  dir.Write("assets/box.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  for (const Case& c :
+       {Case{"rod:\n  mass_kg: -1\n", asset + ":2:12: rod.mass_kg: must lie in"},
+        Case{"rod:\n  colour: 3\n", asset + ":2:3: rod.colour: unknown key 'colour'"},
+        Case{"cart: {width_m: 0.01}\n", "rod.diameter_m: the rod must be narrower than the cart"},
+        Case{"wall:\n  texture: {file: none.png}\n", "none.png: cannot open the file"},
+        // a mesh's error at its own key: file:line:col of the asset
+        Case{"cart:\n  mesh: {file: none.obj}\n", asset + ":2:16: cart.mesh.file: "},
+        Case{"cart:\n  mesh: {file: none.obj}\n", "none.obj: cannot open the file"},
+        Case{"clutter:\n  - {mesh: {file: bad.stl}}\n", asset + ":2:19: clutter[0].mesh.file: "},
+        Case{"clutter:\n  - {mesh: {file: bad.stl}}\n", "bad.stl: not a mesh Assimp can read"},
+        Case{"clutter:\n  - {mesh: {file: box.obj, scale: 0}}\n", "clutter[0].mesh.scale: must lie in"}}) {
     const std::string scene = SceneWithBodies(dir, c.text);
     const std::string what = LoadError(scene);
     EXPECT_NE(what.find(scene + ":3:"), std::string::npos) << what;  // the scene's key
     EXPECT_NE(what.find("plant.bodies.file"), std::string::npos) << what;
-    EXPECT_NE(what.find(c.expect), std::string::npos) << what;
+    EXPECT_NE(what.find(c.expect), std::string::npos) << what << "\nexpected: " << c.expect;
   }
   const std::string scene = SceneWithBodies(dir, "{}\n");
   EXPECT_EQ(LoadError(scene), "");  // an empty description is the defaults

@@ -10,6 +10,7 @@
 
 #include "vision/camera_sensor.h"
 #include "vision/estimator.h"
+#include "vision/mesh.h"
 #include "vision/png_file.h"
 
 #include "normals.h"
@@ -170,6 +171,137 @@ TEST(Renderer, DrawsTheBenchDescriptionsReflectancesAndWallTexture) {
   }
   std::filesystem::remove(file);
   EXPECT_THROW(ReadReflectanceImage(file), RenderError);
+}
+
+// A box as an OBJ in metres (every other face wound the wrong way) and as ASCII and
+// binary STL in millimetres
+struct BoxFiles {
+  std::string obj, ascii_stl, binary_stl;
+};
+BoxFiles WriteBoxMeshes(const std::string& stem, cv::Vec3d lo, cv::Vec3d hi) {
+  std::vector<cv::Vec3d> v;
+  for (int i = 0; i < 8; ++i) v.emplace_back(i & 1 ? hi[0] : lo[0], i & 2 ? hi[1] : lo[1], i & 4 ? hi[2] : lo[2]);
+  // two triangles a face, outward by the right hand
+  const int faces[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                            {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  BoxFiles f{stem + ".obj", stem + "_ascii.stl", stem + "_binary.stl"};
+  std::ofstream obj(f.obj), ascii(f.ascii_stl);
+  std::ofstream binary(f.binary_stl, std::ios::binary);
+  for (const cv::Vec3d& p : v) obj << "v " << p[0] << ' ' << p[1] << ' ' << p[2] << "\n";
+  ascii << "solid box\n";
+  char header[80] = {0};
+  binary.write(header, 80);
+  const std::uint32_t n = 12;
+  binary.write(reinterpret_cast<const char*>(&n), 4);
+  for (int t = 0; t < 12; ++t) {
+    const int* q = faces[t];
+    if (t % 2)
+      obj << "f " << q[0] + 1 << ' ' << q[1] + 1 << ' ' << q[2] + 1 << "\n";
+    else
+      obj << "f " << q[0] + 1 << ' ' << q[2] + 1 << ' ' << q[1] + 1 << "\n";  // the wrong way
+    ascii << "facet normal 0 0 0\nouter loop\n";
+    const float zero[3] = {0, 0, 0};
+    binary.write(reinterpret_cast<const char*>(zero), 12);
+    for (int k = 0; k < 3; ++k) {
+      const cv::Vec3d mm = 1000.0 * v[static_cast<size_t>(q[k])];
+      ascii << "vertex " << mm[0] << ' ' << mm[1] << ' ' << mm[2] << "\n";
+      const float xyz[3] = {float(mm[0]), float(mm[1]), float(mm[2])};
+      binary.write(reinterpret_cast<const char*>(xyz), 12);
+    }
+    ascii << "endloop\nendfacet\n";
+    const std::uint16_t attributes = 0;
+    binary.write(reinterpret_cast<const char*>(&attributes), 2);
+  }
+  ascii << "endsolid box\n";
+  return f;
+}
+
+// A cart given as a mesh of its own box renders as the box (lit by Lambert's law on
+// either winding, in place, from OBJ in metres and STL in millimetres alike); a part
+// of the mesh beyond the box is redrawn with the moving bodies; a fixed object in
+// front of the rail hides the cart passing behind it.
+TEST(Mesh, ACartMeshOfItsBoxRendersAsTheBoxAndClutterHidesIt) {
+  CameraConfig cam;
+  cam.distortion.assign(5, 0.0);
+  const Calibration pinhole = Calibration::Ideal(cam);
+  const BenchBodies plain;
+  const core::CartBody& c = plain.cart;
+  const std::string stem = (std::filesystem::temp_directory_path() / "twin-mesh-test").string();
+  const cv::Vec3d lo(-c.width_m / 2, c.top_above_pivot_m - c.height_m, -c.depth_m),
+      hi(c.width_m / 2, c.top_above_pivot_m, 0);
+  const BoxFiles box = WriteBoxMeshes(stem, lo, hi);
+  const BenchPose pose{-0.2, 0.1};
+  auto at = [&](const std::vector<float>& img, const cv::Vec3d& w) {
+    const Pixel px = pinhole.Project(w);
+    return img[static_cast<size_t>(std::lround(px.v)) * CameraConfig::kWidthPx +
+               static_cast<size_t>(std::lround(px.u))];
+  };
+  auto differing = [](const std::vector<float>& a, const std::vector<float>& b) {
+    int n = 0;
+    for (size_t i = 0; i < a.size(); ++i) n += std::abs(a[i] - b[i]) > 0.1f;
+    return n;
+  };
+  const std::vector<float> reference = Renderer(cam, plain).Render(pose);
+  std::vector<std::vector<float>> renders;
+  for (const auto& [file, scale] : {std::pair{box.obj, 1.0}, {box.ascii_stl, 0.001}, {box.binary_stl, 0.001}}) {
+    BenchBodies meshed = plain;
+    meshed.cart.mesh = core::MeshPlacement{file, scale, {0, 0, 0}};
+    renders.push_back(Renderer(cam, meshed).Render(pose));
+    const std::vector<float>& img = renders.back();
+    // the box's 1 800 pixels differ from the box's own render at its edges only
+    EXPECT_LT(differing(img, reference), 40) << file;
+    for (const cv::Vec3d& p :
+         {cv::Vec3d(-0.2 + 0.03, -0.03, 0), cv::Vec3d(-0.2 - 0.04, -0.01, 0), cv::Vec3d(-0.2 + 0.03, 0.01, -0.03)})
+      EXPECT_NEAR(at(img, p), at(reference, p), 0.01) << file << " at " << p;
+  }
+  EXPECT_EQ(renders[1], renders[2]);  // ASCII and binary STL
+  // the same mesh 3 cm to the side: a column of pixels 3 cm wide changes on each side
+  BenchBodies shifted = plain;
+  shifted.cart.mesh = core::MeshPlacement{box.obj, 1.0, {0.03, 0, 0}};
+  EXPECT_GT(differing(Renderer(cam, shifted).Render(pose), reference), 500);
+  // a mast 8 cm above the cart's top, beyond the box the moving bodies are redrawn in
+  const BoxFiles mast = WriteBoxMeshes(stem + "_mast", {-0.06, -0.06, -0.06}, {-0.04, 0.09, 0.0});
+  BenchBodies masted = plain;
+  masted.cart.mesh = core::MeshPlacement{mast.obj, 1.0, {0, 0, 0}};
+  Renderer masted_renderer(cam, masted);
+  masted_renderer.Render({0.1, 0.0});  // the kept static layer, and a frame elsewhere
+  const std::vector<float> moved = masted_renderer.Render(pose);
+  EXPECT_LT(at(moved, {-0.25, 0.07, 0}), 0.4f);       // the mast's front
+  EXPECT_GT(at(reference, {-0.25, 0.07, 0}), 0.55f);  // the wall without it
+  // a box on the table in front of the rail, the cart behind it or away
+  BenchBodies cluttered = plain;
+  const BoxFiles crate = WriteBoxMeshes(stem + "_crate", {0.15, -0.12, 0.02}, {0.25, -0.02, 0.08});
+  cluttered.clutter.push_back(core::ClutterBody{core::MeshPlacement{crate.obj, 1.0, {0, 0, 0}}, 0.9});
+  Renderer cluttered_renderer(cam, cluttered);
+  const cv::Vec3d crate_front(0.2, -0.03, 0.08);
+  const float away = at(cluttered_renderer.Render({-0.3, 0.0}), crate_front);
+  const float behind = at(cluttered_renderer.Render({0.2, 0.0}), crate_front);
+  EXPECT_GT(away, 0.6f);  // lit, reflectance 0.9
+  EXPECT_FLOAT_EQ(behind, away);
+  EXPECT_LT(at(Renderer(cam, plain).Render({0.2, 0.0}), crate_front), 0.3f);  // the cart, without the crate
+  for (const BoxFiles& f : {box, mast, crate})
+    for (const std::string& file : {f.obj, f.ascii_stl, f.binary_stl}) std::filesystem::remove(file);
+}
+
+TEST(Mesh, AFileThatIsNotAMeshIsNamed) {
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  const std::string missing = dir + "/twin-no-such-mesh.obj";
+  const std::string garbage = dir + "/twin-garbage-mesh.stl";
+  const std::string empty = dir + "/twin-empty-mesh.obj";
+  std::ofstream(garbage) << "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0\n";
+  std::ofstream(empty) << "# nothing\nv 0 0 0\n";
+  for (const auto& [file, expect] : {std::pair{missing, "cannot open the file"},
+                                     {garbage, "not a mesh Assimp can read"},
+                                     {empty, "the mesh has no triangle"}}) {
+    try {
+      ReadMesh({file, 1.0, {0, 0, 0}});
+      ADD_FAILURE() << file << " was read";
+    } catch (const RenderError& e) {
+      EXPECT_NE(std::string(e.what()).find(file + ": " + expect), std::string::npos) << e.what();
+    }
+  }
+  std::filesystem::remove(garbage);
+  std::filesystem::remove(empty);
 }
 
 // libpng, set up as OpenCV's decoder is, reads every kind of PNG to the same grey
