@@ -5,9 +5,11 @@
 //                         btMultiBodyDynamicsWorld, nothing else
 //   BM_Plant              BulletCartPendulum (that body, its actuator, disturbance and
 //                         status checks) advanced in 1 ms steps
-//   BM_GroundTruthLoop    the whole closed loop: plant, network, sensing, controller,
-//                         samples and metrics (RunClosedLoop)
-// Their ratio is the loop's overhead over the physics. Run:
+//   BM_GroundTruthLoop/D  the whole closed loop over D simulated seconds: plant,
+//                         network, sensing, controller, metrics, the samples streamed
+//                         and dropped as `twin run` streams them (RunClosedLoop, with
+//                         its set-up: the design and the plant; D = 10 spreads it)
+// Their ratio (the loop's time divided by D) is the loop's overhead over the physics. Run:
 //   ./build/tests/twin_benchmarks --benchmark_filter='Bullet|Plant|GroundTruth' --benchmark_repetitions=5
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
@@ -27,12 +29,14 @@ namespace {
 
 using namespace twin;
 
+engine::Scene GroundTruthFor(double duration_s) {
+  engine::Scene s = engine::LoadScene(TWIN_SOURCE_DIR "/scenes/bench_nipvss_fast.yaml");
+  s.simulation.duration_s = duration_s;
+  return s;
+}
+
 const engine::Scene& GroundTruth() {
-  static const engine::Scene scene = [] {
-    engine::Scene s = engine::LoadScene(TWIN_SOURCE_DIR "/scenes/bench_nipvss_fast.yaml");
-    s.simulation.duration_s = 1.0;
-    return s;
-  }();
+  static const engine::Scene scene = GroundTruthFor(1.0);
   return scene;
 }
 
@@ -104,9 +108,14 @@ void BM_Plant(benchmark::State& state) {
 BENCHMARK(BM_Plant)->Unit(benchmark::kMillisecond);
 
 void BM_GroundTruthLoop(benchmark::State& state) {
+  const engine::Scene scene = GroundTruthFor(static_cast<double>(state.range(0)));
   engine::RunOptions o;
-  for (auto _ : state) benchmark::DoNotOptimize(engine::RunClosedLoop(GroundTruth(), o).metrics.SCP_m);
+  o.keep_samples = false;
+  std::int64_t rows = 0;
+  o.sample_sink = [&rows](const engine::SampleRecord&) { ++rows; };
+  for (auto _ : state) benchmark::DoNotOptimize(engine::RunClosedLoop(scene, o).metrics.SCP_m);
+  benchmark::DoNotOptimize(rows);
 }
-BENCHMARK(BM_GroundTruthLoop)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GroundTruthLoop)->Arg(1)->Arg(10)->Unit(benchmark::kMillisecond);
 
 }  // namespace
