@@ -77,7 +77,7 @@ Renderer::PixelBox Renderer::MovingBox(const BenchPose& pose, double jitter_u_px
   }
   const double x0 = std::min(a + cx0, tip_x - reach), x1 = std::max(a + cx1, tip_x + reach);
   const double y0 = std::min(cy0, tip_y - reach), y1 = std::max(cy1, tip_y + reach);
-  const double z0 = cz0, z1 = std::max(cz1, 2 * r + g.pivot.gap_m);
+  const double z0 = std::min(cz0, 0.0), z1 = std::max(cz1, 2 * r + g.pivot.gap_m);
   const int w = view_.width_px, h = view_.height_px;
   double u0 = w, u1 = -1, v0 = h, v1 = -1;
   for (double x : {x0, x1}) {
