@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The sanitizer job: ASan + UBSan (RelWithDebInfo) over the whole test suite and short
-# runs of every shipped scene. Leaks inside Mesa's own OSMesa set-up are suppressed by
-# tests/sanitizers/lsan.supp, which names Mesa and nothing of ours.
+# runs of every shipped scene. Leaks inside Mesa's own OSMesa set-up and inside Assimp's
+# importer on a malformed file are suppressed by tests/sanitizers/lsan.supp, which names
+# those libraries and nothing of ours.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${TWIN_SANITIZER_BUILD:-build-sanitizers}
@@ -24,4 +25,7 @@ for scene in scenes/*.yaml scenes/faults/*.yaml scenes/studies/*.yaml; do
   name=$(basename "$scene" .yaml)
   "$build/twin" run "$scene" --out "$out/$name" --set simulation.duration_s=0.5 >/dev/null
 done
+# the bench with meshes: the mesh module and the meshes' drawing in a run
+"$build/twin" run scenes/nipvss.yaml --out "$out/cluttered" --set simulation.duration_s=0.5 \
+  --set 'plant.bodies={file: ../assets/bench/nipvss_cluttered.yaml}' >/dev/null
 echo "sanitizers: tests and short runs of every shipped scene clean"
