@@ -4,8 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+
+#include "engine/core/field_text.h"
 
 namespace twin::vision {
 namespace {
@@ -104,12 +107,55 @@ CameraSensor::Optics CameraSensor::MakeOptics(const CameraConfig& camera, const 
   return o;
 }
 
+CameraSensor::Rig::Rig(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry)
+    : optics(MakeOptics(camera, light)), renderer(camera, geometry, optics.view, light) {}
+
+// the rigs of this thread's ended sensors, the last given last; a few, since each
+// holds a GL context and some 10 MB of maps and layers
+struct CameraSensor::RigPool {
+  static constexpr size_t kIdle = 2;
+  std::vector<std::pair<std::string, std::unique_ptr<Rig>>> idle;
+  RigCounts counts;
+};
+
+CameraSensor::RigPool& CameraSensor::ThreadPool() {
+  thread_local RigPool pool;
+  return pool;
+}
+
+RigCounts CameraSensor::ThreadRigCounts() { return ThreadPool().counts; }
+
+std::unique_ptr<CameraSensor::Rig> CameraSensor::TakeRig(const CameraConfig& camera, const LightConfig& light,
+                                                         const BenchBodies& geometry, std::string* key) {
+  char rail[40];  // drawn, but not a key of the bodies
+  std::snprintf(rail, sizeof rail, "%a", geometry.rail_half_length_m);
+  *key =
+      core::FieldText::Of(camera) + '|' + core::FieldText::Of(light) + '|' + core::FieldText::Of(geometry) + '|' + rail;
+  RigPool& pool = ThreadPool();
+  for (size_t i = pool.idle.size(); i-- > 0;) {
+    if (pool.idle[i].first != *key) continue;
+    std::unique_ptr<Rig> rig = std::move(pool.idle[i].second);
+    pool.idle.erase(pool.idle.begin() + static_cast<std::ptrdiff_t>(i));
+    ++pool.counts.reused;
+    return rig;
+  }
+  ++pool.counts.made;
+  return std::make_unique<Rig>(camera, light, geometry);
+}
+
+CameraSensor::~CameraSensor() {
+  RigPool& pool = ThreadPool();
+  pool.idle.emplace_back(std::move(rig_key_), std::move(rig_));
+  if (pool.idle.size() > RigPool::kIdle) pool.idle.erase(pool.idle.begin());
+}
+
 CameraSensor::CameraSensor(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry,
                            std::vector<float> normal_table)
     : camera_(camera),
       light_(light),
-      optics_(MakeOptics(camera, light)),
-      renderer_(camera, geometry, optics_.view, light),
+      rig_(TakeRig(camera, light, geometry, &rig_key_)),
+      optics_(rig_->optics),
+      renderer_(rig_->renderer),
       sensor_(camera.sensor, CameraConfig::kWidthPx, CameraConfig::kHeightPx),
       table_(std::move(normal_table)) {
   if (table_.size() < static_cast<size_t>(CameraConfig::kWidthPx) * CameraConfig::kHeightPx) {

@@ -22,9 +22,20 @@
 // and sends through the lens only the output tiles that read it, so the frame is the
 // one the whole computation gives, bit for bit (with a blur, the whole frame goes
 // through the lens).
+//
+// Cost, not result: the optics' maps and the renderer (its GL context, compiled
+// shaders and static layers: about 0.35 s of a run's set-up) are the camera's rig, a
+// function of the camera, the light and the bodies alone. A sensor that ends gives its
+// rig to its thread's pool, and the next sensor made on that thread with the same
+// configuration (equal core::FieldText of all three) takes it instead of making one:
+// the bench's rollouts share rigs so. What the renderer draws does not depend on what
+// it drew before (renderer.h), so a frame is the same bit for bit either way.
 #pragma once
 
+#include <cstdint>
+#include <memory>
 #include <opencv2/core.hpp>
+#include <string>
 #include <vector>
 
 #include "engine/core/random.h"
@@ -45,11 +56,20 @@ struct ExposureTiming {
   double render_s = 0, sensor_s = 0;
 };
 
+// The rigs this thread's sensors have made and have taken from the pool.
+struct RigCounts {
+  std::int64_t made = 0, reused = 0;
+};
+
 class CameraSensor {
  public:
   // `normal_table` must hold at least one frame of draws (659 × 494).
   CameraSensor(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry,
                std::vector<float> normal_table);
+  ~CameraSensor();  // gives the rig to this thread's pool
+  CameraSensor(const CameraSensor&) = delete;
+  CameraSensor& operator=(const CameraSensor&) = delete;
+  static RigCounts ThreadRigCounts();
 
   // sub-frame instants relative to the trigger, seconds (one at mid-exposure
   // without motion blur)
@@ -81,6 +101,16 @@ class CameraSensor {
     };
     std::vector<Tile> tiles;
   };
+  // what the configuration alone makes (see the top of this file)
+  struct Rig {
+    Rig(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry);
+    Optics optics;
+    Renderer renderer;
+  };
+  struct RigPool;
+  static RigPool& ThreadPool();
+  static std::unique_ptr<Rig> TakeRig(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry,
+                                      std::string* key);
   static Optics MakeOptics(const CameraConfig& camera, const LightConfig& light);
   static std::vector<Optics::Tile> Tiles(const cv::Mat& map_u, const cv::Mat& map_v);
   std::vector<float> SubframeWeights(int subframes, double trigger_s) const;
@@ -94,8 +124,10 @@ class CameraSensor {
 
   CameraConfig camera_;
   LightConfig light_;
-  Optics optics_;
-  Renderer renderer_;
+  std::string rig_key_;
+  std::unique_ptr<Rig> rig_;
+  const Optics& optics_;  // the rig's
+  Renderer& renderer_;    // the rig's
   SensorModel sensor_;
   std::vector<float> table_;
   cv::Mat wide_, photons_;  // CV_32F: render size, output size

@@ -4,7 +4,9 @@
 // the one generated from the field lists, so the two cannot drift apart.
 #include <gtest/gtest.h>
 
+#include "engine/core/field_text.h"
 #include "engine/scene/scene.h"
+#include "engine/scene/visitors.h"
 #include "scene_test_util.h"
 
 namespace twin::engine {
@@ -102,6 +104,46 @@ TEST(SceneRoundTrip, WriterReflectsTheConfiguration) {
   const nlohmann::ordered_json b = SceneToJson(LoadScene(nipvss, {"actuator.lag_s=0.01"}));
   EXPECT_NE(a, b);
   EXPECT_EQ(b["actuator"]["lag_s"], 0.01);
+}
+
+// the exact text of a scene's camera, light and bodies (the camera rig's key) and the
+// same written as JSON (whose numbers are written exactly too, −0 as -0.0)
+std::pair<std::string, std::string> CameraTextAndJson(const Scene& s) {
+  const std::string text =
+      core::FieldText::Of(s.camera) + '|' + core::FieldText::Of(s.light) + '|' + core::FieldText::Of(s.vision.geometry);
+  const nlohmann::ordered_json json = {JsonWriter::Write(s.camera), JsonWriter::Write(s.light),
+                                       JsonWriter::Write(s.vision.geometry)};
+  return {text, json.dump()};
+}
+
+TEST(FieldText, EqualConfigurationsHaveEqualTextsAndOthersNot) {
+  TempDir dir;
+  const std::string nipvss = SourcePath("scenes/nipvss.yaml");
+  const std::vector<std::vector<std::string>> cases = {
+      {},
+      {"camera.position_m=[0, 0.2, 1.45]"},  // the default: the same text
+      {"camera.focal_length_mm=4.1"},
+      {"camera.sensor.pattern_seed=2"},
+      {"camera.focus_distance_m=1.2"},
+      {"camera.distortion=[-0.12, 0.03, 0, 0, 1e-300]"},
+      {"camera.look_at_m=[-0.0, 0.2, 0]"},  // −0 is another number to %a and to JSON
+      {"light.flicker={depth: 0.1}"},
+      {"light.flicker={depth: 0.1, phase_rad: 0.5}"},
+      {"plant.bodies={file: ../assets/bench/nipvss_cluttered.yaml}"},
+  };
+  std::vector<std::pair<std::string, std::string>> seen;
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const Scene scene = LoadScene(nipvss, cases[i]);
+    seen.push_back(CameraTextAndJson(scene));
+    // written and read back: the same text
+    const std::string file = dir.Write("again" + std::to_string(i) + ".json", SceneToJson(scene).dump(2));
+    EXPECT_EQ(CameraTextAndJson(LoadScene(file)).first, seen.back().first) << i;
+  }
+  for (size_t i = 0; i < seen.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      EXPECT_EQ(seen[i].first == seen[j].first, seen[i].second == seen[j].second) << i << " against " << j;
+  EXPECT_EQ(seen[0].first, seen[1].first);
+  EXPECT_NE(seen[0].first, seen[2].first);
 }
 
 TEST(SceneRoundTrip, ReadmeHoldsTheGeneratedKeyReference) {

@@ -106,6 +106,64 @@ TEST(Renderer, SameSceneSameImageOnOneMachine) {
   EXPECT_NE(first, b.Render({0.1, 0.21}));
 }
 
+// the frames of a swing seen by a sensor made for (cam, light, g), flickering light
+// so that the sub-frames' weights change from frame to frame
+std::vector<cv::Mat> SwingFrames(const CameraConfig& cam, const LightConfig& light, const BenchBodies& g) {
+  CameraSensor sensor(cam, light, g, Normals(4));
+  std::vector<cv::Mat> frames;
+  const size_t n = sensor.SubframeOffsets().size();
+  for (int k = 0; k < 6; ++k) {
+    std::vector<BenchPose> poses;
+    for (size_t i = 0; i < n; ++i) poses.push_back({0.02 * k + 0.001 * i, 0.1 * std::sin(0.7 * k) + 0.002 * i});
+    frames.push_back(sensor.Expose(poses, 0.02 * k, 1000u * k));
+  }
+  return frames;
+}
+
+bool SameFrames(const std::vector<cv::Mat>& a, const std::vector<cv::Mat>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (cv::norm(a[i], b[i], cv::NORM_INF) != 0) return false;
+  return true;
+}
+
+TEST(CameraSensor, ARigFromThePoolGivesTheFramesOfANewOne) {
+  CameraConfig cam;
+  cam.focal_length_mm = 4.02;  // this test's own: no rig of another test matches
+  LightConfig light;
+  light.flicker = FlickerConfig{50.0, 0.3, 0.4};
+  const BenchBodies g;
+  const RigCounts before = CameraSensor::ThreadRigCounts();
+  const std::vector<cv::Mat> fresh = SwingFrames(cam, light, g);
+  const RigCounts after_first = CameraSensor::ThreadRigCounts();
+  EXPECT_EQ(after_first.made, before.made + 1);
+  EXPECT_EQ(after_first.reused, before.reused);
+  // the rig that drew the swing draws it again, bit for bit
+  const std::vector<cv::Mat> again = SwingFrames(cam, light, g);
+  EXPECT_EQ(CameraSensor::ThreadRigCounts().reused, before.reused + 1);
+  EXPECT_TRUE(SameFrames(fresh, again));
+  // any field of the camera, the light or the bodies, and the drawn rail's length,
+  // makes a rig of its own
+  BenchBodies grey_rod = g;
+  grey_rod.rod.reflectance = 0.5;
+  BenchBodies long_rail = g;
+  long_rail.rail_half_length_m += 0.05;
+  LightConfig dim = light;
+  dim.ambient = 0.3;
+  CameraConfig shifted = cam;
+  shifted.position_m[0] += 1e-3;
+  const RigCounts before_changes = CameraSensor::ThreadRigCounts();
+  EXPECT_FALSE(SameFrames(fresh, SwingFrames(cam, light, grey_rod)));
+  EXPECT_FALSE(SameFrames(fresh, SwingFrames(cam, light, long_rail)));
+  EXPECT_FALSE(SameFrames(fresh, SwingFrames(cam, dim, g)));
+  EXPECT_FALSE(SameFrames(fresh, SwingFrames(shifted, light, g)));
+  EXPECT_EQ(CameraSensor::ThreadRigCounts().made, before_changes.made + 4);
+  EXPECT_EQ(CameraSensor::ThreadRigCounts().reused, before_changes.reused);
+  // the pool keeps the last two: the first rig is gone
+  SwingFrames(cam, light, g);
+  EXPECT_EQ(CameraSensor::ThreadRigCounts().made, before_changes.made + 5);
+}
+
 TEST(Renderer, BodiesAppearWhereTheCameraModelProjectsThem) {
   CameraConfig cam;
   cam.distortion.assign(5, 0.0);  // the renderer's own pinhole image
