@@ -24,7 +24,7 @@
 // through the lens).
 //
 // Cost, not result: the optics' maps and the renderer (its GL context, compiled
-// shaders and static layers: about 0.35 s of a run's set-up) are the camera's rig, a
+// shaders and static layers: some 0.12 s of each run's set-up) are the camera's rig, a
 // function of the camera, the light and the bodies alone. A sensor that ends gives its
 // rig to its thread's pool, and the next sensor made on that thread with the same
 // configuration (equal core::FieldText of all three) takes it instead of making one:
