@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <exception>
 #include <memory>
+#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -161,8 +162,10 @@ OsMesaScene::OsMesaScene(const GlSceneSetup& setup) : setup_(setup) {
   // llvmpipe rasterizes in the calling thread unless the user sets LP_NUM_THREADS: the
   // boxes redrawn each frame are small, and worker threads would cost more in wake-ups
   // than they save (15 % of a vision run's wall time on 2 cores); read when the first
-  // context is made
-  setenv("LP_NUM_THREADS", "0", 0);
+  // context is made. Once for the process: setenv is not safe against another thread's
+  // getenv or setenv, and two bench workers make their first contexts together
+  static std::once_flag once;
+  std::call_once(once, [] { setenv("LP_NUM_THREADS", "0", 0); });
   ctx_ = OSMesaCreateContextExt(OSMESA_RGBA, 16, 0, 0, nullptr);
   if (!ctx_) {
     failure_ = "OSMesa could not create an off-screen GL context";
