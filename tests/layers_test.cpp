@@ -40,7 +40,7 @@ const std::map<std::string, Layer>& Layers() {
       {"engine/outputs",
        {{"engine/outputs", "engine/loop", "engine/plant", "engine/scene", "engine/core", "control", "network",
          "vision"},
-        with({"Eigen", "opencv2", "nlohmann"}, posix)}},
+        with({"Eigen", "opencv2", "nlohmann", "libavcodec", "libavformat", "libavutil"}, posix)}},
       {"engine/bench",
        {{"engine/bench", "engine/outputs", "engine/loop", "engine/plant", "engine/scene", "engine/core", "control",
          "network", "vision"},
@@ -103,8 +103,9 @@ TEST(Layers, EveryIncludePointsDownward) {
             EXPECT_EQ(rel, "vision/renderer_gl.cpp") << "only the renderer's module includes GL: " << line;
           }
           // the modules a command opens only when it renders or writes video (engine/core/module.h)
-          if (line.find("opencv2/videoio") != std::string::npos) {
-            EXPECT_EQ(rel, "engine/outputs/video_ffmpeg.cpp") << "only the video module includes videoio: " << line;
+          if (line.find("opencv2/videoio") != std::string::npos || family.rfind("libav", 0) == 0) {
+            EXPECT_EQ(rel, "engine/outputs/video_ffmpeg.cpp")
+                << "only the video module includes videoio or FFmpeg: " << line;
           }
           EXPECT_EQ(line.find("opencv2/imgcodecs"), std::string::npos) << rel << ": PNG files go through libpng";
           if (family == "assimp") {

@@ -1,7 +1,8 @@
-// Video encoding and decoding through OpenCV's FFmpeg backend, in the module
-// libtwin_video.so (video_ffmpeg.cpp), which is opened when a command first writes or
-// reads a video (engine/core/module.h): OpenCV's video I/O brings some 240 libraries
-// that a command without video need not load.
+// Video encoding and decoding with FFmpeg (H.264 through libavcodec, MJPG and reading
+// through OpenCV's FFmpeg backend), in the module libtwin_video.so (video_ffmpeg.cpp),
+// which is opened when a command first writes or reads a video (engine/core/module.h):
+// OpenCV's video I/O brings some 240 libraries that a command without video need not
+// load.
 #pragma once
 
 #include <memory>

@@ -81,7 +81,7 @@ VideoFile OpenVideoFile(const std::string& path, double fps, const cv::Size& siz
   f.partial = Partial(f.path);
   f.codec = "MJPG";
   if (!mjpg_only) {
-    std::cerr << "warning: H.264 is not available in OpenCV's FFmpeg backend here; writing MJPG to " << f.path << "\n";
+    std::cerr << "warning: FFmpeg cannot write H.264 here; writing MJPG to " << f.path << "\n";
   }
   if (!(f.encoder = OpenVideoEncoder(f.partial, "MJPG", fps, size))) {
     throw OutputError(path + ": cannot open a video for writing (neither H.264/MP4 nor MJPG/AVI)");

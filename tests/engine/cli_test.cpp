@@ -10,9 +10,11 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 #include <regex>
 
+#include "engine/outputs/video_codec.h"
 #include "scene_test_util.h"
 #include "vision/calibration.h"
 
@@ -356,6 +358,48 @@ TEST(CliVideo, WritesAnH264VideoWithOneFramePerSample) {
   EXPECT_EQ(frames, 60);           // duration / Δ
   EXPECT_GT(green_in_first, 150);  // the detected rod is drawn
   EXPECT_FALSE(std::filesystem::exists((dir.path() / "run.partial.mp4")));
+}
+
+// H.264 through FFmpeg: the frames come back with the colours written (BT.601 with Y in
+// 16..235 both ways), one per frame written, at the frame rate given
+TEST(VideoCodec, H264FramesDecodeToTheColoursWritten) {
+  testing::TempDir dir;
+  const std::string file = (dir.path() / "colours.mp4").string();
+  const cv::Size size(660, 494);
+  const std::vector<cv::Scalar> patches = {{0, 0, 0},   {255, 255, 255}, {128, 128, 128}, {0, 0, 255},
+                                           {0, 255, 0}, {255, 0, 0},     {40, 200, 220},  {25, 25, 25}};
+  std::vector<cv::Mat> written;
+  for (int k = 0; k < 20; ++k) {
+    cv::Mat f(size, CV_8UC3, cv::Scalar(90, 90, 90));
+    for (size_t i = 0; i < patches.size(); ++i)
+      cv::rectangle(f, cv::Rect(20 + 80 * static_cast<int>(i) + k, 100, 60, 200), patches[i], cv::FILLED);
+    written.push_back(f);
+  }
+  {
+    std::unique_ptr<engine::VideoEncoder> encoder = engine::OpenVideoEncoder(file, "avc1", 50.0, size);
+    ASSERT_TRUE(encoder);
+    for (const cv::Mat& f : written) encoder->Write(f);
+    encoder->Close();
+  }
+  std::unique_ptr<engine::VideoDecoder> decoder = engine::OpenVideoDecoder(file);
+  ASSERT_TRUE(decoder);
+  EXPECT_NEAR(decoder->fps(), 50.0, 1e-6);
+  cv::Mat img;
+  size_t k = 0;
+  for (; decoder->Read(img); ++k) {
+    ASSERT_LT(k, written.size());
+    ASSERT_EQ(img.size(), size);
+    for (size_t i = 0; i < patches.size(); ++i) {
+      // inside the patch, clear of its edges' chroma
+      const cv::Rect inside(28 + 80 * static_cast<int>(i) + static_cast<int>(k), 110, 44, 180);
+      const cv::Scalar mean = cv::mean(img(inside));
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(mean[c], patches[i][c], 6.0) << "frame " << k << " patch " << i;
+    }
+    EXPECT_LT(cv::norm(img, written[k], cv::NORM_L1) / static_cast<double>(img.total() * 3), 3.0) << k;
+  }
+  EXPECT_EQ(k, written.size());
+  // a size H.264's 4:2:0 chroma cannot take is refused, not written wrong
+  EXPECT_FALSE(engine::OpenVideoEncoder((dir.path() / "odd.mp4").string(), "avc1", 50.0, cv::Size(659, 494)));
 }
 
 // the fallback format, asked for directly: MJPG in an AVI beside the given name
