@@ -1,6 +1,6 @@
-// Videos of rollouts through OpenCV's FFmpeg backend (video_codec.h, a module opened on
-// the first video): H.264 in MP4 when the backend
-// can encode it, else MJPG in AVI (with a warning naming the file actually written).
+// Videos of rollouts through FFmpeg (video_codec.h, a module opened on the first
+// video): H.264 in MP4 when FFmpeg can encode it, else MJPG in AVI (with a warning
+// naming the file actually written).
 // Each frame is the camera image the controller's measurement came from with the
 // overlay of overlay.h, and optionally a side panel with the angle and cart-position
 // traces so far. The last frame is held back until Finish(), which prints the run's
