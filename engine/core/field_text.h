@@ -31,20 +31,13 @@ class FieldText {
     return t.out_;
   }
 
-  template <class T>
-  void Field(const char* key, T& value, const char*) {
+  // the value alone: its range and description (the other arguments) are not the value
+  template <class T, class... RangeAndDoc>
+  void Field(const char* key, T& value, RangeAndDoc&&...) {
     Put(key, value);
   }
-  template <class T>
-  void Field(const char* key, T& value, Range, const char*) {
-    Put(key, value);
-  }
-  template <class T>
-  void Required(const char* key, T& value, const char*) {
-    Put(key, value);
-  }
-  template <class T>
-  void Required(const char* key, T& value, Range, const char*) {
+  template <class T, class... RangeAndDoc>
+  void Required(const char* key, T& value, RangeAndDoc&&...) {
     Put(key, value);
   }
   template <class E>
