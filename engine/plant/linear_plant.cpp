@@ -4,6 +4,18 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 namespace twin::engine {
+void ExpTimes(const Eigen::MatrixXd& Mh, Eigen::VectorXd& v) {
+  if (Mh.rows() > kMaxStackExpDim) {
+    v = Mh.exp() * v;
+    return;
+  }
+  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxStackExpDim, kMaxStackExpDim>;
+  using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStackExpDim, 1>;
+  const Small M = Mh;
+  const SmallVector x = v;
+  const SmallVector y = M.exp() * x;
+  v = y;
+}
 
 LinearPlant::LinearPlant(const control::PlantModel& model, const SineDisturbanceConfig* w_or_null,
                          const Eigen::VectorXd& x0, double divergence_norm)
@@ -32,9 +44,10 @@ void LinearPlant::AdvanceTo(Tick t_ns) {
     return;
   }
   const double h = core::TicksToSeconds(t_ns - now_);
-  xi_ = (M_ * h).exp() * xi_;
+  Mh_ = M_ * h;
+  ExpTimes(Mh_, xi_);
   now_ = t_ns;
-  const Eigen::VectorXd x = State();
+  const auto x = xi_.head(n_);
   if (!x.allFinite() || x.norm() > divergence_norm_) {
     status_ = RunStatus::kDiverged;
     status_time_ = now_;

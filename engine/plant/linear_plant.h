@@ -3,7 +3,8 @@
 // so each interval is one matrix exponential of the augmented system
 //   [x; u; s; c]' = [[A, B, D·diag(amplitude)·1, 0], [0, 0, 0, 0], [0, 0, 0, ω], [0, 0, -ω, 0]] [x; u; s; c]
 // with s = sin(ωt + φ), c = cos(ωt + φ). No integration error; used for Section VI
-// and for fast sweeps.
+// and for fast sweeps. Timing: one exponential per event interval (README Performance,
+// "linear plant").
 #pragma once
 
 #include <optional>
@@ -47,6 +48,14 @@ struct LtiPlantConfig {
   }
 };
 
+// up to this augmented dimension n + m + 2 the exponential's matrices live on the stack
+// (Eigen's dynamic sizes with a fixed capacity): no heap, and the heap path's bits
+// (tests/engine/linear_plant_test.cpp checks each size)
+inline constexpr int kMaxStackExpDim = 8;
+
+// v ← exp(Mh) v, Mh square and v of its size
+void ExpTimes(const Eigen::MatrixXd& Mh, Eigen::VectorXd& v);
+
 class LinearPlant : public Plant {
  public:
   // `w` may be null (no disturbance)
@@ -63,6 +72,7 @@ class LinearPlant : public Plant {
  private:
   Eigen::Index n_, m_;
   Eigen::MatrixXd M_;   // augmented generator
+  Eigen::MatrixXd Mh_;  // M_ times the interval, kept to reuse its storage
   Eigen::VectorXd xi_;  // [x; u; s; c]
   Tick now_ = 0;
   double divergence_norm_;
