@@ -198,8 +198,10 @@ OsMesaScene::OsMesaScene(const GlSceneSetup& setup) : setup_(setup) {
 void OsMesaScene::Begin(double jitter_u_px, double jitter_v_px, float background, float alpha, const PixelBox* box) {
   const RenderView& view = setup_.view;
   const int w = view.width_px, h = view.height_px;
-  OSMesaMakeCurrent(ctx_, rgba_.data(), GL_UNSIGNED_BYTE, w, h);
-  OSMesaPixelStore(OSMESA_Y_UP, 0);
+  if (OSMesaGetCurrentContext() != ctx_) {
+    OSMesaMakeCurrent(ctx_, rgba_.data(), GL_UNSIGNED_BYTE, w, h);
+    OSMesaPixelStore(OSMESA_Y_UP, 0);
+  }
   glViewport(0, 0, w, h);
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_LIGHTING);
