@@ -126,6 +126,9 @@ class OsMesaScene final : public GlScene {
  public:
   explicit OsMesaScene(const GlSceneSetup& setup);
   ~OsMesaScene() override {
+    // unbound first: Begin() trusts OSMesaGetCurrentContext(), which a later context
+    // made at this one's address must not find
+    if (ctx_ && OSMesaGetCurrentContext() == ctx_) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
     if (ctx_) OSMesaDestroyContext(ctx_);
   }
   OsMesaScene(const OsMesaScene&) = delete;
