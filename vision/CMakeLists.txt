@@ -19,6 +19,7 @@ add_library(twin_vision
   sensor_model.cpp
   camera_sensor.cpp
   estimator.cpp
+  hough_rows.cpp
   mesh.cpp
 )
 target_include_directories(twin_vision PUBLIC ${PROJECT_SOURCE_DIR})

@@ -103,13 +103,62 @@ double Estimator::RodEndContrast(const cv::Mat& frame, const Detection& det, dou
   return std::isnan(beyond) ? -along : beyond - along;
 }
 
+double Estimator::RowWorldAngle(int row, const cv::Rect& roi, const Detection& det) const {
+  // as HoughAngle computes it, for the line at the row's reported angle through the pivot
+  const double phi = 0.0f + static_cast<float>(row) * static_cast<float>(kHoughStepRad);
+  const double pu = det.pivot.u - roi.x, pv = det.pivot.v - roi.y;
+  const double rho = pu * std::cos(phi) + pv * std::sin(phi);
+  const Pixel a{roi.x + rho * std::cos(phi), roi.y + rho * std::sin(phi)};
+  return WorldAngle(a, {a.u - 100.0 * std::sin(phi), a.v + 100.0 * std::cos(phi)});
+}
+
+std::vector<HoughRows> Estimator::HoughBands(const cv::Rect& roi, const Detection& det, double center,
+                                             double margin) const {
+  // A line HoughAngle takes passes within reach_px of the pivot and has its world angle
+  // within margin of center. Along the table's rows the world angle of the line through
+  // the pivot is monotonic (a perspective map of a pencil of lines; the lens bends it a
+  // little), wrapping once, at horizontal lines. So the rows that can hold such a line
+  // are one arc of the row circle (row 359 neighbours row 0, the same orientation),
+  // found from the projected rod at center ± limit and checked at its ends: the rows
+  // just outside must be outside the limit. kGuardRad covers a line's distance from
+  // the pivot (its world angle differs from its row's through-pivot line by under
+  // 1e-3 rad for 10 px at the shipped lens).
+  constexpr double kGuardRad = 0.05;
+  const double limit = margin + kGuardRad;
+  if (std::abs(center) + limit >= 1.3) return {};  // reaching for horizontal lines: every row
+  const double L = geometry_.rod.length_m;
+  auto row_of = [&](double theta) {
+    const Pixel tip = calib_.Project({det.alpha_m - L * std::sin(theta), L * std::cos(theta), 0.0});
+    return HoughRowOf(std::atan2(-(tip.u - det.pivot.u), tip.v - det.pivot.v));
+  };
+  auto wrap = [](int d) { return ((d % kHoughRows) + kHoughRows + kHoughRows / 2) % kHoughRows - kHoughRows / 2; };
+  const int mid = row_of(center);
+  const int d1 = wrap(row_of(center - limit) - mid), d2 = wrap(row_of(center + limit) - mid);
+  int lo = std::min(d1, d2), hi = std::max(d1, d2);
+  if (lo > 0 || hi < 0) return {};
+  auto row = [&](int d) { return ((mid + d) % kHoughRows + kHoughRows) % kHoughRows; };
+  auto inside = [&](int d) { return std::abs(RowWorldAngle(row(d), roi, det) - center) <= limit; };
+  while (hi - lo < kHoughRows - 2 && inside(hi + 1)) ++hi;
+  while (hi - lo < kHoughRows - 2 && inside(lo - 1)) --lo;
+  if (hi - lo >= kHoughRows - 2) return {};
+  // the arc as rows of the table
+  const int first = row(lo), last = row(hi);
+  if (first <= last) return {{first, last}};
+  return {{0, last}, {first, kHoughRows - 1}};
+}
+
 std::optional<double> Estimator::HoughAngle(const cv::Mat& frame, const cv::Rect& roi, const Detection& det,
                                             double center, double margin) const {
   cv::Mat edges;
   cv::Canny(frame(roi), edges, config_.canny_low, config_.canny_high, 3, true);
   // the standard Hough transform: deterministic, lines ordered by votes
   std::vector<cv::Vec3f> lines;
-  cv::HoughLines(edges, lines, 1.0, CV_PI / 360.0, config_.hough_threshold);
+  const std::vector<HoughRows> bands = HoughBands(roi, det, center, margin);
+  if (bands.empty()) {
+    cv::HoughLines(edges, lines, 1.0, kHoughStepRad, config_.hough_threshold);
+  } else {
+    lines = HoughLinesInRows(edges, config_.hough_threshold, bands);
+  }
   // the rod's edges pass the pivot at its radius: other lines (the wall's clutter, the
   // cart's edges) do not; of the strongest few that do, the rod is the one that ends
   // where the rod ends (a cable on the wall behind the pivot runs on)
