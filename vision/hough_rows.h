@@ -2,8 +2,9 @@
 // its angle rows only: the lines whose angle row lies in the given bands, with the ρ, θ
 // and votes, the bits and the order (votes, then accumulator index) that one
 // cv::HoughLines call over all 360 rows gives them. The estimator (estimator.h) knows
-// from the last frame which rod angles it can accept; voting only over the rows that
-// can hold them does a third of the work (its Hough stage 0.50 → see README Performance).
+// from the last frame which rod angles it can accept; voting (and zeroing and scanning
+// the accumulator) only in the rows that can hold them is about a quarter of the work
+// while tracking the shipped bench (92 of 360 rows).
 //
 // Each band is one cv::HoughLines call with min_theta/max_theta over the band and the
 // row on either side (the neighbours its local-maximum test reads). OpenCV 4.6 builds
