@@ -50,7 +50,7 @@ twin_test(network_tests
 
 set(TWIN_TEST_LIBS twin_vision)
 twin_test(vision_tests vision/vision_test.cpp vision/sensor_model_test.cpp vision/calibration_test.cpp
-          vision/hough_rows_test.cpp)
+          vision/hough_near_test.cpp)
 target_link_libraries(vision_tests PRIVATE opencv_imgcodecs)
 
 # benchmarks: built with the tests, run by hand (see README)

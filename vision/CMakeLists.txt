@@ -19,7 +19,7 @@ add_library(twin_vision
   sensor_model.cpp
   camera_sensor.cpp
   estimator.cpp
-  hough_rows.cpp
+  hough_near.cpp
   mesh.cpp
 )
 target_include_directories(twin_vision PUBLIC ${PROJECT_SOURCE_DIR})
@@ -28,6 +28,8 @@ target_link_libraries(twin_vision PUBLIC opencv_core opencv_imgproc opencv_calib
                       twin_warnings)
 # the per-pixel sensor loop vectorizes only when sqrt need not set errno
 set_source_files_properties(camera_sensor.cpp sensor_model.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# the Hough votes as OpenCV's baseline build computes them: a product and a sum, never fused
+set_source_files_properties(hough_near.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 add_library(twin_gl MODULE renderer_gl.cpp)
 target_include_directories(twin_gl PRIVATE ${PROJECT_SOURCE_DIR})

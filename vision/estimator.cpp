@@ -105,7 +105,7 @@ double Estimator::RodEndContrast(const cv::Mat& frame, const Detection& det, dou
 
 double Estimator::RowWorldAngle(int row, const cv::Rect& roi, const Detection& det) const {
   // as HoughAngle computes it, for the line at the row's reported angle through the pivot
-  const double phi = 0.0f + static_cast<float>(row) * static_cast<float>(kHoughStepRad);
+  const double phi = HoughRowAngle(row);
   const double pu = det.pivot.u - roi.x, pv = det.pivot.v - roi.y;
   const double rho = pu * std::cos(phi) + pv * std::sin(phi);
   const Pixel a{roi.x + rho * std::cos(phi), roi.y + rho * std::sin(phi)};
@@ -151,27 +151,28 @@ std::optional<double> Estimator::HoughAngle(const cv::Mat& frame, const cv::Rect
                                             double center, double margin) const {
   cv::Mat edges;
   cv::Canny(frame(roi), edges, config_.canny_low, config_.canny_high, 3, true);
-  // the standard Hough transform: deterministic, lines ordered by votes
-  std::vector<cv::Vec3f> lines;
-  const std::vector<HoughRows> bands = HoughBands(roi, det, center, margin);
-  if (bands.empty()) {
-    cv::HoughLines(edges, lines, 1.0, kHoughStepRad, config_.hough_threshold);
-  } else {
-    lines = HoughLinesInRows(edges, config_.hough_threshold, bands);
-  }
   // the rod's edges pass the pivot at its radius: other lines (the wall's clutter, the
   // cart's edges) do not; of the strongest few that do, the rod is the one that ends
   // where the rod ends (a cable on the wall behind the pivot runs on)
   const double scale = calib_.K(0, 0) / calib_.depth_m();
   const double reach_px = geometry_.rod.diameter_m / 2 * scale + 4.0;
-  const double pu = det.pivot.u - roi.x, pv = det.pivot.v - roi.y;
+  const cv::Point2d pivot(det.pivot.u - roi.x, det.pivot.v - roi.y);
+  // the standard Hough transform: deterministic, lines ordered by votes; with a known
+  // angle range, only the lines near the pivot in the rows that can hold the rod
+  std::vector<cv::Vec3f> lines;
+  const std::vector<HoughRows> bands = HoughBands(roi, det, center, margin);
+  if (bands.empty()) {
+    cv::HoughLines(edges, lines, 1.0, kHoughStepRad, config_.hough_threshold);
+  } else {
+    lines = HoughLinesNear(edges, config_.hough_threshold, bands, pivot, reach_px);
+  }
   std::optional<double> best;
   double best_contrast = -std::numeric_limits<double>::infinity();
   int candidates = 0;
   for (const cv::Vec3f& l : lines) {
     // (ρ, φ): the line's normal; its direction is (−sin φ, cos φ)
+    if (!HoughLinePasses(l, pivot, reach_px)) continue;
     const double rho = l[0], phi = l[1];
-    if (std::abs(pu * std::cos(phi) + pv * std::sin(phi) - rho) > reach_px) continue;
     const Pixel a{roi.x + rho * std::cos(phi), roi.y + rho * std::sin(phi)};
     const Pixel b{a.u - 100.0 * std::sin(phi), a.v + 100.0 * std::cos(phi)};
     const double th = WorldAngle(a, b);

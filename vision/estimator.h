@@ -15,8 +15,8 @@
 //   angle  Canny edges in a region of interest around the rod's previous position
 //          (the pivot from this frame's cart, the angle from the last estimate ±
 //          roi_margin_rad); of the Hough transform's (cv::HoughLines) strongest lines
-//          in the expected angles that pass the pivot (voting only in the angle rows
-//          that can hold them, hough_rows.h: the same lines), the one that ends where the
+//          in the expected angles that pass the pivot (voting only into the cells of
+//          such lines, hough_near.h: the same lines), the one that ends where the
 //          rod ends (brightest just past the tip against along the rod: a cable on the
 //          wall behind the pivot runs on); along it, each image row's darkness
 //          centroid across the rod locates its centre to sub-pixel; those centres
@@ -36,7 +36,7 @@
 #include "vision/bench_pose.h"
 #include "vision/calibration.h"
 #include "vision/camera_model.h"
-#include "vision/hough_rows.h"
+#include "vision/hough_near.h"
 
 namespace twin::vision {
 
@@ -84,7 +84,7 @@ class Estimator {
   static constexpr int kHoughCandidates = 8;  // lines through the pivot compared by RodEndContrast
   std::optional<double> HoughAngle(const cv::Mat& frame, const cv::Rect& roi, const Detection& det, double center,
                                    double margin) const;
-  // the Hough table's rows (hough_rows.h) that can hold a line HoughAngle accepts; none
+  // the Hough table's rows (hough_near.h) that can hold a line HoughAngle accepts; none
   // for all of them
   std::vector<HoughRows> HoughBands(const cv::Rect& roi, const Detection& det, double center, double margin) const;
   // the world angle HoughAngle gives the line through the pivot in Hough row n

@@ -1,0 +1,138 @@
+#include "vision/hough_near.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+
+namespace twin::vision {
+namespace {
+
+// HoughLinesStandard's θ step (HoughLines takes a double, its worker a float) and 1/ρ
+const float kStepF = static_cast<float>(kHoughStepRad);
+constexpr float kInverseRho = 1.0f;
+
+struct TrigTable {
+  std::array<float, kHoughRows> sin{}, cos{};
+};
+
+// createTrigTable(numangle, 0, step, irho, ...): the angle summed in float
+const TrigTable& Table() {
+  static const TrigTable table = [] {
+    TrigTable t;
+    float ang = 0.0f;
+    for (size_t n = 0; n < kHoughRows; ang += kStepF, ++n) {
+      t.sin[n] = static_cast<float>(std::sin(static_cast<double>(ang)) * kInverseRho);
+      t.cos[n] = static_cast<float>(std::cos(static_cast<double>(ang)) * kInverseRho);
+    }
+    return t;
+  }();
+  return table;
+}
+
+// one angle row's stored cells r ∈ [lo, hi] of the accumulator
+struct Row {
+  int lo = 0, hi = -1;
+  std::vector<int> votes;
+  int At(int r) const { return r >= lo && r <= hi ? votes[static_cast<size_t>(r - lo)] : 0; }
+};
+
+struct Found {
+  int votes, row, r;
+};
+
+}  // namespace
+
+int HoughRowOf(double phi_rad) {
+  double p = std::fmod(phi_rad, CV_PI);
+  if (p < 0) p += CV_PI;
+  return std::clamp(static_cast<int>(std::lround(p / kHoughStepRad)), 0, kHoughRows) % kHoughRows;
+}
+
+double HoughRowAngle(int row) { return static_cast<float>(0.0) + static_cast<float>(row) * kStepF; }
+
+bool HoughLinePasses(const cv::Vec3f& line, cv::Point2d p, double reach_px) {
+  const double rho = line[0], phi = line[1];
+  return std::abs(p.x * std::cos(phi) + p.y * std::sin(phi) - rho) <= reach_px;
+}
+
+std::vector<cv::Vec3f> HoughLinesNear(const cv::Mat& edges, int threshold, const std::vector<HoughRows>& bands,
+                                      cv::Point2d p, double reach_px) {
+  CV_Assert(edges.type() == CV_8UC1);
+  const int numrho = cvRound(((edges.cols + edges.rows) * 2 + 1) / 1.0f);
+  const int offset = (numrho - 1) / 2;
+  // the cells of each band row whose line can pass within reach_px of p, one more each
+  // side for rounding; the row's stored cells are its own and its neighbours' candidate
+  // cells, one more each side, which is all the local-maximum test reads
+  std::array<int, kHoughRows> cand_lo{}, cand_hi{};
+  std::array<bool, kHoughRows> in_band{};
+  cand_hi.fill(-1);
+  for (const HoughRows& band : bands) {
+    if (band.first < 0 || band.last >= kHoughRows || band.first > band.last)
+      throw std::invalid_argument("HoughLinesNear: a band outside the table's rows");
+    for (int n = band.first; n <= band.last; ++n) {
+      if (in_band[static_cast<size_t>(n)]) throw std::invalid_argument("HoughLinesNear: bands overlap");
+      in_band[static_cast<size_t>(n)] = true;
+      const double phi = HoughRowAngle(n);
+      const double rho_p = p.x * std::cos(phi) + p.y * std::sin(phi);
+      cand_lo[static_cast<size_t>(n)] = std::max(0, static_cast<int>(std::floor(rho_p - reach_px)) + offset - 1);
+      cand_hi[static_cast<size_t>(n)] =
+          std::min(numrho - 1, static_cast<int>(std::ceil(rho_p + reach_px)) + offset + 1);
+    }
+  }
+  std::array<Row, kHoughRows> rows;
+  std::vector<int> stored;  // rows with cells, in order
+  for (int m = 0; m < kHoughRows; ++m) {
+    Row& row = rows[static_cast<size_t>(m)];
+    row.lo = numrho, row.hi = -1;
+    for (int k = std::max(0, m - 1); k <= std::min(kHoughRows - 1, m + 1); ++k) {
+      if (!in_band[static_cast<size_t>(k)] || cand_hi[static_cast<size_t>(k)] < cand_lo[static_cast<size_t>(k)])
+        continue;
+      row.lo = std::min(row.lo, cand_lo[static_cast<size_t>(k)] - 1);
+      row.hi = std::max(row.hi, cand_hi[static_cast<size_t>(k)] + 1);
+    }
+    if (row.hi < row.lo) continue;
+    row.votes.assign(static_cast<size_t>(row.hi - row.lo + 1), 0);
+    stored.push_back(m);
+  }
+  // the votes: r = cvRound(j cos + i sin) + (numrho − 1)/2, in float as OpenCV computes it
+  std::vector<cv::Point> points;
+  cv::findNonZero(edges, points);  // row by row, as HoughLinesStandard visits them
+  const TrigTable& table = Table();
+  for (int m : stored) {
+    Row& row = rows[static_cast<size_t>(m)];
+    const float c = table.cos[static_cast<size_t>(m)], s = table.sin[static_cast<size_t>(m)];
+    for (const cv::Point& q : points) {
+      const int r = cvRound(static_cast<float>(q.x) * c + static_cast<float>(q.y) * s) + offset;
+      if (r >= row.lo && r <= row.hi) ++row.votes[static_cast<size_t>(r - row.lo)];
+    }
+  }
+  // findLocalMaximums on the candidate cells
+  auto at = [&](int n, int r) {
+    if (n < 0 || n >= kHoughRows || r < 0 || r >= numrho) return 0;
+    return rows[static_cast<size_t>(n)].At(r);
+  };
+  std::vector<Found> found;
+  for (int n = 0; n < kHoughRows; ++n) {
+    if (!in_band[static_cast<size_t>(n)]) continue;
+    for (int r = cand_lo[static_cast<size_t>(n)]; r <= cand_hi[static_cast<size_t>(n)]; ++r) {
+      const int v = at(n, r);
+      if (v > threshold && v > at(n, r - 1) && v >= at(n, r + 1) && v > at(n - 1, r) && v >= at(n + 1, r))
+        found.push_back({v, n, r});
+    }
+  }
+  // hough_cmp_gt: votes, then the accumulator index (n + 1)(numrho + 2) + r + 1
+  std::sort(found.begin(), found.end(), [](const Found& a, const Found& b) {
+    if (a.votes != b.votes) return a.votes > b.votes;
+    return a.row != b.row ? a.row < b.row : a.r < b.r;
+  });
+  std::vector<cv::Vec3f> lines;
+  lines.reserve(found.size());
+  for (const Found& f : found) {
+    const float rho = (static_cast<float>(f.r) - static_cast<float>(numrho - 1) * 0.5f) * 1.0f;
+    lines.emplace_back(rho, static_cast<float>(HoughRowAngle(f.row)), static_cast<float>(f.votes));
+  }
+  return lines;
+}
+
+}  // namespace twin::vision
