@@ -116,13 +116,14 @@ const std::vector<float>& Renderer::RenderMoving(const BenchPose& pose, double j
   // box, over a transparent background, laid on the static layer inside the box
   const std::vector<float>& layer = StaticLayer(jitter_u_px, jitter_v_px);
   const std::uint8_t* rgba = gl_->DrawMoving(pose, jitter_u_px, jitter_v_px, box);
-  const int w = view_.width_px;
+  const int w = view_.width_px, box_w = box.col1 - box.col0 + 1;
   for (int row = box.row0; row <= box.row1; ++row) {
-    const size_t first = static_cast<size_t>(row) * static_cast<size_t>(w);
-    for (int col = box.col0; col <= box.col1; ++col) {
-      const size_t i = first + static_cast<size_t>(col);
-      gray_[i] = rgba[4 * i + 3] != 0 ? rgba[4 * i] * (1.0f / 255.0f) : layer[i];
-    }
+    // the box's rows come bottom-up
+    const std::uint8_t* src = rgba + static_cast<size_t>(box.row1 - row) * static_cast<size_t>(box_w) * 4;
+    const size_t first = static_cast<size_t>(row) * static_cast<size_t>(w) + static_cast<size_t>(box.col0);
+    float* out = gray_.data() + first;
+    const float* under = layer.data() + first;
+    for (int c = 0; c < box_w; ++c) out[c] = src[4 * c + 3] != 0 ? src[4 * c] * (1.0f / 255.0f) : under[c];
   }
   return gray_;
 }

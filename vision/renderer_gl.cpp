@@ -14,7 +14,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
 #include <exception>
 #include <memory>
 #include <mutex>
@@ -385,18 +384,13 @@ const std::uint8_t* OsMesaScene::DrawMoving(const BenchPose& pose, double jitter
   DrawClutter();
   DrawBodies(pose);
   // read the box alone: glFinish would have OSMesa copy the whole frame to rgba_
-  const int w = setup_.view.width_px, h = setup_.view.height_px;
+  const int h = setup_.view.height_px;
   const int box_w = box.col1 - box.col0 + 1, box_h = box.row1 - box.row0 + 1;
   box_rgba_.resize(static_cast<size_t>(box_w) * box_h * 4);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(box.col0, h - 1 - box.row1, box_w, box_h, GL_RGBA, GL_UNSIGNED_BYTE, box_rgba_.data());
-  // GL's rows count up from the bottom, rgba_'s down from the top
-  for (int r = 0; r < box_h; ++r) {
-    std::memcpy(&rgba_[(static_cast<size_t>(box.row1 - r) * w + box.col0) * 4],
-                &box_rgba_[static_cast<size_t>(r) * box_w * 4], static_cast<size_t>(box_w) * 4);
-  }
   glDisable(GL_SCISSOR_TEST);
-  return rgba_.data();
+  return box_rgba_.data();
 }
 
 }  // namespace
