@@ -307,12 +307,20 @@ cv::Mat CameraSensor::Expose(const std::vector<BenchPose>& poses, double trigger
     const std::vector<float>& img = renderer_.RenderMoving(poses[static_cast<size_t>(i)], ju, jv, box);
     render_s += std::chrono::duration<double>(Clock::now() - t).count();
     const float w = weights[static_cast<size_t>(i)];
+    // acc += w · (the render inside this sub-frame's box, the static layer outside it)
+    auto add = [&](const float* __restrict src, size_t from, size_t to) {
+      float* __restrict a = acc;
+      for (size_t p = from; p < to; ++p) a[p] += w * src[p];
+    };
     for (int r = all.row0; r <= all.row1; ++r) {
-      for (int c = all.col0; c <= all.col1; ++c) {
-        const size_t p = static_cast<size_t>(r) * width + c;
-        const bool inside = r >= box.row0 && r <= box.row1 && c >= box.col0 && c <= box.col1;
-        acc[p] += w * (inside ? img[p] : layer[p]);
+      const size_t row = static_cast<size_t>(r) * width;
+      if (r < box.row0 || r > box.row1) {
+        add(layer.data(), row + all.col0, row + all.col1 + 1);
+        continue;
       }
+      add(layer.data(), row + all.col0, row + box.col0);
+      add(img.data(), row + box.col0, row + box.col1 + 1);
+      add(layer.data(), row + box.col1 + 1, row + all.col1 + 1);
     }
   }
   last_union_ = all;
