@@ -208,11 +208,14 @@ cv::Rect CameraSensor::OutputRegion(const Renderer::PixelBox& box) const {
   return roi;
 }
 
+const float* CameraSensor::Normals(std::uint32_t noise_offset) const {
+  // each frame reads the table contiguously from its own offset
+  return table_.data() + noise_offset % (table_.size() - photons_.total() + 1);
+}
+
 cv::Mat CameraSensor::Digitize(std::uint32_t noise_offset) {
   cv::Mat frame(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_8UC1);
-  // each frame reads the table contiguously from its own offset
-  const size_t offset = noise_offset % (table_.size() - photons_.total() + 1);
-  sensor_.Digitize(photons_.ptr<float>(), table_.data() + offset, camera_.exposure_s, frame.ptr<std::uint8_t>());
+  sensor_.Digitize(photons_.ptr<float>(), Normals(noise_offset), camera_.exposure_s, frame.ptr<std::uint8_t>());
   return frame;
 }
 
@@ -236,9 +239,14 @@ cv::Mat CameraSensor::Form(std::uint32_t noise_offset) {
 }
 
 cv::Mat CameraSensor::FormRegion(const cv::Rect& roi, std::uint32_t noise_offset) {
-  // the output pixels in roi through the lens; the others hold the kept static image
+  // the output pixels in roi through the lens; the others hold the kept static image,
+  // whose conversion terms are kept too
   Lens(wide_, roi, photons_);
-  return Digitize(noise_offset);
+  cv::Mat frame(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_8UC1);
+  const SensorModel::PixelRect changed{roi.x, roi.y, roi.x + roi.width, roi.y + roi.height};
+  sensor_.DigitizeKept(photons_.ptr<float>(), static_mean_e_, static_sigma_e_, changed, Normals(noise_offset),
+                       camera_.exposure_s, frame.ptr<std::uint8_t>());
+  return frame;
 }
 
 void CameraSensor::KeepStatic(const std::vector<float>& weights) {
@@ -260,6 +268,7 @@ void CameraSensor::KeepStatic(const std::vector<float>& weights) {
   if (optics_.blur_sigma_px == 0) {
     Lens(static_sum_, cv::Rect(0, 0, CameraConfig::kWidthPx, CameraConfig::kHeightPx), static_photons_);
     static_photons_.copyTo(photons_);
+    sensor_.Keep(static_photons_.ptr<float>(), camera_.exposure_s, &static_mean_e_, &static_sigma_e_);
   }
 }
 

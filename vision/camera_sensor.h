@@ -116,6 +116,7 @@ class CameraSensor {
   std::vector<float> SubframeWeights(int subframes, double trigger_s) const;
   void Lens(const cv::Mat& render, const cv::Rect& roi, cv::Mat& out) const;
   cv::Rect OutputRegion(const Renderer::PixelBox& box) const;
+  const float* Normals(std::uint32_t noise_offset) const;  // the frame's draws in the table
   cv::Mat Digitize(std::uint32_t noise_offset);
   cv::Mat Form(std::uint32_t noise_offset);
   cv::Mat FormRegion(const cv::Rect& roi, std::uint32_t noise_offset);
@@ -130,9 +131,10 @@ class CameraSensor {
   Renderer& renderer_;    // the rig's
   SensorModel sensor_;
   std::vector<float> table_;
-  cv::Mat wide_, photons_;  // CV_32F: render size, output size
-  cv::Mat static_sum_;      // Σ w_i of the static layers, for static_weights_
-  cv::Mat static_photons_;  // static_sum_ through the lens (without a blur)
+  cv::Mat wide_, photons_;                             // CV_32F: render size, output size
+  cv::Mat static_sum_;                                 // Σ w_i of the static layers, for static_weights_
+  cv::Mat static_photons_;                             // static_sum_ through the lens (without a blur)
+  std::vector<float> static_mean_e_, static_sigma_e_;  // and its conversion terms (SensorModel::Keep)
   std::vector<float> static_weights_;
   Renderer::PixelBox last_union_{0, 0, -1, -1};  // the last frame's moving boxes in wide_
   cv::Rect last_output_;                         // and the output pixels they reached

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <type_traits>
 
 #include "engine/core/random.h"
@@ -17,7 +18,9 @@ double LightConfig::RelativeExposure(double t0_s, double t1_s) const {
 }
 
 SensorModel::SensorModel(const Emva1288Config& config, int width_px, int height_px)
-    : config_(config), pixels_(static_cast<std::size_t>(width_px) * static_cast<std::size_t>(height_px)) {
+    : config_(config),
+      width_(width_px),
+      pixels_(static_cast<std::size_t>(width_px) * static_cast<std::size_t>(height_px)) {
   gain_.assign(pixels_, static_cast<float>(config.quantum_efficiency));
   offset_.assign(pixels_, 0.0f);
   if (!config.noise) return;
@@ -28,38 +31,110 @@ SensorModel::SensorModel(const Emva1288Config& config, int width_px, int height_
   }
 }
 
+namespace {
+
+// the conversion's constants for one exposure
+struct Terms {
+  float dark_e, dark2, full_well, k, black;
+};
+
+Terms MakeTerms(const Emva1288Config& c, double exposure_s) {
+  return {static_cast<float>(c.dark_current_e_s * exposure_s), static_cast<float>(c.dark_noise_e * c.dark_noise_e),
+          static_cast<float>(c.full_well_e), static_cast<float>(c.gain_dn_per_e), static_cast<float>(c.black_level_dn)};
+}
+
+// the charge to the 12-bit code: the charge saturates at the full well (the dark noise
+// below zero is the analog signal's, which the black level keeps inside the ADC's
+// range), then it is rounded to the nearest code and clipped to the ADC's range
+// (truncating the clipped value is the floor of the unclipped one there, and vectorizes)
+inline int Code(float e, Terms t) {
+  e = std::min(e, t.full_well);
+  return static_cast<int>(std::max(0.0f, std::min(t.k * e + t.black + 0.5f, 4095.0f)));
+}
+
+// pixels [from, to) from their photons; restrict: the 8-bit output could otherwise
+// alias the inputs, which keeps the compiler from vectorizing the loop; one loop with
+// noise and one without, each without a branch inside
+template <bool kNoise, class Out, class Store>
+void FromPhotons(std::size_t from, std::size_t to, const float* __restrict ph, const float* __restrict gain,
+                 const float* __restrict offset, const float* __restrict z, Terms t, Out* __restrict o, Store store) {
+  for (std::size_t p = from; p < to; ++p) {
+    const float signal = ph[p] * gain[p];
+    float e = signal + t.dark_e + offset[p];
+    if constexpr (kNoise) e += std::sqrt(signal + t.dark_e + t.dark2) * z[p];
+    o[p] = store(Code(e, t));
+  }
+}
+
+// pixels [from, to) from their kept mean and σ (Keep): the same operations, less the
+// ones on the photons alone
+template <bool kNoise, class Out, class Store>
+void FromKept(std::size_t from, std::size_t to, const float* __restrict mean_e, const float* __restrict sigma_e,
+              const float* __restrict z, Terms t, Out* __restrict o, Store store) {
+  for (std::size_t p = from; p < to; ++p) {
+    float e = mean_e[p];
+    if constexpr (kNoise) e += sigma_e[p] * z[p];
+    o[p] = store(Code(e, t));
+  }
+}
+
+}  // namespace
+
 template <class Out, class Store>
 void SensorModel::Convert(const float* photons, const float* normals, double exposure_s, Out* out, Store store) const {
-  const float dark_e = static_cast<float>(config_.dark_current_e_s * exposure_s);
-  const float dark2 = static_cast<float>(config_.dark_noise_e * config_.dark_noise_e);
-  const float full_well = static_cast<float>(config_.full_well_e);
-  const float k = static_cast<float>(config_.gain_dn_per_e);
-  const float black = static_cast<float>(config_.black_level_dn);
-  const bool noise = config_.noise;
-  // restrict: the 8-bit output could otherwise alias the inputs, which keeps the
-  // compiler from vectorizing the loop
+  const Terms t = MakeTerms(config_, exposure_s);
+  if (config_.noise) {
+    FromPhotons<true>(0, pixels_, photons, gain_.data(), offset_.data(), normals, t, out, store);
+  } else {
+    FromPhotons<false>(0, pixels_, photons, gain_.data(), offset_.data(), normals, t, out, store);
+  }
+}
+
+void SensorModel::Keep(const float* photons, double exposure_s, std::vector<float>* mean_e,
+                       std::vector<float>* sigma_e) const {
+  const Terms t = MakeTerms(config_, exposure_s);
+  mean_e->resize(pixels_);
+  sigma_e->resize(pixels_);
   const float* __restrict ph = photons;
-  const float* __restrict z = normals;
   const float* __restrict gain = gain_.data();
   const float* __restrict offset = offset_.data();
-  Out* __restrict o = out;
-  // one loop with noise and one without, each without a branch inside
-  const std::size_t n = pixels_;
+  float* __restrict mean = mean_e->data();
+  float* __restrict sigma = sigma_e->data();
+  for (std::size_t p = 0; p < pixels_; ++p) {
+    const float signal = ph[p] * gain[p];
+    mean[p] = signal + t.dark_e + offset[p];
+    sigma[p] = std::sqrt(signal + t.dark_e + t.dark2);
+  }
+}
+
+void SensorModel::DigitizeKept(const float* photons, const std::vector<float>& mean_e,
+                               const std::vector<float>& sigma_e, const PixelRect& changed, const float* normals,
+                               double exposure_s, std::uint8_t* mono8) const {
+  if (mean_e.size() != pixels_ || sigma_e.size() != pixels_)
+    throw std::invalid_argument("SensorModel::DigitizeKept: no kept terms of this sensor's size");
+  const Terms t = MakeTerms(config_, exposure_s);
+  auto mono = [](int y12) { return static_cast<std::uint8_t>(y12 >> 4); };
   auto run = [&](auto with_noise) {
-    for (std::size_t p = 0; p < n; ++p) {
-      const float signal = ph[p] * gain[p];
-      float e = signal + dark_e + offset[p];
-      if constexpr (decltype(with_noise)::value) e += std::sqrt(signal + dark_e + dark2) * z[p];
-      // the charge saturates at the full well; the dark noise below zero is the analog
-      // signal's, which the black level keeps inside the ADC's range
-      e = std::min(e, full_well);
-      // rounded to the nearest code and clipped to the ADC's range: truncating the
-      // clipped value is the floor of the unclipped one there (and vectorizes)
-      const int y12 = static_cast<int>(std::max(0.0f, std::min(k * e + black + 0.5f, 4095.0f)));
-      o[p] = store(y12);
+    constexpr bool kNoise = decltype(with_noise)::value;
+    auto kept = [&](std::size_t from, std::size_t to) {
+      FromKept<kNoise>(from, to, mean_e.data(), sigma_e.data(), normals, t, mono8, mono);
+    };
+    const std::size_t w = static_cast<std::size_t>(width_);
+    if (changed.empty()) {
+      kept(0, pixels_);
+      return;
     }
+    const std::size_t x0 = static_cast<std::size_t>(changed.x0), x1 = static_cast<std::size_t>(changed.x1);
+    kept(0, static_cast<std::size_t>(changed.y0) * w);
+    for (int r = changed.y0; r < changed.y1; ++r) {
+      const std::size_t row = static_cast<std::size_t>(r) * w;
+      kept(row, row + x0);
+      FromPhotons<kNoise>(row + x0, row + x1, photons, gain_.data(), offset_.data(), normals, t, mono8, mono);
+      kept(row + x1, row + w);
+    }
+    kept(static_cast<std::size_t>(changed.y1) * w, pixels_);
   };
-  if (noise) {
+  if (config_.noise) {
     run(std::true_type{});
   } else {
     run(std::false_type{});

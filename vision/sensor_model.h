@@ -58,8 +58,8 @@ struct FlickerConfig {
 // of a surface at the bench's origin facing the lamp (d0 its distance); a is the
 // ambient fraction. E0 is the irradiance such a surface receives.
 struct LightConfig {
-  double irradiance_w_m2 = 6.1;  // E0 at the bench in the camera's band
-  double wavelength_nm = 780.0;  // the band's effective wavelength
+  double irradiance_w_m2 = 6.1;                     // E0 at the bench in the camera's band
+  double wavelength_nm = 780.0;                     // the band's effective wavelength
   std::array<double, 3> position_m{0.4, 1.2, 1.6};  // the lamp: above the bench, beside the camera
   double ambient = 0.35;                            // the room's share of E0
   std::optional<FlickerConfig> flicker;
@@ -86,13 +86,13 @@ struct Emva1288Config {
   bool noise = true;  // false: no temporal noise and no fixed pattern (an ideal sensor)
   double quantum_efficiency = 0.3;
   double full_well_e = 23000.0;
-  double dark_noise_e = 39.0;        // σ_d, temporal, rms
-  double dark_current_e_s = 300.0;   // at the operating temperature
-  double dsnu_e = 10.0;              // rms over pixels
-  double prnu = 0.005;               // rms over pixels, a fraction of the signal
-  double gain_dn_per_e = 0.178;      // K, 12-bit DN per electron: the full well fills the ADC
-  double black_level_dn = 32.0;      // 12-bit DN (2 DN in Mono8)
-  std::uint64_t pattern_seed = 1;    // the camera's own fixed pattern
+  double dark_noise_e = 39.0;       // σ_d, temporal, rms
+  double dark_current_e_s = 300.0;  // at the operating temperature
+  double dsnu_e = 10.0;             // rms over pixels
+  double prnu = 0.005;              // rms over pixels, a fraction of the signal
+  double gain_dn_per_e = 0.178;     // K, 12-bit DN per electron: the full well fills the ADC
+  double black_level_dn = 32.0;     // 12-bit DN (2 DN in Mono8)
+  std::uint64_t pattern_seed = 1;   // the camera's own fixed pattern
 
   template <class V>
   void Fields(V& v) {
@@ -119,12 +119,27 @@ class SensorModel {
   void Digitize(const float* photons, const float* normals, double exposure_s, std::uint8_t* mono8) const;
   // the same without the Mono8 cut, for characterization
   void Digitize12(const float* photons, const float* normals, double exposure_s, std::uint16_t* y12) const;
+  // For photons that stay from frame to frame (the static scene), what of each pixel's
+  // conversion depends on its photons alone: the mean charge η_p N + μ_dark + DSNU_p and
+  // its temporal σ = √(η_p N + μ_dark + σ_d²), e⁻.
+  void Keep(const float* photons, double exposure_s, std::vector<float>* mean_e, std::vector<float>* sigma_e) const;
+  // pixels [x0, x1) × [y0, y1) of a frame, row 0 at the top
+  struct PixelRect {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    bool empty() const { return x1 <= x0 || y1 <= y0; }
+  };
+  // Digitize, the pixels outside `changed` from what Keep made of the same photons there
+  // (the same bits as Digitize, for a fraction of the work: no product with the gain, no
+  // square root, 13 bytes a pixel read instead of 17)
+  void DigitizeKept(const float* photons, const std::vector<float>& mean_e, const std::vector<float>& sigma_e,
+                    const PixelRect& changed, const float* normals, double exposure_s, std::uint8_t* mono8) const;
   const Emva1288Config& config() const { return config_; }
 
  private:
   template <class Out, class Store>
   void Convert(const float* photons, const float* normals, double exposure_s, Out* out, Store store) const;
   Emva1288Config config_;
+  int width_;
   std::size_t pixels_;
   std::vector<float> gain_;    // η (1 + PRNU_p)
   std::vector<float> offset_;  // DSNU_p, e⁻

@@ -187,6 +187,46 @@ TEST(Emva1288, SaturationAndTheMono8Cut) {
   EXPECT_EQ(y8[1234], static_cast<int>(expected12) / 16);
 }
 
+TEST(Emva1288, KeptTermsGiveTheFullConversionsBits) {
+  // photons over the whole range (dark to beyond the full well); a frame whose pixels
+  // outside a rectangle are the kept ones converts as the full conversion does
+  std::mt19937 gen(11);
+  std::uniform_real_distribution<float> level(0.0f, 1.3e5f);
+  std::vector<float> photons(kN);
+  for (float& p : photons) p = level(gen);
+  const std::vector<float> z = Normals(12);
+  for (const bool noise : {true, false}) {
+    Emva1288Config c;
+    c.noise = noise;
+    const SensorModel sensor(c, kW, kH);
+    std::vector<float> mean_e, sigma_e;
+    sensor.Keep(photons.data(), 0.003, &mean_e, &sigma_e);
+    std::vector<std::uint8_t> full(kN), kept(kN);
+    sensor.Digitize(photons.data(), z.data(), 0.003, full.data());
+    for (const SensorModel::PixelRect& r : std::vector<SensorModel::PixelRect>{
+             {0, 0, 0, 0}, {0, 0, kW, kH}, {100, 50, 300, 400}, {0, 10, 1, 11}, {kW - 7, kH - 3, kW, kH}}) {
+      std::fill(kept.begin(), kept.end(), 0);
+      sensor.DigitizeKept(photons.data(), mean_e, sigma_e, r, z.data(), 0.003, kept.data());
+      EXPECT_TRUE(std::equal(full.begin(), full.end(), kept.begin()))
+          << "noise " << noise << ", rect " << r.x0 << " " << r.y0 << " " << r.x1 << " " << r.y1;
+    }
+    // inside the rectangle the photons count, outside the kept terms
+    std::vector<float> brighter = photons;
+    for (float& p : brighter) p *= 0.5f;
+    const SensorModel::PixelRect inside{100, 50, 300, 400};
+    sensor.DigitizeKept(brighter.data(), mean_e, sigma_e, inside, z.data(), 0.003, kept.data());
+    std::vector<std::uint8_t> halved(kN);
+    sensor.Digitize(brighter.data(), z.data(), 0.003, halved.data());
+    const size_t in = 200 * kW + 200, out = 10 * kW + 10;
+    EXPECT_EQ(kept[in], halved[in]);
+    EXPECT_EQ(kept[out], full[out]);
+    EXPECT_NE(full[out], halved[out]);
+  }
+  const SensorModel sensor(Emva1288Config{}, kW, kH);
+  std::vector<std::uint8_t> out(kN);
+  EXPECT_THROW(sensor.DigitizeKept(photons.data(), {}, {}, {}, z.data(), 0.003, out.data()), std::invalid_argument);
+}
+
 TEST(CameraSensor, FlickerMovesFrameBrightnessAsTheExposureIntegral) {
   CameraConfig cam;
   cam.subframes = 1;  // one render at mid-exposure, no jitter
