@@ -103,13 +103,17 @@ double Estimator::RodEndContrast(const cv::Mat& frame, const Detection& det, dou
   return std::isnan(beyond) ? -along : beyond - along;
 }
 
-double Estimator::RowWorldAngle(int row, const cv::Rect& roi, const Detection& det) const {
-  // as HoughAngle computes it, for the line at the row's reported angle through the pivot
-  const double phi = HoughRowAngle(row);
-  const double pu = det.pivot.u - roi.x, pv = det.pivot.v - roi.y;
-  const double rho = pu * std::cos(phi) + pv * std::sin(phi);
+double Estimator::LineWorldAngle(double rho, double phi, const cv::Rect& roi) const {
+  // (ρ, φ): the line's normal; its direction is (−sin φ, cos φ)
   const Pixel a{roi.x + rho * std::cos(phi), roi.y + rho * std::sin(phi)};
   return WorldAngle(a, {a.u - 100.0 * std::sin(phi), a.v + 100.0 * std::cos(phi)});
+}
+
+double Estimator::RowWorldAngle(int row, const cv::Rect& roi, const Detection& det) const {
+  // the line at the row's reported angle through the pivot
+  const double phi = HoughRowAngle(row);
+  const double pu = det.pivot.u - roi.x, pv = det.pivot.v - roi.y;
+  return LineWorldAngle(pu * std::cos(phi) + pv * std::sin(phi), phi, roi);
 }
 
 std::vector<HoughRows> Estimator::HoughBands(const cv::Rect& roi, const Detection& det, double center,
@@ -170,12 +174,8 @@ std::optional<double> Estimator::HoughAngle(const cv::Mat& frame, const cv::Rect
   double best_contrast = -std::numeric_limits<double>::infinity();
   int candidates = 0;
   for (const cv::Vec3f& l : lines) {
-    // (ρ, φ): the line's normal; its direction is (−sin φ, cos φ)
     if (!HoughLinePasses(l, pivot, reach_px)) continue;
-    const double rho = l[0], phi = l[1];
-    const Pixel a{roi.x + rho * std::cos(phi), roi.y + rho * std::sin(phi)};
-    const Pixel b{a.u - 100.0 * std::sin(phi), a.v + 100.0 * std::cos(phi)};
-    const double th = WorldAngle(a, b);
+    const double th = LineWorldAngle(l[0], l[1], roi);
     if (std::abs(th - center) > margin) continue;
     const double contrast = RodEndContrast(frame, det, th);
     if (contrast > best_contrast) best = th, best_contrast = contrast;

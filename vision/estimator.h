@@ -87,7 +87,9 @@ class Estimator {
   // the Hough table's rows (hough_near.h) that can hold a line HoughAngle accepts; none
   // for all of them
   std::vector<HoughRows> HoughBands(const cv::Rect& roi, const Detection& det, double center, double margin) const;
-  // the world angle HoughAngle gives the line through the pivot in Hough row n
+  // the world angle of the Hough line (ρ, φ) of the region `roi`, pointing up the rod
+  double LineWorldAngle(double rho, double phi, const cv::Rect& roi) const;
+  // that of the line through the pivot in Hough row n
   double RowWorldAngle(int row, const cv::Rect& roi, const Detection& det) const;
   double RodEndContrast(const cv::Mat& frame, const Detection& det, double theta) const;
   // the angle to sub-pixel, and the rod rows it came from
