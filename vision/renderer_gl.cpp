@@ -69,10 +69,16 @@ void Box(V3 lo, V3 hi, float rho) {
   Panel({hi.x, lo.y, lo.z}, dz, dy, {1, 0, 0}, nz, ny, rho);   // right
 }
 
-// a cylinder from `base` along the unit vector `axis` (in the plane z = const)
+// a solid cylinder from `base` along the unit vector `axis` (in the plane z = const):
+// its side and its two end disks, wound counter-clockwise seen from outside. A closed
+// convex body hides its back faces behind its front ones, so they are culled rather
+// than rasterized and failed by the depth test: the same pixels for half the triangles
+// (the side's back half is most of a sub-frame's moving draw)
 void Cylinder(V3 base, V3 axis, double radius, double length, float rho) {
   constexpr int kSides = 16, kRings = 10;
-  const V3 side{-axis.y, axis.x, 0.0}, front{0, 0, 1};
+  const V3 side{-axis.y, axis.x, 0.0}, front{0, 0, 1};  // (side, front, axis) right-handed
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
   glColor3f(rho, rho, rho);
   glBegin(GL_QUADS);
   for (int k = 0; k < kSides; ++k) {
@@ -88,6 +94,22 @@ void Cylinder(V3 base, V3 axis, double radius, double length, float rho) {
     }
   }
   glEnd();
+  for (const double end : {0.0, 1.0}) {
+    // the far end's disk faces +axis (angles counter-clockwise seen from there), the
+    // base's faces −axis (clockwise)
+    const double outward = end > 0 ? 1.0 : -1.0;
+    const V3 centre = base + end * length * axis;
+    glNormal3d(outward * axis.x, outward * axis.y, outward * axis.z);
+    glBegin(GL_TRIANGLE_FAN);
+    glVertex3d(centre.x, centre.y, centre.z);
+    for (int k = 0; k <= kSides; ++k) {
+      const double ang = outward * 2 * M_PI * k / kSides;
+      const V3 p = centre + radius * (std::cos(ang) * side + std::sin(ang) * front);
+      glVertex3d(p.x, p.y, p.z);
+    }
+    glEnd();
+  }
+  glDisable(GL_CULL_FACE);
 }
 
 // a disk facing the camera (+z)

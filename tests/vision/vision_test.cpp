@@ -195,6 +195,38 @@ TEST(Renderer, BodiesAppearWhereTheCameraModelProjectsThem) {
   EXPECT_GT(std::abs(lambert(front, {0, 0, 1}) - lambert(top, {0, 1, 0})), 0.02);  // the faces differ
 }
 
+// The rod is a solid cylinder lit by Lambert's law on its side and on its end, seen from
+// the bench camera and from above: its back faces are culled, so a wrong winding would
+// show the unlit inside, and an open end would show the cart through the tube.
+TEST(Renderer, TheRodIsASolidCylinderLitOnItsSideAndItsEnd) {
+  BenchBodies g;
+  g.rod.reflectance = 0.8;  // bright, so that lit and unlit faces differ widely
+  const double r = g.rod.diameter_m / 2;
+  const LightConfig light;
+  const cv::Vec3d lamp(light.position_m.data());
+  auto lambert = [&](const cv::Vec3d& p, const cv::Vec3d& n) {
+    const cv::Vec3d to_lamp = lamp - p;
+    const double d = cv::norm(to_lamp), cos_i = std::max(0.0, n.dot(to_lamp) / d);
+    return 0.8 * (light.ambient + (1 - light.ambient) * cos_i * lamp.dot(lamp) / (d * d));
+  };
+  auto at = [](const CameraConfig& cam, const std::vector<float>& img, const cv::Vec3d& w) {
+    const Pixel px = Calibration::Ideal(cam).Project(w);
+    return img[static_cast<size_t>(std::lround(px.v)) * CameraConfig::kWidthPx +
+               static_cast<size_t>(std::lround(px.u))];
+  };
+  CameraConfig front;
+  front.distortion.assign(5, 0.0);
+  const cv::Vec3d side_point(0, 0.25, 2 * r);  // the upright rod's middle, facing the camera
+  EXPECT_NEAR(at(front, Renderer(front, g).Render({0, 0}), side_point), lambert(side_point, {0, 0, 1}), 0.02);
+  CameraConfig above = front;
+  above.position_m = {0.0, 1.0, 0.5};
+  above.look_at_m = {0.0, 0.5, r};
+  const cv::Vec3d end_point(0, g.rod.length_m, r);  // the centre of the rod's top end
+  const float end_px = at(above, Renderer(above, g).Render({0, 0}), end_point);
+  EXPECT_NEAR(end_px, lambert(end_point, {0, 1, 0}), 0.02);
+  EXPECT_GT(std::abs(lambert(end_point, {0, 1, 0}) - 0.8 * light.ambient), 0.1);  // lit, not the ambient alone
+}
+
 // The renderer draws the bench description it is given: a body's reflectance scales
 // its pixels, and a wall texture's grey levels are the wall's reflectance.
 TEST(Renderer, DrawsTheBenchDescriptionsReflectancesAndWallTexture) {
