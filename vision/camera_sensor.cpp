@@ -1,12 +1,16 @@
 #include "vision/camera_sensor.h"
 
-#include <chrono>
-
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <exception>
+#include <mutex>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+#include <thread>
+#include <utility>
 
 #include "engine/core/field_text.h"
 
@@ -107,8 +111,98 @@ CameraSensor::Optics CameraSensor::MakeOptics(const CameraConfig& camera, const 
   return o;
 }
 
+// A renderer of its own on a thread of its own: made, used and ended there, since a
+// GL context is current in one thread at a time.
+class CameraSensor::SubframeWorker {
+ public:
+  struct Job {
+    BenchPose pose;
+    double jitter_u_px = 0, jitter_v_px = 0;
+    Renderer::PixelBox box;
+    float* out = nullptr;  // box-sized, rows box width apart
+  };
+
+  SubframeWorker(const CameraConfig& camera, const BenchBodies& geometry, const RenderView& view,
+                 const LightConfig& light) {
+    thread_ = std::thread([this, camera, geometry, view, light] { Run(camera, geometry, view, light); });
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [this] { return ready_; });
+    if (error_) {
+      stop_ = true;
+      lock.unlock();
+      changed_.notify_all();
+      thread_.join();
+      std::rethrow_exception(error_);
+    }
+  }
+  ~SubframeWorker() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    changed_.notify_all();
+    thread_.join();
+  }
+  SubframeWorker(const SubframeWorker&) = delete;
+  SubframeWorker& operator=(const SubframeWorker&) = delete;
+
+  void Start(std::vector<Job> jobs) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      jobs_ = std::move(jobs);
+      busy_ = true;
+    }
+    changed_.notify_all();
+  }
+  // until the jobs are done; rethrows what the drawing threw
+  void Wait() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [this] { return !busy_; });
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+  }
+
+ private:
+  void Run(const CameraConfig& camera, const BenchBodies& geometry, const RenderView& view, const LightConfig& light) {
+    std::unique_ptr<Renderer> renderer;
+    try {
+      renderer = std::make_unique<Renderer>(camera, geometry, view, light);
+    } catch (...) {
+      error_ = std::current_exception();
+    }
+    std::unique_lock<std::mutex> lock(mutex_);
+    ready_ = true;
+    changed_.notify_all();
+    while (renderer) {
+      changed_.wait(lock, [this] { return busy_ || stop_; });
+      if (stop_) break;
+      lock.unlock();
+      std::exception_ptr error;
+      try {
+        for (const Job& j : jobs_)
+          renderer->ComposeMoving(j.pose, j.jitter_u_px, j.jitter_v_px, j.box, j.out,
+                                  static_cast<size_t>(j.box.col1 - j.box.col0 + 1));
+      } catch (...) {
+        error = std::current_exception();
+      }
+      lock.lock();
+      error_ = error;
+      busy_ = false;
+      changed_.notify_all();
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::vector<Job> jobs_;
+  bool ready_ = false, busy_ = false, stop_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;
+};
+
 CameraSensor::Rig::Rig(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry)
     : optics(MakeOptics(camera, light)), renderer(camera, geometry, optics.view, light) {}
+
+CameraSensor::Rig::~Rig() = default;
 
 // the rigs of this thread's ended sensors, the last given last; a few, since each
 // holds a GL context and some 10 MB of maps and layers
@@ -150,7 +244,7 @@ CameraSensor::~CameraSensor() {
 }
 
 CameraSensor::CameraSensor(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry,
-                           std::vector<float> normal_table)
+                           std::vector<float> normal_table, int render_threads)
     : camera_(camera),
       light_(light),
       rig_(TakeRig(camera, light, geometry, &rig_key_)),
@@ -161,6 +255,10 @@ CameraSensor::CameraSensor(const CameraConfig& camera, const LightConfig& light,
   if (table_.size() < static_cast<size_t>(CameraConfig::kWidthPx) * CameraConfig::kHeightPx) {
     throw std::invalid_argument("the noise table must hold at least one frame of draws");
   }
+  if (render_threads < 1 || render_threads > 2) throw std::invalid_argument("render_threads must be 1 or 2");
+  if (render_threads == 2 && !rig_->helper)
+    rig_->helper = std::make_unique<SubframeWorker>(camera, geometry, optics_.view, light);
+  render_threads_ = render_threads;
   wide_.create(optics_.view.height_px, optics_.view.width_px, CV_32F);
   photons_.create(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_32F);
   static_photons_.create(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_32F);
@@ -308,28 +406,54 @@ cv::Mat CameraSensor::Expose(const std::vector<BenchPose>& poses, double trigger
   for (int r = all.row0; r <= all.row1; ++r)
     std::fill(acc + static_cast<size_t>(r) * width + all.col0, acc + static_cast<size_t>(r) * width + all.col1 + 1,
               0.0f);
+  // each sub-frame's box composed into a buffer of its own: with a helper it draws the
+  // odd sub-frames while this thread draws the even ones
+  const Clock::time_point render_start = Clock::now();
+  subframe_boxes_.resize(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const Renderer::PixelBox& box = boxes[static_cast<size_t>(i)];
+    subframe_boxes_[static_cast<size_t>(i)].resize(static_cast<size_t>(box.col1 - box.col0 + 1) *
+                                                   static_cast<size_t>(box.row1 - box.row0 + 1));
+  }
+  SubframeWorker* helper = render_threads_ == 2 ? rig_->helper.get() : nullptr;
+  if (helper) {
+    std::vector<SubframeWorker::Job> jobs;
+    for (int i = 1; i < n; i += 2) {
+      const auto [ju, jv] = Jitter(i, n);
+      jobs.push_back({poses[static_cast<size_t>(i)], ju, jv, boxes[static_cast<size_t>(i)],
+                      subframe_boxes_[static_cast<size_t>(i)].data()});
+    }
+    helper->Start(std::move(jobs));
+  }
+  for (int i = 0; i < n; i += helper ? 2 : 1) {
+    const auto [ju, jv] = Jitter(i, n);
+    const Renderer::PixelBox& box = boxes[static_cast<size_t>(i)];
+    renderer_.ComposeMoving(poses[static_cast<size_t>(i)], ju, jv, box, subframe_boxes_[static_cast<size_t>(i)].data(),
+                            static_cast<size_t>(box.col1 - box.col0 + 1));
+  }
+  if (helper) helper->Wait();
+  render_s += std::chrono::duration<double>(Clock::now() - render_start).count();
   for (int i = 0; i < n; ++i) {
     const auto [ju, jv] = Jitter(i, n);
     const Renderer::PixelBox& box = boxes[static_cast<size_t>(i)];
-    const Clock::time_point t = Clock::now();
     const std::vector<float>& layer = renderer_.StaticLayer(ju, jv);
-    const std::vector<float>& img = renderer_.RenderMoving(poses[static_cast<size_t>(i)], ju, jv, box);
-    render_s += std::chrono::duration<double>(Clock::now() - t).count();
+    const float* img = subframe_boxes_[static_cast<size_t>(i)].data();
+    const size_t box_w = static_cast<size_t>(box.col1 - box.col0 + 1);
     const float w = weights[static_cast<size_t>(i)];
     // acc += w · (the render inside this sub-frame's box, the static layer outside it)
     auto add = [&](const float* __restrict src, size_t from, size_t to) {
-      float* __restrict a = acc;
-      for (size_t p = from; p < to; ++p) a[p] += w * src[p];
+      float* __restrict a = acc + from;
+      for (size_t p = 0; p < to - from; ++p) a[p] += w * src[p];
     };
     for (int r = all.row0; r <= all.row1; ++r) {
       const size_t row = static_cast<size_t>(r) * width;
       if (r < box.row0 || r > box.row1) {
-        add(layer.data(), row + all.col0, row + all.col1 + 1);
+        add(layer.data() + row + all.col0, row + all.col0, row + all.col1 + 1);
         continue;
       }
-      add(layer.data(), row + all.col0, row + box.col0);
-      add(img.data(), row + box.col0, row + box.col1 + 1);
-      add(layer.data(), row + box.col1 + 1, row + all.col1 + 1);
+      add(layer.data() + row + all.col0, row + all.col0, row + box.col0);
+      add(img + static_cast<size_t>(r - box.row0) * box_w, row + box.col0, row + box.col1 + 1);
+      add(layer.data() + row + box.col1 + 1, row + box.col1 + 1, row + all.col1 + 1);
     }
   }
   last_union_ = all;

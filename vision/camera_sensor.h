@@ -30,6 +30,12 @@
 // configuration (equal core::FieldText of all three) takes it instead of making one:
 // the bench's rollouts share rigs so. What the renderer draws does not depend on what
 // it drew before (renderer.h), so a frame is the same bit for bit either way.
+//
+// Cost, not result: with render_threads = 2 a second renderer of the same rig, on a
+// thread of its own, draws every other sub-frame while the caller's thread draws the
+// rest; both compose into per-sub-frame boxes, which are summed in the order
+// i = 0, 1, ... as before, so the frame is the same bit for bit with one thread or two
+// (renderer.h: a drawing depends on its inputs alone, whichever context draws it).
 #pragma once
 
 #include <cstdint>
@@ -64,8 +70,9 @@ struct RigCounts {
 class CameraSensor {
  public:
   // `normal_table` must hold at least one frame of draws (659 × 494).
+  // render_threads: 1, or 2 for a helper thread that draws every other sub-frame
   CameraSensor(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry,
-               std::vector<float> normal_table);
+               std::vector<float> normal_table, int render_threads = 1);
   ~CameraSensor();  // gives the rig to this thread's pool
   CameraSensor(const CameraSensor&) = delete;
   CameraSensor& operator=(const CameraSensor&) = delete;
@@ -101,11 +108,14 @@ class CameraSensor {
     };
     std::vector<Tile> tiles;
   };
+  class SubframeWorker;
   // what the configuration alone makes (see the top of this file)
   struct Rig {
     Rig(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry);
+    ~Rig();
     Optics optics;
     Renderer renderer;
+    std::unique_ptr<SubframeWorker> helper;  // the second renderer, made when first asked for
   };
   struct RigPool;
   static RigPool& ThreadPool();
@@ -136,8 +146,10 @@ class CameraSensor {
   cv::Mat static_photons_;                             // static_sum_ through the lens (without a blur)
   std::vector<float> static_mean_e_, static_sigma_e_;  // and its conversion terms (SensorModel::Keep)
   std::vector<float> static_weights_;
-  Renderer::PixelBox last_union_{0, 0, -1, -1};  // the last frame's moving boxes in wide_
-  cv::Rect last_output_;                         // and the output pixels they reached
+  int render_threads_ = 1;
+  std::vector<std::vector<float>> subframe_boxes_;  // each sub-frame's moving box, composed
+  Renderer::PixelBox last_union_{0, 0, -1, -1};     // the last frame's moving boxes in wide_
+  cv::Rect last_output_;                            // and the output pixels they reached
   ExposureTiming timing_;
 };
 

@@ -112,6 +112,14 @@ const std::vector<float>& Renderer::StaticLayer(double jitter_u_px, double jitte
 
 const std::vector<float>& Renderer::RenderMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px,
                                                  const PixelBox& box) {
+  const size_t w = static_cast<size_t>(view_.width_px);
+  ComposeMoving(pose, jitter_u_px, jitter_v_px, box,
+                gray_.data() + static_cast<size_t>(box.row0) * w + static_cast<size_t>(box.col0), w);
+  return gray_;
+}
+
+void Renderer::ComposeMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px, const PixelBox& box,
+                             float* out, size_t out_stride) {
   // what moves (and the rail and stops it may pass in front of or behind) inside the
   // box, over a transparent background, laid on the static layer inside the box
   const std::vector<float>& layer = StaticLayer(jitter_u_px, jitter_v_px);
@@ -120,12 +128,11 @@ const std::vector<float>& Renderer::RenderMoving(const BenchPose& pose, double j
   for (int row = box.row0; row <= box.row1; ++row) {
     // the box's rows come bottom-up
     const std::uint8_t* src = rgba + static_cast<size_t>(box.row1 - row) * static_cast<size_t>(box_w) * 4;
-    const size_t first = static_cast<size_t>(row) * static_cast<size_t>(w) + static_cast<size_t>(box.col0);
-    float* out = gray_.data() + first;
-    const float* under = layer.data() + first;
-    for (int c = 0; c < box_w; ++c) out[c] = src[4 * c + 3] != 0 ? src[4 * c] * (1.0f / 255.0f) : under[c];
+    const float* under =
+        layer.data() + static_cast<size_t>(row) * static_cast<size_t>(w) + static_cast<size_t>(box.col0);
+    float* dst = out + static_cast<size_t>(row - box.row0) * out_stride;
+    for (int c = 0; c < box_w; ++c) dst[c] = src[4 * c + 3] != 0 ? src[4 * c] * (1.0f / 255.0f) : under[c];
   }
-  return gray_;
 }
 
 const std::vector<float>& Renderer::Render(const BenchPose& pose, double jitter_u_px, double jitter_v_px) {

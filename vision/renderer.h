@@ -58,6 +58,10 @@ class Renderer {
   // whatever an earlier render left there
   const std::vector<float>& RenderMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px,
                                          const PixelBox& box);
+  // the same image inside `box` alone, written to `out` (its top-left pixel first, rows
+  // `out_stride` floats apart) rather than into Render's image
+  void ComposeMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px, const PixelBox& box, float* out,
+                     size_t out_stride);
 
  private:
   // the static bodies' image for one jitter (the camera's sub-frames use a fixed set)

@@ -1,6 +1,8 @@
 // `twin run SCENE --out DIR [--controller NAME] [--video F.mp4 ...]`: one closed-loop
 // rollout; samples.csv, summary.json and, with the camera in the loop,
 // compute_times.csv (replayable), and optionally a video.
+#include <sched.h>
+
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -28,7 +30,16 @@ std::vector<std::string> ControllerNameList() {
 
 struct RunFlags {
   bool force = false, keep_partial = false, profile = false;
+  int render_threads = 0;  // 0: 2 when this process may run on two or more CPUs, else 1
 };
+
+// the CPUs this process may run on (taskset), at least 1
+int UsableCpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return 1;
+  return std::max(1, CPU_COUNT(&set));
+}
 
 // samples.csv and, with the camera, compute_times.csv (replayable with
 // vision.compute_time={mode: replay, file: ...}) written row by row while the run goes
@@ -84,6 +95,7 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine:
   engine::RunOptions options;
   options.controller = scene.simulation.controller;
   options.stop = &core::StopFlag();
+  options.render_threads = flags.render_threads > 0 ? flags.render_threads : std::min(2, UsableCpus());
   if (StderrIsTerminal()) options.progress = ShowProgress;
   // everything is checked before anything is created
   std::unique_ptr<engine::VideoWriter> writer;
@@ -166,6 +178,10 @@ Command AddRun(CLI::App& app) {
   cmd->add_flag("--force", args->flags.force, "Use a non-empty --out: clear what twin run writes there first");
   cmd->add_flag("--profile", args->flags.profile,
                 "Print the wall time per stage and add it to summary.json (profile: stages_s, realtime_factor)");
+  cmd->add_option("--render-threads", args->flags.render_threads,
+                  "Threads that draw the camera's sub-frames, 1 or 2 (default: 2 when twin may use two CPUs); "
+                  "the results are the same either way")
+      ->check(CLI::Range(1, 2));
   cmd->add_flag("--keep-partial", args->flags.keep_partial,
                 "On SIGINT/SIGTERM keep samples.csv and a summary.json with status interrupted");
   return {cmd, [args] {

@@ -45,7 +45,7 @@ LoopState::LoopState(const LoopConfig& s, const RunOptions& o)
       ca(s.network.controller_to_actuator.channel, s.simulation.seed, network::ActuatorLinkConfig::kName),
       sc_rx(s.network.sensor_to_controller.receiver),
       ca_rx(s.network.controller_to_actuator.receiver()),
-      sensing(MakeSensing(s, o.frame_sink && plant->Bodies())) {}
+      sensing(MakeSensing(s, o.frame_sink && plant->Bodies(), o.render_threads)) {}
 
 LoopState::~LoopState() = default;
 

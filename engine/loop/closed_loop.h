@@ -140,6 +140,9 @@ struct RunOptions {
   std::function<void(double)> progress;
   // when set and true, the run stops at its next event with status `interrupted`
   const std::atomic<bool>* stop = nullptr;
+  // the threads that draw the camera's sub-frames, 1 or 2 (vision/camera_sensor.h);
+  // the frames, and so the results, are the same either way
+  int render_threads = 1;
 };
 
 // Every problem of the simulation itself ends in a status; a replayed trace that

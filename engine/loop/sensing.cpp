@@ -31,13 +31,13 @@ using core::SecondsToTicks;
 
 class GroundTruth : public Sensing {
  public:
-  GroundTruth(const LoopConfig& config, const SensingConfig& sensing, bool frames_wanted)
+  GroundTruth(const LoopConfig& config, const SensingConfig& sensing, bool frames_wanted, int render_threads)
       : noise_std_(sensing.noise_std),
         processing_(network::MakeDelayModel(sensing.processing_delay)),
         processing_rng_(config.simulation.seed, "sensing/processing"),
         noise_rng_(config.simulation.seed, "sensing/noise"),
         velocity_(sensing.velocity, sensing.velocity_cutoff_hz) {
-    if (frames_wanted) camera_ = std::make_unique<VisionPipeline>(config, config.simulation.seed);
+    if (frames_wanted) camera_ = std::make_unique<VisionPipeline>(config, config.simulation.seed, render_threads);
   }
 
   void OnTrigger(LoopState& loop, SampleRecord& s, Tick t_ns) override {
@@ -78,8 +78,8 @@ class GroundTruth : public Sensing {
 
 class Vision : public Sensing {
  public:
-  explicit Vision(const LoopConfig& config)
-      : camera_(config, config.simulation.seed),
+  Vision(const LoopConfig& config, int render_threads)
+      : camera_(config, config.simulation.seed, render_threads),
         compute_(MakeComputeTime(config.vision.compute_time, config.simulation.seed)),
         subframes_(camera_.SubframeOffsets()),
         velocity_(config.sensing.velocity, config.sensing.velocity_cutoff_hz) {}
@@ -135,9 +135,9 @@ class Vision : public Sensing {
 
 }  // namespace
 
-std::unique_ptr<Sensing> MakeSensing(const LoopConfig& config, bool frames_wanted) {
-  if (config.vision_sensing()) return std::make_unique<Vision>(config);
-  return std::make_unique<GroundTruth>(config, config.sensing, frames_wanted);
+std::unique_ptr<Sensing> MakeSensing(const LoopConfig& config, bool frames_wanted, int render_threads) {
+  if (config.vision_sensing()) return std::make_unique<Vision>(config, render_threads);
+  return std::make_unique<GroundTruth>(config, config.sensing, frames_wanted, render_threads);
 }
 
 }  // namespace twin::engine

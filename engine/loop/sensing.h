@@ -33,7 +33,8 @@ class Sensing {
   virtual std::optional<std::int64_t> Exposing() const { return std::nullopt; }
 };
 
-std::unique_ptr<Sensing> MakeSensing(const LoopConfig& config, bool frames_wanted);
+// render_threads: RunOptions::render_threads
+std::unique_ptr<Sensing> MakeSensing(const LoopConfig& config, bool frames_wanted, int render_threads);
 
 // sensing.velocity (loop_config.h) on the measurements of one run, in their order
 class VelocityEstimator {

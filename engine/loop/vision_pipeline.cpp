@@ -2,9 +2,9 @@
 
 namespace twin::engine {
 
-VisionPipeline::VisionPipeline(const LoopConfig& config, std::uint64_t seed)
+VisionPipeline::VisionPipeline(const LoopConfig& config, std::uint64_t seed, int render_threads)
     : rng_(seed, "camera/noise"),
-      sensor_(config.camera, config.light, config.vision.geometry, vision::NormalTable(rng_)),
+      sensor_(config.camera, config.light, config.vision.geometry, vision::NormalTable(rng_), render_threads),
       estimator_(config.vision.EstimatorCalibration(config.camera), config.vision.geometry, config.vision.estimator) {
   // first calls pay for llvmpipe's shader compilation and OpenCV's set-up: make them
   // here, on a throwaway estimator, so the first measured compute time is a real one

@@ -26,7 +26,8 @@ struct CapturedFrame {
 
 class VisionPipeline {
  public:
-  VisionPipeline(const LoopConfig& config, std::uint64_t seed);
+  // render_threads: vision::CameraSensor's
+  VisionPipeline(const LoopConfig& config, std::uint64_t seed, int render_threads = 1);
   std::vector<double> SubframeOffsets() const { return sensor_.SubframeOffsets(); }
   double camera_latency_s() const { return sensor_.config().latency_s(); }
   const vision::ExposureTiming& timing() const { return sensor_.timing(); }

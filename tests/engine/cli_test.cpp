@@ -440,6 +440,25 @@ TEST(CliVideo, AVideoNeverChangesTheSimulation) {
   }
 }
 
+TEST(CliRun, RenderThreadsNeverChangeTheSimulation) {
+  testing::TempDir dir;
+  const std::string scene = testing::SourcePath("scenes/bench_nipvss.yaml");
+  std::string samples[2];
+  for (int threads = 1; threads <= 2; ++threads) {
+    const std::string out = (dir.path() / std::to_string(threads)).string();
+    const auto r = testing::RunCommand(kTwin + " run " + scene + " --set simulation.duration_s=1 --out " + out +
+                                       " --render-threads " + std::to_string(threads));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    samples[threads - 1] = testing::ReadFile(out + "/samples.csv");
+  }
+  EXPECT_FALSE(samples[0].empty());
+  EXPECT_EQ(samples[0], samples[1]);
+  const auto bad =
+      testing::RunCommand(kTwin + " run " + scene + " --render-threads 3 --out " + (dir.path() / "bad").string());
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "bad"));
+}
+
 }  // namespace
 }  // namespace twin
 

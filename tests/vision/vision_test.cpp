@@ -108,8 +108,9 @@ TEST(Renderer, SameSceneSameImageOnOneMachine) {
 
 // the frames of a swing seen by a sensor made for (cam, light, g), flickering light
 // so that the sub-frames' weights change from frame to frame
-std::vector<cv::Mat> SwingFrames(const CameraConfig& cam, const LightConfig& light, const BenchBodies& g) {
-  CameraSensor sensor(cam, light, g, Normals(4));
+std::vector<cv::Mat> SwingFrames(const CameraConfig& cam, const LightConfig& light, const BenchBodies& g,
+                                 int render_threads = 1) {
+  CameraSensor sensor(cam, light, g, Normals(4), render_threads);
   std::vector<cv::Mat> frames;
   const size_t n = sensor.SubframeOffsets().size();
   for (int k = 0; k < 6; ++k) {
@@ -162,6 +163,25 @@ TEST(CameraSensor, ARigFromThePoolGivesTheFramesOfANewOne) {
   // the pool keeps the last two: the first rig is gone
   SwingFrames(cam, light, g);
   EXPECT_EQ(CameraSensor::ThreadRigCounts().made, before_changes.made + 5);
+}
+
+// A helper thread drawing every other sub-frame gives the same frames bit for bit, with
+// motion blur's four sub-frames, with three (the helper draws one) and without blur (it
+// draws none), and a rig keeps its helper for the next sensor.
+TEST(CameraSensor, TwoRenderThreadsGiveTheFramesOfOne) {
+  CameraConfig cam;
+  cam.focal_length_mm = 4.03;  // this test's own rigs
+  LightConfig light;
+  light.flicker = FlickerConfig{50.0, 0.3, 0.4};
+  const BenchBodies g;
+  for (const int subframes : {4, 3, 1}) {
+    CameraConfig c = cam;
+    c.subframes = subframes;
+    const std::vector<cv::Mat> one = SwingFrames(c, light, g, 1);
+    EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 2))) << subframes << " sub-frames";
+    EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 2))) << subframes << " sub-frames, the rig's helper again";
+  }
+  EXPECT_THROW(CameraSensor(cam, light, g, Normals(4), 3), std::invalid_argument);
 }
 
 TEST(Renderer, BodiesAppearWhereTheCameraModelProjectsThem) {
