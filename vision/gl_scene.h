@@ -53,8 +53,8 @@ class GlScene {
   virtual const std::uint8_t* DrawStatic(double jitter_u_px, double jitter_v_px) = 0;
   // inside `box` only: what moves, with the rail, the stops and the clutter it may pass
   // in front of or behind, over a transparent background (alpha 0 where nothing was
-  // drawn); the box's pixels alone, rows of its width from the bottom (row1) up, as GL
-  // reads them
+  // drawn, with any colour there); the box's pixels alone, rows of its width from the
+  // bottom (row1) up, as GL reads them
   virtual const std::uint8_t* DrawMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px,
                                          const PixelBox& box) = 0;
   // the board alone before a uniform grey background at p_C = R p_B + t

@@ -165,8 +165,8 @@ class OsMesaScene final : public GlScene {
   const std::string& failure() const { return failure_; }
 
  private:
-  void Begin(double jitter_u_px, double jitter_v_px, float background, float alpha = 1.0f,
-             const PixelBox* box = nullptr);
+  // with a box, draws are kept inside it and only the depth buffer is cleared (DrawMoving)
+  void Begin(double jitter_u_px, double jitter_v_px, float background, const PixelBox* box = nullptr);
   void LoadView();
   void SetUpLighting();
   void DrawWallAndTable();
@@ -179,7 +179,8 @@ class OsMesaScene final : public GlScene {
   OSMesaContext ctx_ = nullptr;
   GLuint wall_texture_ = 0;
   std::vector<std::uint8_t> rgba_;
-  std::vector<std::uint8_t> box_rgba_;  // DrawMoving's box as glReadPixels gives it
+  std::vector<std::uint8_t> box_rgba_;    // DrawMoving's box as glReadPixels gives it
+  std::vector<std::uint16_t> box_depth_;  // and its depth, 0xFFFF where nothing was drawn
   std::string failure_;
 };
 
@@ -219,7 +220,7 @@ OsMesaScene::OsMesaScene(const GlSceneSetup& setup) : setup_(setup) {
   }
 }
 
-void OsMesaScene::Begin(double jitter_u_px, double jitter_v_px, float background, float alpha, const PixelBox* box) {
+void OsMesaScene::Begin(double jitter_u_px, double jitter_v_px, float background, const PixelBox* box) {
   const RenderView& view = setup_.view;
   const int w = view.width_px, h = view.height_px;
   if (OSMesaGetCurrentContext() != ctx_) {
@@ -238,9 +239,9 @@ void OsMesaScene::Begin(double jitter_u_px, double jitter_v_px, float background
   } else {
     glDisable(GL_SCISSOR_TEST);
   }
-  glClearColor(background, background, background, alpha);
+  glClearColor(background, background, background, 1.0f);
   glClearDepth(1.0);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glClear(box ? GL_DEPTH_BUFFER_BIT : GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   // projection from the intrinsics: pixel centres at integer (u, v), jitter added; the
   // near plane far enough for the 16-bit depth buffer to resolve 0.1 mm at the bench
   const double n = 0.3, f = 10.0, fx = view.fx_px;
@@ -398,7 +399,11 @@ const std::uint8_t* OsMesaScene::DrawStatic(double jitter_u_px, double jitter_v_
 
 const std::uint8_t* OsMesaScene::DrawMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px,
                                             const PixelBox& box) {
-  Begin(jitter_u_px, jitter_v_px, 0.0f, 0.0f, &box);
+  // the box's colour is not cleared (a scissored colour clear was 0.06 ms of each
+  // sub-frame): its depth is, and a pixel this draw reached has a depth below the
+  // cleared 1.0 (every draw here is depth-tested, with writes, and lies well inside the
+  // far plane), so the depth says which pixels hold this draw's colour
+  Begin(jitter_u_px, jitter_v_px, 0.0f, &box);
   glMatrixMode(GL_MODELVIEW);
   LoadView();
   SetUpLighting();
@@ -411,6 +416,10 @@ const std::uint8_t* OsMesaScene::DrawMoving(const BenchPose& pose, double jitter
   box_rgba_.resize(static_cast<size_t>(box_w) * box_h * 4);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(box.col0, h - 1 - box.row1, box_w, box_h, GL_RGBA, GL_UNSIGNED_BYTE, box_rgba_.data());
+  box_depth_.resize(static_cast<size_t>(box_w) * box_h);
+  glPixelStorei(GL_PACK_ALIGNMENT, 2);
+  glReadPixels(box.col0, h - 1 - box.row1, box_w, box_h, GL_DEPTH_COMPONENT, GL_UNSIGNED_SHORT, box_depth_.data());
+  for (size_t i = 0; i < box_depth_.size(); ++i) box_rgba_[4 * i + 3] = box_depth_[i] != 0xFFFF ? 0xFF : 0;
   glDisable(GL_SCISSOR_TEST);
   return box_rgba_.data();
 }
