@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 
 #include "engine/core/module.h"
@@ -118,6 +119,8 @@ const std::vector<float>& Renderer::RenderMoving(const BenchPose& pose, double j
   return gray_;
 }
 
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "ComposeMoving reads RGBA pixels as little-endian words");
+
 void Renderer::ComposeMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px, const PixelBox& box,
                              float* out, size_t out_stride) {
   // what moves (and the rail and stops it may pass in front of or behind) inside the
@@ -128,10 +131,22 @@ void Renderer::ComposeMoving(const BenchPose& pose, double jitter_u_px, double j
   for (int row = box.row0; row <= box.row1; ++row) {
     // the box's rows come bottom-up
     const std::uint8_t* src = rgba + static_cast<size_t>(box.row1 - row) * static_cast<size_t>(box_w) * 4;
-    const float* under =
+    const float* __restrict under =
         layer.data() + static_cast<size_t>(row) * static_cast<size_t>(w) + static_cast<size_t>(box.col0);
-    float* dst = out + static_cast<size_t>(row - box.row0) * out_stride;
-    for (int c = 0; c < box_w; ++c) dst[c] = src[4 * c + 3] != 0 ? src[4 * c] * (1.0f / 255.0f) : under[c];
+    float* __restrict dst = out + static_cast<size_t>(row - box.row0) * out_stride;
+    for (int c = 0; c < box_w; ++c) {
+      // drawn where alpha is set, else the layer: a select by bit mask, without a branch
+      // (so that the loop vectorizes); each RGBA pixel read as one little-endian word,
+      // red the low byte and alpha the high
+      std::uint32_t word, d, b;
+      std::memcpy(&word, src + 4 * c, 4);
+      const float drawn = static_cast<float>(word & 0xFFu) * (1.0f / 255.0f);
+      std::memcpy(&d, &drawn, 4);
+      std::memcpy(&b, &under[c], 4);
+      const std::uint32_t m = 0u - static_cast<std::uint32_t>((word >> 24) != 0);
+      const std::uint32_t bits = (d & m) | (b & ~m);
+      std::memcpy(&dst[c], &bits, 4);
+    }
   }
 }
 

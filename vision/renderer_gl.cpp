@@ -80,13 +80,17 @@ void Cylinder(V3 base, V3 axis, double radius, double length, float rho) {
   glEnable(GL_CULL_FACE);
   glCullFace(GL_BACK);
   glColor3f(rho, rho, rho);
+  double cos_a[kSides + 1], sin_a[kSides + 1];  // of the angles 2π k / kSides
+  for (int k = 0; k <= kSides; ++k) {
+    cos_a[k] = std::cos(2 * M_PI * k / kSides);
+    sin_a[k] = std::sin(2 * M_PI * k / kSides);
+  }
   glBegin(GL_QUADS);
   for (int k = 0; k < kSides; ++k) {
-    const double a0 = 2 * M_PI * k / kSides, a1 = 2 * M_PI * (k + 1) / kSides;
     for (int j = 0; j < kRings; ++j) {
       const double l0 = length * j / kRings, l1 = length * (j + 1) / kRings;
-      for (const auto& [ang, l] : {std::pair{a0, l0}, {a1, l0}, {a1, l1}, {a0, l1}}) {
-        const V3 n = std::cos(ang) * side + std::sin(ang) * front;
+      for (const auto& [i, l] : {std::pair{k, l0}, {k + 1, l0}, {k + 1, l1}, {k, l1}}) {
+        const V3 n = cos_a[i] * side + sin_a[i] * front;
         const V3 p = base + l * axis + radius * n;
         glNormal3d(n.x, n.y, n.z);
         glVertex3d(p.x, p.y, p.z);
@@ -419,7 +423,10 @@ const std::uint8_t* OsMesaScene::DrawMoving(const BenchPose& pose, double jitter
   box_depth_.resize(static_cast<size_t>(box_w) * box_h);
   glPixelStorei(GL_PACK_ALIGNMENT, 2);
   glReadPixels(box.col0, h - 1 - box.row1, box_w, box_h, GL_DEPTH_COMPONENT, GL_UNSIGNED_SHORT, box_depth_.data());
-  for (size_t i = 0; i < box_depth_.size(); ++i) box_rgba_[4 * i + 3] = box_depth_[i] != 0xFFFF ? 0xFF : 0;
+  std::uint8_t* __restrict rgba = box_rgba_.data();  // restrict: bytes may alias anything
+  const std::uint16_t* __restrict depth = box_depth_.data();
+  const size_t n = box_depth_.size();
+  for (size_t i = 0; i < n; ++i) rgba[4 * i + 3] = depth[i] != 0xFFFF ? 0xFF : 0;
   glDisable(GL_SCISSOR_TEST);
   return box_rgba_.data();
 }
