@@ -6,6 +6,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -111,16 +112,11 @@ CameraSensor::Optics CameraSensor::MakeOptics(const CameraConfig& camera, const 
   return o;
 }
 
-// A renderer of its own on a thread of its own: made, used and ended there, since a
-// GL context is current in one thread at a time.
+// A thread of its own with a renderer of its own (made, used and ended there, since a
+// GL context is current in one thread at a time), for a share of each frame's work.
 class CameraSensor::SubframeWorker {
  public:
-  struct Job {
-    BenchPose pose;
-    double jitter_u_px = 0, jitter_v_px = 0;
-    Renderer::PixelBox box;
-    float* out = nullptr;  // box-sized, rows box width apart
-  };
+  using Task = std::function<void(Renderer&)>;
 
   SubframeWorker(const CameraConfig& camera, const BenchBodies& geometry, const RenderView& view,
                  const LightConfig& light) {
@@ -146,15 +142,15 @@ class CameraSensor::SubframeWorker {
   SubframeWorker(const SubframeWorker&) = delete;
   SubframeWorker& operator=(const SubframeWorker&) = delete;
 
-  void Start(std::vector<Job> jobs) {
+  void Start(Task task) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      jobs_ = std::move(jobs);
+      task_ = std::move(task);
       busy_ = true;
     }
     changed_.notify_all();
   }
-  // until the jobs are done; rethrows what the drawing threw
+  // until the task is done; rethrows what it threw
   void Wait() {
     std::unique_lock<std::mutex> lock(mutex_);
     changed_.wait(lock, [this] { return !busy_; });
@@ -178,9 +174,7 @@ class CameraSensor::SubframeWorker {
       lock.unlock();
       std::exception_ptr error;
       try {
-        for (const Job& j : jobs_)
-          renderer->ComposeMoving(j.pose, j.jitter_u_px, j.jitter_v_px, j.box, j.out,
-                                  static_cast<size_t>(j.box.col1 - j.box.col0 + 1));
+        task_(*renderer);
       } catch (...) {
         error = std::current_exception();
       }
@@ -193,7 +187,7 @@ class CameraSensor::SubframeWorker {
 
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::vector<Job> jobs_;
+  Task task_;
   bool ready_ = false, busy_ = false, stop_ = false;
   std::exception_ptr error_;
   std::thread thread_;
@@ -342,8 +336,19 @@ cv::Mat CameraSensor::FormRegion(const cv::Rect& roi, std::uint32_t noise_offset
   Lens(wide_, roi, photons_);
   cv::Mat frame(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_8UC1);
   const SensorModel::PixelRect changed{roi.x, roi.y, roi.x + roi.width, roi.y + roi.height};
-  sensor_.DigitizeKept(photons_.ptr<float>(), static_mean_e_, static_sigma_e_, changed, Normals(noise_offset),
-                       camera_.exposure_s, frame.ptr<std::uint8_t>());
+  auto digitize = [&](int row_from, int row_to) {
+    sensor_.DigitizeKept(photons_.ptr<float>(), static_mean_e_, static_sigma_e_, changed, Normals(noise_offset),
+                         camera_.exposure_s, frame.ptr<std::uint8_t>(), row_from, row_to);
+  };
+  // with a helper, it converts the lower half of the rows (each pixel alone: the same bits)
+  if (SubframeWorker* helper = render_threads_ == 2 ? rig_->helper.get() : nullptr) {
+    const int half = CameraConfig::kHeightPx / 2;
+    helper->Start([&](Renderer&) { digitize(half, CameraConfig::kHeightPx); });
+    digitize(0, half);
+    helper->Wait();
+  } else {
+    digitize(0, CameraConfig::kHeightPx);
+  }
   return frame;
 }
 
@@ -417,13 +422,14 @@ cv::Mat CameraSensor::Expose(const std::vector<BenchPose>& poses, double trigger
   }
   SubframeWorker* helper = render_threads_ == 2 ? rig_->helper.get() : nullptr;
   if (helper) {
-    std::vector<SubframeWorker::Job> jobs;
-    for (int i = 1; i < n; i += 2) {
-      const auto [ju, jv] = Jitter(i, n);
-      jobs.push_back({poses[static_cast<size_t>(i)], ju, jv, boxes[static_cast<size_t>(i)],
-                      subframe_boxes_[static_cast<size_t>(i)].data()});
-    }
-    helper->Start(std::move(jobs));
+    helper->Start([&](Renderer& r) {
+      for (int i = 1; i < n; i += 2) {
+        const auto [ju, jv] = Jitter(i, n);
+        const Renderer::PixelBox& box = boxes[static_cast<size_t>(i)];
+        r.ComposeMoving(poses[static_cast<size_t>(i)], ju, jv, box, subframe_boxes_[static_cast<size_t>(i)].data(),
+                        static_cast<size_t>(box.col1 - box.col0 + 1));
+      }
+    });
   }
   for (int i = 0; i < n; i += helper ? 2 : 1) {
     const auto [ju, jv] = Jitter(i, n);

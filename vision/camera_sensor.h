@@ -35,7 +35,9 @@
 // thread of its own, draws every other sub-frame while the caller's thread draws the
 // rest; both compose into per-sub-frame boxes, which are summed in the order
 // i = 0, 1, ... as before, so the frame is the same bit for bit with one thread or two
-// (renderer.h: a drawing depends on its inputs alone, whichever context draws it).
+// (renderer.h: a drawing depends on its inputs alone, whichever context draws it). The
+// same thread converts the lower half of the rows to Mono8 (each pixel is converted
+// alone, from its own noise draw).
 #pragma once
 
 #include <cstdint>
@@ -70,7 +72,8 @@ struct RigCounts {
 class CameraSensor {
  public:
   // `normal_table` must hold at least one frame of draws (659 × 494).
-  // render_threads: 1, or 2 for a helper thread that draws every other sub-frame
+  // render_threads: 1, or 2 for a helper thread that draws every other sub-frame and
+  // converts half the rows
   CameraSensor(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry,
                std::vector<float> normal_table, int render_threads = 1);
   ~CameraSensor();  // gives the rig to this thread's pool

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <type_traits>
+#include <utility>
 
 #include "engine/core/random.h"
 
@@ -109,24 +110,32 @@ void SensorModel::Keep(const float* photons, double exposure_s, std::vector<floa
 
 void SensorModel::DigitizeKept(const float* photons, const std::vector<float>& mean_e,
                                const std::vector<float>& sigma_e, const PixelRect& changed, const float* normals,
-                               double exposure_s, std::uint8_t* mono8) const {
+                               double exposure_s, std::uint8_t* mono8, int row_from, int row_to) const {
   if (mean_e.size() != pixels_ || sigma_e.size() != pixels_)
     throw std::invalid_argument("SensorModel::DigitizeKept: no kept terms of this sensor's size");
   const Terms t = MakeTerms(config_, exposure_s);
   auto mono = [](int y12) { return static_cast<std::uint8_t>(y12 >> 4); };
+  const std::size_t w = static_cast<std::size_t>(width_);
+  const int rows = static_cast<int>(pixels_ / w);
+  if (row_to < 0) row_to = rows;
+  if (row_from < 0 || row_from > row_to || row_to > rows)
+    throw std::invalid_argument("SensorModel::DigitizeKept: rows outside the frame");
+  // the pixels [from, to) of those rows
+  const std::size_t lo = static_cast<std::size_t>(row_from) * w, hi = static_cast<std::size_t>(row_to) * w;
+  auto clip = [&](std::size_t from, std::size_t to) { return std::pair{std::max(from, lo), std::min(to, hi)}; };
   auto run = [&](auto with_noise) {
     constexpr bool kNoise = decltype(with_noise)::value;
     auto kept = [&](std::size_t from, std::size_t to) {
-      FromKept<kNoise>(from, to, mean_e.data(), sigma_e.data(), normals, t, mono8, mono);
+      const auto [a, b] = clip(from, to);
+      if (a < b) FromKept<kNoise>(a, b, mean_e.data(), sigma_e.data(), normals, t, mono8, mono);
     };
-    const std::size_t w = static_cast<std::size_t>(width_);
     if (changed.empty()) {
       kept(0, pixels_);
       return;
     }
     const std::size_t x0 = static_cast<std::size_t>(changed.x0), x1 = static_cast<std::size_t>(changed.x1);
     kept(0, static_cast<std::size_t>(changed.y0) * w);
-    for (int r = changed.y0; r < changed.y1; ++r) {
+    for (int r = std::max(changed.y0, row_from); r < std::min(changed.y1, row_to); ++r) {
       const std::size_t row = static_cast<std::size_t>(r) * w;
       kept(row, row + x0);
       FromPhotons<kNoise>(row + x0, row + x1, photons, gain_.data(), offset_.data(), normals, t, mono8, mono);

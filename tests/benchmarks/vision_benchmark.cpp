@@ -79,6 +79,20 @@ void BM_ExposeFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_ExposeFrame)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
 
+// one exposure as shipped by 1 or 2 render threads (CameraSensor's helper), wall time
+void BM_ExposeFrameThreads(benchmark::State& state) {
+  const engine::Scene& s = Shipped();
+  vision::CameraSensor sensor(s.camera, s.light, s.vision.geometry, Normals(), static_cast<int>(state.range(0)));
+  const int n = static_cast<int>(sensor.SubframeOffsets().size());
+  int k = 0;
+  for (auto _ : state) {
+    cv::Mat f = sensor.Expose(Poses(n, k), 0.02 * k, 1000u * static_cast<std::uint32_t>(k));
+    benchmark::DoNotOptimize(f.data);
+    ++k;
+  }
+}
+BENCHMARK(BM_ExposeFrameThreads)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
 void BM_Estimator(benchmark::State& state) {
   const engine::Scene& s = Shipped();
   vision::CameraSensor sensor(s.camera, s.light, s.vision.geometry, Normals());

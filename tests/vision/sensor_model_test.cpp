@@ -209,6 +209,14 @@ TEST(Emva1288, KeptTermsGiveTheFullConversionsBits) {
       sensor.DigitizeKept(photons.data(), mean_e, sigma_e, r, z.data(), 0.003, kept.data());
       EXPECT_TRUE(std::equal(full.begin(), full.end(), kept.begin()))
           << "noise " << noise << ", rect " << r.x0 << " " << r.y0 << " " << r.x1 << " " << r.y1;
+      // in row ranges (what two threads do), each writing its rows alone
+      for (const int split : {0, 1, 60, 225, kH}) {
+        std::fill(kept.begin(), kept.end(), 0);
+        sensor.DigitizeKept(photons.data(), mean_e, sigma_e, r, z.data(), 0.003, kept.data(), 0, split);
+        EXPECT_TRUE(std::all_of(kept.begin() + split * kW, kept.end(), [](std::uint8_t v) { return v == 0; }));
+        sensor.DigitizeKept(photons.data(), mean_e, sigma_e, r, z.data(), 0.003, kept.data(), split, kH);
+        EXPECT_TRUE(std::equal(full.begin(), full.end(), kept.begin())) << "split at row " << split;
+      }
     }
     // inside the rectangle the photons count, outside the kept terms
     std::vector<float> brighter = photons;
@@ -225,6 +233,12 @@ TEST(Emva1288, KeptTermsGiveTheFullConversionsBits) {
   const SensorModel sensor(Emva1288Config{}, kW, kH);
   std::vector<std::uint8_t> out(kN);
   EXPECT_THROW(sensor.DigitizeKept(photons.data(), {}, {}, {}, z.data(), 0.003, out.data()), std::invalid_argument);
+  std::vector<float> mean_e, sigma_e;
+  sensor.Keep(photons.data(), 0.003, &mean_e, &sigma_e);
+  EXPECT_THROW(sensor.DigitizeKept(photons.data(), mean_e, sigma_e, {}, z.data(), 0.003, out.data(), 5, 4),
+               std::invalid_argument);
+  EXPECT_THROW(sensor.DigitizeKept(photons.data(), mean_e, sigma_e, {}, z.data(), 0.003, out.data(), 0, kH + 1),
+               std::invalid_argument);
 }
 
 TEST(CameraSensor, FlickerMovesFrameBrightnessAsTheExposureIntegral) {
