@@ -5,6 +5,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace twin::vision {
 namespace {
 
@@ -98,12 +102,29 @@ std::vector<cv::Vec3f> HoughLinesNear(const cv::Mat& edges, int threshold, const
   // the votes: r = cvRound(j cos + i sin) + (numrho − 1)/2, in float as OpenCV computes it
   std::vector<cv::Point> points;
   cv::findNonZero(edges, points);  // row by row, as HoughLinesStandard visits them
+  const size_t n_points = points.size();
+  std::vector<float> xs(n_points), ys(n_points);
+  for (size_t i = 0; i < n_points; ++i)
+    xs[i] = static_cast<float>(points[i].x), ys[i] = static_cast<float>(points[i].y);
+  std::vector<int> cell(n_points);
   const TrigTable& table = Table();
   for (int m : stored) {
     Row& row = rows[static_cast<size_t>(m)];
     const float c = table.cos[static_cast<size_t>(m)], s = table.sin[static_cast<size_t>(m)];
-    for (const cv::Point& q : points) {
-      const int r = cvRound(static_cast<float>(q.x) * c + static_cast<float>(q.y) * s) + offset;
+    // each point's cell, four at a time: the same float products, sum and rounding to
+    // nearest (cvRound is cvtss2si, this its packed form cvtps2dq)
+    size_t i = 0;
+#if defined(__SSE2__)
+    const __m128 cv = _mm_set1_ps(c), sv = _mm_set1_ps(s);
+    for (; i + 4 <= n_points; i += 4) {
+      const __m128 v =
+          _mm_add_ps(_mm_mul_ps(_mm_loadu_ps(xs.data() + i), cv), _mm_mul_ps(_mm_loadu_ps(ys.data() + i), sv));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(cell.data() + i), _mm_cvtps_epi32(v));
+    }
+#endif
+    for (; i < n_points; ++i) cell[i] = cvRound(xs[i] * c + ys[i] * s);
+    for (size_t k = 0; k < n_points; ++k) {
+      const int r = cell[k] + offset;
       if (r >= row.lo && r <= row.hi) ++row.votes[static_cast<size_t>(r - row.lo)];
     }
   }
