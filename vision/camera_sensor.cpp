@@ -114,12 +114,12 @@ CameraSensor::Optics CameraSensor::MakeOptics(const CameraConfig& camera, const 
 
 // A thread of its own with a renderer of its own (made, used and ended there, since a
 // GL context is current in one thread at a time), for a share of each frame's work.
-class CameraSensor::SubframeWorker {
+class CameraSensor::HelperThread {
  public:
   using Task = std::function<void(Renderer&)>;
 
-  SubframeWorker(const CameraConfig& camera, const BenchBodies& geometry, const RenderView& view,
-                 const LightConfig& light) {
+  HelperThread(const CameraConfig& camera, const BenchBodies& geometry, const RenderView& view,
+               const LightConfig& light) {
     thread_ = std::thread([this, camera, geometry, view, light] { Run(camera, geometry, view, light); });
     std::unique_lock<std::mutex> lock(mutex_);
     changed_.wait(lock, [this] { return ready_; });
@@ -131,7 +131,7 @@ class CameraSensor::SubframeWorker {
       std::rethrow_exception(error_);
     }
   }
-  ~SubframeWorker() {
+  ~HelperThread() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       stop_ = true;
@@ -139,8 +139,8 @@ class CameraSensor::SubframeWorker {
     changed_.notify_all();
     thread_.join();
   }
-  SubframeWorker(const SubframeWorker&) = delete;
-  SubframeWorker& operator=(const SubframeWorker&) = delete;
+  HelperThread(const HelperThread&) = delete;
+  HelperThread& operator=(const HelperThread&) = delete;
 
   void Start(Task task) {
     {
@@ -250,9 +250,10 @@ CameraSensor::CameraSensor(const CameraConfig& camera, const LightConfig& light,
     throw std::invalid_argument("the noise table must hold at least one frame of draws");
   }
   if (render_threads < 1 || render_threads > 2) throw std::invalid_argument("render_threads must be 1 or 2");
-  if (render_threads == 2 && !rig_->helper)
-    rig_->helper = std::make_unique<SubframeWorker>(camera, geometry, optics_.view, light);
-  render_threads_ = render_threads;
+  if (render_threads == 2) {
+    if (!rig_->helper) rig_->helper = std::make_unique<HelperThread>(camera, geometry, optics_.view, light);
+    helper_ = rig_->helper.get();
+  }
   wide_.create(optics_.view.height_px, optics_.view.width_px, CV_32F);
   photons_.create(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_32F);
   static_photons_.create(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_32F);
@@ -341,11 +342,11 @@ cv::Mat CameraSensor::FormRegion(const cv::Rect& roi, std::uint32_t noise_offset
                          camera_.exposure_s, frame.ptr<std::uint8_t>(), row_from, row_to);
   };
   // with a helper, it converts the lower half of the rows (each pixel alone: the same bits)
-  if (SubframeWorker* helper = render_threads_ == 2 ? rig_->helper.get() : nullptr) {
+  if (helper_) {
     const int half = CameraConfig::kHeightPx / 2;
-    helper->Start([&](Renderer&) { digitize(half, CameraConfig::kHeightPx); });
+    helper_->Start([&](Renderer&) { digitize(half, CameraConfig::kHeightPx); });
     digitize(0, half);
-    helper->Wait();
+    helper_->Wait();
   } else {
     digitize(0, CameraConfig::kHeightPx);
   }
@@ -420,24 +421,19 @@ cv::Mat CameraSensor::Expose(const std::vector<BenchPose>& poses, double trigger
     subframe_boxes_[static_cast<size_t>(i)].resize(static_cast<size_t>(box.col1 - box.col0 + 1) *
                                                    static_cast<size_t>(box.row1 - box.row0 + 1));
   }
-  SubframeWorker* helper = render_threads_ == 2 ? rig_->helper.get() : nullptr;
-  if (helper) {
-    helper->Start([&](Renderer& r) {
-      for (int i = 1; i < n; i += 2) {
-        const auto [ju, jv] = Jitter(i, n);
-        const Renderer::PixelBox& box = boxes[static_cast<size_t>(i)];
-        r.ComposeMoving(poses[static_cast<size_t>(i)], ju, jv, box, subframe_boxes_[static_cast<size_t>(i)].data(),
-                        static_cast<size_t>(box.col1 - box.col0 + 1));
-      }
-    });
-  }
-  for (int i = 0; i < n; i += helper ? 2 : 1) {
+  auto compose = [&](Renderer& r, int i) {
     const auto [ju, jv] = Jitter(i, n);
     const Renderer::PixelBox& box = boxes[static_cast<size_t>(i)];
-    renderer_.ComposeMoving(poses[static_cast<size_t>(i)], ju, jv, box, subframe_boxes_[static_cast<size_t>(i)].data(),
-                            static_cast<size_t>(box.col1 - box.col0 + 1));
+    r.ComposeMoving(poses[static_cast<size_t>(i)], ju, jv, box, subframe_boxes_[static_cast<size_t>(i)].data(),
+                    static_cast<size_t>(box.col1 - box.col0 + 1));
+  };
+  if (helper_) {
+    helper_->Start([&](Renderer& r) {
+      for (int i = 1; i < n; i += 2) compose(r, i);
+    });
   }
-  if (helper) helper->Wait();
+  for (int i = 0; i < n; i += helper_ ? 2 : 1) compose(renderer_, i);
+  if (helper_) helper_->Wait();
   render_s += std::chrono::duration<double>(Clock::now() - render_start).count();
   for (int i = 0; i < n; ++i) {
     const auto [ju, jv] = Jitter(i, n);

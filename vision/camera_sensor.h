@@ -111,14 +111,14 @@ class CameraSensor {
     };
     std::vector<Tile> tiles;
   };
-  class SubframeWorker;
+  class HelperThread;
   // what the configuration alone makes (see the top of this file)
   struct Rig {
     Rig(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry);
     ~Rig();
     Optics optics;
     Renderer renderer;
-    std::unique_ptr<SubframeWorker> helper;  // the second renderer, made when first asked for
+    std::unique_ptr<HelperThread> helper;  // the second renderer, made when first asked for
   };
   struct RigPool;
   static RigPool& ThreadPool();
@@ -149,7 +149,7 @@ class CameraSensor {
   cv::Mat static_photons_;                             // static_sum_ through the lens (without a blur)
   std::vector<float> static_mean_e_, static_sigma_e_;  // and its conversion terms (SensorModel::Keep)
   std::vector<float> static_weights_;
-  int render_threads_ = 1;
+  HelperThread* helper_ = nullptr;                  // the rig's, with render_threads = 2
   std::vector<std::vector<float>> subframe_boxes_;  // each sub-frame's moving box, composed
   Renderer::PixelBox last_union_{0, 0, -1, -1};     // the last frame's moving boxes in wide_
   cv::Rect last_output_;                            // and the output pixels they reached

@@ -30,7 +30,7 @@ std::vector<std::string> ControllerNameList() {
 
 struct RunFlags {
   bool force = false, keep_partial = false, profile = false;
-  int render_threads = 0;  // 0: 2 when this process may run on two or more CPUs, else 1
+  int render_threads = 0;  // 0: 2 when this process may run on two or more CPUs and writes no video, else 1
 };
 
 // the CPUs this process may run on (taskset), at least 1
@@ -95,7 +95,10 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine:
   engine::RunOptions options;
   options.controller = scene.simulation.controller;
   options.stop = &core::StopFlag();
-  options.render_threads = flags.render_threads > 0 ? flags.render_threads : std::min(2, UsableCpus());
+  // a video's encoder has threads of its own, which take the second CPU (a second render
+  // thread made a run with a video and the panel 1.07 of its time with one)
+  options.render_threads =
+      flags.render_threads > 0 ? flags.render_threads : (video.path.empty() ? std::min(2, UsableCpus()) : 1);
   if (StderrIsTerminal()) options.progress = ShowProgress;
   // everything is checked before anything is created
   std::unique_ptr<engine::VideoWriter> writer;
@@ -179,8 +182,8 @@ Command AddRun(CLI::App& app) {
   cmd->add_flag("--profile", args->flags.profile,
                 "Print the wall time per stage and add it to summary.json (profile: stages_s, realtime_factor)");
   cmd->add_option("--render-threads", args->flags.render_threads,
-                  "Threads that draw the camera's sub-frames, 1 or 2 (default: 2 when twin may use two CPUs); "
-                  "the results are the same either way")
+                  "Threads that draw the camera's sub-frames, 1 or 2 (default: 2 when twin may use two CPUs "
+                  "and writes no video); the results are the same either way")
       ->check(CLI::Range(1, 2));
   cmd->add_flag("--keep-partial", args->flags.keep_partial,
                 "On SIGINT/SIGTERM keep samples.csv and a summary.json with status interrupted");

@@ -56,6 +56,17 @@ void BM_RenderStaticLayer(benchmark::State& state) {
 }
 BENCHMARK(BM_RenderStaticLayer)->Unit(benchmark::kMillisecond);
 
+// one exposure a benchmark iteration, each a little further along the swing
+void ExposeFrames(benchmark::State& state, vision::CameraSensor& sensor) {
+  const int n = static_cast<int>(sensor.SubframeOffsets().size());
+  int k = 0;
+  for (auto _ : state) {
+    cv::Mat f = sensor.Expose(Poses(n, k), 0.02 * k, 1000u * static_cast<std::uint32_t>(k));
+    benchmark::DoNotOptimize(f.data);
+    ++k;
+  }
+}
+
 // one exposure, by what is switched off: 0 nothing (as shipped), 1 sensor noise,
 // 2 distortion (no remap), 3 the wall's texture, 4 motion blur (one sub-frame), 5 flicker on
 void BM_ExposeFrame(benchmark::State& state) {
@@ -69,13 +80,7 @@ void BM_ExposeFrame(benchmark::State& state) {
     default: break;
   }
   vision::CameraSensor sensor(s.camera, s.light, s.vision.geometry, Normals());
-  const int n = static_cast<int>(sensor.SubframeOffsets().size());
-  int k = 0;
-  for (auto _ : state) {
-    cv::Mat f = sensor.Expose(Poses(n, k), 0.02 * k, 1000u * static_cast<std::uint32_t>(k));
-    benchmark::DoNotOptimize(f.data);
-    ++k;
-  }
+  ExposeFrames(state, sensor);
 }
 BENCHMARK(BM_ExposeFrame)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
 
@@ -83,13 +88,7 @@ BENCHMARK(BM_ExposeFrame)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
 void BM_ExposeFrameThreads(benchmark::State& state) {
   const engine::Scene& s = Shipped();
   vision::CameraSensor sensor(s.camera, s.light, s.vision.geometry, Normals(), static_cast<int>(state.range(0)));
-  const int n = static_cast<int>(sensor.SubframeOffsets().size());
-  int k = 0;
-  for (auto _ : state) {
-    cv::Mat f = sensor.Expose(Poses(n, k), 0.02 * k, 1000u * static_cast<std::uint32_t>(k));
-    benchmark::DoNotOptimize(f.data);
-    ++k;
-  }
+  ExposeFrames(state, sensor);
 }
 BENCHMARK(BM_ExposeFrameThreads)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 

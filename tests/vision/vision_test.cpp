@@ -184,6 +184,15 @@ TEST(CameraSensor, TwoRenderThreadsGiveTheFramesOfOne) {
   EXPECT_THROW(CameraSensor(cam, light, g, Normals(4), 3), std::invalid_argument);
 }
 
+// what Lambert's law gives a surface of reflectance ρ at p with normal n:
+// I = ρ (a + (1 − a) cos i (d0 / d)²), the lamp at d from p and d0 from the origin
+double Lambert(const LightConfig& light, double rho, const cv::Vec3d& p, const cv::Vec3d& n) {
+  const cv::Vec3d lamp(light.position_m.data());
+  const cv::Vec3d to_lamp = lamp - p;
+  const double d = cv::norm(to_lamp), cos_i = std::max(0.0, n.dot(to_lamp) / d);
+  return rho * (light.ambient + (1 - light.ambient) * cos_i * lamp.dot(lamp) / (d * d));
+}
+
 TEST(Renderer, BodiesAppearWhereTheCameraModelProjectsThem) {
   CameraConfig cam;
   cam.distortion.assign(5, 0.0);  // the renderer's own pinhole image
@@ -203,12 +212,7 @@ TEST(Renderer, BodiesAppearWhereTheCameraModelProjectsThem) {
   // the cart's front and top faces as Lambert's law lights them:
   // I = ρ (a + (1 − a) cos i (d0 / d)²), ρ = 0.24
   const LightConfig light;
-  const cv::Vec3d lamp(light.position_m.data());
-  auto lambert = [&](const cv::Vec3d& p, const cv::Vec3d& n) {
-    const cv::Vec3d to_lamp = lamp - p;
-    const double d = cv::norm(to_lamp), cos_i = std::max(0.0, n.dot(to_lamp) / d);
-    return 0.24 * (light.ambient + (1 - light.ambient) * cos_i * lamp.dot(lamp) / (d * d));
-  };
+  auto lambert = [&](const cv::Vec3d& p, const cv::Vec3d& n) { return Lambert(light, 0.24, p, n); };
   const cv::Vec3d front(-0.2 + 0.03, -0.03, 0), top(-0.2 + 0.03, 0.01, -0.03);
   EXPECT_NEAR(at(front), lambert(front, {0, 0, 1}), 0.01);
   EXPECT_NEAR(at(top), lambert(top, {0, 1, 0}), 0.01);
@@ -223,12 +227,7 @@ TEST(Renderer, TheRodIsASolidCylinderLitOnItsSideAndItsEnd) {
   g.rod.reflectance = 0.8;  // bright, so that lit and unlit faces differ widely
   const double r = g.rod.diameter_m / 2;
   const LightConfig light;
-  const cv::Vec3d lamp(light.position_m.data());
-  auto lambert = [&](const cv::Vec3d& p, const cv::Vec3d& n) {
-    const cv::Vec3d to_lamp = lamp - p;
-    const double d = cv::norm(to_lamp), cos_i = std::max(0.0, n.dot(to_lamp) / d);
-    return 0.8 * (light.ambient + (1 - light.ambient) * cos_i * lamp.dot(lamp) / (d * d));
-  };
+  auto lambert = [&](const cv::Vec3d& p, const cv::Vec3d& n) { return Lambert(light, 0.8, p, n); };
   auto at = [](const CameraConfig& cam, const std::vector<float>& img, const cv::Vec3d& w) {
     const Pixel px = Calibration::Ideal(cam).Project(w);
     return img[static_cast<size_t>(std::lround(px.v)) * CameraConfig::kWidthPx +
