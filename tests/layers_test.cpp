@@ -30,7 +30,7 @@ const std::map<std::string, Layer>& Layers() {
       {"engine/core", {{"engine/core"}, {"dlfcn.h"}}},
       {"network", {{"network", "engine/core"}, {}}},
       {"control", {{"control", "engine/core"}, {"Eigen"}}},
-      {"vision", {{"vision", "engine/core"}, {"Eigen", "opencv2", "GL", "png.h", "assimp"}}},
+      {"vision", {{"vision", "engine/core"}, {"Eigen", "opencv2", "GL", "png.h", "assimp", "emmintrin.h"}}},
       {"engine/plant", {{"engine/plant", "engine/core", "control", "network", "vision"}, {"Eigen", "bullet"}}},
       {"engine/loop",
        {{"engine/loop", "engine/plant", "engine/core", "control", "network", "vision"}, {"Eigen", "opencv2"}}},
