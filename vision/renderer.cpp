@@ -111,14 +111,6 @@ const std::vector<float>& Renderer::StaticLayer(double jitter_u_px, double jitte
   return layers_.back().gray;
 }
 
-const std::vector<float>& Renderer::RenderMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px,
-                                                 const PixelBox& box) {
-  const size_t w = static_cast<size_t>(view_.width_px);
-  ComposeMoving(pose, jitter_u_px, jitter_v_px, box,
-                gray_.data() + static_cast<size_t>(box.row0) * w + static_cast<size_t>(box.col0), w);
-  return gray_;
-}
-
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "ComposeMoving reads RGBA pixels as little-endian words");
 
 void Renderer::ComposeMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px, const PixelBox& box,
@@ -156,7 +148,10 @@ const std::vector<float>& Renderer::Render(const BenchPose& pose, double jitter_
   const std::vector<float>& layer = StaticLayer(jitter_u_px, jitter_v_px);
   const PixelBox box = MovingBox(pose, jitter_u_px, jitter_v_px);
   std::copy(layer.begin(), layer.end(), gray_.begin());
-  return RenderMoving(pose, jitter_u_px, jitter_v_px, box);
+  const size_t w = static_cast<size_t>(view_.width_px);
+  ComposeMoving(pose, jitter_u_px, jitter_v_px, box,
+                gray_.data() + static_cast<size_t>(box.row0) * w + static_cast<size_t>(box.col0), w);
+  return gray_;
 }
 
 }  // namespace twin::vision

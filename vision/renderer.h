@@ -54,12 +54,8 @@ class Renderer {
   using PixelBox = vision::PixelBox;
   const std::vector<float>& StaticLayer(double jitter_u_px, double jitter_v_px);
   PixelBox MovingBox(const BenchPose& pose, double jitter_u_px, double jitter_v_px) const;
-  // the image inside `box` (which must hold MovingBox's); outside it the result holds
-  // whatever an earlier render left there
-  const std::vector<float>& RenderMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px,
-                                         const PixelBox& box);
-  // the same image inside `box` alone, written to `out` (its top-left pixel first, rows
-  // `out_stride` floats apart) rather than into Render's image
+  // the image inside `box` (which must hold MovingBox's) alone, written to `out` (its
+  // top-left pixel first, rows `out_stride` floats apart)
   void ComposeMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px, const PixelBox& box, float* out,
                      size_t out_stride);
 

@@ -107,8 +107,7 @@ void Cylinder(V3 base, V3 axis, double radius, double length, float rho) {
     glBegin(GL_TRIANGLE_FAN);
     glVertex3d(centre.x, centre.y, centre.z);
     for (int k = 0; k <= kSides; ++k) {
-      const double ang = outward * 2 * M_PI * k / kSides;
-      const V3 p = centre + radius * (std::cos(ang) * side + std::sin(ang) * front);
+      const V3 p = centre + radius * (cos_a[k] * side + outward * sin_a[k] * front);
       glVertex3d(p.x, p.y, p.z);
     }
     glEnd();
