@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #if defined(__SSE2__)
@@ -44,6 +45,27 @@ struct Row {
 struct Found {
   int votes, row, r;
 };
+
+// the coordinates of the edge map's non-zero pixels (the votes are counts, so their
+// order does not matter), skipping sixteen zeros at a time
+void EdgePoints(const cv::Mat& edges, std::vector<float>* xs, std::vector<float>* ys) {
+  xs->clear(), ys->clear();
+  for (int y = 0; y < edges.rows; ++y) {
+    const std::uint8_t* row = edges.ptr<std::uint8_t>(y);
+    int x = 0;
+    auto add = [&](int col) { xs->push_back(static_cast<float>(col)), ys->push_back(static_cast<float>(y)); };
+#if defined(__SSE2__)
+    const __m128i zero = _mm_setzero_si128();
+    for (; x + 16 <= edges.cols; x += 16) {
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x));
+      unsigned set = ~static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(v, zero))) & 0xFFFFu;
+      for (; set != 0; set &= set - 1) add(x + __builtin_ctz(set));
+    }
+#endif
+    for (; x < edges.cols; ++x)
+      if (row[x] != 0) add(x);
+  }
+}
 
 }  // namespace
 
@@ -100,32 +122,38 @@ std::vector<cv::Vec3f> HoughLinesNear(const cv::Mat& edges, int threshold, const
     stored.push_back(m);
   }
   // the votes: r = cvRound(j cos + i sin) + (numrho − 1)/2, in float as OpenCV computes it
-  std::vector<cv::Point> points;
-  cv::findNonZero(edges, points);  // row by row, as HoughLinesStandard visits them
-  const size_t n_points = points.size();
-  std::vector<float> xs(n_points), ys(n_points);
-  for (size_t i = 0; i < n_points; ++i)
-    xs[i] = static_cast<float>(points[i].x), ys[i] = static_cast<float>(points[i].y);
-  std::vector<int> cell(n_points);
+  std::vector<float> xs, ys;
+  EdgePoints(edges, &xs, &ys);
+  const size_t n_points = xs.size();
   const TrigTable& table = Table();
   for (int m : stored) {
     Row& row = rows[static_cast<size_t>(m)];
     const float c = table.cos[static_cast<size_t>(m)], s = table.sin[static_cast<size_t>(m)];
+    const int first = row.lo - offset, width = row.hi - row.lo + 1;  // the stored cells, without the offset
+    int* votes = row.votes.data();
     // each point's cell, four at a time: the same float products, sum and rounding to
-    // nearest (cvRound is cvtss2si, this its packed form cvtps2dq)
+    // nearest (cvRound is cvtss2si, this its packed form cvtps2dq); most points vote
+    // outside the stored cells, which a group of four passes by at once
     size_t i = 0;
 #if defined(__SSE2__)
     const __m128 cv = _mm_set1_ps(c), sv = _mm_set1_ps(s);
+    const __m128i first_v = _mm_set1_epi32(first), below = _mm_set1_epi32(-1), width_v = _mm_set1_epi32(width);
+    alignas(16) int cells[4];
     for (; i + 4 <= n_points; i += 4) {
       const __m128 v =
           _mm_add_ps(_mm_mul_ps(_mm_loadu_ps(xs.data() + i), cv), _mm_mul_ps(_mm_loadu_ps(ys.data() + i), sv));
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(cell.data() + i), _mm_cvtps_epi32(v));
+      const __m128i k = _mm_sub_epi32(_mm_cvtps_epi32(v), first_v);
+      const int inside =
+          _mm_movemask_ps(_mm_castsi128_ps(_mm_and_si128(_mm_cmpgt_epi32(k, below), _mm_cmplt_epi32(k, width_v))));
+      if (inside == 0) continue;
+      _mm_store_si128(reinterpret_cast<__m128i*>(cells), k);
+      for (int lane = 0; lane < 4; ++lane)
+        if (inside & (1 << lane)) ++votes[cells[lane]];
     }
 #endif
-    for (; i < n_points; ++i) cell[i] = cvRound(xs[i] * c + ys[i] * s);
-    for (size_t k = 0; k < n_points; ++k) {
-      const int r = cell[k] + offset;
-      if (r >= row.lo && r <= row.hi) ++row.votes[static_cast<size_t>(r - row.lo)];
+    for (; i < n_points; ++i) {
+      const int k = cvRound(xs[i] * c + ys[i] * s) - first;
+      if (k >= 0 && k < width) ++votes[k];
     }
   }
   // findLocalMaximums on the candidate cells
