@@ -39,7 +39,11 @@ Pixel Calibration::Project(const cv::Vec3d& p_W) const {
 }
 
 bool Calibration::PixelsToPlane(const std::vector<cv::Point2d>& px, std::vector<cv::Point2d>* xy_W, double z_W) const {
-  const std::vector<cv::Point2d> n = Undistort(px);
+  return NormalizedToPlane(Undistort(px), xy_W, z_W);
+}
+
+bool Calibration::NormalizedToPlane(const std::vector<cv::Point2d>& n, std::vector<cv::Point2d>* xy_W,
+                                    double z_W) const {
   const cv::Matx33d Rt = R.t();
   const cv::Vec3d origin = -(Rt * t);  // the camera centre in W
   xy_W->resize(n.size());

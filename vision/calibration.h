@@ -44,6 +44,9 @@ struct Calibration {
   // the points of the plane z = z_W seen at the pixels, (x_W, y_W); false for a ray
   // that misses the plane in front of the camera
   bool PixelsToPlane(const std::vector<cv::Point2d>& px, std::vector<cv::Point2d>* xy_W, double z_W = 0.0) const;
+  // the same from undistorted normalized coordinates (Undistort's), for rays met with
+  // more than one plane
+  bool NormalizedToPlane(const std::vector<cv::Point2d>& n, std::vector<cv::Point2d>* xy_W, double z_W = 0.0) const;
   // the camera's centre in W
   cv::Vec3d Centre() const { return -(R.t() * t); }
   // distance of the plane's origin along the optical axis, m

@@ -56,13 +56,6 @@ std::optional<std::pair<double, double>> Estimator::CartEdges(const cv::Mat& fra
   return std::make_pair(left, right);
 }
 
-double Estimator::WorldAngle(Pixel a, Pixel b) const {
-  std::vector<cv::Point2d> w;
-  calib_.PixelsToPlane({{a.u, a.v}, {b.u, b.v}}, &w);
-  if (w[1].y < w[0].y) std::swap(w[0], w[1]);
-  return std::atan2(-(w[1].x - w[0].x), w[1].y - w[0].y);
-}
-
 std::optional<cv::Rect> Estimator::RodRegion(const Detection& det, double center, double margin) const {
   // the rod's sweep over the expected angles
   double u0 = det.pivot.u, u1 = det.pivot.u, v0 = det.pivot.v, v1 = det.pivot.v;
@@ -103,17 +96,33 @@ double Estimator::RodEndContrast(const cv::Mat& frame, const Detection& det, dou
   return std::isnan(beyond) ? -along : beyond - along;
 }
 
-double Estimator::LineWorldAngle(double rho, double phi, const cv::Rect& roi) const {
-  // (ρ, φ): the line's normal; its direction is (−sin φ, cos φ)
-  const Pixel a{roi.x + rho * std::cos(phi), roi.y + rho * std::sin(phi)};
-  return WorldAngle(a, {a.u - 100.0 * std::sin(phi), a.v + 100.0 * std::cos(phi)});
+std::vector<double> Estimator::LineWorldAngles(const std::vector<cv::Vec2d>& lines, const cv::Rect& roi) const {
+  // (ρ, φ): the line's normal; its direction is (−sin φ, cos φ). Two points of each
+  // line, through the calibration in one call (each point is undistorted alone)
+  std::vector<cv::Point2d> px;
+  px.reserve(2 * lines.size());
+  for (const cv::Vec2d& l : lines) {
+    const double rho = l[0], phi = l[1];
+    const cv::Point2d a(roi.x + rho * std::cos(phi), roi.y + rho * std::sin(phi));
+    px.push_back(a);
+    px.emplace_back(a.x - 100.0 * std::sin(phi), a.y + 100.0 * std::cos(phi));
+  }
+  std::vector<cv::Point2d> w;
+  calib_.PixelsToPlane(px, &w);
+  std::vector<double> angles(lines.size());
+  for (size_t i = 0; i < lines.size(); ++i) {
+    cv::Point2d w0 = w[2 * i], w1 = w[2 * i + 1];
+    if (w1.y < w0.y) std::swap(w0, w1);  // pointing up the rod
+    angles[i] = std::atan2(-(w1.x - w0.x), w1.y - w0.y);
+  }
+  return angles;
 }
 
 double Estimator::RowWorldAngle(int row, const cv::Rect& roi, const Detection& det) const {
   // the line at the row's reported angle through the pivot
   const double phi = HoughRowAngle(row);
   const double pu = det.pivot.u - roi.x, pv = det.pivot.v - roi.y;
-  return LineWorldAngle(pu * std::cos(phi) + pv * std::sin(phi), phi, roi);
+  return LineWorldAngles({{pu * std::cos(phi) + pv * std::sin(phi), phi}}, roi)[0];
 }
 
 std::vector<HoughRows> Estimator::HoughBands(const cv::Rect& roi, const Detection& det, double center,
@@ -170,12 +179,14 @@ std::optional<double> Estimator::HoughAngle(const cv::Mat& frame, const cv::Rect
   } else {
     lines = HoughLinesNear(edges, config_.hough_threshold, bands, pivot, reach_px);
   }
+  std::vector<cv::Vec2d> passing;  // (ρ, φ), in the order of the votes
+  for (const cv::Vec3f& l : lines)
+    if (HoughLinePasses(l, pivot, reach_px)) passing.emplace_back(l[0], l[1]);
+  const std::vector<double> angles = LineWorldAngles(passing, roi);
   std::optional<double> best;
   double best_contrast = -std::numeric_limits<double>::infinity();
   int candidates = 0;
-  for (const cv::Vec3f& l : lines) {
-    if (!HoughLinePasses(l, pivot, reach_px)) continue;
-    const double th = LineWorldAngle(l[0], l[1], roi);
+  for (const double th : angles) {
     if (std::abs(th - center) > margin) continue;
     const double contrast = RodEndContrast(frame, det, th);
     if (contrast > best_contrast) best = th, best_contrast = contrast;
@@ -234,7 +245,8 @@ std::optional<Detection> Estimator::Estimate(const cv::Mat& frame) {
   // edge of the side face it shows (z = −depth), the outer one the front face's (z = 0)
   std::vector<cv::Point2d> front, back;
   const std::vector<cv::Point2d> px = {{edges->first, v_band}, {edges->second, v_band}};
-  if (!calib_.PixelsToPlane(px, &front) || !calib_.PixelsToPlane(px, &back, -geometry_.cart.depth_m))
+  const std::vector<cv::Point2d> rays = calib_.Undistort(px);
+  if (!calib_.NormalizedToPlane(rays, &front) || !calib_.NormalizedToPlane(rays, &back, -geometry_.cart.depth_m))
     return std::nullopt;
   const double half = geometry_.cart.width_m / 2, camera_x = calib_.Centre()[0];
   const double guess = 0.5 * (front[0].x + front[1].x);

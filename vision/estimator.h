@@ -87,15 +87,13 @@ class Estimator {
   // the Hough table's rows (hough_near.h) that can hold a line HoughAngle accepts; none
   // for all of them
   std::vector<HoughRows> HoughBands(const cv::Rect& roi, const Detection& det, double center, double margin) const;
-  // the world angle of the Hough line (ρ, φ) of the region `roi`, pointing up the rod
-  double LineWorldAngle(double rho, double phi, const cv::Rect& roi) const;
+  // the world angles of the Hough lines (ρ, φ) of the region `roi`, pointing up the rod
+  std::vector<double> LineWorldAngles(const std::vector<cv::Vec2d>& lines, const cv::Rect& roi) const;
   // that of the line through the pivot in Hough row n
   double RowWorldAngle(int row, const cv::Rect& roi, const Detection& det) const;
   double RodEndContrast(const cv::Mat& frame, const Detection& det, double theta) const;
   // the angle to sub-pixel, and the rod rows it came from
   std::optional<std::pair<double, int>> RefinedAngle(const cv::Mat& frame, const Detection& det, double theta) const;
-  // world angle of an image direction a → b pointing up the rod, through the calibration
-  double WorldAngle(Pixel a, Pixel b) const;
   Calibration calib_;
   BenchBodies geometry_;
   EstimatorConfig config_;
