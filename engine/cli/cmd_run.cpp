@@ -141,7 +141,14 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine:
   double video_finish_s = 0;
   if (writer) {
     const auto start = std::chrono::steady_clock::now();
-    const std::string written = writer->Finish(std::string("status: ") + engine::ToString(r.status));
+    std::string written;
+    try {
+      written = writer->Finish(std::string("status: ") + engine::ToString(r.status));
+    } catch (...) {
+      writer->Abandon();
+      out.Abandon();
+      throw;
+    }
     video_finish_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::cout << "wrote " << written << " (" << writer->codec() << ")\n";
   }
@@ -150,7 +157,7 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine:
   std::cout << "status " << engine::ToString(r.status) << " at t = " << r.end_time_s << " s (" << options.controller
             << ", seed " << scene.simulation.seed << "); max |θ| = " << r.metrics.max_abs_theta_rad
             << ", SCP = " << r.metrics.SCP_m << ", SPA = " << r.metrics.SPA_rad << "; "
-            << r.simulated_s / std::max(r.wall_s, 1e-9) << "× real time\n"
+            << r.simulated_s / std::max(r.wall_s + video_finish_s, 1e-9) << "× real time\n"
             << "wrote " << out_dir << "/samples.csv and " << out_dir << "/summary.json\n";
   if (r.frames > 0) std::cout << r.frames << " frames, " << r.frames_without_detection << " without a detection\n";
 }

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 #include <opencv2/imgproc.hpp>
+#include <utility>
 
 #include "engine/outputs/atomic_file.h"
 #include "engine/outputs/overlay.h"
@@ -114,24 +115,70 @@ cv::Mat VideoWriter::Compose(const FrameView& f, const std::string& status) {
   return out;
 }
 
+VideoWriter::~VideoWriter() { Stop(true); }
+
 void VideoWriter::Add(const FrameView& f) {
-  t_.push_back(f.t_s);
-  theta_.push_back(f.true_pose.pendulum_angle_rad);
-  alpha_.push_back(f.true_pose.cart_position_m);
-  theta_est_.push_back(f.detection && f.detection->has_value() ? (**f.detection).theta_rad
-                                                               : f.true_pose.pendulum_angle_rad);
+  Frame frame;
+  frame.image = f.image->clone();
+  frame.detection = f.detection ? *f.detection : std::nullopt;
+  frame.view = f;
+  if (!file_.encoder) {
+    // the size Compose gives: the panel beside the image, or the image made even for H.264
+    const cv::Size size = options_.side_panel ? cv::Size(frame.image.cols + kPanelWidth, frame.image.rows)
+                                              : cv::Size(frame.image.cols + frame.image.cols % 2,
+                                                         frame.image.rows + frame.image.rows % 2);
+    file_ = OpenVideoFile(options_.path, fps_, size, options_.mjpg);
+    thread_ = std::thread([this] { Draw(); });
+  }
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait(lock, [this] { return queue_.size() < kQueued; });
+  queue_.push_back(std::move(frame));
+  changed_.notify_all();
+}
+
+void VideoWriter::Draw() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    changed_.wait(lock, [this] { return !queue_.empty() || stopping_; });
+    if (queue_.empty()) return;
+    Frame frame = std::move(queue_.front());
+    queue_.pop_front();
+    changed_.notify_all();  // room in the queue
+    lock.unlock();
+    try {
+      if (!error_) Encode(std::move(frame));
+    } catch (...) {
+      error_ = std::current_exception();
+    }
+    lock.lock();
+  }
+}
+
+void VideoWriter::Encode(Frame&& f) {
+  t_.push_back(f.view.t_s);
+  theta_.push_back(f.view.true_pose.pendulum_angle_rad);
+  alpha_.push_back(f.view.true_pose.cart_position_m);
+  theta_est_.push_back(f.detection ? f.detection->theta_rad : f.view.true_pose.pendulum_angle_rad);
   if (!held_.empty()) file_.encoder->Write(held_);
-  // keep what the held frame needs: the view points into the loop's buffers
-  held_image_ = f.image->clone();
-  held_detection_ = f.detection ? *f.detection : std::nullopt;
-  held_view_ = f;
-  held_view_.image = &held_image_;
-  held_view_.detection = &held_detection_;
-  held_ = Compose(held_view_, "");
-  if (!file_.encoder) file_ = OpenVideoFile(options_.path, fps_, held_.size(), options_.mjpg);
+  held_frame_ = std::move(f);
+  held_frame_.view.image = &held_frame_.image;
+  held_frame_.view.detection = &held_frame_.detection;
+  held_ = Compose(held_frame_.view, "");
+}
+
+void VideoWriter::Stop(bool drop_queued) {
+  if (!thread_.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (drop_queued) queue_.clear();
+    stopping_ = true;
+  }
+  changed_.notify_all();
+  thread_.join();
 }
 
 void VideoWriter::Abandon() {
+  Stop(true);
   if (file_.encoder) file_.encoder->Close();
   file_.encoder.reset();
   std::error_code ec;
@@ -140,8 +187,10 @@ void VideoWriter::Abandon() {
 }
 
 std::string VideoWriter::Finish(const std::string& status) {
+  Stop(false);
+  if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
   if (held_.empty()) return "";
-  file_.encoder->Write(Compose(held_view_, status));
+  file_.encoder->Write(Compose(held_frame_.view, status));
   held_.release();
   CloseVideoFile(file_);
   return file_.path;

@@ -6,11 +6,18 @@
 // traces so far. The last frame is held back until Finish(), which prints the run's
 // status on it. Frame rate: speed / Δ (speed 1 is real time, 0.25 four times slower).
 // The file appears under its name only when finished (written as NAME.partial.EXT).
+// Frames are drawn and encoded on a thread of the writer's own, in the order they were
+// added, while the loop goes on: the same file as drawing them in the loop.
 #pragma once
 
+#include <condition_variable>
+#include <deque>
+#include <exception>
 #include <memory>
+#include <mutex>
 #include <opencv2/core/mat.hpp>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "engine/loop/closed_loop.h"
@@ -45,6 +52,11 @@ class VideoWriter {
  public:
   // Throws OutputError when neither codec can be opened for writing.
   VideoWriter(const VideoOptions& options, double period_s);
+  ~VideoWriter();  // ends the drawing thread; a file neither finished nor abandoned stays partial
+  VideoWriter(const VideoWriter&) = delete;
+  VideoWriter& operator=(const VideoWriter&) = delete;
+  // copies what the frame shows; waits while kQueued frames are still to be drawn.
+  // Throws OutputError when the first frame's file cannot be opened
   void Add(const FrameView& frame);
   // writes the held last frame with the status; returns the file written
   std::string Finish(const std::string& status);
@@ -54,16 +66,33 @@ class VideoWriter {
   const std::string& codec() const { return file_.codec; }
 
  private:
+  // a frame as added, owning what its view points to
+  struct Frame {
+    FrameView view;
+    cv::Mat image;
+    std::optional<vision::Detection> detection;
+  };
+  static constexpr size_t kQueued = 8;
+
+  void Draw();                  // the thread: each queued frame in turn
+  void Encode(Frame&& frame);   // on the thread: the traces, the frame drawn, the one before written
+  void Stop(bool drop_queued);  // ends the thread, after drawing what is queued unless dropped
   cv::Mat Compose(const FrameView& frame, const std::string& status);
 
   VideoOptions options_;
   double fps_;
   VideoFile file_;
+  // the thread's: the last frame, drawn and held back from the file, and the traces
   cv::Mat held_;
-  FrameView held_view_;
-  cv::Mat held_image_;
-  std::optional<vision::Detection> held_detection_;
+  Frame held_frame_;
   std::vector<double> t_, theta_, theta_est_, alpha_;
+  // between the loop and the thread
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<Frame> queue_;
+  bool stopping_ = false;
+  std::exception_ptr error_;  // what drawing or encoding threw, rethrown by Finish
+  std::thread thread_;
 };
 
 }  // namespace twin::engine

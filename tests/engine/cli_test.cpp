@@ -15,6 +15,7 @@
 #include <regex>
 
 #include "engine/outputs/video_codec.h"
+#include "engine/outputs/video_writer.h"
 #include "scene_test_util.h"
 #include "vision/calibration.h"
 
@@ -400,6 +401,67 @@ TEST(VideoCodec, H264FramesDecodeToTheColoursWritten) {
   EXPECT_EQ(k, written.size());
   // a size H.264's 4:2:0 chroma cannot take is refused, not written wrong
   EXPECT_FALSE(engine::OpenVideoEncoder((dir.path() / "odd.mp4").string(), "avc1", 50.0, cv::Size(659, 494)));
+}
+
+// Frames are drawn and encoded on the writer's thread while more are added: each one in
+// its turn (more are added than its queue holds), the last with the run's status, and
+// an abandoned video leaves no file
+TEST(VideoWriterThread, FramesComeOutInTheOrderAddedAndTheLastWithTheStatus) {
+  testing::TempDir dir;
+  constexpr int kFrames = 30;
+  engine::VideoOptions o;
+  o.path = (dir.path() / "order.mp4").string();
+  o.mjpg = true;
+  o.label = "order";
+  std::vector<cv::Mat> images;
+  for (int k = 0; k < kFrames; ++k) images.emplace_back(494, 659, CV_8UC1, cv::Scalar(8 * k));
+  const std::optional<vision::Detection> none;
+  std::string written;
+  {
+    engine::VideoWriter writer(o, 0.02);
+    for (int k = 0; k < kFrames; ++k) {
+      engine::FrameView v;
+      v.k = k;
+      v.t_s = 0.02 * k;
+      v.image = &images[static_cast<size_t>(k)];
+      v.detection = &none;
+      writer.Add(v);
+    }
+    written = writer.Finish("status: fell");
+  }
+  EXPECT_EQ(written, (dir.path() / "order.avi").string());
+  cv::VideoCapture cap(written, cv::CAP_FFMPEG);
+  ASSERT_TRUE(cap.isOpened());
+  cv::Mat img;
+  int k = 0;
+  for (; cap.read(img); ++k) {
+    ASSERT_LT(k, kFrames);
+    // below the overlay's text, left of the status line
+    EXPECT_NEAR(cv::mean(img(cv::Rect(20, 400, 200, 80)))[0], 8.0 * k, 3.0) << "frame " << k;
+    const cv::Mat centre = img(cv::Rect(659 / 2 - 120, 494 / 2 - 30, 240, 40));
+    std::vector<cv::Mat> bgr;
+    cv::split(centre, bgr);
+    const int red = cv::countNonZero(bgr[2] > bgr[1] + 100);
+    if (k == kFrames - 1) {
+      EXPECT_GT(red, 200) << "the status is drawn on the last frame";
+    } else {
+      EXPECT_EQ(red, 0) << "frame " << k;
+    }
+  }
+  EXPECT_EQ(k, kFrames);
+  // abandoned with frames still queued: no file under either name
+  engine::VideoOptions a = o;
+  a.path = (dir.path() / "abandoned.mp4").string();
+  engine::VideoWriter writer(a, 0.02);
+  for (int j = 0; j < kFrames; ++j) {
+    engine::FrameView v;
+    v.image = &images[static_cast<size_t>(j)];
+    v.detection = &none;
+    writer.Add(v);
+  }
+  writer.Abandon();
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "abandoned.avi"));
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "abandoned.partial.avi"));
 }
 
 // the fallback format, asked for directly: MJPG in an AVI beside the given name
