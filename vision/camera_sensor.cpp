@@ -339,7 +339,8 @@ cv::Mat CameraSensor::FormRegion(const cv::Rect& roi, std::uint32_t noise_offset
   const SensorModel::PixelRect changed{roi.x, roi.y, roi.x + roi.width, roi.y + roi.height};
   auto digitize = [&](int row_from, int row_to) {
     sensor_.DigitizeKept(photons_.ptr<float>(), static_mean_e_, static_sigma_e_, changed, Normals(noise_offset),
-                         camera_.exposure_s, frame.ptr<std::uint8_t>(), row_from, row_to);
+                         camera_.exposure_s, frame.ptr<std::uint8_t>(),
+                         SensorModel::PixelRect{0, row_from, CameraConfig::kWidthPx, row_to});
   };
   // with a helper, it converts the lower half of the rows (each pixel alone: the same bits)
   if (helper_) {
@@ -384,8 +385,49 @@ void CameraSensor::UndoLastBoxes() {
 }
 
 cv::Mat CameraSensor::Expose(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset) {
+  return ExposeFrame(poses, trigger_s, noise_offset, false);
+}
+
+cv::Mat CameraSensor::ExposeDeferred(const std::vector<BenchPose>& poses, double trigger_s,
+                                     std::uint32_t noise_offset) {
+  return ExposeFrame(poses, trigger_s, noise_offset, true);
+}
+
+double CameraSensor::Convert(const cv::Rect& region) {
+  const cv::Rect r = region & cv::Rect(0, 0, CameraConfig::kWidthPx, CameraConfig::kHeightPx);
+  if (r.empty() || deferred_.frame.empty()) return 0.0;
+  const auto start = std::chrono::steady_clock::now();
+  const SensorModel::PixelRect changed{last_output_.x, last_output_.y, last_output_.x + last_output_.width,
+                                       last_output_.y + last_output_.height};
+  auto convert = [&](int row, int from, int to) {
+    if (from < to)
+      sensor_.DigitizeKept(photons_.ptr<float>(), static_mean_e_, static_sigma_e_, changed,
+                           Normals(deferred_.noise_offset), camera_.exposure_s, deferred_.frame.ptr<std::uint8_t>(),
+                           SensorModel::PixelRect{from, row, to, row + 1});
+  };
+  for (int row = r.y; row < r.y + r.height; ++row) {
+    // a row's converted columns stay one run: a part apart from it converts the gap too
+    auto& [first, second] = deferred_.converted[static_cast<size_t>(row)];
+    const int from = r.x, to = r.x + r.width;
+    if (first == second) {
+      convert(row, from, to);
+      first = from, second = to;
+      continue;
+    }
+    convert(row, std::min(from, first), first);
+    convert(row, second, std::max(to, second));
+    first = std::min(first, from), second = std::max(second, to);
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  timing_.sensor_s += s;
+  return s;
+}
+
+cv::Mat CameraSensor::ExposeFrame(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset,
+                                  bool deferred) {
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
+  deferred_.frame = cv::Mat();  // the last deferred frame's photons are about to go
   const int n = static_cast<int>(poses.size());
   const std::vector<float> weights = SubframeWeights(n, trigger_s);
   // Σ_i w_i I_i, pixel by pixel in the order i = 0, 1, ...: outside every sub-frame's
@@ -464,7 +506,15 @@ cv::Mat CameraSensor::Expose(const std::vector<BenchPose>& poses, double trigger
     frame = Form(noise_offset);
   } else {
     last_output_ = all.col1 >= all.col0 ? OutputRegion(all) : cv::Rect();
-    frame = FormRegion(last_output_, noise_offset);
+    if (deferred) {
+      Lens(wide_, last_output_, photons_);
+      frame = cv::Mat::zeros(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_8UC1);
+      deferred_.frame = frame;
+      deferred_.noise_offset = noise_offset;
+      deferred_.converted.assign(CameraConfig::kHeightPx, {0, 0});
+    } else {
+      frame = FormRegion(last_output_, noise_offset);
+    }
   }
   timing_.render_s += render_s;
   timing_.sensor_s += std::chrono::duration<double>(Clock::now() - start).count() - render_s;
@@ -473,6 +523,7 @@ cv::Mat CameraSensor::Expose(const std::vector<BenchPose>& poses, double trigger
 
 cv::Mat CameraSensor::ExposeBoard(const CheckerboardTarget& board, const cv::Matx33d& R_CB, const cv::Vec3d& t_CB,
                                   double trigger_s, std::uint32_t noise_offset) {
+  deferred_.frame = cv::Mat();
   // a static target: the sub-frames only antialias, so use enough of them
   const std::vector<float> weights = SubframeWeights(kBoardSamples, trigger_s);
   static_weights_.clear();  // the bench's kept sums no longer stand in wide_ and photons_

@@ -21,7 +21,8 @@
 // each frame sums afresh only the union of the moving bodies' boxes, in the same order,
 // and sends through the lens only the output tiles that read it, so the frame is the
 // one the whole computation gives, bit for bit (with a blur, the whole frame goes
-// through the lens).
+// through the lens). ExposeDeferred converts a frame's pixels only as a consumer asks
+// for them (Convert): in the loop the estimator reads about a fifth of the frame.
 //
 // Cost, not result: the optics' maps and the renderer (its GL context, compiled
 // shaders and static layers: some 0.12 s of each run's set-up) are the camera's rig, a
@@ -88,6 +89,15 @@ class CameraSensor {
   // `poses` at SubframeOffsets() after the trigger at `trigger_s` (the light's clock);
   // returns the Mono8 frame.
   cv::Mat Expose(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset);
+  // Expose, but the frame's pixels are converted (EMVA 1288) only when Convert asks for
+  // them, so that what no consumer reads is never converted: the noise of pixel i is
+  // the table's draw at the frame's offset + i, so a pixel converted alone has the bits
+  // the whole frame gives it. The frame is valid until the next exposure; pixels not
+  // yet converted read 0. With a blur filter the frame is converted whole at once.
+  cv::Mat ExposeDeferred(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset);
+  // converts the pixels of `region` (clipped to the frame) of ExposeDeferred's last
+  // frame that are not yet; returns the wall time it took, seconds
+  double Convert(const cv::Rect& region);
   // a checkerboard target (calibration), static over the exposure, p_C = R p_B + t,
   // rendered with kBoardSamples jittered samples (antialiasing)
   static constexpr int kBoardSamples = 16;
@@ -133,6 +143,7 @@ class CameraSensor {
   cv::Mat Digitize(std::uint32_t noise_offset);
   cv::Mat Form(std::uint32_t noise_offset);
   cv::Mat FormRegion(const cv::Rect& roi, std::uint32_t noise_offset);
+  cv::Mat ExposeFrame(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset, bool deferred);
   void KeepStatic(const std::vector<float>& weights);  // static_sum_, static_photons_ for these weights
   void UndoLastBoxes();  // wide_ and photons_ back to the kept static ones where the last frame changed them
 
@@ -153,6 +164,13 @@ class CameraSensor {
   std::vector<std::vector<float>> subframe_boxes_;  // each sub-frame's moving box, composed
   Renderer::PixelBox last_union_{0, 0, -1, -1};     // the last frame's moving boxes in wide_
   cv::Rect last_output_;                            // and the output pixels they reached
+  // ExposeDeferred's last frame: its noise offset and, per row, the columns [first,
+  // second) converted so far
+  struct Deferred {
+    cv::Mat frame;
+    std::uint32_t noise_offset = 0;
+    std::vector<std::pair<int, int>> converted;
+  } deferred_;
   ExposureTiming timing_;
 };
 

@@ -20,6 +20,7 @@ Estimator::Estimator(const Calibration& calibration, const BenchBodies& geometry
 
 std::optional<std::pair<double, double>> Estimator::CartEdges(const cv::Mat& frame) const {
   cv::Mat profile, background;
+  Need(cv::Rect(0, band_top_, frame.cols, band_bottom_ + 1 - band_top_));
   cv::reduce(frame.rowRange(band_top_, band_bottom_ + 1), profile, 0, cv::REDUCE_AVG, CV_32F);
   // the background without the cart: a closing wider than the cart removes it (and any
   // narrower dark thing) and keeps the slow fall-off of light and vignetting, so the
@@ -87,6 +88,7 @@ double Estimator::RodEndContrast(const cv::Mat& frame, const Detection& det, dou
       const Pixel p = calib_.Project({det.alpha_m - s_m * std::sin(theta), s_m * std::cos(theta), 0.0});
       const int u = static_cast<int>(std::lround(p.u)), v = static_cast<int>(std::lround(p.v));
       if (u < 0 || v < 0 || u >= frame.cols || v >= frame.rows) continue;
+      Need(cv::Rect(u, v, 1, 1));
       sum += frame.at<std::uint8_t>(v, u);
       ++n;
     }
@@ -163,6 +165,7 @@ std::vector<HoughRows> Estimator::HoughBands(const cv::Rect& roi, const Detectio
 std::optional<double> Estimator::HoughAngle(const cv::Mat& frame, const cv::Rect& roi, const Detection& det,
                                             double center, double margin) const {
   cv::Mat edges;
+  Need(roi);  // Canny reads a region of a larger image as a whole image of its own
   cv::Canny(frame(roi), edges, config_.canny_low, config_.canny_high, 3, true);
   // the rod's edges pass the pivot at its radius: other lines (the wall's clutter, the
   // cart's edges) do not; of the strongest few that do, the rod is the one that ends
@@ -213,6 +216,7 @@ std::optional<std::pair<double, int>> Estimator::RefinedAngle(const cv::Mat& fra
     const double uc = on.u + (r - on.v) * dir_u / dir_v;
     const int c0 = static_cast<int>(std::floor(uc - half_px)), c1 = static_cast<int>(std::ceil(uc + half_px));
     if (c0 < 2 || c1 > frame.cols - 3 || r >= frame.rows) continue;
+    Need(cv::Rect(c0 - 2, r, c1 - c0 + 5, 1));
     const std::uint8_t* row = frame.ptr<std::uint8_t>(r);
     const double background = 0.25 * (row[c0 - 2] + row[c0 - 1] + row[c1 + 1] + row[c1 + 2]);
     double sw = 0, su = 0;
@@ -235,8 +239,12 @@ std::optional<std::pair<double, int>> Estimator::RefinedAngle(const cv::Mat& fra
   return std::make_pair(std::atan2(-dx, dy), static_cast<int>(points.size()));
 }
 
-std::optional<Detection> Estimator::Estimate(const cv::Mat& frame) {
+std::optional<Detection> Estimator::Estimate(const cv::Mat& frame, const PixelDemand& demand) {
   CV_Assert(frame.type() == CV_8UC1 && frame.cols == CameraConfig::kWidthPx && frame.rows == CameraConfig::kHeightPx);
+  struct Told {
+    const PixelDemand*& to;
+    ~Told() { to = nullptr; }
+  } told{demand_ = &demand};
   const auto edges = CartEdges(frame);
   if (!edges) return std::nullopt;
   Detection det;

@@ -28,6 +28,7 @@
 // interval (Δ/2 = 10 ms at the bench's rate) and amplifies noise by √2/Δ.
 #pragma once
 
+#include <functional>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <utility>
@@ -71,8 +72,11 @@ struct Detection {
 class Estimator {
  public:
   Estimator(const Calibration& calibration, const BenchBodies& geometry, const EstimatorConfig& config);
+  // Told each region of the frame before the estimator reads it, for a frame whose
+  // pixels are converted when first asked for (CameraSensor::ExposeDeferred)
+  using PixelDemand = std::function<void(const cv::Rect&)>;
   // mono8 frame of the camera's size; no value when the cart or the rod is not found
-  std::optional<Detection> Estimate(const cv::Mat& frame);
+  std::optional<Detection> Estimate(const cv::Mat& frame, const PixelDemand& demand = {});
   void Reset() { last_theta_.reset(); }
 
  private:
@@ -99,6 +103,10 @@ class Estimator {
   EstimatorConfig config_;
   int band_top_ = 0, band_bottom_ = 0;
   std::optional<double> last_theta_;
+  void Need(const cv::Rect& region) const {
+    if (demand_ && *demand_) (*demand_)(region);
+  }
+  const PixelDemand* demand_ = nullptr;  // Estimate's, while it runs
 };
 
 struct StateEstimate {

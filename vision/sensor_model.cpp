@@ -110,38 +110,44 @@ void SensorModel::Keep(const float* photons, double exposure_s, std::vector<floa
 
 void SensorModel::DigitizeKept(const float* photons, const std::vector<float>& mean_e,
                                const std::vector<float>& sigma_e, const PixelRect& changed, const float* normals,
-                               double exposure_s, std::uint8_t* mono8, int row_from, int row_to) const {
+                               double exposure_s, std::uint8_t* mono8, const std::optional<PixelRect>& part) const {
   if (mean_e.size() != pixels_ || sigma_e.size() != pixels_)
     throw std::invalid_argument("SensorModel::DigitizeKept: no kept terms of this sensor's size");
+  const int w = width_, h = static_cast<int>(pixels_ / static_cast<std::size_t>(width_));
+  const PixelRect p = part.value_or(PixelRect{0, 0, w, h});
+  if (p.x0 < 0 || p.y0 < 0 || p.x1 > w || p.y1 > h || p.x0 > p.x1 || p.y0 > p.y1)
+    throw std::invalid_argument("SensorModel::DigitizeKept: a part outside the frame");
+  if (p.empty()) return;
   const Terms t = MakeTerms(config_, exposure_s);
   auto mono = [](int y12) { return static_cast<std::uint8_t>(y12 >> 4); };
-  const std::size_t w = static_cast<std::size_t>(width_);
-  const int rows = static_cast<int>(pixels_ / w);
-  if (row_to < 0) row_to = rows;
-  if (row_from < 0 || row_from > row_to || row_to > rows)
-    throw std::invalid_argument("SensorModel::DigitizeKept: rows outside the frame");
-  // the pixels [from, to) of those rows
-  const std::size_t lo = static_cast<std::size_t>(row_from) * w, hi = static_cast<std::size_t>(row_to) * w;
-  auto clip = [&](std::size_t from, std::size_t to) { return std::pair{std::max(from, lo), std::min(to, hi)}; };
+  auto at = [&](int row, int col) { return static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + col; };
   auto run = [&](auto with_noise) {
     constexpr bool kNoise = decltype(with_noise)::value;
     auto kept = [&](std::size_t from, std::size_t to) {
-      const auto [a, b] = clip(from, to);
-      if (a < b) FromKept<kNoise>(a, b, mean_e.data(), sigma_e.data(), normals, t, mono8, mono);
+      if (from < to) FromKept<kNoise>(from, to, mean_e.data(), sigma_e.data(), normals, t, mono8, mono);
+    };
+    // rows [r0, r1) of the part with no changed pixel: one run when the part is as wide as the frame
+    auto kept_rows = [&](int r0, int r1) {
+      if (p.x0 == 0 && p.x1 == w) {
+        if (r0 < r1) kept(at(r0, 0), at(r1, 0));
+        return;
+      }
+      for (int r = r0; r < r1; ++r) kept(at(r, p.x0), at(r, p.x1));
     };
     if (changed.empty()) {
-      kept(0, pixels_);
+      kept_rows(p.y0, p.y1);
       return;
     }
-    const std::size_t x0 = static_cast<std::size_t>(changed.x0), x1 = static_cast<std::size_t>(changed.x1);
-    kept(0, static_cast<std::size_t>(changed.y0) * w);
-    for (int r = std::max(changed.y0, row_from); r < std::min(changed.y1, row_to); ++r) {
-      const std::size_t row = static_cast<std::size_t>(r) * w;
-      kept(row, row + x0);
-      FromPhotons<kNoise>(row + x0, row + x1, photons, gain_.data(), offset_.data(), normals, t, mono8, mono);
-      kept(row + x1, row + w);
+    // the changed columns within the part's, in each changed row of the part
+    const int c0 = std::clamp(changed.x0, p.x0, p.x1), c1 = std::clamp(changed.x1, c0, p.x1);
+    kept_rows(p.y0, std::min(p.y1, changed.y0));
+    for (int r = std::max(p.y0, changed.y0); r < std::min(p.y1, changed.y1); ++r) {
+      kept(at(r, p.x0), at(r, c0));
+      if (c0 < c1)
+        FromPhotons<kNoise>(at(r, c0), at(r, c1), photons, gain_.data(), offset_.data(), normals, t, mono8, mono);
+      kept(at(r, c1), at(r, p.x1));
     }
-    kept(static_cast<std::size_t>(changed.y1) * w, pixels_);
+    kept_rows(std::max(p.y0, changed.y1), p.y1);
   };
   if (config_.noise) {
     run(std::true_type{});

@@ -130,11 +130,11 @@ class SensorModel {
   };
   // Digitize, the pixels outside `changed` from what Keep made of the same photons there
   // (the same bits as Digitize, for a fraction of the work: no product with the gain, no
-  // square root, 13 bytes a pixel read instead of 17); only rows [row_from, row_to) of
-  // the frame (row_to −1: to the last), so that parts of a frame can be done apart
+  // square root, 13 bytes a pixel read instead of 17); only the pixels in `part` (all
+  // without one), so that parts of a frame can be done apart, each pixel alone
   void DigitizeKept(const float* photons, const std::vector<float>& mean_e, const std::vector<float>& sigma_e,
                     const PixelRect& changed, const float* normals, double exposure_s, std::uint8_t* mono8,
-                    int row_from = 0, int row_to = -1) const;
+                    const std::optional<PixelRect>& part = std::nullopt) const;
   const Emva1288Config& config() const { return config_; }
 
  private:

@@ -78,8 +78,9 @@ class GroundTruth : public Sensing {
 
 class Vision : public Sensing {
  public:
-  Vision(const LoopConfig& config, int render_threads)
-      : camera_(config, config.simulation.seed, render_threads),
+  // without frames wanted, the sensor converts only the pixels the estimator reads
+  Vision(const LoopConfig& config, int render_threads, bool frames_wanted)
+      : camera_(config, config.simulation.seed, render_threads, frames_wanted),
         compute_(MakeComputeTime(config.vision.compute_time, config.simulation.seed)),
         subframes_(camera_.SubframeOffsets()),
         velocity_(config.sensing.velocity, config.sensing.velocity_cutoff_hz) {}
@@ -136,7 +137,7 @@ class Vision : public Sensing {
 }  // namespace
 
 std::unique_ptr<Sensing> MakeSensing(const LoopConfig& config, bool frames_wanted, int render_threads) {
-  if (config.vision_sensing()) return std::make_unique<Vision>(config, render_threads);
+  if (config.vision_sensing()) return std::make_unique<Vision>(config, render_threads, frames_wanted);
   return std::make_unique<GroundTruth>(config, config.sensing, frames_wanted, render_threads);
 }
 

@@ -33,6 +33,8 @@ class Sensing {
   virtual std::optional<std::int64_t> Exposing() const { return std::nullopt; }
 };
 
+// frames_wanted: the run's frames go to a RunOptions::frame_sink (ground truth then
+// renders them; a camera in the loop converts its frames whole only then);
 // render_threads: RunOptions::render_threads
 std::unique_ptr<Sensing> MakeSensing(const LoopConfig& config, bool frames_wanted, int render_threads);
 

@@ -1,11 +1,14 @@
 #include "engine/loop/vision_pipeline.h"
 
+#include <algorithm>
+
 namespace twin::engine {
 
-VisionPipeline::VisionPipeline(const LoopConfig& config, std::uint64_t seed, int render_threads)
+VisionPipeline::VisionPipeline(const LoopConfig& config, std::uint64_t seed, int render_threads, bool whole_frames)
     : rng_(seed, "camera/noise"),
       sensor_(config.camera, config.light, config.vision.geometry, vision::NormalTable(rng_), render_threads),
-      estimator_(config.vision.EstimatorCalibration(config.camera), config.vision.geometry, config.vision.estimator) {
+      estimator_(config.vision.EstimatorCalibration(config.camera), config.vision.geometry, config.vision.estimator),
+      whole_frames_(whole_frames) {
   // first calls pay for llvmpipe's shader compilation and OpenCV's set-up: make them
   // here, on a throwaway estimator, so the first measured compute time is a real one
   vision::Estimator warm_up(config.vision.EstimatorCalibration(config.camera), config.vision.geometry,
@@ -16,11 +19,15 @@ VisionPipeline::VisionPipeline(const LoopConfig& config, std::uint64_t seed, int
 
 CapturedFrame VisionPipeline::Capture(const std::vector<vision::BenchPose>& poses, double t_s) {
   CapturedFrame f;
-  f.image = sensor_.Expose(poses, t_s, static_cast<std::uint32_t>(rng_.Next()));
+  const std::uint32_t noise_offset = static_cast<std::uint32_t>(rng_.Next());
+  f.image = whole_frames_ ? sensor_.Expose(poses, t_s, noise_offset) : sensor_.ExposeDeferred(poses, t_s, noise_offset);
+  double converting_s = 0;
+  const vision::Estimator::PixelDemand convert = [&](const cv::Rect& r) { converting_s += sensor_.Convert(r); };
   const auto start = std::chrono::steady_clock::now();
-  f.detection = estimator_.Estimate(f.image);
+  f.detection = estimator_.Estimate(f.image, whole_frames_ ? vision::Estimator::PixelDemand{} : convert);
   if (f.detection) f.state = velocity_.Update(t_s, f.detection->alpha_m, f.detection->theta_rad);
-  f.compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  f.compute_s =
+      std::max(0.0, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - converting_s);
   return f;
 }
 

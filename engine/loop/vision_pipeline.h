@@ -18,7 +18,7 @@
 namespace twin::engine {
 
 struct CapturedFrame {
-  cv::Mat image;                               // mono8, 659×494
+  cv::Mat image;                               // mono8, 659×494 (see VisionPipeline's whole_frames)
   std::optional<vision::Detection> detection;  // empty: nothing usable in the frame
   std::optional<vision::StateEstimate> state;  // with velocities by difference
   double compute_s = 0.0;                      // measured estimator time
@@ -26,8 +26,11 @@ struct CapturedFrame {
 
 class VisionPipeline {
  public:
-  // render_threads: vision::CameraSensor's
-  VisionPipeline(const LoopConfig& config, std::uint64_t seed, int render_threads = 1);
+  // render_threads: vision::CameraSensor's. Without whole_frames the image holds only
+  // the pixels the estimator read (the sensor converts nothing else; the others are 0),
+  // and the estimator's measured time leaves out their conversion, which a camera does
+  // before it sends a frame
+  VisionPipeline(const LoopConfig& config, std::uint64_t seed, int render_threads = 1, bool whole_frames = true);
   std::vector<double> SubframeOffsets() const { return sensor_.SubframeOffsets(); }
   double camera_latency_s() const { return sensor_.config().latency_s(); }
   const vision::ExposureTiming& timing() const { return sensor_.timing(); }
@@ -39,6 +42,7 @@ class VisionPipeline {
   vision::CameraSensor sensor_;
   vision::Estimator estimator_;
   vision::VelocityByDifference velocity_;
+  bool whole_frames_;
 };
 
 }  // namespace twin::engine

@@ -212,11 +212,35 @@ TEST(Emva1288, KeptTermsGiveTheFullConversionsBits) {
       // in row ranges (what two threads do), each writing its rows alone
       for (const int split : {0, 1, 60, 225, kH}) {
         std::fill(kept.begin(), kept.end(), 0);
-        sensor.DigitizeKept(photons.data(), mean_e, sigma_e, r, z.data(), 0.003, kept.data(), 0, split);
+        sensor.DigitizeKept(photons.data(), mean_e, sigma_e, r, z.data(), 0.003, kept.data(),
+                            SensorModel::PixelRect{0, 0, kW, split});
         EXPECT_TRUE(std::all_of(kept.begin() + split * kW, kept.end(), [](std::uint8_t v) { return v == 0; }));
-        sensor.DigitizeKept(photons.data(), mean_e, sigma_e, r, z.data(), 0.003, kept.data(), split, kH);
+        sensor.DigitizeKept(photons.data(), mean_e, sigma_e, r, z.data(), 0.003, kept.data(),
+                            SensorModel::PixelRect{0, split, kW, kH});
         EXPECT_TRUE(std::equal(full.begin(), full.end(), kept.begin())) << "split at row " << split;
       }
+      // in parts of any shape, in any order (what a consumer that converts only what it
+      // reads does): each part's pixels alone, the others untouched
+      std::mt19937 parts(static_cast<unsigned>(r.x0 + 7 * r.y0));
+      std::fill(kept.begin(), kept.end(), 0);
+      std::vector<bool> done(kN, false);
+      for (int i = 0; i < 40; ++i) {
+        const int x0 = std::uniform_int_distribution<int>(0, kW - 1)(parts),
+                  y0 = std::uniform_int_distribution<int>(0, kH - 1)(parts);
+        const int x1 = std::uniform_int_distribution<int>(x0, kW)(parts),
+                  y1 = std::uniform_int_distribution<int>(y0, std::min(kH, y0 + 40))(parts);
+        sensor.DigitizeKept(photons.data(), mean_e, sigma_e, r, z.data(), 0.003, kept.data(),
+                            SensorModel::PixelRect{x0, y0, x1, y1});
+        for (int y = y0; y < y1; ++y)
+          for (int x = x0; x < x1; ++x) done[static_cast<size_t>(y) * kW + x] = true;
+      }
+      size_t wrong = 0, parted = 0;
+      for (size_t i = 0; i < kN; ++i) {
+        parted += done[i];
+        wrong += kept[i] != (done[i] ? full[i] : 0);
+      }
+      EXPECT_GT(parted, kN / 20);
+      EXPECT_EQ(wrong, 0u) << "noise " << noise << ", rect " << r.x0 << " " << r.y0;
     }
     // inside the rectangle the photons count, outside the kept terms
     std::vector<float> brighter = photons;
@@ -235,9 +259,14 @@ TEST(Emva1288, KeptTermsGiveTheFullConversionsBits) {
   EXPECT_THROW(sensor.DigitizeKept(photons.data(), {}, {}, {}, z.data(), 0.003, out.data()), std::invalid_argument);
   std::vector<float> mean_e, sigma_e;
   sensor.Keep(photons.data(), 0.003, &mean_e, &sigma_e);
-  EXPECT_THROW(sensor.DigitizeKept(photons.data(), mean_e, sigma_e, {}, z.data(), 0.003, out.data(), 5, 4),
+  EXPECT_THROW(sensor.DigitizeKept(photons.data(), mean_e, sigma_e, {}, z.data(), 0.003, out.data(),
+                                   SensorModel::PixelRect{0, 5, kW, 4}),
                std::invalid_argument);
-  EXPECT_THROW(sensor.DigitizeKept(photons.data(), mean_e, sigma_e, {}, z.data(), 0.003, out.data(), 0, kH + 1),
+  EXPECT_THROW(sensor.DigitizeKept(photons.data(), mean_e, sigma_e, {}, z.data(), 0.003, out.data(),
+                                   SensorModel::PixelRect{0, 0, kW, kH + 1}),
+               std::invalid_argument);
+  EXPECT_THROW(sensor.DigitizeKept(photons.data(), mean_e, sigma_e, {}, z.data(), 0.003, out.data(),
+                                   SensorModel::PixelRect{-1, 0, 10, 10}),
                std::invalid_argument);
 }
 

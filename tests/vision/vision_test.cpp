@@ -84,6 +84,43 @@ TEST(Estimator, TracksAMovingRodWithItsRegionOfInterest) {
   }
 }
 
+TEST(Estimator, ConvertingOnlyWhatItReadsGivesTheWholeFramesEstimates) {
+  // two sensors alike, one converting whole frames, one only what the estimator asks
+  // for: the same estimates bit for bit, from the same pixels, and a fraction of them
+  CameraConfig cam;
+  const BenchBodies g;
+  CameraSensor whole(cam, LightConfig{}, g, Normals(4)), deferred(cam, LightConfig{}, g, Normals(4));
+  Estimator a(Calibration::Ideal(cam), g, EstimatorConfig{}), b(Calibration::Ideal(cam), g, EstimatorConfig{});
+  size_t asked = 0, total = 0;
+  for (int k = 0; k < 40; ++k) {
+    const BenchPose p{0.2 * std::sin(0.1 * k), 0.25 * std::sin(0.15 * k)};
+    const std::vector<BenchPose> poses(4, p);
+    if (k == 20) a.Reset(), b.Reset();  // a search over all angles
+    const cv::Mat full = whole.Expose(poses, 0.0, 1000 * k);
+    const cv::Mat part = deferred.ExposeDeferred(poses, 0.0, 1000 * k);
+    cv::Mat read(part.size(), CV_8UC1, cv::Scalar(0));
+    const auto da = a.Estimate(full);
+    const auto db = b.Estimate(part, [&](const cv::Rect& r) {
+      deferred.Convert(r);
+      read(r & cv::Rect(0, 0, part.cols, part.rows)).setTo(1);
+    });
+    ASSERT_TRUE(da && db) << k;
+    EXPECT_EQ(da->alpha_m, db->alpha_m) << k;
+    EXPECT_EQ(da->theta_rad, db->theta_rad) << k;
+    EXPECT_EQ(da->rod_rows, db->rod_rows) << k;
+    cv::Mat differ;
+    cv::compare(full, part, differ, cv::CMP_NE);
+    EXPECT_EQ(cv::countNonZero(differ & read), 0) << k;  // what was asked for is the whole frame's
+    asked += static_cast<size_t>(cv::countNonZero(read));
+    total += read.total();
+    // the rest converts on demand too, to the whole frame
+    deferred.Convert(cv::Rect(0, 0, part.cols, part.rows));
+    EXPECT_EQ(cv::norm(full, part, cv::NORM_INF), 0.0) << k;
+  }
+  std::cout << "the estimator asked for " << 100.0 * asked / total << " % of the pixels\n";
+  EXPECT_LT(asked, total / 3);
+}
+
 TEST(Estimator, FramesWithoutTheBenchGiveNoEstimate) {
   CameraConfig cam;
   Estimator est(Calibration::Ideal(cam), BenchBodies{}, EstimatorConfig{});
