@@ -15,8 +15,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "twin 0.1.0");
   const std::vector<twin::cli::Command> commands = {
-      twin::cli::AddValidate(app), twin::cli::AddDesign(app), twin::cli::AddNetwork(app), twin::cli::AddRun(app),
-      twin::cli::AddFrame(app),    twin::cli::AddBench(app),  twin::cli::AddMerge(app),   twin::cli::AddKeys(app),
+      twin::cli::AddValidate(app),  twin::cli::AddDesign(app),     twin::cli::AddNetwork(app), twin::cli::AddRun(app),
+      twin::cli::AddFrame(app),     twin::cli::AddBench(app),      twin::cli::AddMerge(app),   twin::cli::AddKeys(app),
       twin::cli::AddCalibrate(app), twin::cli::AddVisionCheck(app)};
   try {
     app.parse(argc, argv);
@@ -24,6 +24,9 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+  // the commands that film the bench (their buffers are large; validate stays quick)
+  for (const char* name : {"run", "frame", "bench", "calibrate", "vision-check"})
+    if (app.got_subcommand(name)) twin::cli::ReexecWithHugePages(argv);
   twin::core::InstallStopHandlers();
   try {
     for (const twin::cli::Command& c : commands)
