@@ -1,7 +1,6 @@
 // `twin run SCENE --out DIR [--controller NAME] [--video F.mp4 ...]`: one closed-loop
 // rollout; samples.csv, summary.json and, with the camera in the loop,
 // compute_times.csv (replayable), and optionally a video.
-#include <sched.h>
 
 #include <algorithm>
 #include <chrono>
@@ -30,16 +29,11 @@ std::vector<std::string> ControllerNameList() {
 
 struct RunFlags {
   bool force = false, keep_partial = false, profile = false;
-  int render_threads = 0;  // 0: 2 when this process may run on two or more CPUs and writes no video, else 1
+  // a second one draws every other sub-frame: on two CPUs it gained nothing measurable
+  // once the sensor converted only what the estimator reads (1.09 and 0.95 of one
+  // thread's wall time in two sets of pairs) and cost 18 MB of memory
+  int render_threads = 1;
 };
-
-// the CPUs this process may run on (taskset), at least 1
-int UsableCpus() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof set, &set) != 0) return 1;
-  return std::max(1, CPU_COUNT(&set));
-}
 
 // samples.csv and, with the camera, compute_times.csv (replayable with
 // vision.compute_time={mode: replay, file: ...}) written row by row while the run goes
@@ -95,10 +89,7 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine:
   engine::RunOptions options;
   options.controller = scene.simulation.controller;
   options.stop = &core::StopFlag();
-  // a video's encoder has threads of its own, which take the second CPU (a second render
-  // thread made a run with a video and the panel 1.07 of its time with one)
-  options.render_threads =
-      flags.render_threads > 0 ? flags.render_threads : (video.path.empty() ? std::min(2, UsableCpus()) : 1);
+  options.render_threads = flags.render_threads;
   if (StderrIsTerminal()) options.progress = ShowProgress;
   // everything is checked before anything is created
   std::unique_ptr<engine::VideoWriter> writer;
@@ -189,8 +180,7 @@ Command AddRun(CLI::App& app) {
   cmd->add_flag("--profile", args->flags.profile,
                 "Print the wall time per stage and add it to summary.json (profile: stages_s, realtime_factor)");
   cmd->add_option("--render-threads", args->flags.render_threads,
-                  "Threads that draw the camera's sub-frames, 1 or 2 (default: 2 when twin may use two CPUs "
-                  "and writes no video); the results are the same either way")
+                  "Threads that draw the camera's sub-frames, 1 or 2; the results are the same either way")
       ->check(CLI::Range(1, 2));
   cmd->add_flag("--keep-partial", args->flags.keep_partial,
                 "On SIGINT/SIGTERM keep samples.csv and a summary.json with status interrupted");
