@@ -331,12 +331,15 @@ cv::Mat CameraSensor::Form(std::uint32_t noise_offset) {
   return Digitize(noise_offset);
 }
 
-cv::Mat CameraSensor::FormRegion(const cv::Rect& roi, std::uint32_t noise_offset) {
-  // the output pixels in roi through the lens; the others hold the kept static image,
-  // whose conversion terms are kept too
-  Lens(wide_, roi, photons_);
+SensorModel::PixelRect CameraSensor::LastChanged() const {
+  return {last_output_.x, last_output_.y, last_output_.x + last_output_.width, last_output_.y + last_output_.height};
+}
+
+cv::Mat CameraSensor::DigitizeKept(std::uint32_t noise_offset) {
+  // the output pixels the moving boxes reached come from their photons, the others
+  // from the kept static image's conversion terms
   cv::Mat frame(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_8UC1);
-  const SensorModel::PixelRect changed{roi.x, roi.y, roi.x + roi.width, roi.y + roi.height};
+  const SensorModel::PixelRect changed = LastChanged();
   auto digitize = [&](int row_from, int row_to) {
     sensor_.DigitizeKept(photons_.ptr<float>(), static_mean_e_, static_sigma_e_, changed, Normals(noise_offset),
                          camera_.exposure_s, frame.ptr<std::uint8_t>(),
@@ -397,8 +400,7 @@ double CameraSensor::Convert(const cv::Rect& region) {
   const cv::Rect r = region & cv::Rect(0, 0, CameraConfig::kWidthPx, CameraConfig::kHeightPx);
   if (r.empty() || deferred_.frame.empty()) return 0.0;
   const auto start = std::chrono::steady_clock::now();
-  const SensorModel::PixelRect changed{last_output_.x, last_output_.y, last_output_.x + last_output_.width,
-                                       last_output_.y + last_output_.height};
+  const SensorModel::PixelRect changed = LastChanged();
   auto convert = [&](int row, int from, int to) {
     if (from < to)
       sensor_.DigitizeKept(photons_.ptr<float>(), static_mean_e_, static_sigma_e_, changed,
@@ -505,15 +507,17 @@ cv::Mat CameraSensor::ExposeFrame(const std::vector<BenchPose>& poses, double tr
   if (optics_.blur_sigma_px > 0) {
     frame = Form(noise_offset);
   } else {
+    // the output pixels the boxes reached through the lens; the others hold the kept
+    // static image
     last_output_ = all.col1 >= all.col0 ? OutputRegion(all) : cv::Rect();
+    Lens(wide_, last_output_, photons_);
     if (deferred) {
-      Lens(wide_, last_output_, photons_);
       frame = cv::Mat::zeros(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_8UC1);
       deferred_.frame = frame;
       deferred_.noise_offset = noise_offset;
       deferred_.converted.assign(CameraConfig::kHeightPx, {0, 0});
     } else {
-      frame = FormRegion(last_output_, noise_offset);
+      frame = DigitizeKept(noise_offset);
     }
   }
   timing_.render_s += render_s;

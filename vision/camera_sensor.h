@@ -142,7 +142,10 @@ class CameraSensor {
   const float* Normals(std::uint32_t noise_offset) const;  // the frame's draws in the table
   cv::Mat Digitize(std::uint32_t noise_offset);
   cv::Mat Form(std::uint32_t noise_offset);
-  cv::Mat FormRegion(const cv::Rect& roi, std::uint32_t noise_offset);
+  SensorModel::PixelRect LastChanged() const;  // last_output_
+  // the frame from photons_ where the last frame's boxes reached, from the kept static
+  // terms elsewhere
+  cv::Mat DigitizeKept(std::uint32_t noise_offset);
   cv::Mat ExposeFrame(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset, bool deferred);
   void KeepStatic(const std::vector<float>& weights);  // static_sum_, static_photons_ for these weights
   void UndoLastBoxes();  // wide_ and photons_ back to the kept static ones where the last frame changed them
