@@ -31,7 +31,7 @@ struct RunFlags {
   bool force = false, keep_partial = false, profile = false;
   // a second one draws every other sub-frame: on two CPUs it gained nothing measurable
   // once the sensor converted only what the estimator reads (1.09 and 0.95 of one
-  // thread's wall time in two sets of pairs) and cost 18 MB of memory
+  // thread's wall time in two sets of pairs) and cost 18 MiB of memory
   int render_threads = 1;
 };
 
