@@ -241,10 +241,11 @@ std::optional<std::pair<double, int>> Estimator::RefinedAngle(const cv::Mat& fra
 
 std::optional<Detection> Estimator::Estimate(const cv::Mat& frame, const PixelDemand& demand) {
   CV_Assert(frame.type() == CV_8UC1 && frame.cols == CameraConfig::kWidthPx && frame.rows == CameraConfig::kHeightPx);
-  struct Told {
-    const PixelDemand*& to;
-    ~Told() { to = nullptr; }
-  } told{demand_ = &demand};
+  demand_ = &demand;
+  struct Forget {
+    const PixelDemand*& demand;
+    ~Forget() { demand = nullptr; }
+  } forget{demand_};  // on every return
   const auto edges = CartEdges(frame);
   if (!edges) return std::nullopt;
   Detection det;
