@@ -99,8 +99,11 @@ class CameraSensor {
   // frame that are not yet; returns the wall time it took, seconds
   double Convert(const cv::Rect& region);
   // a checkerboard target (calibration), static over the exposure, p_C = R p_B + t,
-  // rendered with kBoardSamples jittered samples (antialiasing)
-  static constexpr int kBoardSamples = 16;
+  // rendered with kBoardSamples jittered samples: the pixel's integral of the light
+  // over its area (100 % fill factor). With 16 the integral was coarse enough to move
+  // the found corners (0.080 px RMS on the tilted board of the calibration test,
+  // against 0.055 px with 64 and with 256), so 64.
+  static constexpr int kBoardSamples = 64;
   static constexpr double kMinBlurSigmaPx = 0.25;
   cv::Mat ExposeBoard(const CheckerboardTarget& board, const cv::Matx33d& R_CB, const cv::Vec3d& t_CB, double trigger_s,
                       std::uint32_t noise_offset);

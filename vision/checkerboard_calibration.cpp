@@ -35,7 +35,10 @@ std::vector<cv::Point2f> FindCorners(const cv::Mat& frame, const CheckerboardTar
   const cv::Size size(board.cols, board.rows);
   if (!cv::findChessboardCorners(frame, size, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE))
     return {};
-  cv::cornerSubPix(frame, corners, cv::Size(5, 5), cv::Size(-1, -1),
+  cv::Mat smoothed;
+  frame.convertTo(smoothed, CV_32F);
+  cv::GaussianBlur(smoothed, smoothed, cv::Size(0, 0), kCornerSmoothingSigmaPx);
+  cv::cornerSubPix(smoothed, corners, cv::Size(5, 5), cv::Size(-1, -1),
                    cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 100, 1e-4));
   // OpenCV may start from either end of the grid: start from the top-left corner
   if (corners.front().x + corners.front().y > corners.back().x + corners.back().y)

@@ -60,9 +60,9 @@ BoardView Tilted() {
   return {R, cv::Vec3d(-0.3, -0.2, 1.0)};
 }
 
-// The corners' mean error shows no convention error; their spread (about 0.07 px RMS)
-// is cornerSubPix's pixel locking on edges as sharp as this lens makes them (its Airy
-// core at f/2.8 is 0.16 px rms), not a rendering offset.
+// The corners' mean error shows no convention error (a half pixel, the coefficients'
+// order) and their spread is within 0.05 px RMS (0.040 px here, the largest single
+// corner's error 0.12 px).
 TEST(Distortion, RenderedCornersMatchProjectPoints) {
   const CheckerboardTarget board;
   for (const bool noise : {false, true}) {
@@ -71,8 +71,8 @@ TEST(Distortion, RenderedCornersMatchProjectPoints) {
     const CornerErrors e = CornerErrorsPx(cam, Tilted(), board);
     std::cout << (noise ? "with" : "without") << " sensor noise: corner error RMS " << e.rms_px << " px, max "
               << e.max_px << " px, mean " << e.mean_px << " px\n";
-    EXPECT_LE(e.rms_px, 0.1);
-    EXPECT_LE(cv::norm(e.mean_px), 0.02);
+    EXPECT_LE(e.rms_px, 0.05);
+    EXPECT_LE(cv::norm(e.mean_px), 0.01);
   }
 }
 
