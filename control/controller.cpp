@@ -1,13 +1,18 @@
 #include "control/controller.h"
 
+#include <algorithm>
 #include <cassert>
+#include <stdexcept>
+#include <string>
 
 namespace twin::control {
 
 Vector InputLog::At(std::int64_t i) const {
   if (i < 0) return Vector::Zero(m_);
-  assert(i < size());
-  return inputs_[static_cast<size_t>(i)];
+  if (i < first_ || i >= size())
+    throw std::out_of_range("input u_" + std::to_string(i) + " is not in the log (it holds u_" +
+                            std::to_string(first_) + " to u_" + std::to_string(size() - 1) + ")");
+  return Eigen::Map<const Vector>(values_.data() + (i - first_) * m_, m_);
 }
 
 Vector InputLog::Stacked(std::int64_t k, int count) const {
@@ -16,8 +21,23 @@ Vector InputLog::Stacked(std::int64_t k, int count) const {
   return out;
 }
 
-SampledController::SampledController(std::unique_ptr<ControllerLaw> law, int m, int N1)
-    : law_(std::move(law)), m_(m), N1_(N1), log_(m) {}
+void InputLog::Push(const Vector& u) {
+  assert(u.size() == m_);
+  values_.insert(values_.end(), u.data(), u.data() + m_);
+}
+
+void InputLog::ForgetBefore(std::int64_t before) {
+  const std::int64_t drop = std::min(before, size()) - first_;
+  // in batches: only when at least as many can go as must stay
+  if (drop <= 0 || drop < stored() - drop) return;
+  values_.erase(values_.begin(), values_.begin() + drop * m_);
+  first_ += drop;
+}
+
+std::int64_t Lookback(const ExtendedSystem& ext) { return ext.history + ext.N2 + 1; }
+
+SampledController::SampledController(std::unique_ptr<ControllerLaw> law, int m, int N1, std::int64_t lookback)
+    : law_(std::move(law)), m_(m), N1_(N1), lookback_(lookback), log_(m) {}
 
 ControlUpdate SampledController::Update(std::int64_t k, const Measurement* newest) {
   assert(k == log_.size());
@@ -28,7 +48,8 @@ ControlUpdate SampledController::Update(std::int64_t k, const Measurement* newes
     log_.Push(out.u);
     return out;
   }
-  assert(newest->k < k);
+  assert(newest->k < k && newest->k >= newest_j_);
+  newest_j_ = newest->k;
   out.d = static_cast<int>(k - 1 - newest->k);
   out.beyond_N1 = out.d > N1_ - 1;
   if (out.beyond_N1) ++beyond_N1_;
@@ -36,6 +57,8 @@ ControlUpdate SampledController::Update(std::int64_t k, const Measurement* newes
   out.u = std::move(law.u);
   out.x_used = std::move(law.x_used);
   log_.Push(out.u);
+  // the next update reads from min(k + 1, j') - lookback on, with j' ≥ j
+  log_.ForgetBefore(std::min(k + 1, newest_j_) - lookback_);
   return out;
 }
 

@@ -32,20 +32,35 @@ struct ControlUpdate {
 };
 
 // What a law sees at s_k: the newest accepted x(s_j) with d = k-1-j, and the log.
+// The log keeps the inputs a law may still read and forgets older ones, so that its
+// memory does not grow with the run: at the update s_k a law may read u_i for
+// i ≥ min(k, j) - Lookback(ext) (every shipped law reads i ≥ min(k - H, j - N2),
+// the extended state (50) and the prediction (13)). Measurements only get newer (older
+// packets are rejected), so what is forgotten is never needed again.
 class InputLog {
  public:
   explicit InputLog(int m) : m_(m) {}
-  // u_i, 0 for i < 0
+  // u_i, 0 for i < 0; throws std::out_of_range for a forgotten or future index
   Vector At(std::int64_t i) const;
   // [u_{k-1}; u_{k-2}; ...; u_{k-count}] stacked
   Vector Stacked(std::int64_t k, int count) const;
-  void Push(const Vector& u) { inputs_.push_back(u); }
-  std::int64_t size() const { return static_cast<std::int64_t>(inputs_.size()); }
+  void Push(const Vector& u);
+  // the number of inputs pushed
+  std::int64_t size() const { return first_ + stored(); }
+  // the inputs still held
+  std::int64_t stored() const { return static_cast<std::int64_t>(values_.size()) / m_; }
+  // u_i for i < before are no longer needed: they go (in batches, so that the cost
+  // per input stays constant and the memory at most twice what is needed)
+  void ForgetBefore(std::int64_t before);
 
  private:
   int m_;
-  std::vector<Vector> inputs_;  // u_0, u_1, ...
+  std::int64_t first_ = 0;      // the index of the first input held
+  std::vector<double> values_;  // u_first, u_first+1, ..., m values each
 };
+
+// How far before min(k, j) a law may read the log: H + N2 + 1 inputs
+std::int64_t Lookback(const ExtendedSystem& ext);
 
 struct LawOutput {
   Vector u;
@@ -76,7 +91,8 @@ std::unique_ptr<ControllerLaw> MakeLaw(const Design& design) {
 
 class SampledController {
  public:
-  SampledController(std::unique_ptr<ControllerLaw> law, int m, int N1);
+  // `lookback`: Lookback(the design's extended system)
+  SampledController(std::unique_ptr<ControllerLaw> law, int m, int N1, std::int64_t lookback);
 
   // At s_k, k = 0, 1, 2, ... in order; `newest` is the newest accepted measurement
   // (k' < k) or null.
@@ -84,10 +100,13 @@ class SampledController {
 
   std::int64_t updates_beyond_N1() const { return beyond_N1_; }
   std::int64_t updates_without_measurement() const { return without_measurement_; }
+  const InputLog& log() const { return log_; }
 
  private:
   std::unique_ptr<ControllerLaw> law_;
   int m_, N1_;
+  std::int64_t lookback_;
+  std::int64_t newest_j_ = -1;  // the newest accepted measurement's index, -1 before the first
   InputLog log_;
   std::int64_t beyond_N1_ = 0, without_measurement_ = 0;
 };

@@ -42,7 +42,7 @@ SampledController MakeController(std::string_view name, const Design& design, in
     throw DesignError("the " + std::string(name) + " controller needs the LQR gain of a 'baseline' section",
                       DesignError::Part::kBaseline);
   }
-  return SampledController(info->make(design), static_cast<int>(design.ext.m), N1);
+  return SampledController(info->make(design), static_cast<int>(design.ext.m), N1, Lookback(design.ext));
 }
 
 }  // namespace twin::control

@@ -21,6 +21,7 @@ twin_test(control_tests
   control/pole_placement_test.cpp
   control/riccati_test.cpp
   control/paper_gains_test.cpp
+  control/controller_test.cpp
 )
 
 set(TWIN_TEST_LIBS twin_engine)
