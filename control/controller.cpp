@@ -7,17 +7,27 @@
 
 namespace twin::control {
 
-Vector InputLog::At(std::int64_t i) const {
-  if (i < 0) return Vector::Zero(m_);
+const double* InputLog::Held(std::int64_t i) const {
   if (i < first_ || i >= size())
     throw std::out_of_range("input u_" + std::to_string(i) + " is not in the log (it holds u_" +
                             std::to_string(first_) + " to u_" + std::to_string(size() - 1) + ")");
-  return Eigen::Map<const Vector>(values_.data() + (i - first_) * m_, m_);
+  return values_.data() + (i - first_) * m_;
+}
+
+Vector InputLog::At(std::int64_t i) const {
+  if (i < 0) return Vector::Zero(m_);
+  return Eigen::Map<const Vector>(Held(i), m_);
 }
 
 Vector InputLog::Stacked(std::int64_t k, int count) const {
   Vector out(static_cast<Eigen::Index>(count) * m_);
-  for (int i = 0; i < count; ++i) out.segment(static_cast<Eigen::Index>(i) * m_, m_) = At(k - 1 - i);
+  for (int i = 0; i < count; ++i) {
+    auto part = out.segment(static_cast<Eigen::Index>(i) * m_, m_);
+    if (k - 1 - i < 0)
+      part.setZero();
+    else
+      part = Eigen::Map<const Vector>(Held(k - 1 - i), m_);
+  }
   return out;
 }
 

@@ -54,6 +54,9 @@ class InputLog {
   void ForgetBefore(std::int64_t before);
 
  private:
+  // u_i's m values; throws std::out_of_range for a forgotten or future index
+  const double* Held(std::int64_t i) const;
+
   int m_;
   std::int64_t first_ = 0;      // the index of the first input held
   std::vector<double> values_;  // u_first, u_first+1, ..., m values each
