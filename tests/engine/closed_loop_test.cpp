@@ -251,22 +251,26 @@ namespace twin::engine {
 namespace {
 
 TEST(ClosedLoopVision, BenchBalancesWithTheCameraInTheLoop) {
-  const RunResult r = RunScene("scenes/nipvss.yaml", {kModelledCompute});
-  EXPECT_EQ(r.status, RunStatus::kOk) << "ended at " << r.end_time_s;
-  EXPECT_NEAR(r.end_time_s, 30.0, 1e-9);
-  EXPECT_EQ(r.frames, 1500);
-  EXPECT_EQ(r.frames_without_detection, 0);
-  EXPECT_LT(r.metrics.max_abs_theta_rad, 0.08);
-  // the estimate sent at s_k is close to the truth at s_k (exposure lasts 3 ms)
-  double worst = 0;
-  int measured = 0;
-  for (const SampleRecord& s : r.samples) {
-    if (s.x_measured.size() != 4) continue;  // the last frame is still being exposed at the end
-    worst = std::max(worst, std::abs(s.x_measured(1) - s.x_true(1)));
-    ++measured;
+  // the realistic camera as shipped (lens, sensor, lab wall, the committed calibration)
+  for (const std::string c : {"predictor", "lqr"}) {
+    SCOPED_TRACE(c);
+    const RunResult r = RunScene("scenes/nipvss.yaml", {kModelledCompute}, c);
+    EXPECT_EQ(r.status, RunStatus::kOk) << "ended at " << r.end_time_s;
+    EXPECT_NEAR(r.end_time_s, 30.0, 1e-9);
+    EXPECT_EQ(r.frames, 1500);
+    EXPECT_EQ(r.frames_without_detection, 0);
+    EXPECT_LT(r.metrics.max_abs_theta_rad, 0.08);
+    // the estimate sent at s_k is close to the truth at s_k (exposure lasts 3 ms)
+    double worst = 0;
+    int measured = 0;
+    for (const SampleRecord& s : r.samples) {
+      if (s.x_measured.size() != 4) continue;  // the last frame is still being exposed at the end
+      worst = std::max(worst, std::abs(s.x_measured(1) - s.x_true(1)));
+      ++measured;
+    }
+    EXPECT_EQ(measured, 1500);
+    EXPECT_LT(worst, 0.01);
   }
-  EXPECT_EQ(measured, 1500);
-  EXPECT_LT(worst, 0.01);
 }
 
 TEST(ClosedLoopVision, MeasuredComputeTimeEntersTauSc) {
