@@ -21,7 +21,7 @@ struct Layer {
 };
 
 const std::map<std::string, Layer>& Layers() {
-  const std::set<std::string> posix{"unistd.h", "sys", "spawn.h", "signal.h", "fcntl.h", "sched.h"};
+  const std::set<std::string> posix{"unistd.h", "sys", "spawn.h", "signal.h", "fcntl.h", "sched.h", "poll.h"};
   auto with = [](std::set<std::string> a, const std::set<std::string>& b) {
     a.insert(b.begin(), b.end());
     return a;

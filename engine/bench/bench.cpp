@@ -1,14 +1,22 @@
 #include "engine/bench/bench.h"
 
+#include <poll.h>
+#include <sys/mman.h>
 #include <sys/utsname.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <boost/math/distributions/students_t.hpp>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cmath>
+#include <csignal>
+#include <cstring>
 #include <exception>
 #include <filesystem>
+#include <iostream>
 #include <map>
 #include <mutex>
 #include <opencv2/core/version.hpp>
@@ -236,6 +244,224 @@ void SearchMargin(const MarginConfig& m, const std::function<bool(double)>& surv
   out.margin_end = "found";
 }
 
+namespace {
+
+// One job's run(s). `csv`, when not null, receives the nominal run's samples.csv.
+BenchRun RunJob(const Scene& scene, const BenchJob& job, std::string* csv) {
+  BenchRun out;
+  out.job = job;
+  RunOptions o;
+  o.controller = job.controller;
+  o.stop = &core::StopFlag();
+  o.keep_samples = csv != nullptr;
+  if (job.kind == "margin") {
+    const MarginConfig& m = *scene.bench.margin;
+    SearchMargin(
+        m,
+        [&](double v) {
+          BenchJob trial = job;
+          trial.settings.push_back({m.key, Number(v)});
+          bool scale_actuator = m.key == kDelayScaleKey && m.actuator;
+          if (scene.bench.sweep)
+            for (const SweepAxis& a : scene.bench.sweep->axes)
+              if (a.key == kDelayScaleKey && trial.point >= 0) scale_actuator = a.actuator;
+          const Scene s = SceneWith(scene, trial.settings, scale_actuator, trial, m.duration_s, nullptr, nullptr);
+          const RunResult r = RunClosedLoop(s, o);
+          out.wall_s += r.wall_s;
+          core::ThrowIfStopped();
+          return r.status == RunStatus::kOk;
+        },
+        out);
+    out.status = "ok";
+    return out;
+  }
+  const Scene s = SceneForJob(scene, job, &out.tau_sc_bound_s, &out.N1);
+  const RunResult r = RunClosedLoop(s, o);
+  out.status = ToString(r.status);
+  out.end_time_s = r.end_time_s;
+  out.wall_s = r.wall_s;
+  out.metrics = r.metrics;
+  if (csv) *csv = SamplesCsv(s, r);
+  return out;
+}
+
+// The jobs on `workers` threads of this process.
+void RunInThreads(const Scene& scene, const std::vector<BenchJob>& jobs, int workers, bool want_csv,
+                  const std::function<void(size_t, BenchRun, const std::string*)>& finished) {
+  std::atomic<size_t> next{0};
+  std::mutex mutex;
+  std::exception_ptr failure;
+  auto worker = [&]() {
+    for (size_t i = next++; i < jobs.size(); i = next++) {
+      if (core::StopFlag().load()) break;  // SIGINT/SIGTERM: no new runs
+      try {
+        std::string csv;
+        const bool keep = want_csv && jobs[i].kind == "nominal" && jobs[i].seed == scene.bench.first_seed;
+        BenchRun run = RunJob(scene, jobs[i], keep ? &csv : nullptr);
+        std::lock_guard<std::mutex> lock(mutex);
+        finished(i, std::move(run), keep ? &csv : nullptr);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!failure) failure = std::current_exception();
+        next = jobs.size();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 0; w < workers; ++w) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+// Whether this process may fork workers: with one thread only (a fork copies just the
+// calling thread, and any other's locks with it)
+bool SingleThreaded() {
+  std::error_code ec;
+  int threads = 0;
+  for (auto it = std::filesystem::directory_iterator("/proc/self/task", ec);
+       !ec && it != std::filesystem::directory_iterator(); it.increment(ec))
+    ++threads;
+  return !ec && threads == 1;
+}
+
+// a message on a worker's pipe: its length, then JSON
+bool WriteAll(int fd, const char* data, size_t n) {
+  while (n > 0) {
+    const ssize_t k = ::write(fd, data, n);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) return false;
+    data += k, n -= static_cast<size_t>(k);
+  }
+  return true;
+}
+
+void Send(int fd, const nlohmann::json& message) {
+  const std::string text = message.dump();
+  const std::uint64_t n = text.size();
+  WriteAll(fd, reinterpret_cast<const char*>(&n), sizeof n);
+  WriteAll(fd, text.data(), text.size());
+}
+
+// What a worker process does: take the next job from the shared counter until none is
+// left, and send each run back; an error is sent as the last message. It never returns.
+[[noreturn]] void WorkerProcess(const Scene& scene, const std::vector<BenchJob>& jobs, bool want_csv,
+                                std::atomic<size_t>* next, int fd) {
+  int code = 0;
+  try {
+    for (size_t i = (*next)++; i < jobs.size(); i = (*next)++) {
+      if (core::StopFlag().load()) break;
+      std::string csv;
+      const bool keep = want_csv && jobs[i].kind == "nominal" && jobs[i].seed == scene.bench.first_seed;
+      const BenchRun run = RunJob(scene, jobs[i], keep ? &csv : nullptr);
+      nlohmann::json m = {{"i", i}, {"run", run}};
+      if (keep) m["csv"] = csv;
+      Send(fd, m);
+    }
+  } catch (const core::Interrupted&) {
+    code = 0;  // the parent, stopped too, reports it
+  } catch (const core::UserError& e) {
+    Send(fd, {{"error", e.what()}, {"user", true}});
+    code = 1;
+  } catch (const std::exception& e) {
+    Send(fd, {{"error", e.what()}, {"user", false}});
+    code = 1;
+  }
+  ::close(fd);
+  std::_Exit(code);  // no atexit handlers: they belong to the parent
+}
+
+// The jobs in `workers` forked processes, each with its own renderer and llvmpipe
+// screen (llvmpipe rasterizes a screen's scenes one at a time, under its lock, so
+// threads of one process take turns drawing); they take jobs from a counter in shared
+// memory, as the threads would, and send their runs back through pipes.
+void RunInProcesses(const Scene& scene, const std::vector<BenchJob>& jobs, int workers, bool want_csv,
+                    const std::function<void(size_t, BenchRun, const std::string*)>& finished) {
+  void* shared =
+      ::mmap(nullptr, sizeof(std::atomic<size_t>), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  if (shared == MAP_FAILED) throw std::runtime_error(std::string("bench: mmap: ") + std::strerror(errno));
+  auto* next = new (shared) std::atomic<size_t>(0);
+  static_assert(std::atomic<size_t>::is_always_lock_free, "the job counter is shared between processes");
+  struct Child {
+    pid_t pid = -1;
+    int fd = -1;
+    std::string buffer;
+  };
+  std::vector<Child> children;
+  for (int w = 0; w < workers; ++w) {
+    int fds[2];
+    if (::pipe(fds) != 0) throw std::runtime_error(std::string("bench: pipe: ") + std::strerror(errno));
+    std::cout.flush(), std::cerr.flush();
+    const pid_t pid = ::fork();
+    if (pid < 0) throw std::runtime_error(std::string("bench: fork: ") + std::strerror(errno));
+    if (pid == 0) {
+      ::close(fds[0]);
+      for (const Child& c : children) ::close(c.fd);
+      WorkerProcess(scene, jobs, want_csv, next, fds[1]);
+    }
+    ::close(fds[1]);
+    children.push_back({pid, fds[0], {}});
+  }
+  std::string error;
+  bool user_error = false, forwarded = false;
+  size_t open = children.size();
+  while (open > 0) {
+    if (core::StopFlag().load() && !forwarded) {
+      // SIGTERM reaches this process alone; SIGINT from a terminal reaches them all
+      for (const Child& c : children) ::kill(c.pid, SIGTERM);
+      forwarded = true;
+    }
+    std::vector<pollfd> polls;
+    for (const Child& c : children)
+      if (c.fd >= 0) polls.push_back({c.fd, POLLIN, 0});
+    if (::poll(polls.data(), polls.size(), 100) < 0 && errno != EINTR)
+      throw std::runtime_error(std::string("bench: poll: ") + std::strerror(errno));
+    for (Child& c : children) {
+      if (c.fd < 0) continue;
+      const auto p = std::find_if(polls.begin(), polls.end(), [&](const pollfd& q) { return q.fd == c.fd; });
+      if (p == polls.end() || !(p->revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      char chunk[1 << 16];
+      const ssize_t k = ::read(c.fd, chunk, sizeof chunk);
+      if (k < 0 && errno == EINTR) continue;
+      if (k <= 0) {
+        ::close(c.fd);
+        c.fd = -1;
+        --open;
+        continue;
+      }
+      c.buffer.append(chunk, static_cast<size_t>(k));
+      std::uint64_t n = 0;
+      while (c.buffer.size() >= sizeof n &&
+             (std::memcpy(&n, c.buffer.data(), sizeof n), c.buffer.size() >= sizeof n + n)) {
+        const nlohmann::json m = nlohmann::json::parse(c.buffer.substr(sizeof n, n));
+        c.buffer.erase(0, sizeof n + n);
+        if (m.contains("error")) {
+          if (error.empty()) error = m["error"].get<std::string>(), user_error = m["user"].get<bool>();
+          next->store(jobs.size());  // the others take no new job
+          continue;
+        }
+        const std::string csv = m.contains("csv") ? m["csv"].get<std::string>() : std::string();
+        finished(m["i"].get<size_t>(), m["run"].get<BenchRun>(), m.contains("csv") ? &csv : nullptr);
+      }
+    }
+  }
+  std::string ended;
+  for (const Child& c : children) {
+    int status = 0;
+    while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (WIFSIGNALED(status) && ended.empty() && !core::StopFlag().load())
+      ended = "bench: a worker process ended by signal " + std::to_string(WTERMSIG(status));
+  }
+  ::munmap(shared, sizeof(std::atomic<size_t>));
+  if (!error.empty()) {
+    if (user_error) throw core::UserError(error);
+    throw std::runtime_error(error);
+  }
+  if (!ended.empty()) throw std::runtime_error(ended);
+}
+
+}  // namespace
+
 std::vector<BenchRun> RunBench(const Scene& scene, const Shard& shard, int workers,
                                const std::function<void(int, int)>& progress,
                                const std::function<void(const BenchJob&, const std::string&)>& samples_of) {
@@ -243,66 +469,22 @@ std::vector<BenchRun> RunBench(const Scene& scene, const Shard& shard, int worke
   for (const BenchJob& j : BenchJobs(scene))
     if (j.index % shard.count == shard.index) mine.push_back(j);
   std::vector<BenchRun> runs(mine.size());
-  std::atomic<size_t> next{0};
-  std::atomic<int> done{0};
-  std::mutex mutex;
-  std::exception_ptr failure;
-  auto worker = [&]() {
-    for (size_t i = next++; i < mine.size(); i = next++) {
-      if (core::StopFlag().load()) break;  // SIGINT/SIGTERM: no new runs
-      try {
-        BenchRun& out = runs[i];
-        out.job = mine[i];
-        RunOptions o;
-        o.controller = mine[i].controller;
-        o.stop = &core::StopFlag();
-        // only the first seed's nominal runs write their samples
-        o.keep_samples = mine[i].kind == "nominal" && mine[i].seed == scene.bench.first_seed && samples_of;
-        if (mine[i].kind == "margin") {
-          const MarginConfig& m = *scene.bench.margin;
-          SearchMargin(
-              m,
-              [&](double v) {
-                BenchJob trial = mine[i];
-                trial.settings.push_back({m.key, Number(v)});
-                bool scale_actuator = m.key == kDelayScaleKey && m.actuator;
-                if (scene.bench.sweep)
-                  for (const SweepAxis& a : scene.bench.sweep->axes)
-                    if (a.key == kDelayScaleKey && trial.point >= 0) scale_actuator = a.actuator;
-                const Scene s = SceneWith(scene, trial.settings, scale_actuator, trial, m.duration_s, nullptr, nullptr);
-                const RunResult r = RunClosedLoop(s, o);
-                out.wall_s += r.wall_s;
-                core::ThrowIfStopped();
-                return r.status == RunStatus::kOk;
-              },
-              out);
-          out.status = "ok";
-          std::lock_guard<std::mutex> lock(mutex);
-          if (progress) progress(++done, static_cast<int>(mine.size()));
-          continue;
-        }
-        const Scene s = SceneForJob(scene, mine[i], &out.tau_sc_bound_s, &out.N1);
-        const RunResult r = RunClosedLoop(s, o);
-        out.status = ToString(r.status);
-        out.end_time_s = r.end_time_s;
-        out.wall_s = r.wall_s;
-        out.metrics = r.metrics;
-        std::lock_guard<std::mutex> lock(mutex);
-        if (mine[i].kind == "nominal" && mine[i].seed == scene.bench.first_seed && samples_of)
-          samples_of(mine[i], SamplesCsv(s, r));
-        if (progress) progress(++done, static_cast<int>(mine.size()));
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!failure) failure = std::current_exception();
-        next = mine.size();
-      }
-    }
+  std::vector<bool> have(mine.size(), false);
+  int done = 0;
+  auto finished = [&](size_t i, BenchRun run, const std::string* csv) {
+    runs[i] = std::move(run);
+    have[i] = true;
+    if (csv && samples_of) samples_of(mine[i], *csv);
+    if (progress) progress(++done, static_cast<int>(mine.size()));
   };
-  std::vector<std::thread> pool;
-  for (int w = 0; w < std::max(1, workers); ++w) pool.emplace_back(worker);
-  for (std::thread& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  workers = std::max(1, std::min<int>(workers, static_cast<int>(mine.size())));
+  if (workers > 1 && SingleThreaded())
+    RunInProcesses(scene, mine, workers, static_cast<bool>(samples_of), finished);
+  else
+    RunInThreads(scene, mine, workers, static_cast<bool>(samples_of), finished);
   core::ThrowIfStopped();
+  if (std::find(have.begin(), have.end(), false) != have.end())
+    throw std::runtime_error("bench: a worker ended before its runs were done");
   return runs;
 }
 

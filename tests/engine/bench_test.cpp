@@ -218,6 +218,36 @@ TEST(Bench, ASweptValueMustLoad) {
   EXPECT_THROW(LoadScene(scene, {"bench.margin={key: sensing.source, lo: 0, hi: 1, tolerance: 0.1}"}), SceneError);
 }
 
+// worker processes (--jobs 2, each with its own renderer) and one worker in the
+// command's own process (--jobs 1): the same results, byte for byte
+TEST(Bench, WorkerProcessesGiveTheOneWorkersResults) {
+  twin::testing::TempDir dir;
+  const std::string common = " bench " + SourcePath("scenes/bench_nipvss.yaml") +
+                             " --seeds 2 --no-plots --set simulation.duration_s=1 --set 'bench.controllers=[predictor, "
+                             "lqr]' --set 'bench.sweep={axes: [{key: delay_scale, values: [1, 4]}], duration_s: 1}'";
+  std::string results[2];
+  for (const int jobs : {1, 2}) {
+    const std::string out = (dir.path() / ("jobs" + std::to_string(jobs))).string();
+    const auto r = RunCommand(kTwin + common + " --jobs " + std::to_string(jobs) + " --out " + out);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    results[jobs - 1] = twin::testing::ReadFile(out + "/results.json");
+  }
+  EXPECT_GT(results[0].size(), 500u);
+  EXPECT_EQ(results[0], results[1]);
+}
+
+// SIGTERM to the command alone: it stops its worker processes, waits for them, exits
+// 143 and leaves no output behind
+TEST(Bench, SigtermStopsTheWorkersAndLeavesNothing) {
+  twin::testing::TempDir dir;
+  const std::string out = (dir.path() / "stopped").string();
+  const auto r = RunCommand("(" + kTwin + " bench " + SourcePath("scenes/bench_nipvss.yaml") + " --jobs 2 --out " +
+                            out + " & p=$!; sleep 2; kill -TERM $p; wait $p; echo exit=$?)");
+  EXPECT_NE(r.output.find("exit=143"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out + "/results.json"));
+  EXPECT_FALSE(std::filesystem::exists(out + "/runs.json"));
+}
+
 // a two-key grid and a margin search, sharded and merged: byte for byte the unsharded run
 TEST(Bench, MergedShardsEqualTheUnshardedRun) {
   twin::testing::TempDir dir;
