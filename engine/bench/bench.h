@@ -89,9 +89,12 @@ struct Shard {
   int index = 0, count = 1;
 };
 
-// Runs this shard's jobs on `workers` threads (each with its own renderer); calls
-// progress(done, total) as runs finish; `samples_of` receives the rows of the
-// nominal runs of the first seed (for the time-series plot).
+// Runs this shard's jobs on `workers` workers, each with its own renderer: forked
+// processes when there are two or more and this process has one thread (llvmpipe
+// rasterizes one process's contexts in turn, under its screen's lock: two worker
+// threads took 1.41 of two processes' wall time for the shipped bench), else threads.
+// Calls progress(done, total) as runs finish and `samples_of` with the rows of the
+// nominal runs of the first seed (for the time-series plot), both in this thread.
 std::vector<BenchRun> RunBench(const Scene& scene, const Shard& shard, int workers,
                                const std::function<void(int, int)>& progress,
                                const std::function<void(const BenchJob&, const std::string& csv)>& samples_of);

@@ -41,7 +41,7 @@ Command AddBench(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--shard", args->shard, "Run the i-th of N disjoint parts, as i/N; combine with `twin merge`")
       ->capture_default_str();
-  cmd->add_option("--jobs", args->jobs, "Parallel workers, each with its own renderer")
+  cmd->add_option("--jobs", args->jobs, "Parallel workers: processes, each with its own renderer (1: in this process)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_option("--video", args->video, "Also write the scene's controllers side by side on the first seed");
