@@ -376,59 +376,81 @@ void Send(int fd, const nlohmann::json& message) {
 // memory, as the threads would, and send their runs back through pipes.
 void RunInProcesses(const Scene& scene, const std::vector<BenchJob>& jobs, int workers, bool want_csv,
                     const std::function<void(size_t, BenchRun, const std::string*)>& finished) {
-  void* shared =
-      ::mmap(nullptr, sizeof(std::atomic<size_t>), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
-  if (shared == MAP_FAILED) throw std::runtime_error(std::string("bench: mmap: ") + std::strerror(errno));
-  auto* next = new (shared) std::atomic<size_t>(0);
   static_assert(std::atomic<size_t>::is_always_lock_free, "the job counter is shared between processes");
   struct Child {
     pid_t pid = -1;
-    int fd = -1;
+    int fd = -1;  // the read end of its pipe, -1 once it is closed
     std::string buffer;
   };
-  std::vector<Child> children;
-  for (int w = 0; w < workers; ++w) {
+  // whatever happens here, no worker outlives this call and the shared page goes
+  struct Workers {
+    std::atomic<size_t>* next = nullptr;
+    std::vector<Child> children;
+    bool reaped = false;
+    ~Workers() {
+      if (!reaped)
+        for (const Child& c : children) ::kill(c.pid, SIGTERM);
+      for (const Child& c : children) {
+        if (c.fd >= 0) ::close(c.fd);
+        if (!reaped)
+          while (::waitpid(c.pid, nullptr, 0) < 0 && errno == EINTR) {
+          }
+      }
+      if (next) ::munmap(next, sizeof(std::atomic<size_t>));
+    }
+  } w;
+  void* shared =
+      ::mmap(nullptr, sizeof(std::atomic<size_t>), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  if (shared == MAP_FAILED) throw std::runtime_error(std::string("bench: mmap: ") + std::strerror(errno));
+  w.next = new (shared) std::atomic<size_t>(0);
+  for (int i = 0; i < workers; ++i) {
     int fds[2];
     if (::pipe(fds) != 0) throw std::runtime_error(std::string("bench: pipe: ") + std::strerror(errno));
     std::cout.flush(), std::cerr.flush();
     const pid_t pid = ::fork();
-    if (pid < 0) throw std::runtime_error(std::string("bench: fork: ") + std::strerror(errno));
+    if (pid < 0) {
+      ::close(fds[0]), ::close(fds[1]);
+      throw std::runtime_error(std::string("bench: fork: ") + std::strerror(errno));
+    }
     if (pid == 0) {
       ::close(fds[0]);
-      for (const Child& c : children) ::close(c.fd);
-      WorkerProcess(scene, jobs, want_csv, next, fds[1]);
+      for (const Child& c : w.children) ::close(c.fd);
+      WorkerProcess(scene, jobs, want_csv, w.next, fds[1]);
     }
     ::close(fds[1]);
-    children.push_back({pid, fds[0], {}});
+    w.children.push_back({pid, fds[0], {}});
   }
   std::string error;
   bool user_error = false, forwarded = false;
-  size_t open = children.size();
-  while (open > 0) {
+  for (;;) {
     if (core::StopFlag().load() && !forwarded) {
       // SIGTERM reaches this process alone; SIGINT from a terminal reaches them all
-      for (const Child& c : children) ::kill(c.pid, SIGTERM);
+      for (const Child& c : w.children) ::kill(c.pid, SIGTERM);
       forwarded = true;
     }
     std::vector<pollfd> polls;
-    for (const Child& c : children)
-      if (c.fd >= 0) polls.push_back({c.fd, POLLIN, 0});
+    std::vector<Child*> polled;
+    for (Child& c : w.children) {
+      if (c.fd < 0) continue;
+      polls.push_back({c.fd, POLLIN, 0});
+      polled.push_back(&c);
+    }
+    if (polls.empty()) break;
     if (::poll(polls.data(), polls.size(), 100) < 0 && errno != EINTR)
       throw std::runtime_error(std::string("bench: poll: ") + std::strerror(errno));
-    for (Child& c : children) {
-      if (c.fd < 0) continue;
-      const auto p = std::find_if(polls.begin(), polls.end(), [&](const pollfd& q) { return q.fd == c.fd; });
-      if (p == polls.end() || !(p->revents & (POLLIN | POLLHUP | POLLERR))) continue;
+    for (size_t p = 0; p < polls.size(); ++p) {
+      if (!(polls[p].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      Child& c = *polled[p];
       char chunk[1 << 16];
       const ssize_t k = ::read(c.fd, chunk, sizeof chunk);
       if (k < 0 && errno == EINTR) continue;
       if (k <= 0) {
         ::close(c.fd);
         c.fd = -1;
-        --open;
         continue;
       }
       c.buffer.append(chunk, static_cast<size_t>(k));
+      // whole messages: a length, then that many bytes of JSON
       std::uint64_t n = 0;
       while (c.buffer.size() >= sizeof n &&
              (std::memcpy(&n, c.buffer.data(), sizeof n), c.buffer.size() >= sizeof n + n)) {
@@ -436,7 +458,7 @@ void RunInProcesses(const Scene& scene, const std::vector<BenchJob>& jobs, int w
         c.buffer.erase(0, sizeof n + n);
         if (m.contains("error")) {
           if (error.empty()) error = m["error"].get<std::string>(), user_error = m["user"].get<bool>();
-          next->store(jobs.size());  // the others take no new job
+          w.next->store(jobs.size());  // the others take no new job
           continue;
         }
         const std::string csv = m.contains("csv") ? m["csv"].get<std::string>() : std::string();
@@ -445,14 +467,14 @@ void RunInProcesses(const Scene& scene, const std::vector<BenchJob>& jobs, int w
     }
   }
   std::string ended;
-  for (const Child& c : children) {
+  for (const Child& c : w.children) {
     int status = 0;
     while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
     }
     if (WIFSIGNALED(status) && ended.empty() && !core::StopFlag().load())
       ended = "bench: a worker process ended by signal " + std::to_string(WTERMSIG(status));
   }
-  ::munmap(shared, sizeof(std::atomic<size_t>));
+  w.reaped = true;
   if (!error.empty()) {
     if (user_error) throw core::UserError(error);
     throw std::runtime_error(error);

@@ -248,6 +248,19 @@ TEST(Bench, SigtermStopsTheWorkersAndLeavesNothing) {
   EXPECT_FALSE(std::filesystem::exists(out + "/runs.json"));
 }
 
+// a worker process that dies (here SIGKILL, as the OOM killer sends): an error naming
+// the signal, exit 1, no results
+TEST(Bench, AWorkerKilledIsAnErrorNotASmallerResult) {
+  twin::testing::TempDir dir;
+  const std::string out = (dir.path() / "killed").string();
+  const auto r =
+      RunCommand("(" + kTwin + " bench " + SourcePath("scenes/bench_nipvss.yaml") + " --jobs 2 --out " + out +
+                 " & p=$!; sleep 2; kill -KILL $(cat /proc/$p/task/$p/children); wait $p; echo exit=$?) 2>&1");
+  EXPECT_NE(r.output.find("exit=1\n"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("ended by signal 9"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out + "/results.json"));
+}
+
 // a two-key grid and a margin search, sharded and merged: byte for byte the unsharded run
 TEST(Bench, MergedShardsEqualTheUnshardedRun) {
   twin::testing::TempDir dir;
