@@ -285,6 +285,11 @@ BenchRun RunJob(const Scene& scene, const BenchJob& job, std::string* csv) {
   return out;
 }
 
+// only the first seed's nominal runs give their samples (for the time-series plot)
+bool KeepsSamples(const Scene& scene, const BenchJob& job) {
+  return job.kind == "nominal" && job.seed == scene.bench.first_seed;
+}
+
 // The jobs on `workers` threads of this process.
 void RunInThreads(const Scene& scene, const std::vector<BenchJob>& jobs, int workers, bool want_csv,
                   const std::function<void(size_t, BenchRun, const std::string*)>& finished) {
@@ -296,7 +301,7 @@ void RunInThreads(const Scene& scene, const std::vector<BenchJob>& jobs, int wor
       if (core::StopFlag().load()) break;  // SIGINT/SIGTERM: no new runs
       try {
         std::string csv;
-        const bool keep = want_csv && jobs[i].kind == "nominal" && jobs[i].seed == scene.bench.first_seed;
+        const bool keep = want_csv && KeepsSamples(scene, jobs[i]);
         BenchRun run = RunJob(scene, jobs[i], keep ? &csv : nullptr);
         std::lock_guard<std::mutex> lock(mutex);
         finished(i, std::move(run), keep ? &csv : nullptr);
@@ -351,7 +356,7 @@ void Send(int fd, const nlohmann::json& message) {
     for (size_t i = (*next)++; i < jobs.size(); i = (*next)++) {
       if (core::StopFlag().load()) break;
       std::string csv;
-      const bool keep = want_csv && jobs[i].kind == "nominal" && jobs[i].seed == scene.bench.first_seed;
+      const bool keep = want_csv && KeepsSamples(scene, jobs[i]);
       const BenchRun run = RunJob(scene, jobs[i], keep ? &csv : nullptr);
       nlohmann::json m = {{"i", i}, {"run", run}};
       if (keep) m["csv"] = csv;
