@@ -194,7 +194,9 @@ class CameraSensor::HelperThread {
 };
 
 CameraSensor::Rig::Rig(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry)
-    : optics(MakeOptics(camera, light)), renderer(camera, geometry, optics.view, light) {}
+    : optics(MakeOptics(camera, light)),
+      renderer(camera, geometry, optics.view, light),
+      sensor(camera.sensor, CameraConfig::kWidthPx, CameraConfig::kHeightPx) {}
 
 CameraSensor::Rig::~Rig() = default;
 
@@ -214,7 +216,7 @@ CameraSensor::RigPool& CameraSensor::ThreadPool() {
 RigCounts CameraSensor::ThreadRigCounts() { return ThreadPool().counts; }
 
 std::unique_ptr<CameraSensor::Rig> CameraSensor::TakeRig(const CameraConfig& camera, const LightConfig& light,
-                                                         const BenchBodies& geometry, std::string* key) {
+                                                         const BenchBodies& geometry, std::string* key, bool* reused) {
   char rail[40];  // drawn, but not a key of the bodies
   std::snprintf(rail, sizeof rail, "%a", geometry.rail_half_length_m);
   *key =
@@ -225,9 +227,11 @@ std::unique_ptr<CameraSensor::Rig> CameraSensor::TakeRig(const CameraConfig& cam
     std::unique_ptr<Rig> rig = std::move(pool.idle[i].second);
     pool.idle.erase(pool.idle.begin() + static_cast<std::ptrdiff_t>(i));
     ++pool.counts.reused;
+    *reused = true;
     return rig;
   }
   ++pool.counts.made;
+  *reused = false;
   return std::make_unique<Rig>(camera, light, geometry);
 }
 
@@ -241,10 +245,10 @@ CameraSensor::CameraSensor(const CameraConfig& camera, const LightConfig& light,
                            std::vector<float> normal_table, int render_threads)
     : camera_(camera),
       light_(light),
-      rig_(TakeRig(camera, light, geometry, &rig_key_)),
+      rig_(TakeRig(camera, light, geometry, &rig_key_, &reused_rig_)),
       optics_(rig_->optics),
       renderer_(rig_->renderer),
-      sensor_(camera.sensor, CameraConfig::kWidthPx, CameraConfig::kHeightPx),
+      sensor_(rig_->sensor),
       table_(std::move(normal_table)) {
   if (table_.size() < static_cast<size_t>(CameraConfig::kWidthPx) * CameraConfig::kHeightPx) {
     throw std::invalid_argument("the noise table must hold at least one frame of draws");

@@ -24,8 +24,9 @@
 // through the lens). ExposeDeferred converts a frame's pixels only as a consumer asks
 // for them (Convert): in the loop the estimator reads about a fifth of the frame.
 //
-// Cost, not result: the optics' maps and the renderer (its GL context, compiled
-// shaders and static layers: some 0.12 s of each run's set-up) are the camera's rig, a
+// Cost, not result: the optics' maps, the renderer (its GL context, compiled shaders
+// and static layers: some 0.12 s of each run's set-up) and the sensor's fixed pattern
+// (PRNU and DSNU, drawn from the camera's pattern_seed) are the camera's rig, a
 // function of the camera, the light and the bodies alone. A sensor that ends gives its
 // rig to its thread's pool, and the next sensor made on that thread with the same
 // configuration (equal core::FieldText of all three) takes it instead of making one:
@@ -81,6 +82,8 @@ class CameraSensor {
   CameraSensor(const CameraSensor&) = delete;
   CameraSensor& operator=(const CameraSensor&) = delete;
   static RigCounts ThreadRigCounts();
+  // whether this sensor took its rig from the pool (its shaders compiled, its layers drawn)
+  bool reused_rig() const { return reused_rig_; }
 
   // sub-frame instants relative to the trigger, seconds (one at mid-exposure
   // without motion blur)
@@ -131,12 +134,13 @@ class CameraSensor {
     ~Rig();
     Optics optics;
     Renderer renderer;
+    SensorModel sensor;                    // with the camera's fixed pattern (PRNU, DSNU)
     std::unique_ptr<HelperThread> helper;  // the second renderer, made when first asked for
   };
   struct RigPool;
   static RigPool& ThreadPool();
   static std::unique_ptr<Rig> TakeRig(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry,
-                                      std::string* key);
+                                      std::string* key, bool* reused);
   static Optics MakeOptics(const CameraConfig& camera, const LightConfig& light);
   static std::vector<Optics::Tile> Tiles(const cv::Mat& map_u, const cv::Mat& map_v);
   std::vector<float> SubframeWeights(int subframes, double trigger_s) const;
@@ -156,10 +160,11 @@ class CameraSensor {
   CameraConfig camera_;
   LightConfig light_;
   std::string rig_key_;
+  bool reused_rig_ = false;  // before rig_: TakeRig sets it
   std::unique_ptr<Rig> rig_;
-  const Optics& optics_;  // the rig's
-  Renderer& renderer_;    // the rig's
-  SensorModel sensor_;
+  const Optics& optics_;       // the rig's
+  Renderer& renderer_;         // the rig's
+  const SensorModel& sensor_;  // the rig's
   std::vector<float> table_;
   cv::Mat wide_, photons_;                             // CV_32F: render size, output size
   cv::Mat static_sum_;                                 // Σ w_i of the static layers, for static_weights_

@@ -10,7 +10,9 @@ VisionPipeline::VisionPipeline(const LoopConfig& config, std::uint64_t seed, int
       estimator_(config.vision.EstimatorCalibration(config.camera), config.vision.geometry, config.vision.estimator),
       whole_frames_(whole_frames) {
   // first calls pay for llvmpipe's shader compilation and OpenCV's set-up: make them
-  // here, on a throwaway estimator, so the first measured compute time is a real one
+  // here, on a throwaway estimator, so the first measured compute time is a real one;
+  // a rig from the pool has been drawn with, and its thread has estimated, before
+  if (sensor_.reused_rig()) return;
   vision::Estimator warm_up(config.vision.EstimatorCalibration(config.camera), config.vision.geometry,
                             config.vision.estimator);
   const std::vector<vision::BenchPose> upright(sensor_.SubframeOffsets().size());

@@ -190,16 +190,19 @@ TEST(CameraSensor, ARigFromThePoolGivesTheFramesOfANewOne) {
   dim.ambient = 0.3;
   CameraConfig shifted = cam;
   shifted.position_m[0] += 1e-3;
+  CameraConfig other_unit = cam;  // the rig holds the sensor's fixed pattern
+  other_unit.sensor.pattern_seed += 1;
   const RigCounts before_changes = CameraSensor::ThreadRigCounts();
   EXPECT_FALSE(SameFrames(fresh, SwingFrames(cam, light, grey_rod)));
   EXPECT_FALSE(SameFrames(fresh, SwingFrames(cam, light, long_rail)));
   EXPECT_FALSE(SameFrames(fresh, SwingFrames(cam, dim, g)));
   EXPECT_FALSE(SameFrames(fresh, SwingFrames(shifted, light, g)));
-  EXPECT_EQ(CameraSensor::ThreadRigCounts().made, before_changes.made + 4);
+  EXPECT_FALSE(SameFrames(fresh, SwingFrames(other_unit, light, g)));
+  EXPECT_EQ(CameraSensor::ThreadRigCounts().made, before_changes.made + 5);
   EXPECT_EQ(CameraSensor::ThreadRigCounts().reused, before_changes.reused);
   // the pool keeps the last two: the first rig is gone
   SwingFrames(cam, light, g);
-  EXPECT_EQ(CameraSensor::ThreadRigCounts().made, before_changes.made + 5);
+  EXPECT_EQ(CameraSensor::ThreadRigCounts().made, before_changes.made + 6);
 }
 
 // A helper thread drawing every other sub-frame gives the same frames bit for bit, with
