@@ -40,10 +40,10 @@ std::pair<double, double> Jitter(int i, int n) {
 }
 }  // namespace
 
-std::vector<float> NormalTable(core::Rng& rng) {
+NormalDraws NormalTable(core::Rng& rng) {
   std::vector<float> table(1u << 19);
   for (float& x : table) x = static_cast<float>(rng.Normal());
-  return table;
+  return std::make_shared<const std::vector<float>>(std::move(table));
 }
 
 // 16 × 16 output tiles and the range of render pixels each reads
@@ -243,6 +243,11 @@ CameraSensor::~CameraSensor() {
 
 CameraSensor::CameraSensor(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry,
                            std::vector<float> normal_table, int render_threads)
+    : CameraSensor(camera, light, geometry, std::make_shared<const std::vector<float>>(std::move(normal_table)),
+                   render_threads) {}
+
+CameraSensor::CameraSensor(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry,
+                           NormalDraws normal_table, int render_threads)
     : camera_(camera),
       light_(light),
       rig_(TakeRig(camera, light, geometry, &rig_key_, &reused_rig_)),
@@ -250,7 +255,7 @@ CameraSensor::CameraSensor(const CameraConfig& camera, const LightConfig& light,
       renderer_(rig_->renderer),
       sensor_(rig_->sensor),
       table_(std::move(normal_table)) {
-  if (table_.size() < static_cast<size_t>(CameraConfig::kWidthPx) * CameraConfig::kHeightPx) {
+  if (!table_ || table_->size() < static_cast<size_t>(CameraConfig::kWidthPx) * CameraConfig::kHeightPx) {
     throw std::invalid_argument("the noise table must hold at least one frame of draws");
   }
   if (render_threads < 1 || render_threads > 2) throw std::invalid_argument("render_threads must be 1 or 2");
@@ -307,7 +312,7 @@ cv::Rect CameraSensor::OutputRegion(const Renderer::PixelBox& box) const {
 
 const float* CameraSensor::Normals(std::uint32_t noise_offset) const {
   // each frame reads the table contiguously from its own offset
-  return table_.data() + noise_offset % (table_.size() - photons_.total() + 1);
+  return table_->data() + noise_offset % (table_->size() - photons_.total() + 1);
 }
 
 cv::Mat CameraSensor::Digitize(std::uint32_t noise_offset) {

@@ -58,7 +58,8 @@ namespace twin::vision {
 
 // standard normal draws for the temporal noise from the caller's stream: a table
 // longer than a frame (2^19 > 659 × 494), read from a random offset each frame
-std::vector<float> NormalTable(core::Rng& rng);
+using NormalDraws = std::shared_ptr<const std::vector<float>>;
+NormalDraws NormalTable(core::Rng& rng);
 
 // Wall time spent so far in the exposures' renders and in the rest of the image
 // formation (sum of sub-frames, remap, blur, vignetting, EMVA 1288), seconds.
@@ -76,6 +77,8 @@ class CameraSensor {
   // `normal_table` must hold at least one frame of draws (659 × 494).
   // render_threads: 1, or 2 for a helper thread that draws every other sub-frame and
   // converts half the rows
+  CameraSensor(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry,
+               NormalDraws normal_table, int render_threads = 1);
   CameraSensor(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry,
                std::vector<float> normal_table, int render_threads = 1);
   ~CameraSensor();  // gives the rig to this thread's pool
@@ -162,10 +165,10 @@ class CameraSensor {
   std::string rig_key_;
   bool reused_rig_ = false;  // before rig_: TakeRig sets it
   std::unique_ptr<Rig> rig_;
-  const Optics& optics_;       // the rig's
-  Renderer& renderer_;         // the rig's
-  const SensorModel& sensor_;  // the rig's
-  std::vector<float> table_;
+  const Optics& optics_;                               // the rig's
+  Renderer& renderer_;                                 // the rig's
+  const SensorModel& sensor_;                          // the rig's
+  NormalDraws table_;                                  // shared: it is never written
   cv::Mat wide_, photons_;                             // CV_32F: render size, output size
   cv::Mat static_sum_;                                 // Σ w_i of the static layers, for static_weights_
   cv::Mat static_photons_;                             // static_sum_ through the lens (without a blur)

@@ -19,6 +19,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <numeric>
 #include <opencv2/core/version.hpp>
 #include <sstream>
 #include <thread>
@@ -495,10 +496,18 @@ std::vector<BenchRun> RunBench(const Scene& scene, const Shard& shard, int worke
   std::vector<BenchJob> mine;
   for (const BenchJob& j : BenchJobs(scene))
     if (j.index % shard.count == shard.index) mine.push_back(j);
+  // handed out seed by seed, so that a worker's runs of one seed follow one another and
+  // share the camera's noise table (VisionPipeline); each run's result is its job's alone
+  std::vector<size_t> order(mine.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return mine[a].seed < mine[b].seed; });
+  std::vector<BenchJob> queue;
+  for (size_t i : order) queue.push_back(mine[i]);
   std::vector<BenchRun> runs(mine.size());
   std::vector<bool> have(mine.size(), false);
   int done = 0;
-  auto finished = [&](size_t i, BenchRun run, const std::string* csv) {
+  auto finished = [&](size_t q, BenchRun run, const std::string* csv) {
+    const size_t i = order[q];
     runs[i] = std::move(run);
     have[i] = true;
     if (csv && samples_of) samples_of(mine[i], *csv);
@@ -506,9 +515,9 @@ std::vector<BenchRun> RunBench(const Scene& scene, const Shard& shard, int worke
   };
   workers = std::max(1, std::min<int>(workers, static_cast<int>(mine.size())));
   if (workers > 1 && SingleThreaded())
-    RunInProcesses(scene, mine, workers, static_cast<bool>(samples_of), finished);
+    RunInProcesses(scene, queue, workers, static_cast<bool>(samples_of), finished);
   else
-    RunInThreads(scene, mine, workers, static_cast<bool>(samples_of), finished);
+    RunInThreads(scene, queue, workers, static_cast<bool>(samples_of), finished);
   core::ThrowIfStopped();
   if (std::find(have.begin(), have.end(), false) != have.end())
     throw std::runtime_error("bench: a worker ended before its runs were done");

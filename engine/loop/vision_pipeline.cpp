@@ -3,10 +3,34 @@
 #include <algorithm>
 
 namespace twin::engine {
+namespace {
+
+// The noise table of `seed`'s "camera/noise" stream, and `rng` (that stream) past it.
+// The last one made on this thread is kept with the stream's state after it: a bench
+// worker takes the jobs of one seed one after another (RunBench), and each run would
+// draw the same 2^19 normals again (Box–Muller, some 8 ms). Cost, not result.
+vision::NormalDraws TableOf(std::uint64_t seed, core::Rng* rng) {
+  struct Drawn {
+    std::uint64_t seed = 0;
+    vision::NormalDraws table;
+    core::Rng after{0};
+  };
+  thread_local Drawn last;
+  if (!last.table || last.seed != seed) {
+    last.table = vision::NormalTable(*rng);
+    last.seed = seed;
+    last.after = *rng;
+  } else {
+    *rng = last.after;
+  }
+  return last.table;
+}
+
+}  // namespace
 
 VisionPipeline::VisionPipeline(const LoopConfig& config, std::uint64_t seed, int render_threads, bool whole_frames)
     : rng_(seed, "camera/noise"),
-      sensor_(config.camera, config.light, config.vision.geometry, vision::NormalTable(rng_), render_threads),
+      sensor_(config.camera, config.light, config.vision.geometry, TableOf(seed, &rng_), render_threads),
       estimator_(config.vision.EstimatorCalibration(config.camera), config.vision.geometry, config.vision.estimator),
       whole_frames_(whole_frames) {
   // first calls pay for llvmpipe's shader compilation and OpenCV's set-up: make them

@@ -273,6 +273,28 @@ TEST(ClosedLoopVision, BenchBalancesWithTheCameraInTheLoop) {
   }
 }
 
+// A run on a thread whose last run had the same seed takes that run's noise table and
+// the noise stream past it (VisionPipeline): it must measure what a first run measures.
+TEST(ClosedLoopVision, ARunAfterOneOfItsSeedMeasuresWhatAFirstRunDoes) {
+  auto measured = [](int seed) {
+    const RunResult r = RunScene("scenes/bench_nipvss.yaml",
+                                 {"simulation.duration_s=0.6", "simulation.seed=" + std::to_string(seed)}, "predictor");
+    EXPECT_EQ(r.status, RunStatus::kOk);
+    std::vector<double> x;
+    for (const SampleRecord& s : r.samples)
+      for (int i = 0; i < s.x_measured.size(); ++i) x.push_back(s.x_measured(i));
+    return x;
+  };
+  const std::vector<double> first = measured(2);
+  const std::vector<double> again = measured(2);  // the kept table
+  const std::vector<double> other = measured(3);
+  const std::vector<double> drawn = measured(2);  // drawn again after seed 3's
+  ASSERT_EQ(first.size(), 4u * 30u);
+  EXPECT_EQ(again, first);
+  EXPECT_EQ(drawn, first);
+  EXPECT_NE(other, first);
+}
+
 TEST(ClosedLoopVision, MeasuredComputeTimeEntersTauSc) {
   const RunResult r =
       RunScene("scenes/nipvss.yaml", {"simulation.duration_s=2", "vision.compute_time={mode: measured, scale: 1}"});
