@@ -98,6 +98,7 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine:
     RequireCartPendulum(scene, "a video");
     engine::CheckVideoPath(video.path, out_dir);
     video.label = options.controller + "  seed " + std::to_string(scene.simulation.seed);
+    video.duration_s = scene.simulation.duration_s;
     writer = std::make_unique<engine::VideoWriter>(video, scene.design.sampling.period_s);
     options.frame_sink = [&](const engine::FrameView& f) { writer->Add(f); };
     const std::filesystem::path v(video.path);

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <opencv2/imgproc.hpp>
@@ -16,35 +17,64 @@ namespace {
 
 constexpr int kPanelWidth = 359;  // 659 + 359: an even width for H.264
 
-// a trace plot into `roi` with its own vertical range
-void Plot(cv::Mat& img, const cv::Rect& roi, const std::vector<double>& t, const std::vector<double>& y,
-          const std::vector<double>* y2, double t_end, const std::string& title) {
-  cv::rectangle(img, roi, cv::Scalar(40, 40, 40), cv::FILLED);
-  double lo = -1e-3, hi = 1e-3;
-  for (double v : y) lo = std::min(lo, v), hi = std::max(hi, v);
-  if (y2)
-    for (double v : *y2) lo = std::min(lo, v), hi = std::max(hi, v);
-  const double pad = 0.1 * (hi - lo);
-  lo -= pad, hi += pad;
-  auto pt = [&](double tt, double v) {
-    return cv::Point(roi.x + static_cast<int>((tt / std::max(t_end, 1e-9)) * (roi.width - 1)),
-                     roi.y + static_cast<int>((hi - v) / (hi - lo) * (roi.height - 1)));
-  };
-  cv::line(img, pt(0, 0), pt(t_end, 0), cv::Scalar(90, 90, 90), 1);
-  auto draw = [&](const std::vector<double>& v, const cv::Scalar& color) {
-    std::vector<cv::Point> pts;
-    for (size_t i = 0; i < v.size(); ++i) pts.push_back(pt(t[i], v[i]));
-    if (pts.size() > 1) cv::polylines(img, pts, false, color, 1, cv::LINE_AA);
-  };
-  draw(y, cv::Scalar(80, 200, 255));
-  if (y2) draw(*y2, cv::Scalar(60, 200, 60));
-  char range[64];
-  std::snprintf(range, sizeof range, "[%.3g, %.3g]", lo, hi);
-  cv::putText(img, title + "  " + range, {roi.x + 6, roi.y + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.42,
-              cv::Scalar(230, 230, 230), 1, cv::LINE_AA);
+}  // namespace
+
+StripChart::StripChart(const cv::Size& size, std::string title, std::vector<cv::Scalar> colors, double t_end_s)
+    : size_(size),
+      title_(std::move(title)),
+      colors_(std::move(colors)),
+      t_end_s_(t_end_s > 0 ? t_end_s : 1.0),
+      y_(colors_.size()) {
+  Redraw();
 }
 
-}  // namespace
+cv::Point StripChart::Pixel(double t_s, double v) const {
+  return {static_cast<int>(t_s / t_end_s_ * (size_.width - 1)),
+          static_cast<int>((hi_ - v) / (hi_ - lo_) * (size_.height - 1))};
+}
+
+void StripChart::Redraw() {
+  chart_.create(size_, CV_8UC3);
+  chart_.setTo(cv::Scalar(40, 40, 40));
+  cv::line(chart_, Pixel(0, 0), Pixel(t_end_s_, 0), cv::Scalar(90, 90, 90), 1);
+  for (size_t c = 0; c < y_.size(); ++c) {
+    std::vector<cv::Point> pts;
+    for (size_t i = 0; i < t_.size(); ++i) pts.push_back(Pixel(t_[i], y_[c][i]));
+    if (pts.size() > 1) cv::polylines(chart_, pts, false, colors_[c], 1, cv::LINE_AA);
+  }
+  ++redraws_;
+}
+
+void StripChart::Add(double t_s, const std::vector<double>& values) {
+  t_.push_back(t_s);
+  bool rescale = false;
+  for (size_t c = 0; c < y_.size(); ++c) {
+    y_[c].push_back(values[c]);
+    rescale = rescale || values[c] < lo_ || values[c] > hi_;
+  }
+  if (rescale) {
+    double lo = -1e-3, hi = 1e-3;
+    for (const std::vector<double>& y : y_)
+      for (double v : y) lo = std::min(lo, v), hi = std::max(hi, v);
+    const double pad = 0.1 * (hi - lo);
+    lo_ = lo - pad, hi_ = hi + pad;
+  }
+  bool longer = false;
+  while (t_s > t_end_s_) t_end_s_ *= 2, longer = true;
+  if (rescale || longer) return Redraw();
+  if (t_.size() < 2) return;
+  const size_t n = t_.size();
+  for (size_t c = 0; c < y_.size(); ++c)
+    cv::line(chart_, Pixel(t_[n - 2], y_[c][n - 2]), Pixel(t_[n - 1], y_[c][n - 1]), colors_[c], 1, cv::LINE_AA);
+}
+
+void StripChart::DrawInto(cv::Mat& bgr, const cv::Point& at) const {
+  chart_.copyTo(bgr(cv::Rect(at, size_)));
+  char range[64];
+  std::snprintf(range, sizeof range, "[%.3g, %.3g]", lo_, hi_);
+  cv::putText(bgr, title_ + "  " + range, {at.x + 6, at.y + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.42,
+              cv::Scalar(230, 230, 230), 1, cv::LINE_AA);
+}
 
 VideoWriter::VideoWriter(const VideoOptions& options, double period_s)
     : options_(options), fps_(options.speed / period_s) {}
@@ -107,11 +137,9 @@ cv::Mat VideoWriter::Compose(const FrameView& f, const std::string& status) {
   }
   cv::Mat out(frame.rows, frame.cols + kPanelWidth, CV_8UC3, cv::Scalar(25, 25, 25));
   frame.copyTo(out(cv::Rect(0, 0, frame.cols, frame.rows)));
-  const double t_end = t_.empty() ? 1.0 : std::max(t_.back(), 1.0);
   const int h = (frame.rows - 30) / 2;
-  Plot(out, cv::Rect(frame.cols + 10, 10, kPanelWidth - 20, h), t_, theta_, &theta_est_, t_end,
-       "theta rad (true, est)");
-  Plot(out, cv::Rect(frame.cols + 10, 20 + h, kPanelWidth - 20, h), t_, alpha_, nullptr, t_end, "alpha m");
+  theta_chart_->DrawInto(out, {frame.cols + 10, 10});
+  alpha_chart_->DrawInto(out, {frame.cols + 10, 20 + h});
   return out;
 }
 
@@ -155,10 +183,19 @@ void VideoWriter::Draw() {
 }
 
 void VideoWriter::Encode(Frame&& f) {
-  t_.push_back(f.view.t_s);
-  theta_.push_back(f.view.true_pose.pendulum_angle_rad);
-  alpha_.push_back(f.view.true_pose.cart_position_m);
-  theta_est_.push_back(f.detection ? f.detection->theta_rad : f.view.true_pose.pendulum_angle_rad);
+  if (options_.side_panel) {
+    if (!theta_chart_) {
+      const cv::Size size(kPanelWidth - 20, (f.image.rows - 30) / 2);
+      const cv::Scalar orange(80, 200, 255), green(60, 200, 60);
+      theta_chart_ = std::make_unique<StripChart>(size, "theta rad (true, est)", std::vector<cv::Scalar>{orange, green},
+                                                  options_.duration_s);
+      alpha_chart_ =
+          std::make_unique<StripChart>(size, "alpha m", std::vector<cv::Scalar>{orange}, options_.duration_s);
+    }
+    const double theta = f.view.true_pose.pendulum_angle_rad;
+    theta_chart_->Add(f.view.t_s, {theta, f.detection ? f.detection->theta_rad : theta});
+    alpha_chart_->Add(f.view.t_s, {f.view.true_pose.cart_position_m});
+  }
   if (!held_.empty()) file_.encoder->Write(held_);
   held_frame_ = std::move(f);
   held_frame_.view.image = &held_frame_.image;

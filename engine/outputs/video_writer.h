@@ -3,7 +3,10 @@
 // naming the file actually written).
 // Each frame is the camera image the controller's measurement came from with the
 // overlay of overlay.h, and optionally a side panel with the angle and cart-position
-// traces so far. The last frame is held back until Finish(), which prints the run's
+// traces so far, as strip charts (StripChart): time across from 0 to the run's duration,
+// each new frame's samples drawn onto the kept chart, which is drawn afresh only when a
+// value leaves its range (so a frame costs the same at the end of an hour as at its
+// start). The last frame is held back until Finish(), which prints the run's
 // status on it. Frame rate: speed / Δ (speed 1 is real time, 0.25 four times slower).
 // The file appears under its name only when finished (written as NAME.partial.EXT).
 // Frames are drawn and encoded on a thread of the writer's own, in the order they were
@@ -40,12 +43,39 @@ void CheckVideoPath(const std::string& path, const std::string& created_dir);
 VideoFile OpenVideoFile(const std::string& path, double fps, const cv::Size& size, bool mjpg_only = false);
 void CloseVideoFile(VideoFile& file);
 
+// A chart of traces against time in a rectangle of its own: the time axis from 0 to
+// `t_end_s` (doubled whenever a sample reaches past it), the values' range up the side
+// (their span and a tenth of it on either side, grown to the new span whenever a value
+// leaves it), the title with that range on top. Samples are drawn onto the kept chart
+// as they come: the whole chart is drawn again only when an axis changes.
+class StripChart {
+ public:
+  StripChart(const cv::Size& size, std::string title, std::vector<cv::Scalar> colors, double t_end_s);
+  void Add(double t_s, const std::vector<double>& values);  // one per trace
+  void DrawInto(cv::Mat& bgr, const cv::Point& at) const;   // the chart and its title
+  void Redraw();                                            // the whole chart afresh, as Add does when an axis changes
+  int redraws() const { return redraws_; }
+  double t_end_s() const { return t_end_s_; }
+
+ private:
+  cv::Point Pixel(double t_s, double v) const;
+  cv::Size size_;
+  std::string title_;
+  std::vector<cv::Scalar> colors_;
+  double t_end_s_, lo_ = -1e-3, hi_ = 1e-3;
+  std::vector<double> t_;
+  std::vector<std::vector<double>> y_;  // per trace
+  cv::Mat chart_;                       // CV_8UC3, without the title
+  int redraws_ = 0;
+};
+
 struct VideoOptions {
   std::string path;    // .mp4 asked for
   double speed = 1.0;  // playback speed relative to real time
   bool side_panel = false;
-  bool mjpg = false;  // MJPG in AVI instead of H.264 in MP4
-  std::string label;  // printed on every frame (controller, seed)
+  double duration_s = 0;  // the panel's time axis ends here (the run's); 0: 1 s, doubled as the traces reach it
+  bool mjpg = false;      // MJPG in AVI instead of H.264 in MP4
+  std::string label;      // printed on every frame (controller, seed)
 };
 
 class VideoWriter {
@@ -85,7 +115,7 @@ class VideoWriter {
   // the thread's: the last frame, drawn and held back from the file, and the traces
   cv::Mat held_;
   Frame held_frame_;
-  std::vector<double> t_, theta_, theta_est_, alpha_;
+  std::unique_ptr<StripChart> theta_chart_, alpha_chart_;
   // between the loop and the thread
   std::mutex mutex_;
   std::condition_variable changed_;

@@ -403,6 +403,41 @@ TEST(VideoCodec, H264FramesDecodeToTheColoursWritten) {
   EXPECT_FALSE(engine::OpenVideoEncoder((dir.path() / "odd.mp4").string(), "avc1", 50.0, cv::Size(659, 494)));
 }
 
+// A strip chart draws each sample onto the kept chart: with one trace that is the chart
+// drawn afresh, bit for bit; it is drawn afresh only when a value leaves the range (a
+// few times for a bounded trace) or time passes the axis's end (which then doubles).
+TEST(StripChart, DrawsEachSampleOntoTheKeptChartAndAfreshOnlyWhenAnAxisChanges) {
+  engine::StripChart chart(cv::Size(339, 222), "x", {cv::Scalar(80, 200, 255)}, 30.0);
+  const int first = chart.redraws();
+  for (int k = 0; k < 1500; ++k) {
+    const double t = 0.02 * k;
+    chart.Add(t, {0.05 * std::exp(-t / 3) * std::cos(9 * t) + 0.01 * std::sin(2 * t)});
+  }
+  EXPECT_LE(chart.redraws() - first, 12);
+  EXPECT_GE(chart.redraws() - first, 1);  // the first sample's range
+  EXPECT_EQ(chart.t_end_s(), 30.0);
+  cv::Mat kept(240, 360, CV_8UC3, cv::Scalar(0, 0, 0)), afresh = kept.clone();
+  chart.DrawInto(kept, {10, 10});
+  chart.Redraw();
+  chart.DrawInto(afresh, {10, 10});
+  EXPECT_EQ(cv::norm(kept, afresh, cv::NORM_INF), 0.0);
+  std::vector<cv::Mat> bgr;
+  cv::split(kept, bgr);
+  EXPECT_GT(cv::countNonZero((bgr[0] < 120) & (bgr[2] > 150)), 300);  // the trace's orange, not the title's grey
+  // a value beyond the range, and a time beyond the axis's end
+  const int before = chart.redraws();
+  chart.Add(30.0, {1.0});
+  EXPECT_EQ(chart.redraws(), before + 1);
+  chart.Add(100.0, {0.0});
+  EXPECT_EQ(chart.t_end_s(), 120.0);
+  EXPECT_EQ(chart.redraws(), before + 2);
+  // without a duration the axis starts at 1 s and doubles
+  engine::StripChart open_ended(cv::Size(100, 50), "y", {cv::Scalar(255, 255, 255)}, 0.0);
+  EXPECT_EQ(open_ended.t_end_s(), 1.0);
+  open_ended.Add(5.0, {0.0});
+  EXPECT_EQ(open_ended.t_end_s(), 8.0);
+}
+
 // Frames are drawn and encoded on the writer's thread while more are added: each one in
 // its turn (more are added than its queue holds), the last with the run's status, and
 // an abandoned video leaves no file
