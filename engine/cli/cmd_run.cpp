@@ -90,6 +90,7 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine:
   options.controller = scene.simulation.controller;
   options.stop = &core::StopFlag();
   options.render_threads = flags.render_threads;
+  options.profile = flags.profile;
   if (StderrIsTerminal()) options.progress = ShowProgress;
   // everything is checked before anything is created
   std::unique_ptr<engine::VideoWriter> writer;

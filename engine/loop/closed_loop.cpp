@@ -78,9 +78,13 @@ void LoopState::Settle(bool all) {
     metrics.Add(s);
     ++result.sample_count;
     if (options.sample_sink) {
-      const Clock::time_point t0 = Clock::now();
-      options.sample_sink(s);
-      result.profile.outputs_s += Seconds(Clock::now() - t0);
+      if (options.profile) {
+        const Clock::time_point t0 = Clock::now();
+        options.sample_sink(s);
+        result.profile.outputs_s += Seconds(Clock::now() - t0);
+      } else {
+        options.sample_sink(s);
+      }
     }
     if (options.keep_samples) result.samples.push_back(std::move(s));
     open.pop_front();
@@ -212,13 +216,15 @@ void ScheduleStart(LoopState& loop) {
 // (returns false then)
 bool RunEvents(LoopState& loop) {
   const std::atomic<bool>* stop = loop.options.stop;
+  const bool timed = loop.options.profile;
+  auto now = [timed] { return timed ? Clock::now() : Clock::time_point(); };
   for (;;) {
     if (loop.queue.empty()) return true;
     if (stop && stop->load(std::memory_order_relaxed)) return false;
     const Event e = loop.queue.Pop();
-    const Clock::time_point t0 = Clock::now();
+    const Clock::time_point t0 = now();
     loop.plant->AdvanceTo(e.time_ns);
-    const Clock::time_point t1 = Clock::now();
+    const Clock::time_point t1 = now();
     StageProfile& p = loop.result.profile;
     p.physics_s += Seconds(t1 - t0);
     if (loop.plant->status() != RunStatus::kOk) return true;
@@ -232,7 +238,7 @@ bool RunEvents(LoopState& loop) {
       case EventType::kImpulse: OnImpulse(loop, e), stage = &p.physics_s; break;
       case EventType::kEnd: return true;
     }
-    *stage += Seconds(Clock::now() - t1);
+    *stage += Seconds(now() - t1);
     loop.Settle(false);
   }
 }

@@ -143,6 +143,9 @@ struct RunOptions {
   // the threads that draw the camera's sub-frames, 1 or 2 (vision/camera_sensor.h);
   // the frames, and so the results, are the same either way
   int render_threads = 1;
+  // time each stage (RunResult::profile, `twin run --profile`); without it the loop reads
+  // no clock per event (two reads an event were 6 % of the Section VI scene's wall time)
+  bool profile = false;
 };
 
 // Every problem of the simulation itself ends in a status; a replayed trace that

@@ -223,7 +223,8 @@ TEST(CliRun, ProfileGivesTheWallTimePerStage) {
     total += p["stages_s"][stage].get<double>();
   }
   EXPECT_NEAR(p["total_s"].get<double>(), total, 1e-12);
-  EXPECT_GT(p["stages_s"]["render"].get<double>(), 0.0);  // 20 frames of 4 sub-frames were drawn
+  EXPECT_GT(p["stages_s"]["physics"].get<double>(), 0.0);  // timed only with --profile
+  EXPECT_GT(p["stages_s"]["render"].get<double>(), 0.0);   // 20 frames of 4 sub-frames were drawn
   EXPECT_GT(p["stages_s"]["estimator"].get<double>(), 0.0);
   // the stages account for the run's wall time (the rest is the set-up before the loop)
   EXPECT_LE(total - p["stages_s"]["outputs"].get<double>(), summary["wall_s"].get<double>());
