@@ -1,6 +1,7 @@
 #include "engine/plant/linear_plant.h"
 
 #include <cmath>
+#include <cstdint>
 #include <unsupported/Eigen/MatrixFunctions>
 
 namespace twin::engine {
@@ -9,11 +10,9 @@ void ExpTimes(const Eigen::MatrixXd& Mh, Eigen::VectorXd& v) {
     v = Mh.exp() * v;
     return;
   }
-  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxStackExpDim, kMaxStackExpDim>;
-  using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStackExpDim, 1>;
-  const Small M = Mh;
-  const SmallVector x = v;
-  const SmallVector y = M.exp() * x;
+  const StackMatrix M = Mh;
+  const StackVector x = v;
+  const StackVector y = M.exp() * x;
   v = y;
 }
 
@@ -43,9 +42,24 @@ void LinearPlant::AdvanceTo(Tick t_ns) {
     now_ = std::max(now_, t_ns);
     return;
   }
-  const double h = core::TicksToSeconds(t_ns - now_);
-  Mh_ = M_ * h;
-  ExpTimes(Mh_, xi_);
+  const Tick interval_ns = t_ns - now_;
+  const double h = core::TicksToSeconds(interval_ns);
+  if (M_.rows() > kMaxStackExpDim) {
+    Mh_ = M_ * h;
+    ExpTimes(Mh_, xi_);
+  } else {
+    if (kept_.empty()) kept_.resize(256);
+    KeptExponential& k = kept_[(static_cast<std::uint64_t>(interval_ns) * 0x9E3779B97F4A7C15ull) >> 56];
+    if (k.interval_ns != interval_ns) {
+      Mh_ = M_ * h;
+      const StackMatrix M = Mh_;
+      k.E = M.exp();
+      k.interval_ns = interval_ns;
+    }
+    const StackVector x = xi_;
+    const StackVector y = k.E * x;
+    xi_ = y;
+  }
   now_ = t_ns;
   const auto x = xi_.head(n_);
   if (!x.allFinite() || x.norm() > divergence_norm_) {

@@ -3,12 +3,13 @@
 // so each interval is one matrix exponential of the augmented system
 //   [x; u; s; c]' = [[A, B, D·diag(amplitude)·1, 0], [0, 0, 0, 0], [0, 0, 0, ω], [0, 0, -ω, 0]] [x; u; s; c]
 // with s = sin(ωt + φ), c = cos(ωt + φ). No integration error; used for Section VI
-// and for fast sweeps. Timing: one exponential per event interval (README Performance,
-// "linear plant").
+// and for fast sweeps. Timing: one exponential per event interval, but for intervals
+// met again, whose exponential is kept (README Performance, "linear plant").
 #pragma once
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "control/design.h"
 #include "engine/plant/disturbance.h"
@@ -55,6 +56,8 @@ inline constexpr int kMaxStackExpDim = 8;
 
 // v ← exp(Mh) v, Mh square and v of its size
 void ExpTimes(const Eigen::MatrixXd& Mh, Eigen::VectorXd& v);
+using StackMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxStackExpDim, kMaxStackExpDim>;
+using StackVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStackExpDim, 1>;
 
 class LinearPlant : public Plant {
  public:
@@ -74,6 +77,16 @@ class LinearPlant : public Plant {
   Eigen::MatrixXd M_;   // augmented generator
   Eigen::MatrixXd Mh_;  // M_ times the interval, kept to reuse its storage
   Eigen::VectorXd xi_;  // [x; u; s; c]
+  // exp(M_ h) of the intervals met so far, up to kMaxStackExpDim: a table of 256 by the
+  // interval's ticks, each slot holding the last interval that fell on it. A schedule's
+  // events fall on a few intervals again and again (the sampling period and its parts
+  // between fixed delays: 38 % of Section VI's intervals), random delays' intervals once
+  // each. The product with the kept matrix is the one ExpTimes forms: the same bits.
+  struct KeptExponential {
+    Tick interval_ns = -1;
+    StackMatrix E;
+  };
+  std::vector<KeptExponential> kept_;
   Tick now_ = 0;
   double divergence_norm_;
   RunStatus status_ = RunStatus::kOk;

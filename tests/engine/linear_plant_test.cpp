@@ -41,5 +41,56 @@ TEST(LinearPlant, FixedSizeExponentialsGiveTheDynamicBits) {
   EXPECT_EQ(unequal, 0) << " of " << compared;
 }
 
+// The plant keeps the exponentials of intervals it meets again: its states are those of
+// an exponential formed afresh for every interval, bit for bit, whether an interval
+// comes back, is new, or has taken the slot of another (2 000 random intervals share
+// 256 slots) that then comes back.
+TEST(LinearPlant, KeptExponentialsGiveTheBitsOfFreshOnes) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal;
+  std::uniform_int_distribution<Tick> random_ns(1, 2'000'000'000);
+  const std::vector<Tick> fixed_ns = {100'000'000, 200'000'000, 300'000'000, 500'000'000, 800'000'000};
+  for (const auto& [n, m] : {std::pair<int, int>{2, 1}, {3, 2}, {6, 3}}) {
+    control::PlantModel model;
+    model.A = Eigen::MatrixXd(n, n);
+    model.B = Eigen::MatrixXd(n, m);
+    for (double& a : model.A.reshaped()) a = 0.3 * normal(rng);
+    model.A -= 1.5 * Eigen::MatrixXd::Identity(n, n);  // stable: the states stay of order 1
+    for (double& b : model.B.reshaped()) b = normal(rng);
+    Eigen::VectorXd x0(n);
+    for (double& x : x0) x = normal(rng);
+    LinearPlant plant(model, nullptr, x0, 1e300);
+    // the augmented system of linear_plant.h without a disturbance: ω = 0, s = 0, c = 1
+    const int dim = n + m + 2;
+    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(dim, dim);
+    M.topLeftCorner(n, n) = model.A;
+    M.block(0, n, n, m) = model.B;
+    Eigen::VectorXd xi = Eigen::VectorXd::Zero(dim);
+    xi.head(n) = x0;
+    xi(n + m + 1) = 1.0;
+    Tick t_ns = 0;
+    int unequal = 0;
+    for (int i = 0; i < 4000 && unequal == 0; ++i) {
+      const Tick dt = i % 2 ? fixed_ns[static_cast<size_t>(i / 2) % fixed_ns.size()] : random_ns(rng);
+      if (i % 3 == 0) {
+        Eigen::VectorXd u(m);
+        for (double& v : u) v = 0.1 * normal(rng);
+        plant.SetInput(u);
+        xi.segment(n, m) = u;
+      }
+      t_ns += dt;
+      plant.AdvanceTo(t_ns);
+      const Eigen::MatrixXd Mh = M * core::TicksToSeconds(dt);
+      ExpTimes(Mh, xi);
+      if (!SameBits(plant.State(), xi.head(n))) {
+        ++unequal;
+        ADD_FAILURE() << "n " << n << ", step " << i << ": " << plant.State().transpose() << " against "
+                      << xi.head(n).transpose();
+      }
+    }
+    EXPECT_EQ(plant.status(), RunStatus::kOk);
+  }
+}
+
 }  // namespace
 }  // namespace twin::engine
