@@ -178,6 +178,10 @@ Command AddRun(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--video-panel", video.side_panel, "Add a side panel with the angle and cart-position traces");
   cmd->add_flag("--video-mjpg", video.mjpg, "Write MJPG in AVI (beside the given name) instead of H.264 in MP4");
+  cmd->add_option("--video-preset", video.h264_preset,
+                  "libx264's preset: faster ones write the same CRF 23 quality sooner, in a larger file")
+      ->check(CLI::IsMember(std::vector<std::string>(std::begin(engine::kH264Presets), std::end(engine::kH264Presets))))
+      ->capture_default_str();
   cmd->add_flag("--force", args->flags.force, "Use a non-empty --out: clear what twin run writes there first");
   cmd->add_flag("--profile", args->flags.profile,
                 "Print the wall time per stage and add it to summary.json (profile: stages_s, realtime_factor)");

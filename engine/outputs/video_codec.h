@@ -26,17 +26,24 @@ class VideoDecoder {
   virtual double fps() const = 0;
 };
 
-// A colour video at `file` with the four-character code `fourcc` ("avc1" for H.264,
-// "MJPG"); null when the backend cannot open it. Throws core::ModuleError when the
-// module is not installed.
+// libx264's presets, fastest first: how hard the encoder searches at the same CRF (the
+// same quality aimed at), so the file's size against the time to write it
+inline constexpr const char* kH264Presets[] = {"ultrafast", "superfast", "veryfast", "faster",  "fast",
+                                               "medium",    "slow",      "slower",   "veryslow"};
+inline constexpr const char* kDefaultH264Preset = "veryfast";
+
+// A colour video at `file` with the four-character code `fourcc` ("avc1" for H.264 at
+// `h264_preset`, "MJPG"); null when the backend cannot open it. Throws
+// core::ModuleError when the module is not installed.
 std::unique_ptr<VideoEncoder> OpenVideoEncoder(const std::string& file, const std::string& fourcc, double fps,
-                                               const cv::Size& size);
+                                               const cv::Size& size,
+                                               const std::string& h264_preset = kDefaultH264Preset);
 // null when the file cannot be opened
 std::unique_ptr<VideoDecoder> OpenVideoDecoder(const std::string& file);
 
 // the module's entry points (null when the file cannot be opened)
 using OpenVideoEncoderFn = VideoEncoder*(const std::string& file, const std::string& fourcc, double fps,
-                                         const cv::Size& size);
+                                         const cv::Size& size, const std::string& h264_preset);
 using OpenVideoDecoderFn = VideoDecoder*(const std::string& file);
 inline constexpr const char* kVideoModule = "libtwin_video.so";
 

@@ -1,5 +1,5 @@
 // The module libtwin_video.so (video_codec.h): H.264 in MP4 written with FFmpeg's
-// libavcodec and libavformat (libx264 at the "veryfast" preset, CRF 23), MJPG in AVI
+// libavcodec and libavformat (libx264 at CRF 23 and a preset, "veryfast" unless asked), MJPG in AVI
 // with cv::VideoWriter, and every video read with cv::VideoCapture, on OpenCV's FFmpeg
 // backend. The only code of the project that includes OpenCV's videoio or FFmpeg.
 //
@@ -27,14 +27,13 @@ extern "C" {
 namespace twin::engine {
 namespace {
 
-constexpr const char* kH264Preset = "veryfast";
 constexpr const char* kH264Crf = "23";
 
 class H264Encoder final : public VideoEncoder {
  public:
   ~H264Encoder() override { Free(); }
   // false when FFmpeg has no H.264 encoder, the size is odd or the file cannot be made
-  bool Open(const std::string& file, double fps, const cv::Size& size);
+  bool Open(const std::string& file, double fps, const cv::Size& size, const std::string& preset);
   void Write(const cv::Mat& bgr) override;
   void Close() override;
 
@@ -52,7 +51,7 @@ class H264Encoder final : public VideoEncoder {
   cv::Mat i420_;
 };
 
-bool H264Encoder::Open(const std::string& file, double fps, const cv::Size& size) {
+bool H264Encoder::Open(const std::string& file, double fps, const cv::Size& size, const std::string& preset) {
   if (size.width % 2 || size.height % 2 || !(fps > 0)) return false;  // 4:2:0 chroma
   av_log_set_level(AV_LOG_ERROR);                                     // not libx264's banner, as OpenCV's backend does
   const AVCodec* codec = avcodec_find_encoder(AV_CODEC_ID_H264);
@@ -73,7 +72,7 @@ bool H264Encoder::Open(const std::string& file, double fps, const cv::Size& size
   codec_->color_primaries = AVCOL_PRI_SMPTE170M;
   codec_->color_trc = AVCOL_TRC_SMPTE170M;
   if (format_->oformat->flags & AVFMT_GLOBALHEADER) codec_->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-  av_opt_set(codec_->priv_data, "preset", kH264Preset, 0);
+  if (av_opt_set(codec_->priv_data, "preset", preset.c_str(), 0) < 0) return false;
   av_opt_set(codec_->priv_data, "crf", kH264Crf, 0);
   if (avcodec_open2(codec_, codec, nullptr) < 0) return false;
   if (avcodec_parameters_from_context(stream_->codecpar, codec_) < 0) return false;
@@ -147,11 +146,12 @@ class FfmpegDecoder final : public VideoDecoder {
 }  // namespace twin::engine
 
 extern "C" twin::engine::VideoEncoder* twin_open_video_encoder(const std::string& file, const std::string& fourcc,
-                                                               double fps, const cv::Size& size) {
+                                                               double fps, const cv::Size& size,
+                                                               const std::string& h264_preset) {
   try {
     if (fourcc == "avc1") {
       auto e = std::make_unique<twin::engine::H264Encoder>();
-      return e->Open(file, fps, size) ? e.release() : nullptr;
+      return e->Open(file, fps, size, h264_preset) ? e.release() : nullptr;
     }
     if (fourcc.size() != 4) return nullptr;
     auto e = std::make_unique<twin::engine::OpenCvEncoder>();

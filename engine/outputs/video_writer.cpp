@@ -98,13 +98,14 @@ void CheckVideoPath(const std::string& path, const std::string& created_dir) {
     throw OutputError(path + ": the folder " + folder.string() + " is not writable");
 }
 
-VideoFile OpenVideoFile(const std::string& path, double fps, const cv::Size& size, bool mjpg_only) {
+VideoFile OpenVideoFile(const std::string& path, double fps, const cv::Size& size, bool mjpg_only,
+                        const std::string& h264_preset) {
   VideoFile f;
   f.path = path;
   f.partial = Partial(path);
   f.codec = "H.264";
   if (!mjpg_only) {
-    if ((f.encoder = OpenVideoEncoder(f.partial, "avc1", fps, size))) return f;
+    if ((f.encoder = OpenVideoEncoder(f.partial, "avc1", fps, size, h264_preset))) return f;
     std::filesystem::remove(f.partial);
     f.fell_back = true;
   }
@@ -155,7 +156,7 @@ void VideoWriter::Add(const FrameView& f) {
     const cv::Size size = options_.side_panel ? cv::Size(frame.image.cols + kPanelWidth, frame.image.rows)
                                               : cv::Size(frame.image.cols + frame.image.cols % 2,
                                                          frame.image.rows + frame.image.rows % 2);
-    file_ = OpenVideoFile(options_.path, fps_, size, options_.mjpg);
+    file_ = OpenVideoFile(options_.path, fps_, size, options_.mjpg, options_.h264_preset);
     thread_ = std::thread([this] { Draw(); });
   }
   std::unique_lock<std::mutex> lock(mutex_);

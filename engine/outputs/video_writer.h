@@ -40,7 +40,8 @@ struct VideoFile {
 void CheckVideoPath(const std::string& path, const std::string& created_dir);
 
 // `mjpg_only` skips H.264 (no warning then). Throws OutputError when no codec opens.
-VideoFile OpenVideoFile(const std::string& path, double fps, const cv::Size& size, bool mjpg_only = false);
+VideoFile OpenVideoFile(const std::string& path, double fps, const cv::Size& size, bool mjpg_only = false,
+                        const std::string& h264_preset = kDefaultH264Preset);
 void CloseVideoFile(VideoFile& file);
 
 // A chart of traces against time in a rectangle of its own: the time axis from 0 to
@@ -75,7 +76,8 @@ struct VideoOptions {
   bool side_panel = false;
   double duration_s = 0;  // the panel's time axis ends here (the run's); 0: 1 s, doubled as the traces reach it
   bool mjpg = false;      // MJPG in AVI instead of H.264 in MP4
-  std::string label;      // printed on every frame (controller, seed)
+  std::string h264_preset = kDefaultH264Preset;  // one of kH264Presets
+  std::string label;                             // printed on every frame (controller, seed)
 };
 
 class VideoWriter {

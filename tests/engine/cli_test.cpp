@@ -362,6 +362,30 @@ TEST(CliVideo, WritesAnH264VideoWithOneFramePerSample) {
   EXPECT_FALSE(std::filesystem::exists((dir.path() / "run.partial.mp4")));
 }
 
+// --video-preset reaches libx264, which names its settings in the stream: ultrafast
+// codes without CABAC, the default veryfast with it; a preset libx264 lacks is refused
+TEST(CliVideo, ThePresetAskedForIsTheOneWritten) {
+  testing::TempDir dir;
+  auto settings = [&](const std::string& preset) {
+    const std::string video = (dir.path() / (preset + ".mp4")).string();
+    const auto r = testing::RunCommand(kTwin + " run " + testing::SourcePath("scenes/nipvss.yaml") + kModelCompute +
+                                       " --set simulation.duration_s=0.2 --video " + video +
+                                       (preset.empty() ? "" : " --video-preset " + preset) + " --out " +
+                                       (dir.path() / ("out" + preset)).string());
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    const std::string bytes = testing::ReadFile(video);
+    const size_t at = bytes.find("options: ");
+    return at == std::string::npos ? std::string() : bytes.substr(at, 200);
+  };
+  EXPECT_NE(settings("ultrafast").find("cabac=0"), std::string::npos);
+  EXPECT_NE(settings("").find("cabac=1"), std::string::npos);
+  const auto bad = testing::RunCommand(kTwin + " run " + testing::SourcePath("scenes/nipvss.yaml") +
+                                       " --video v.mp4 --video-preset fastest --out " + (dir.path() / "bad").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("--video-preset"), std::string::npos) << bad.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "bad"));
+}
+
 // H.264 through FFmpeg: the frames come back with the colours written (BT.601 with Y in
 // 16..235 both ways), one per frame written, at the frame rate given
 TEST(VideoCodec, H264FramesDecodeToTheColoursWritten) {
