@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -33,39 +34,42 @@ cv::Point StripChart::Pixel(double t_s, double v) const {
           static_cast<int>((hi_ - v) / (hi_ - lo_) * (size_.height - 1))};
 }
 
+// a trace's segment from sample i − 1 to i; none where either end is not a number
+void StripChart::Segment(size_t trace, size_t i) {
+  const double a = y_[trace][i - 1], b = y_[trace][i];
+  if (std::isfinite(a) && std::isfinite(b))
+    cv::line(chart_, Pixel(t_[i - 1], a), Pixel(t_[i], b), colors_[trace], 1, cv::LINE_AA);
+}
+
 void StripChart::Redraw() {
   chart_.create(size_, CV_8UC3);
   chart_.setTo(cv::Scalar(40, 40, 40));
   cv::line(chart_, Pixel(0, 0), Pixel(t_end_s_, 0), cv::Scalar(90, 90, 90), 1);
-  for (size_t c = 0; c < y_.size(); ++c) {
-    std::vector<cv::Point> pts;
-    for (size_t i = 0; i < t_.size(); ++i) pts.push_back(Pixel(t_[i], y_[c][i]));
-    if (pts.size() > 1) cv::polylines(chart_, pts, false, colors_[c], 1, cv::LINE_AA);
-  }
+  for (size_t c = 0; c < y_.size(); ++c)
+    for (size_t i = 1; i < t_.size(); ++i) Segment(c, i);
   ++redraws_;
 }
 
 void StripChart::Add(double t_s, const std::vector<double>& values) {
+  if (!std::isfinite(t_s) || values.size() != y_.size()) return;
   t_.push_back(t_s);
   bool rescale = false;
   for (size_t c = 0; c < y_.size(); ++c) {
     y_[c].push_back(values[c]);
-    rescale = rescale || values[c] < lo_ || values[c] > hi_;
+    rescale = rescale || (std::isfinite(values[c]) && (values[c] < lo_ || values[c] > hi_));
   }
   if (rescale) {
     double lo = -1e-3, hi = 1e-3;
     for (const std::vector<double>& y : y_)
-      for (double v : y) lo = std::min(lo, v), hi = std::max(hi, v);
+      for (double v : y)
+        if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
     const double pad = 0.1 * (hi - lo);
     lo_ = lo - pad, hi_ = hi + pad;
   }
   bool longer = false;
   while (t_s > t_end_s_) t_end_s_ *= 2, longer = true;
   if (rescale || longer) return Redraw();
-  if (t_.size() < 2) return;
-  const size_t n = t_.size();
-  for (size_t c = 0; c < y_.size(); ++c)
-    cv::line(chart_, Pixel(t_[n - 2], y_[c][n - 2]), Pixel(t_[n - 1], y_[c][n - 1]), colors_[c], 1, cv::LINE_AA);
+  for (size_t c = 0; c < y_.size() && t_.size() > 1; ++c) Segment(c, t_.size() - 1);
 }
 
 void StripChart::DrawInto(cv::Mat& bgr, const cv::Point& at) const {

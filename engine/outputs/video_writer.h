@@ -52,14 +52,17 @@ void CloseVideoFile(VideoFile& file);
 class StripChart {
  public:
   StripChart(const cv::Size& size, std::string title, std::vector<cv::Scalar> colors, double t_end_s);
-  void Add(double t_s, const std::vector<double>& values);  // one per trace
-  void DrawInto(cv::Mat& bgr, const cv::Point& at) const;   // the chart and its title
-  void Redraw();                                            // the whole chart afresh, as Add does when an axis changes
+  // one value per trace; a value that is not a number is left out of the range and
+  // the trace, a sample at a time that is not one is ignored
+  void Add(double t_s, const std::vector<double>& values);
+  void DrawInto(cv::Mat& bgr, const cv::Point& at) const;  // the chart and its title
+  void Redraw();                                           // the whole chart afresh, as Add does when an axis changes
   int redraws() const { return redraws_; }
   double t_end_s() const { return t_end_s_; }
 
  private:
   cv::Point Pixel(double t_s, double v) const;
+  void Segment(size_t trace, size_t i);
   cv::Size size_;
   std::string title_;
   std::vector<cv::Scalar> colors_;

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -456,6 +457,13 @@ TEST(StripChart, DrawsEachSampleOntoTheKeptChartAndAfreshOnlyWhenAnAxisChanges) 
   chart.Add(100.0, {0.0});
   EXPECT_EQ(chart.t_end_s(), 120.0);
   EXPECT_EQ(chart.redraws(), before + 2);
+  // a value that is not a number leaves the range and the other traces alone
+  engine::StripChart two(cv::Size(100, 50), "z", {cv::Scalar(255, 255, 255), cv::Scalar(0, 0, 255)}, 1.0);
+  two.Add(0.1, {0.5, 0.2});
+  const int redrawn = two.redraws();
+  two.Add(0.2, {std::nan(""), 0.3});
+  two.Add(0.3, {std::numeric_limits<double>::infinity(), 0.25});
+  EXPECT_EQ(two.redraws(), redrawn);
   // without a duration the axis starts at 1 s and doubles
   engine::StripChart open_ended(cv::Size(100, 50), "y", {cv::Scalar(255, 255, 255)}, 0.0);
   EXPECT_EQ(open_ended.t_end_s(), 1.0);
