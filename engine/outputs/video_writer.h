@@ -21,6 +21,7 @@
 #include <opencv2/core/mat.hpp>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "engine/loop/closed_loop.h"
@@ -59,6 +60,7 @@ class StripChart {
   void Redraw();                                           // the whole chart afresh, as Add does when an axis changes
   int redraws() const { return redraws_; }
   double t_end_s() const { return t_end_s_; }
+  std::pair<double, double> range() const { return {lo_, hi_}; }  // the values' axis
 
  private:
   cv::Point Pixel(double t_s, double v) const;

@@ -464,6 +464,10 @@ TEST(StripChart, DrawsEachSampleOntoTheKeptChartAndAfreshOnlyWhenAnAxisChanges) 
   two.Add(0.2, {std::nan(""), 0.3});
   two.Add(0.3, {std::numeric_limits<double>::infinity(), 0.25});
   EXPECT_EQ(two.redraws(), redrawn);
+  two.Add(0.4, {0.5, 2.0});  // a new range, of the numbers alone (and ±1e-3, which it always holds)
+  EXPECT_EQ(two.redraws(), redrawn + 1);
+  EXPECT_NEAR(two.range().first, -1e-3 - 0.2001, 1e-12);
+  EXPECT_NEAR(two.range().second, 2.0 + 0.2001, 1e-12);
   // without a duration the axis starts at 1 s and doubles
   engine::StripChart open_ended(cv::Size(100, 50), "y", {cv::Scalar(255, 255, 255)}, 0.0);
   EXPECT_EQ(open_ended.t_end_s(), 1.0);
