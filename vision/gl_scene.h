@@ -45,18 +45,23 @@ struct GlSceneSetup {
   std::vector<Mesh> clutter;
 };
 
-// Each call draws one picture and returns its RGBA pixels (valid until the next call).
+// DrawMoving's box as GL reads it: rows of the box's width from the bottom (row1) up,
+// RGBA and the 16-bit depth, which is 0xFFFF where nothing was drawn
+struct BoxPixels {
+  const std::uint8_t* rgba = nullptr;
+  const std::uint16_t* depth = nullptr;
+};
+
+// Each call draws one picture and returns its pixels (valid until the next call).
 class GlScene {
  public:
   virtual ~GlScene() = default;
   // the static bodies (wall, table, rail, stops, clutter) over an opaque background
   virtual const std::uint8_t* DrawStatic(double jitter_u_px, double jitter_v_px) = 0;
   // inside `box` only: what moves, with the rail, the stops and the clutter it may pass
-  // in front of or behind, over a transparent background (alpha 0 where nothing was
-  // drawn, with any colour there); the box's pixels alone, rows of its width from the
-  // bottom (row1) up, as GL reads them
-  virtual const std::uint8_t* DrawMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px,
-                                         const PixelBox& box) = 0;
+  // in front of or behind; where nothing was drawn the depth says so and the colour is
+  // any
+  virtual BoxPixels DrawMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px, const PixelBox& box) = 0;
   // the board alone before a uniform grey background at p_C = R p_B + t
   virtual const std::uint8_t* DrawBoard(const CheckerboardTarget& board, const cv::Matx33d& R_CB, const cv::Vec3d& t_CB,
                                         double jitter_u_px, double jitter_v_px) = 0;

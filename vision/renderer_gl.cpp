@@ -159,8 +159,7 @@ class OsMesaScene final : public GlScene {
   OsMesaScene& operator=(const OsMesaScene&) = delete;
 
   const std::uint8_t* DrawStatic(double jitter_u_px, double jitter_v_px) override;
-  const std::uint8_t* DrawMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px,
-                                 const PixelBox& box) override;
+  BoxPixels DrawMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px, const PixelBox& box) override;
   const std::uint8_t* DrawBoard(const CheckerboardTarget& board, const cv::Matx33d& R_CB, const cv::Vec3d& t_CB,
                                 double jitter_u_px, double jitter_v_px) override;
 
@@ -400,8 +399,7 @@ const std::uint8_t* OsMesaScene::DrawStatic(double jitter_u_px, double jitter_v_
   return Finish();
 }
 
-const std::uint8_t* OsMesaScene::DrawMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px,
-                                            const PixelBox& box) {
+BoxPixels OsMesaScene::DrawMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px, const PixelBox& box) {
   // the box's colour is not cleared (a scissored colour clear was 0.06 ms of each
   // sub-frame): its depth is, and a pixel this draw reached has a depth below the
   // cleared 1.0 (every draw here is depth-tested, with writes, and lies well inside the
@@ -422,12 +420,8 @@ const std::uint8_t* OsMesaScene::DrawMoving(const BenchPose& pose, double jitter
   box_depth_.resize(static_cast<size_t>(box_w) * box_h);
   glPixelStorei(GL_PACK_ALIGNMENT, 2);
   glReadPixels(box.col0, h - 1 - box.row1, box_w, box_h, GL_DEPTH_COMPONENT, GL_UNSIGNED_SHORT, box_depth_.data());
-  std::uint8_t* __restrict rgba = box_rgba_.data();  // restrict: bytes may alias anything
-  const std::uint16_t* __restrict depth = box_depth_.data();
-  const size_t n = box_depth_.size();
-  for (size_t i = 0; i < n; ++i) rgba[4 * i + 3] = depth[i] != 0xFFFF ? 0xFF : 0;
   glDisable(GL_SCISSOR_TEST);
-  return box_rgba_.data();
+  return {box_rgba_.data(), box_depth_.data()};
 }
 
 }  // namespace
