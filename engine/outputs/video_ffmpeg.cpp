@@ -8,6 +8,12 @@
 // sensor's noisy frames took 46 % of a run's wall time with a video. CRF 23 is what
 // OpenCV asks for; the preset changes how hard the encoder searches, not the quality
 // it aims at.
+//
+// Threads: libx264 frame-threads, and the thread count changes the stream (each frame
+// thread searches motion only in the rows its reference has coded so far). Left to
+// itself libx264 takes 1.5 threads a CPU of the process's affinity, so the same run
+// gave other bytes pinned to one CPU than on two. The count is fixed at 3, libx264's own
+// choice for 2 CPUs, so a run writes the same file on any machine.
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
@@ -28,6 +34,7 @@ namespace twin::engine {
 namespace {
 
 constexpr const char* kH264Crf = "23";
+constexpr int kH264Threads = 3;
 
 class H264Encoder final : public VideoEncoder {
  public:
@@ -74,6 +81,7 @@ bool H264Encoder::Open(const std::string& file, double fps, const cv::Size& size
   if (format_->oformat->flags & AVFMT_GLOBALHEADER) codec_->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   if (av_opt_set(codec_->priv_data, "preset", preset.c_str(), 0) < 0) return false;
   av_opt_set(codec_->priv_data, "crf", kH264Crf, 0);
+  codec_->thread_count = kH264Threads;
   if (avcodec_open2(codec_, codec, nullptr) < 0) return false;
   if (avcodec_parameters_from_context(stream_->codecpar, codec_) < 0) return false;
   stream_->time_base = codec_->time_base;

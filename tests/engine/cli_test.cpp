@@ -387,6 +387,23 @@ TEST(CliVideo, ThePresetAskedForIsTheOneWritten) {
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "bad"));
 }
 
+// libx264's thread count changes the stream, and left to itself it follows the CPUs the
+// process may use: a run pinned to one CPU writes the same file as a run on all of them
+TEST(CliVideo, TheSameRunWritesTheSameFileOnOneCpuAsOnAll) {
+  testing::TempDir dir;
+  auto video = [&](const std::string& name, const std::string& prefix) {
+    const std::string file = (dir.path() / (name + ".mp4")).string();
+    const auto r = testing::RunCommand(prefix + kTwin + " run " + testing::SourcePath("scenes/nipvss.yaml") +
+                                       kModelCompute + " --set simulation.duration_s=1 --video " + file +
+                                       " --video-panel --out " + (dir.path() / name).string());
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return testing::ReadFile(file);
+  };
+  const std::string pinned = video("pinned", "taskset -c 0 "), all = video("all", "");
+  ASSERT_FALSE(pinned.empty());
+  EXPECT_TRUE(pinned == all) << "the files differ: " << pinned.size() << " and " << all.size() << " bytes";
+}
+
 // H.264 through FFmpeg: the frames come back with the colours written (BT.601 with Y in
 // 16..235 both ways), one per frame written, at the frame rate given
 TEST(VideoCodec, H264FramesDecodeToTheColoursWritten) {
