@@ -51,7 +51,7 @@ twin_test(network_tests
 
 set(TWIN_TEST_LIBS twin_vision)
 twin_test(vision_tests vision/vision_test.cpp vision/sensor_model_test.cpp vision/calibration_test.cpp
-          vision/hough_near_test.cpp vision/pixel_loops_test.cpp)
+          vision/hough_near_test.cpp vision/pixel_loops_test.cpp vision/render_process_test.cpp)
 # the formulas one pixel at a time, each product and sum rounded alone as in the loops
 set_source_files_properties(vision/pixel_loops_test.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(vision_tests PRIVATE opencv_imgcodecs)

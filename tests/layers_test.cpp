@@ -30,7 +30,9 @@ const std::map<std::string, Layer>& Layers() {
       {"engine/core", {{"engine/core"}, {"dlfcn.h"}}},
       {"network", {{"network", "engine/core"}, {}}},
       {"control", {{"control", "engine/core"}, {"Eigen"}}},
-      {"vision", {{"vision", "engine/core"}, {"Eigen", "opencv2", "GL", "png.h", "assimp", "emmintrin.h"}}},
+      // (POSIX for the renderer's copy in a process of its own, render_process.h)
+      {"vision",
+       {{"vision", "engine/core"}, with({"Eigen", "opencv2", "GL", "png.h", "assimp", "emmintrin.h"}, posix)}},
       {"engine/plant", {{"engine/plant", "engine/core", "control", "network", "vision"}, {"Eigen", "bullet"}}},
       {"engine/loop",
        {{"engine/loop", "engine/plant", "engine/core", "control", "network", "vision"}, {"Eigen", "opencv2"}}},

@@ -16,6 +16,7 @@ add_library(twin_vision
   checkerboard_calibration.cpp
   png_file.cpp
   renderer.cpp
+  render_process.cpp
   sensor_model.cpp
   camera_sensor.cpp
   estimator.cpp

@@ -3,14 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
-#include <exception>
-#include <functional>
-#include <mutex>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
-#include <thread>
 #include <utility>
 
 #include "engine/core/field_text.h"
@@ -126,87 +121,6 @@ CameraSensor::Optics CameraSensor::MakeOptics(const CameraConfig& camera, const 
   return o;
 }
 
-// A thread of its own with a renderer of its own (made, used and ended there, since a
-// GL context is current in one thread at a time), for a share of each frame's work.
-class CameraSensor::HelperThread {
- public:
-  using Task = std::function<void(Renderer&)>;
-
-  HelperThread(const CameraConfig& camera, const BenchBodies& geometry, const RenderView& view,
-               const LightConfig& light) {
-    thread_ = std::thread([this, camera, geometry, view, light] { Run(camera, geometry, view, light); });
-    std::unique_lock<std::mutex> lock(mutex_);
-    changed_.wait(lock, [this] { return ready_; });
-    if (error_) {
-      stop_ = true;
-      lock.unlock();
-      changed_.notify_all();
-      thread_.join();
-      std::rethrow_exception(error_);
-    }
-  }
-  ~HelperThread() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    changed_.notify_all();
-    thread_.join();
-  }
-  HelperThread(const HelperThread&) = delete;
-  HelperThread& operator=(const HelperThread&) = delete;
-
-  void Start(Task task) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      task_ = std::move(task);
-      busy_ = true;
-    }
-    changed_.notify_all();
-  }
-  // until the task is done; rethrows what it threw
-  void Wait() {
-    std::unique_lock<std::mutex> lock(mutex_);
-    changed_.wait(lock, [this] { return !busy_; });
-    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
-  }
-
- private:
-  void Run(const CameraConfig& camera, const BenchBodies& geometry, const RenderView& view, const LightConfig& light) {
-    std::unique_ptr<Renderer> renderer;
-    try {
-      renderer = std::make_unique<Renderer>(camera, geometry, view, light);
-    } catch (...) {
-      error_ = std::current_exception();
-    }
-    std::unique_lock<std::mutex> lock(mutex_);
-    ready_ = true;
-    changed_.notify_all();
-    while (renderer) {
-      changed_.wait(lock, [this] { return busy_ || stop_; });
-      if (stop_) break;
-      lock.unlock();
-      std::exception_ptr error;
-      try {
-        task_(*renderer);
-      } catch (...) {
-        error = std::current_exception();
-      }
-      lock.lock();
-      error_ = error;
-      busy_ = false;
-      changed_.notify_all();
-    }
-  }
-
-  std::mutex mutex_;
-  std::condition_variable changed_;
-  Task task_;
-  bool ready_ = false, busy_ = false, stop_ = false;
-  std::exception_ptr error_;
-  std::thread thread_;
-};
-
 CameraSensor::Rig::Rig(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry)
     : optics(MakeOptics(camera, light)),
       renderer(camera, geometry, optics.view, light),
@@ -273,10 +187,7 @@ CameraSensor::CameraSensor(const CameraConfig& camera, const LightConfig& light,
     throw std::invalid_argument("the noise table must hold at least one frame of draws");
   }
   if (render_threads < 1 || render_threads > 2) throw std::invalid_argument("render_threads must be 1 or 2");
-  if (render_threads == 2) {
-    if (!rig_->helper) rig_->helper = std::make_unique<HelperThread>(camera, geometry, optics_.view, light);
-    helper_ = rig_->helper.get();
-  }
+  wants_helper_ = render_threads == 2 && SubframeOffsets().size() > 1;
   wide_.create(optics_.view.height_px, optics_.view.width_px, CV_32F);
   photons_.create(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_32F);
   static_photons_.create(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_32F);
@@ -363,20 +274,9 @@ cv::Mat CameraSensor::DigitizeKept(std::uint32_t noise_offset) {
   // from the kept static image's conversion terms
   cv::Mat frame(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_8UC1);
   const SensorModel::PixelRect changed = LastChanged();
-  auto digitize = [&](int row_from, int row_to) {
-    sensor_.DigitizeKept(photons_.ptr<float>(), static_mean_e_, static_sigma_e_, changed, Normals(noise_offset),
-                         camera_.exposure_s, frame.ptr<std::uint8_t>(),
-                         SensorModel::PixelRect{0, row_from, CameraConfig::kWidthPx, row_to});
-  };
-  // with a helper, it converts the lower half of the rows (each pixel alone: the same bits)
-  if (helper_) {
-    const int half = CameraConfig::kHeightPx / 2;
-    helper_->Start([&](Renderer&) { digitize(half, CameraConfig::kHeightPx); });
-    digitize(0, half);
-    helper_->Wait();
-  } else {
-    digitize(0, CameraConfig::kHeightPx);
-  }
+  sensor_.DigitizeKept(photons_.ptr<float>(), static_mean_e_, static_sigma_e_, changed, Normals(noise_offset),
+                       camera_.exposure_s, frame.ptr<std::uint8_t>(),
+                       SensorModel::PixelRect{0, 0, CameraConfig::kWidthPx, CameraConfig::kHeightPx});
   return frame;
 }
 
@@ -465,6 +365,17 @@ cv::Mat CameraSensor::ExposeFrame(const std::vector<BenchPose>& poses, double tr
     all = {std::min(all.col0, boxes.back().col0), std::min(all.row0, boxes.back().row0),
            std::max(all.col1, boxes.back().col1), std::max(all.row1, boxes.back().row1)};
   }
+  // the helper's copy of the renderer draws the odd sub-frames from here on, while this
+  // thread draws the even ones (and first readies the sum)
+  const int step = helper_ ? 2 : 1;
+  if (helper_) {
+    std::vector<RenderProcess::Job> jobs;
+    for (int i = 1; i < n; i += 2) {
+      const auto [ju, jv] = Jitter(i, n);
+      jobs.push_back({poses[static_cast<size_t>(i)], ju, jv, boxes[static_cast<size_t>(i)]});
+    }
+    helper_->Start(jobs);
+  }
   double render_s = 0;
   if (weights != static_weights_) {
     const Clock::time_point t = Clock::now();
@@ -478,27 +389,18 @@ cv::Mat CameraSensor::ExposeFrame(const std::vector<BenchPose>& poses, double tr
   for (int r = all.row0; r <= all.row1; ++r)
     std::fill(acc + static_cast<size_t>(r) * width + all.col0, acc + static_cast<size_t>(r) * width + all.col1 + 1,
               0.0f);
-  // each sub-frame's box composed into a buffer of its own: with a helper it draws the
-  // odd sub-frames while this thread draws the even ones
+  // each sub-frame's box composed into a buffer of its own (the helper's into memory
+  // shared with it)
   const Clock::time_point render_start = Clock::now();
   subframe_boxes_.resize(static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    const Renderer::PixelBox& box = boxes[static_cast<size_t>(i)];
-    subframe_boxes_[static_cast<size_t>(i)].resize(static_cast<size_t>(box.col1 - box.col0 + 1) *
-                                                   static_cast<size_t>(box.row1 - box.row0 + 1));
-  }
-  auto compose = [&](Renderer& r, int i) {
+  for (int i = 0; i < n; i += step) {
     const auto [ju, jv] = Jitter(i, n);
     const Renderer::PixelBox& box = boxes[static_cast<size_t>(i)];
-    r.ComposeMoving(poses[static_cast<size_t>(i)], ju, jv, box, subframe_boxes_[static_cast<size_t>(i)].data(),
-                    static_cast<size_t>(box.col1 - box.col0 + 1));
-  };
-  if (helper_) {
-    helper_->Start([&](Renderer& r) {
-      for (int i = 1; i < n; i += 2) compose(r, i);
-    });
+    std::vector<float>& out = subframe_boxes_[static_cast<size_t>(i)];
+    out.resize(static_cast<size_t>(box.col1 - box.col0 + 1) * static_cast<size_t>(box.row1 - box.row0 + 1));
+    renderer_.ComposeMoving(poses[static_cast<size_t>(i)], ju, jv, box, out.data(),
+                            static_cast<size_t>(box.col1 - box.col0 + 1));
   }
-  for (int i = 0; i < n; i += helper_ ? 2 : 1) compose(renderer_, i);
   if (helper_) helper_->Wait();
   render_s += std::chrono::duration<double>(Clock::now() - render_start).count();
   const pixels::Table& loops = pixels::Loops();
@@ -506,7 +408,8 @@ cv::Mat CameraSensor::ExposeFrame(const std::vector<BenchPose>& poses, double tr
     const auto [ju, jv] = Jitter(i, n);
     const Renderer::PixelBox& box = boxes[static_cast<size_t>(i)];
     const std::vector<float>& layer = renderer_.StaticLayer(ju, jv);
-    const float* img = subframe_boxes_[static_cast<size_t>(i)].data();
+    const float* img =
+        i % step ? helper_->Output(static_cast<size_t>(i / 2)) : subframe_boxes_[static_cast<size_t>(i)].data();
     const size_t box_w = static_cast<size_t>(box.col1 - box.col0 + 1);
     const float w = weights[static_cast<size_t>(i)];
     // acc += w · (the render inside this sub-frame's box, the static layer outside it)
@@ -542,6 +445,12 @@ cv::Mat CameraSensor::ExposeFrame(const std::vector<BenchPose>& poses, double tr
   }
   timing_.render_s += render_s;
   timing_.sensor_s += std::chrono::duration<double>(Clock::now() - start).count() - render_s;
+  // the helper's copy of the renderer is made once this one has drawn a frame: the copy
+  // then holds this frame's static layers and compiled shaders as they are
+  if (wants_helper_ && !helper_) {
+    if (!rig_->helper) rig_->helper = std::make_unique<RenderProcess>(renderer_, static_cast<size_t>(n / 2));
+    helper_ = rig_->helper.get();
+  }
   return frame;
 }
 

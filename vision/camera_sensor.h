@@ -33,13 +33,12 @@
 // the bench's rollouts share rigs so. What the renderer draws does not depend on what
 // it drew before (renderer.h), so a frame is the same bit for bit either way.
 //
-// Cost, not result: with render_threads = 2 a second renderer of the same rig, on a
-// thread of its own, draws every other sub-frame while the caller's thread draws the
-// rest; both compose into per-sub-frame boxes, which are summed in the order
-// i = 0, 1, ... as before, so the frame is the same bit for bit with one thread or two
-// (renderer.h: a drawing depends on its inputs alone, whichever context draws it). The
-// same thread converts the lower half of the rows to Mono8 (each pixel is converted
-// alone, from its own noise draw).
+// Cost, not result: with render_threads = 2 a copy of the rig's renderer in a process of
+// its own (render_process.h: llvmpipe draws one scene at a time in a process) draws
+// every other sub-frame while the caller's thread draws the rest; the copy is made once
+// the rig's renderer has drawn the first frame. Each sub-frame's box is summed in the
+// order i = 0, 1, ... as before, so the frame is the same bit for bit with one renderer
+// or two (renderer.h: a drawing depends on its inputs alone, whichever copy draws it).
 #pragma once
 
 #include <cstdint>
@@ -52,6 +51,7 @@
 #include "vision/bench_pose.h"
 #include "vision/calibration.h"
 #include "vision/camera_model.h"
+#include "vision/render_process.h"
 #include "vision/renderer.h"
 
 namespace twin::vision {
@@ -75,8 +75,8 @@ struct RigCounts {
 class CameraSensor {
  public:
   // `normal_table` must hold at least one frame of draws (659 × 494).
-  // render_threads: 1, or 2 for a helper thread that draws every other sub-frame and
-  // converts half the rows
+  // render_threads: 1, or 2 for a second renderer (in a process of its own) that draws
+  // every other sub-frame
   CameraSensor(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry,
                NormalDraws normal_table, int render_threads = 1);
   CameraSensor(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry,
@@ -130,15 +130,14 @@ class CameraSensor {
     };
     std::vector<Tile> tiles;
   };
-  class HelperThread;
   // what the configuration alone makes (see the top of this file)
   struct Rig {
     Rig(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry);
     ~Rig();
     Optics optics;
     Renderer renderer;
-    SensorModel sensor;                    // with the camera's fixed pattern (PRNU, DSNU)
-    std::unique_ptr<HelperThread> helper;  // the second renderer, made when first asked for
+    SensorModel sensor;                     // with the camera's fixed pattern (PRNU, DSNU)
+    std::unique_ptr<RenderProcess> helper;  // the second renderer, made when first asked for
   };
   struct RigPool;
   static RigPool& ThreadPool();
@@ -174,7 +173,8 @@ class CameraSensor {
   cv::Mat static_photons_;                             // static_sum_ through the lens (without a blur)
   std::vector<float> static_mean_e_, static_sigma_e_;  // and its conversion terms (SensorModel::Keep)
   std::vector<float> static_weights_;
-  HelperThread* helper_ = nullptr;                  // the rig's, with render_threads = 2
+  bool wants_helper_ = false;                       // render_threads = 2, with sub-frames to share
+  RenderProcess* helper_ = nullptr;                 // the rig's, once made
   std::vector<std::vector<float>> subframe_boxes_;  // each sub-frame's moving box, composed
   Renderer::PixelBox last_union_{0, 0, -1, -1};     // the last frame's moving boxes in wide_
   cv::Rect last_output_;                            // and the output pixels they reached

@@ -140,8 +140,9 @@ struct RunOptions {
   std::function<void(double)> progress;
   // when set and true, the run stops at its next event with status `interrupted`
   const std::atomic<bool>* stop = nullptr;
-  // the threads that draw the camera's sub-frames, 1 or 2 (vision/camera_sensor.h);
-  // the frames, and so the results, are the same either way
+  // the renderers that draw the camera's sub-frames, 1 or 2, the second in a process of
+  // its own (vision/camera_sensor.h); the frames, and so the results, are the same
+  // either way
   int render_threads = 1;
   // time each stage (RunResult::profile, `twin run --profile`); without it the loop reads
   // no clock per event (two reads an event were 6 % of the Section VI scene's wall time)

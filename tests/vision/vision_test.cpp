@@ -205,9 +205,10 @@ TEST(CameraSensor, ARigFromThePoolGivesTheFramesOfANewOne) {
   EXPECT_EQ(CameraSensor::ThreadRigCounts().made, before_changes.made + 6);
 }
 
-// A helper thread drawing every other sub-frame gives the same frames bit for bit, with
-// motion blur's four sub-frames, with three (the helper draws one) and without blur (it
-// draws none), and a rig keeps its helper for the next sensor.
+// A second renderer (a copy in a process of its own, from the second frame on) drawing
+// every other sub-frame gives the same frames bit for bit, with motion blur's four
+// sub-frames, with three (the copy draws one) and without blur (none is made), and a
+// rig keeps its copy for the next sensor.
 TEST(CameraSensor, TwoRenderThreadsGiveTheFramesOfOne) {
   CameraConfig cam;
   cam.focal_length_mm = 4.03;  // this test's own rigs

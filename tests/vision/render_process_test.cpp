@@ -1,0 +1,77 @@
+// RenderProcess: a copy of a renderer in a process of its own draws the renderer's bits,
+// and a copy that ended is an error, not a hang.
+#include "vision/render_process.h"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace twin::vision {
+namespace {
+
+std::vector<RenderProcess::Job> Jobs(const Renderer& r, const std::vector<BenchPose>& poses) {
+  std::vector<RenderProcess::Job> jobs;
+  for (size_t i = 0; i < poses.size(); ++i) {
+    const double ju = 0.25 * static_cast<double>(i) - 0.375, jv = 0.125 - 0.25 * static_cast<double>(i);
+    jobs.push_back({poses[i], ju, jv, r.MovingBox(poses[i], ju, jv)});
+  }
+  return jobs;
+}
+
+size_t BoxPixels(const Renderer::PixelBox& b) {
+  return static_cast<size_t>(b.col1 - b.col0 + 1) * static_cast<size_t>(b.row1 - b.row0 + 1);
+}
+
+// the copy's boxes, for poses before and after it was made and for jitters whose static
+// layers the renderer had not drawn when it was made, against the renderer's own
+TEST(RenderProcess, TheCopyDrawsTheRenderersBits) {
+  CameraConfig cam;
+  Renderer renderer(cam, BenchBodies{});
+  renderer.Render({0.05, 0.1}, 0.125, 0.375);
+  RenderProcess copy(renderer, 3);
+  for (const std::vector<BenchPose>& poses : {std::vector<BenchPose>{{0.05, 0.1}, {-0.1, 0.3}},
+                                              std::vector<BenchPose>{{0.2, -0.4}, {0.0, 0.0}, {0.3, 1.2}}}) {
+    const std::vector<RenderProcess::Job> jobs = Jobs(renderer, poses);
+    copy.Start(jobs);
+    copy.Wait();
+    for (size_t j = 0; j < jobs.size(); ++j) {
+      const RenderProcess::Job& job = jobs[j];
+      std::vector<float> own(BoxPixels(job.box));
+      renderer.ComposeMoving(job.pose, job.jitter_u_px, job.jitter_v_px, job.box, own.data(),
+                             static_cast<size_t>(job.box.col1 - job.box.col0 + 1));
+      ASSERT_GT(own.size(), 100u);
+      EXPECT_EQ(std::memcmp(own.data(), copy.Output(j), own.size() * sizeof(float)), 0) << "job " << j;
+    }
+  }
+  EXPECT_THROW(copy.Start(Jobs(renderer, {{0, 0}, {0, 0}, {0, 0}, {0, 0}})), RenderError);  // more than made for
+}
+
+TEST(RenderProcess, ACopyThatEndedIsAnError) {
+  Renderer renderer(CameraConfig{}, BenchBodies{});
+  RenderProcess copy(renderer, 1);
+  ASSERT_EQ(::kill(copy.pid(), SIGKILL), 0);
+  EXPECT_THROW(
+      {
+        copy.Start(Jobs(renderer, {{0.0, 0.1}}));
+        copy.Wait();
+      },
+      RenderError);
+}
+
+TEST(RenderProcess, RefusesWhatItCannotCopy) {
+  Renderer renderer(CameraConfig{}, BenchBodies{});
+  EXPECT_THROW(RenderProcess(renderer, 0), RenderError);
+  EXPECT_THROW(RenderProcess(renderer, RenderProcess::kMaxJobs + 1), RenderError);
+  // llvmpipe's own rasterizer threads would not be in the copy
+  const std::string before = std::getenv("LP_NUM_THREADS") ? std::getenv("LP_NUM_THREADS") : "";
+  ::setenv("LP_NUM_THREADS", "2", 1);
+  EXPECT_THROW(RenderProcess(renderer, 1), RenderError);
+  ::setenv("LP_NUM_THREADS", before.c_str(), 1);
+}
+
+}  // namespace
+}  // namespace twin::vision

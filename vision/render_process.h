@@ -1,0 +1,64 @@
+// A copy of a Renderer in a process of its own, for a share of each frame's drawing.
+// llvmpipe rasterizes one scene at a time in a process (under its screen's lock, and
+// OSMesa makes one screen a process), so a second renderer on a thread of the same
+// process mostly waits for the first; a copy made by fork() has a screen of its own and
+// draws alongside. The copy is the renderer as it stands at the fork (its GL context,
+// compiled shaders and static layers), and what a renderer draws depends on its inputs
+// alone (renderer.h), so the copy's boxes are the caller's bits.
+//
+// The copy reads its jobs from a socket and composes each job's box (Renderer::
+// ComposeMoving) into memory shared with the caller; it ends when the caller's end of
+// the socket closes, or when the thread that made it ends (PR_SET_PDEATHSIG).
+//
+// Fork copies only the calling thread: no other thread may be drawing with OSMesa at
+// the time, and llvmpipe must rasterize in the calling thread (LP_NUM_THREADS = 0, as
+// renderer_gl.cpp sets unless the user did), since its own threads would not be copied.
+// Cost: a job's round trip is a write and a read on a Unix socket (some 20 µs of wake-
+// ups); the copy shares the caller's memory until either writes it.
+#pragma once
+
+#include <sys/types.h>
+
+#include <cstddef>
+#include <vector>
+
+#include "vision/bench_pose.h"
+#include "vision/renderer.h"
+
+namespace twin::vision {
+
+class RenderProcess {
+ public:
+  struct Job {
+    BenchPose pose;
+    double jitter_u_px = 0, jitter_v_px = 0;
+    Renderer::PixelBox box;
+  };
+  static constexpr size_t kMaxJobs = 16;  // half of CameraConfig's 32 sub-frames
+
+  // Forks a copy of `renderer`, for up to `max_jobs` boxes at once, each as large as the
+  // renderer's view at most. Throws RenderError when it cannot (LP_NUM_THREADS set to
+  // other than 0, more than kMaxJobs, or the system refuses the socket, memory or fork).
+  RenderProcess(Renderer& renderer, size_t max_jobs);
+  ~RenderProcess();  // ends the copy and waits for it
+  RenderProcess(const RenderProcess&) = delete;
+  RenderProcess& operator=(const RenderProcess&) = delete;
+
+  // the copy composes job j's box into Output(j), rows box width apart
+  void Start(const std::vector<Job>& jobs);
+  // until the copy has composed Start's jobs; throws RenderError with what the copy
+  // threw, or when it ended
+  void Wait();
+  const float* Output(size_t j) const { return shared_ + j * slot_floats_; }
+  pid_t pid() const { return pid_; }
+
+ private:
+  size_t max_jobs_, slot_floats_;
+  float* shared_ = nullptr;
+  size_t shared_bytes_ = 0;
+  int socket_ = -1;  // the caller's end
+  pid_t pid_ = -1;
+  bool busy_ = false;
+};
+
+}  // namespace twin::vision
