@@ -2,12 +2,15 @@
 // rollout; samples.csv, summary.json and, with the camera in the loop,
 // compute_times.csv (replayable), and optionally a video.
 
+#include <sched.h>
+
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <string>
 
 #include "control/controller.h"
 #include "engine/cli/cli.h"
@@ -29,11 +32,21 @@ std::vector<std::string> ControllerNameList() {
 
 struct RunFlags {
   bool force = false, keep_partial = false, profile = false;
-  // a second one draws every other sub-frame: on two CPUs it gained nothing measurable
-  // once the sensor converted only what the estimator reads (1.09 and 0.95 of one
-  // thread's wall time in two sets of pairs) and cost 18 MiB of memory
-  int render_threads = 1;
+  // "auto", "1" or "2": a second renderer, in a process of its own, draws every other
+  // sub-frame; a 30 s bench_nipvss run on two CPUs took 0.85 of one renderer's wall
+  // time (6 pairs), but with a video 1.05, since libx264 takes the second CPU
+  std::string render_threads = "auto";
 };
+
+// --render-threads auto: two renderers when this process may run on two CPUs or more
+// and writes no video
+int RenderThreads(const std::string& flag, bool video) {
+  if (flag != "auto") return std::stoi(flag);
+  cpu_set_t cpus;
+  CPU_ZERO(&cpus);
+  const int count = sched_getaffinity(0, sizeof cpus, &cpus) == 0 ? CPU_COUNT(&cpus) : 1;
+  return count >= 2 && !video ? 2 : 1;
+}
 
 // samples.csv and, with the camera, compute_times.csv (replayable with
 // vision.compute_time={mode: replay, file: ...}) written row by row while the run goes
@@ -89,7 +102,7 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine:
   engine::RunOptions options;
   options.controller = scene.simulation.controller;
   options.stop = &core::StopFlag();
-  options.render_threads = flags.render_threads;
+  options.render_threads = RenderThreads(flags.render_threads, !video.path.empty());
   options.profile = flags.profile;
   if (StderrIsTerminal()) options.progress = ShowProgress;
   // everything is checked before anything is created
@@ -186,8 +199,10 @@ Command AddRun(CLI::App& app) {
   cmd->add_flag("--profile", args->flags.profile,
                 "Print the wall time per stage and add it to summary.json (profile: stages_s, realtime_factor)");
   cmd->add_option("--render-threads", args->flags.render_threads,
-                  "Threads that draw the camera's sub-frames, 1 or 2; the results are the same either way")
-      ->check(CLI::Range(1, 2));
+                  "Renderers that draw the camera's sub-frames: 1, 2 (the second in a process of its own) or auto "
+                  "(2 where the run may use two CPUs and writes no video); the results are the same either way")
+      ->check(CLI::IsMember({"auto", "1", "2"}))
+      ->capture_default_str();
   cmd->add_flag("--keep-partial", args->flags.keep_partial,
                 "On SIGINT/SIGTERM keep samples.csv and a summary.json with status interrupted");
   return {cmd, [args] {

@@ -597,16 +597,18 @@ TEST(CliVideo, AVideoNeverChangesTheSimulation) {
 TEST(CliRun, RenderThreadsNeverChangeTheSimulation) {
   testing::TempDir dir;
   const std::string scene = testing::SourcePath("scenes/bench_nipvss.yaml");
-  std::string samples[2];
-  for (int threads = 1; threads <= 2; ++threads) {
-    const std::string out = (dir.path() / std::to_string(threads)).string();
-    const auto r = testing::RunCommand(kTwin + " run " + scene + " --set simulation.duration_s=1 --out " + out +
-                                       " --render-threads " + std::to_string(threads));
+  std::vector<std::string> samples;
+  // auto: two here unless pinned to one CPU
+  for (const std::string threads : {"1", "2", "auto", "auto"}) {
+    const std::string out = (dir.path() / std::to_string(samples.size())).string();
+    const std::string pin = samples.size() == 3 ? "taskset -c 0 " : "";
+    const auto r = testing::RunCommand(pin + kTwin + " run " + scene + " --set simulation.duration_s=1 --out " + out +
+                                       " --render-threads " + threads);
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    samples[threads - 1] = testing::ReadFile(out + "/samples.csv");
+    samples.push_back(testing::ReadFile(out + "/samples.csv"));
   }
   EXPECT_FALSE(samples[0].empty());
-  EXPECT_EQ(samples[0], samples[1]);
+  for (size_t i = 1; i < samples.size(); ++i) EXPECT_EQ(samples[0], samples[i]) << i;
   const auto bad =
       testing::RunCommand(kTwin + " run " + scene + " --render-threads 3 --out " + (dir.path() / "bad").string());
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
