@@ -188,6 +188,9 @@ CameraSensor::CameraSensor(const CameraConfig& camera, const LightConfig& light,
   }
   if (render_threads < 1 || render_threads > 2) throw std::invalid_argument("render_threads must be 1 or 2");
   wants_helper_ = render_threads == 2 && SubframeOffsets().size() > 1;
+  if (wants_helper_) {
+    if (const std::string why = RenderProcess::Obstacle(); !why.empty()) throw RenderError(why);
+  }
   wide_.create(optics_.view.height_px, optics_.view.width_px, CV_32F);
   photons_.create(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_32F);
   static_photons_.create(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_32F);

@@ -89,16 +89,21 @@ std::string SystemError(const char* what) {
 
 }  // namespace
 
+std::string RenderProcess::Obstacle() {
+  const char* lp = std::getenv("LP_NUM_THREADS");
+  if (!lp || std::string(lp) == "0") return "";
+  return std::string(
+             "a second renderer runs in a process of its own, which needs llvmpipe to rasterize in the "
+             "calling thread: LP_NUM_THREADS is ") +
+         lp + ", not 0";
+}
+
 RenderProcess::RenderProcess(Renderer& renderer, size_t max_jobs)
     : max_jobs_(max_jobs),
       slot_floats_(static_cast<size_t>(renderer.view().width_px) * static_cast<size_t>(renderer.view().height_px)) {
   if (max_jobs_ < 1 || max_jobs_ > kMaxJobs)
     throw RenderError("render process: 1 to " + std::to_string(kMaxJobs) + " jobs at once");
-  if (const char* lp = std::getenv("LP_NUM_THREADS"); lp && std::string(lp) != "0") {
-    throw RenderError(std::string("a second renderer runs in a process of its own, which needs llvmpipe to rasterize "
-                                  "in the calling thread: LP_NUM_THREADS is ") +
-                      lp + ", not 0");
-  }
+  if (const std::string why = Obstacle(); !why.empty()) throw RenderError(why);
   shared_bytes_ = max_jobs_ * slot_floats_ * sizeof(float);
   void* shared = ::mmap(nullptr, shared_bytes_, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
   if (shared == MAP_FAILED) throw RenderError(SystemError("mmap"));

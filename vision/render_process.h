@@ -20,6 +20,7 @@
 #include <sys/types.h>
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "vision/bench_pose.h"
@@ -40,6 +41,9 @@ class RenderProcess {
   // renderer's view at most. Throws RenderError when it cannot (LP_NUM_THREADS set to
   // other than 0, more than kMaxJobs, or the system refuses the socket, memory or fork).
   RenderProcess(Renderer& renderer, size_t max_jobs);
+  // why no copy can be made in this process, or "" when one can: LP_NUM_THREADS set to
+  // other than 0 (checked before anything is drawn, so that a run fails at its start)
+  static std::string Obstacle();
   ~RenderProcess();  // ends the copy and waits for it
   RenderProcess(const RenderProcess&) = delete;
   RenderProcess& operator=(const RenderProcess&) = delete;

@@ -20,6 +20,7 @@
 #include "engine/outputs/run_files.h"
 #include "engine/outputs/video_writer.h"
 #include "network/trace_io.h"
+#include "vision/render_process.h"
 
 namespace twin::cli {
 namespace {
@@ -38,10 +39,11 @@ struct RunFlags {
   std::string render_threads = "auto";
 };
 
-// --render-threads auto: two renderers when this process may run on two CPUs or more
-// and writes no video
+// --render-threads auto: two renderers when this process may run on two CPUs or more,
+// writes no video and can copy its renderer (vision/render_process.h)
 int RenderThreads(const std::string& flag, bool video) {
   if (flag != "auto") return std::stoi(flag);
+  if (!vision::RenderProcess::Obstacle().empty()) return 1;
   cpu_set_t cpus;
   CPU_ZERO(&cpus);
   const int count = sched_getaffinity(0, sizeof cpus, &cpus) == 0 ? CPU_COUNT(&cpus) : 1;

@@ -85,7 +85,7 @@ void BM_ExposeFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_ExposeFrame)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
 
-// one exposure as shipped by 1 or 2 render threads (CameraSensor's helper), wall time
+// one exposure as shipped by 1 or 2 renderers (the second a copy in a process of its own), wall time
 void BM_ExposeFrameThreads(benchmark::State& state) {
   const engine::Scene& s = Shipped();
   vision::CameraSensor sensor(s.camera, s.light, s.vision.geometry, Normals(), static_cast<int>(state.range(0)));

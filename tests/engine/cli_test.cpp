@@ -594,6 +594,20 @@ TEST(CliVideo, AVideoNeverChangesTheSimulation) {
   }
 }
 
+// llvmpipe's own threads would not be in a copy of the renderer: auto then takes one
+// renderer, and two are refused before the run starts
+TEST(CliRun, LlvmpipesOwnThreadsLeaveOneRenderer) {
+  testing::TempDir dir;
+  const std::string run = "LP_NUM_THREADS=2 " + kTwin + " run " + testing::SourcePath("scenes/bench_nipvss.yaml") +
+                          " --set simulation.duration_s=0.2 --out ";
+  const auto with_auto = testing::RunCommand(run + (dir.path() / "auto").string());
+  EXPECT_EQ(with_auto.exit_code, 0) << with_auto.output;
+  const auto two = testing::RunCommand(run + (dir.path() / "two").string() + " --render-threads 2");
+  EXPECT_EQ(two.exit_code, 1) << two.output;
+  EXPECT_NE(two.output.find("LP_NUM_THREADS is 2"), std::string::npos) << two.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "two"));
+}
+
 TEST(CliRun, RenderThreadsNeverChangeTheSimulation) {
   testing::TempDir dir;
   const std::string scene = testing::SourcePath("scenes/bench_nipvss.yaml");
