@@ -1,7 +1,8 @@
 #include "vision/calibration.h"
 
 #include <cmath>
-#include <opencv2/calib3d.hpp>
+
+#include "vision/pixel_loops.h"
 
 namespace twin::vision {
 
@@ -25,10 +26,13 @@ cv::Point2d Calibration::Distort(cv::Point2d n) const {
 }
 
 std::vector<cv::Point2d> Calibration::Undistort(const std::vector<cv::Point2d>& px) const {
-  std::vector<cv::Point2d> out;
+  // cv::undistortPoints(px, out, K, D, noArray(), noArray(), TermCriteria(COUNT | EPS,
+  // kUndistortIterations, kUndistortEps_px)) in its bits, vectorized (pixel_loops.h)
+  static_assert(sizeof(cv::Point2d) == 2 * sizeof(double), "cv::Point2d is a pair of doubles");
+  std::vector<cv::Point2d> out(px.size());
   if (px.empty()) return out;
-  cv::undistortPoints(px, out, K, D, cv::noArray(), cv::noArray(),
-                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-12));
+  const pixels::Lens lens{K(0, 0), K(1, 1), K(0, 2), K(1, 2), D[0], D[1], D[2], D[3], D[4]};
+  pixels::Loops().undistort(px.size(), &px[0].x, lens, kUndistortIterations, kUndistortEps_px, &out[0].x);
   return out;
 }
 

@@ -37,7 +37,11 @@ struct Calibration {
 
   // normalized pinhole coordinates → distorted normalized coordinates
   cv::Point2d Distort(cv::Point2d n) const;
-  // pixels → undistorted normalized coordinates (iterated to 1e-12)
+  // pixels → undistorted normalized coordinates: iterated until the reprojection error
+  // is below kUndistortEps_px, at most kUndistortIterations times (cv::undistortPoints'
+  // bits with those criteria)
+  static constexpr int kUndistortIterations = 100;
+  static constexpr double kUndistortEps_px = 1e-12;
   std::vector<cv::Point2d> Undistort(const std::vector<cv::Point2d>& px) const;
 
   Pixel Project(const cv::Vec3d& p_W) const;

@@ -107,11 +107,68 @@ void LayDrawn(std::size_t n, const std::uint8_t* __restrict rgba, const std::uin
   }
 }
 
+// cv::undistortPoints' iteration (OpenCV 4.6, calib3d's undistort.dispatch.cpp) for a
+// block of kLanes points side by side, each lane stopping where that loop stops: its
+// operations in its order. For finite points, the terms it adds for models beyond
+// Brown–Conrady (rational, thin prism, tilted sensor: zero here) add +0 or multiply by
+// 1, which changes no value but a zero's sign; the one such sign that carries on is
+// the start x0's, which gets its + 0.0 here too. No division or square root is kept
+// behind a condition, so that the lanes' loop vectorizes.
+constexpr std::size_t kLanes = 16;
+
+void Undistort(std::size_t n, const double* __restrict uv, const Lens& lens, int max_iterations, double eps_px,
+               double* __restrict xy) {
+  const double fx = lens.fx, fy = lens.fy, cx = lens.cx, cy = lens.cy;
+  const double k1 = lens.k1, k2 = lens.k2, p1 = lens.p1, p2 = lens.p2, k3 = lens.k3;
+  const double ifx = 1. / fx, ify = 1. / fy;
+  for (std::size_t first = 0; first < n; first += kLanes) {
+    const std::size_t m = n - first < kLanes ? n - first : kLanes;
+    // a short block repeats its last point in the lanes past it
+    alignas(64) double u[kLanes], v[kLanes], xd[kLanes], yd[kLanes], x0[kLanes], y0[kLanes], x[kLanes], y[kLanes];
+    alignas(64) long live[kLanes];
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      const std::size_t p = first + (l < m ? l : m - 1);
+      u[l] = uv[2 * p], v[l] = uv[2 * p + 1];
+      xd[l] = (u[l] - cx) * ifx, yd[l] = (v[l] - cy) * ify;
+      x0[l] = x[l] = xd[l] + 0.0, y0[l] = y[l] = yd[l] + 0.0;
+      live[l] = 1;
+    }
+    for (int j = 0; j < max_iterations; ++j) {
+      long any = 0;
+      for (std::size_t l = 0; l < kLanes; ++l) {
+        const double xj = x[l], yj = y[l];
+        double r2 = xj * xj + yj * yj;
+        const double icdist = 1 / (1 + ((k3 * r2 + k2) * r2 + k1) * r2);
+        const double dx = 2 * p1 * xj * yj + p2 * (r2 + 2 * xj * xj);
+        const double dy = p1 * (r2 + 2 * yj * yj) + 2 * p2 * xj * yj;
+        const double xn = (x0[l] - dx) * icdist, yn = (y0[l] - dy) * icdist;
+        // the reprojection error of (xn, yn), px
+        r2 = xn * xn + yn * yn;
+        const double r4 = r2 * r2, r6 = r4 * r2;
+        const double a1 = 2 * xn * yn, a2 = r2 + 2 * xn * xn, a3 = r2 + 2 * yn * yn;
+        const double cdist = 1 + k1 * r2 + k2 * r4 + k3 * r6;
+        const double ex = (xn * cdist + p1 * a1 + p2 * a2) * fx + cx - u[l];
+        const double ey = (yn * cdist + p1 * a3 + p2 * a1) * fy + cy - v[l];
+        const double error = __builtin_sqrt(ex * ex + ey * ey);
+        // a negative radial factor gives the distorted coordinates back and stops
+        const long go = live[l], negative = icdist < 0, met = error < eps_px;
+        const double xs = negative ? xd[l] : xn, ys = negative ? yd[l] : yn;
+        x[l] = go ? xs : xj;
+        y[l] = go ? ys : yj;
+        live[l] = go & (1 - negative) & (1 - met);
+        any |= live[l];
+      }
+      if (!any) break;
+    }
+    for (std::size_t l = 0; l < m; ++l) xy[2 * (first + l)] = x[l], xy[2 * (first + l) + 1] = y[l];
+  }
+}
+
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "LayDrawn reads RGBA pixels as little-endian words");
 
 }  // namespace
 
 extern const Table kTable;
-const Table kTable = {PhotonsToMono8, PhotonsToY12, Keep, KeptToMono8, AddWeighted, LayDrawn};
+const Table kTable = {PhotonsToMono8, PhotonsToY12, Keep, KeptToMono8, AddWeighted, LayDrawn, Undistort};
 
 }  // namespace twin::vision::pixels::TWIN_PIXEL_LEVEL

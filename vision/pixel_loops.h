@@ -1,6 +1,7 @@
 // The camera's per-pixel loops, over frames of 659 × 494 pixels: the sensor's conversion
 // of charge to codes (sensor_model.h, EMVA 1288), the sum of the sub-frames (motion blur,
-// camera_sensor.h) and the laying of a drawn box on the static layer (renderer.h).
+// camera_sensor.h), the laying of a drawn box on the static layer (renderer.h) and the
+// undistortion of pixels through the lens (calibration.h).
 //
 // One source, pixel_loops.cpp, is built for three x86-64 levels: the baseline (SSE2),
 // x86-64-v3 (AVX2) and x86-64-v4 (AVX-512); Loops() gives the widest this CPU runs.
@@ -10,6 +11,10 @@
 // (BM_DigitizeKept, the data in cache) took 0.27 ms at the baseline, 0.14 ms at v3 and
 // 0.073 ms at v4 on the machine the figures of README were measured on; read from
 // memory, as in an exposure, it is bound by the 13 bytes a pixel read.
+//
+// Undistorting all the camera's pixels (its optics, at start-up; BM_UndistortFrame) took
+// 30.5 ms at the baseline, 9.4 ms at v3 and 4.8 ms at v4 against cv::undistortPoints'
+// 66.5 ms, in the same bits.
 //
 // This header holds declarations only: the levels' objects must share no inline code.
 #pragma once
@@ -24,6 +29,13 @@ namespace twin::vision::pixels {
 // black level (DN), all of the 12-bit code
 struct Terms {
   float dark_e, dark2, full_well, k, black;
+};
+
+// OpenCV's pinhole and Brown–Conrady lens as calibration.h states it: the camera
+// matrix's fx, fy, cx, cy (px) and k1, k2, p1, p2, k3
+struct Lens {
+  double fx, fy, cx, cy;
+  double k1, k2, p1, p2, k3;
 };
 
 // Each loop does pixels [0, n) of the arrays it is given; z holds a standard normal per
@@ -48,6 +60,13 @@ struct Table {
   // cleared 0xFFFF (something was drawn there), else under_p
   void (*lay_drawn)(std::size_t n, const std::uint8_t* rgba, const std::uint16_t* depth, const float* under,
                     float* out);
+  // the undistorted normalized coordinates (x_p, y_p) of pixels (u_p, v_p), both as
+  // interleaved pairs (cv::Point2d's layout): OpenCV 4.6's cv::undistortPoints without R
+  // and P, with the criteria COUNT | EPS (max_iterations, eps_px), in its bits. From
+  // x'' = (u - cx) / fx, the fixed point x ← (x'' − δ(x)) / (1 + k1 r² + k2 r⁴ + k3 r⁶)
+  // (δ the tangential terms), stopped once the point's reprojection error is below
+  // eps_px, or given x'' where the radial factor turns negative
+  void (*undistort)(std::size_t n, const double* uv, const Lens& lens, int max_iterations, double eps_px, double* xy);
 };
 
 enum class Level { kBaseline, kX86_64_V3, kX86_64_V4 };

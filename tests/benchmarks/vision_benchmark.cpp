@@ -4,6 +4,7 @@
 // Run: ./build/tests/twin_benchmarks --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <opencv2/calib3d.hpp>
 #include <random>
 
 #include "control/controller.h"
@@ -11,6 +12,7 @@
 #include "engine/loop/closed_loop.h"
 #include "engine/outputs/overlay.h"
 #include "engine/scene/scene.h"
+#include "vision/calibration.h"
 #include "vision/camera_sensor.h"
 #include "vision/estimator.h"
 #include "vision/pixel_loops.h"
@@ -131,6 +133,40 @@ void BM_DigitizeKept(benchmark::State& state) {
   state.SetLabel(vision::pixels::Name(level));
 }
 BENCHMARK(BM_DigitizeKept)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+
+// the undistortion of every pixel of the shipped camera (its optics, at start-up) by the
+// pixel loops' level (0 the baseline, 1 x86-64-v3, 2 x86-64-v4; skipped where the CPU
+// lacks it), and (3) by cv::undistortPoints, whose bits they give
+void BM_UndistortFrame(benchmark::State& state) {
+  const vision::Calibration c = vision::Calibration::Ideal(Shipped().camera);
+  std::vector<cv::Point2d> px, out;
+  for (int r = 0; r < vision::CameraConfig::kHeightPx; ++r)
+    for (int col = 0; col < vision::CameraConfig::kWidthPx; ++col) px.emplace_back(col, r);
+  if (state.range(0) == 3) {
+    const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
+                                    vision::Calibration::kUndistortIterations, vision::Calibration::kUndistortEps_px);
+    for (auto _ : state) {
+      cv::undistortPoints(px, out, c.K, c.D, cv::noArray(), cv::noArray(), criteria);
+      benchmark::DoNotOptimize(out.data());
+    }
+    state.SetLabel("cv::undistortPoints");
+    return;
+  }
+  const vision::pixels::Level level = vision::pixels::kLevels[state.range(0)];
+  if (!vision::pixels::Runs(level)) {
+    state.SkipWithError("this CPU does not run the level");
+    return;
+  }
+  const vision::pixels::Lens lens{c.K(0, 0), c.K(1, 1), c.K(0, 2), c.K(1, 2), c.D[0], c.D[1], c.D[2], c.D[3], c.D[4]};
+  out.resize(px.size());
+  for (auto _ : state) {
+    vision::pixels::LoopsOf(level).undistort(px.size(), &px[0].x, lens, vision::Calibration::kUndistortIterations,
+                                             vision::Calibration::kUndistortEps_px, &out[0].x);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetLabel(vision::pixels::Name(level));
+}
+BENCHMARK(BM_UndistortFrame)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
 // one update of the predictor (13)+(42) of the shipped scene's design
 void BM_ControllerUpdate(benchmark::State& state) {

@@ -1,5 +1,6 @@
 // The per-pixel loops of every x86-64 level this CPU runs against the formulas of
-// pixel_loops.h, evaluated here one pixel at a time: the same bits, pixel for pixel.
+// pixel_loops.h, evaluated here one pixel at a time, and the undistortion against
+// OpenCV's cv::undistortPoints: the same bits, pixel for pixel.
 #include "vision/pixel_loops.h"
 
 #include <gtest/gtest.h>
@@ -7,8 +8,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <opencv2/calib3d.hpp>
 #include <random>
+#include <string>
 #include <vector>
+
+#include "vision/calibration.h"
 
 namespace twin::vision::pixels {
 namespace {
@@ -134,6 +139,86 @@ TEST(PixelLoops, TheTestDataReachTheClipsAndTheFullWell) {
   EXPECT_GT(zero, 0);
   EXPECT_GT(top, 0);
   EXPECT_GT(full, top / 2);
+}
+
+// the lenses of the undistortion's test: the shipped camera's, the shipped calibration's
+// and random ones, up to strong barrel and pincushion distortion
+std::vector<Calibration> TestLenses() {
+  std::vector<Calibration> lenses{
+      Calibration::Ideal(CameraConfig{}),
+      ReadCalibration(std::string(TWIN_SOURCE_DIR) + "/assets/calibration/acA640-120gm_4mm.yaml")};
+  std::mt19937_64 gen(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int i = 0; i < 6; ++i) {
+    Calibration c;
+    const double f = 700 + 200 * unit(gen);
+    c.K = cv::Matx33d(f, 0, 329 + 10 * unit(gen), 0, f * (1 + 0.01 * unit(gen)), 246.5 + 10 * unit(gen), 0, 0, 1);
+    c.D = {0.5 * unit(gen), 0.1 * unit(gen), 0.005 * unit(gen), 0.005 * unit(gen), 0.05 * unit(gen)};
+    lenses.push_back(c);
+  }
+  return lenses;
+}
+
+// every pixel of a frame, the principal point, and points far outside it (where the
+// radial factor turns negative or the iteration does not settle)
+std::vector<cv::Point2d> TestPixels(const Calibration& c) {
+  std::vector<cv::Point2d> px;
+  for (int r = 0; r < CameraConfig::kHeightPx; ++r)
+    for (int col = 0; col < CameraConfig::kWidthPx; ++col) px.emplace_back(col, r);
+  px.emplace_back(c.K(0, 2), c.K(1, 2));
+  std::mt19937_64 gen(5);
+  std::uniform_real_distribution<double> far(-3000.0, 3000.0);
+  for (int i = 0; i < 4000; ++i) px.emplace_back(far(gen), far(gen));
+  return px;
+}
+
+TEST(PixelLoops, EveryLevelUndistortsInOpenCVsBits) {
+  int reset = 0;
+  for (const Calibration& c : TestLenses()) {
+    const std::vector<cv::Point2d> px = TestPixels(c);
+    const Lens lens{c.K(0, 0), c.K(1, 1), c.K(0, 2), c.K(1, 2), c.D[0], c.D[1], c.D[2], c.D[3], c.D[4]};
+    // the calibration's criteria, and a count that stops most points before they settle
+    for (const int count : {Calibration::kUndistortIterations, 3}) {
+      const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, count,
+                                      Calibration::kUndistortEps_px);
+      std::vector<cv::Point2d> want;
+      cv::undistortPoints(px, want, c.K, c.D, cv::noArray(), cv::noArray(), criteria);
+      for (const Level level : kLevels) {
+        if (!Runs(level)) continue;
+        SCOPED_TRACE(std::string(Name(level)) + ", k1 " + std::to_string(c.D[0]) + ", count " + std::to_string(count));
+        const Table& loops = LoopsOf(level);
+        std::vector<cv::Point2d> got(px.size());
+        loops.undistort(px.size(), &px[0].x, lens, count, criteria.epsilon, &got[0].x);
+        EXPECT_TRUE(SameBits(got, want));
+        // lengths around the lanes (16), from an odd offset
+        for (const long n : {0, 1, 15, 16, 17, 33}) {
+          std::vector<cv::Point2d> part(static_cast<std::size_t>(n) + 1);
+          loops.undistort(part.size() - 1, &px[3].x, lens, count, criteria.epsilon, &part[0].x);
+          part.pop_back();
+          EXPECT_TRUE(SameBits(part, std::vector<cv::Point2d>(want.begin() + 3, want.begin() + 3 + n))) << n;
+        }
+      }
+      if (count < Calibration::kUndistortIterations) {
+        // stopped early, the frame's corner is still off its pixel where the lens bends much
+        if (std::abs(c.D[0]) > 0.1) {
+          EXPECT_GT(std::abs(c.Distort(want[0]).x * c.K(0, 0) + c.K(0, 2) - px[0].x), 1e-6);
+        }
+        continue;
+      }
+      // an independent check of the frame's pixels: the lens maps each back onto its pixel
+      for (std::size_t i = 0; i < px.size(); ++i) {
+        const cv::Point2d d = c.Distort(want[i]);
+        const double error = std::hypot(c.K(0, 0) * d.x + c.K(0, 2) - px[i].x, c.K(1, 1) * d.y + c.K(1, 2) - px[i].y);
+        if (i < static_cast<std::size_t>(CameraConfig::kWidthPx) * CameraConfig::kHeightPx && std::abs(c.D[0]) < 0.2) {
+          EXPECT_LT(error, 1e-9) << "pixel " << px[i];
+        }
+        // a radial factor that turned negative gave the distorted coordinates back
+        const cv::Point2d given((px[i].x - c.K(0, 2)) / c.K(0, 0), (px[i].y - c.K(1, 2)) / c.K(1, 1));
+        reset += cv::norm(want[i] - given) < 1e-12 && error > 1e-6;
+      }
+    }
+  }
+  EXPECT_GT(reset, 0);  // the far points reach that end
 }
 
 }  // namespace
