@@ -64,24 +64,12 @@ std::vector<CameraSensor::Optics::Tile> CameraSensor::Tiles(const cv::Mat& map_u
 CameraSensor::Optics CameraSensor::MakeOptics(const CameraConfig& camera, const LightConfig& light) {
   const int w = CameraConfig::kWidthPx, h = CameraConfig::kHeightPx;
   const Calibration truth = Calibration::Ideal(camera);
-  // the undistorted normalized directions of the pixels, row-major: most of a camera's
-  // set-up (about 70 ms), so in parts side by side where CPUs are free (each point is
-  // undistorted alone: the same bits in any parts)
-  const size_t count = static_cast<size_t>(w) * static_cast<size_t>(h);
-  std::vector<cv::Point2d> n(count);
-  constexpr int kParts = 8;
-  cv::parallel_for_(cv::Range(0, kParts), [&](const cv::Range& parts) {
-    for (int i = parts.start; i < parts.end; ++i) {
-      const size_t from = count * static_cast<size_t>(i) / kParts, to = count * static_cast<size_t>(i + 1) / kParts;
-      std::vector<cv::Point2d> px;
-      px.reserve(to - from);
-      for (size_t p = from; p < to; ++p)
-        px.emplace_back(static_cast<double>(p % static_cast<size_t>(w)),
-                        static_cast<double>(p / static_cast<size_t>(w)));
-      const std::vector<cv::Point2d> part = truth.Undistort(px);
-      std::copy(part.begin(), part.end(), n.begin() + static_cast<std::ptrdiff_t>(from));
-    }
-  });
+  // the undistorted normalized directions of the pixels, row-major
+  std::vector<cv::Point2d> px;
+  px.reserve(static_cast<size_t>(w) * static_cast<size_t>(h));
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c) px.emplace_back(c, r);
+  const std::vector<cv::Point2d> n = truth.Undistort(px);
   Optics o;
   o.remap = false;
   const double sigma = camera.BlurSigmaPx(light);
