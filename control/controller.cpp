@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -14,20 +15,22 @@ const double* InputLog::Held(std::int64_t i) const {
   return values_.data() + (i - first_) * m_;
 }
 
+void InputLog::CopyTo(std::int64_t i, double* out) const {
+  if (i < 0)
+    std::fill_n(out, m_, 0.0);
+  else
+    std::copy_n(Held(i), m_, out);
+}
+
 Vector InputLog::At(std::int64_t i) const {
-  if (i < 0) return Vector::Zero(m_);
-  return Eigen::Map<const Vector>(Held(i), m_);
+  Vector u(m_);
+  CopyTo(i, u.data());
+  return u;
 }
 
 Vector InputLog::Stacked(std::int64_t k, int count) const {
   Vector out(static_cast<Eigen::Index>(count) * m_);
-  for (int i = 0; i < count; ++i) {
-    auto part = out.segment(static_cast<Eigen::Index>(i) * m_, m_);
-    if (k - 1 - i < 0)
-      part.setZero();
-    else
-      part = Eigen::Map<const Vector>(Held(k - 1 - i), m_);
-  }
+  for (int i = 0; i < count; ++i) CopyTo(k - 1 - i, out.data() + static_cast<std::ptrdiff_t>(i) * m_);
   return out;
 }
 

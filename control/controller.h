@@ -56,6 +56,8 @@ class InputLog {
  private:
   // u_i's m values; throws std::out_of_range for a forgotten or future index
   const double* Held(std::int64_t i) const;
+  // u_i (0 for i < 0) into out's m values
+  void CopyTo(std::int64_t i, double* out) const;
 
   int m_;
   std::int64_t first_ = 0;      // the index of the first input held
