@@ -200,12 +200,6 @@ Scene SceneWith(const Scene& scene, const std::vector<Setting>& settings, bool s
   return s;
 }
 
-std::string Number(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.17g", v);
-  return text;
-}
-
 }  // namespace
 
 Scene SceneForJob(const Scene& scene, const BenchJob& job, double* tau_sc_bound_s, int* N1) {
@@ -261,7 +255,7 @@ BenchRun RunJob(const Scene& scene, const BenchJob& job, std::string* csv) {
         m,
         [&](double v) {
           BenchJob trial = job;
-          trial.settings.push_back({m.key, Number(v)});
+          trial.settings.push_back({m.key, OverrideNumber(v)});
           bool scale_actuator = m.key == kDelayScaleKey && m.actuator;
           if (scene.bench.sweep)
             for (const SweepAxis& a : scene.bench.sweep->axes)

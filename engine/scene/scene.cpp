@@ -353,18 +353,21 @@ void CheckBenchKeys(const Scene& s, const SceneNode& root) {
     }
   }
   if (const auto& m = s.bench.margin) {
-    char lo[32], hi[32];
-    std::snprintf(lo, sizeof lo, "%.17g", m->lo);
-    std::snprintf(hi, sizeof hi, "%.17g", m->hi);
     if (m->at_sweep_points && s.bench.sweep)
       for (const SweepAxis& a : s.bench.sweep->axes)
         if (a.key == m->key) Fail(root, "bench.margin.key", "'" + m->key + "' is also a sweep axis");
-    check("bench.margin.lo", m->key, lo, true);
-    check("bench.margin.hi", m->key, hi, true);
+    check("bench.margin.lo", m->key, OverrideNumber(m->lo), true);
+    check("bench.margin.hi", m->key, OverrideNumber(m->hi), true);
   }
 }
 
 }  // namespace
+
+std::string OverrideNumber(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", v);
+  return text;
+}
 
 Scene LoadScene(const std::string& file, const std::vector<std::string>& overrides,
                 std::optional<std::int64_t> packets) {

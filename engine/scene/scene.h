@@ -270,6 +270,9 @@ Scene LoadScene(const std::string& file, const std::vector<std::string>& overrid
 // bench.margin (which LoadScene does to check them): for the bench's own points.
 Scene LoadScenePoint(const std::string& file, const std::vector<std::string>& overrides);
 
+// v as an override's value (`--set key=VALUE`) that reads back as v exactly (%.17g)
+std::string OverrideNumber(double v);
+
 // Checks the rules between sections and fills what derives from them (the design
 // specification, the camera's bench geometry, default initial state and bench
 // controllers). LoadScene calls it; so do tools that change a loaded scene.
