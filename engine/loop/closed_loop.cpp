@@ -78,13 +78,10 @@ void LoopState::Settle(bool all) {
     metrics.Add(s);
     ++result.sample_count;
     if (options.sample_sink) {
-      if (options.profile) {
-        const Clock::time_point t0 = Clock::now();
-        options.sample_sink(s);
-        result.profile.outputs_s += Seconds(Clock::now() - t0);
-      } else {
-        options.sample_sink(s);
-      }
+      // the clock is read only when profiled (RunOptions::profile)
+      const Clock::time_point t0 = options.profile ? Clock::now() : Clock::time_point();
+      options.sample_sink(s);
+      if (options.profile) result.profile.outputs_s += Seconds(Clock::now() - t0);
     }
     if (options.keep_samples) result.samples.push_back(std::move(s));
     open.pop_front();
