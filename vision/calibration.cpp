@@ -2,8 +2,6 @@
 
 #include <cmath>
 
-#include "vision/pixel_loops.h"
-
 namespace twin::vision {
 
 Calibration Calibration::Ideal(const CameraConfig& camera) {
@@ -31,8 +29,7 @@ std::vector<cv::Point2d> Calibration::Undistort(const std::vector<cv::Point2d>& 
   static_assert(sizeof(cv::Point2d) == 2 * sizeof(double), "cv::Point2d is a pair of doubles");
   std::vector<cv::Point2d> out(px.size());
   if (px.empty()) return out;
-  const pixels::Lens lens{K(0, 0), K(1, 1), K(0, 2), K(1, 2), D[0], D[1], D[2], D[3], D[4]};
-  pixels::Loops().undistort(px.size(), &px[0].x, lens, kUndistortIterations, kUndistortEps_px, &out[0].x);
+  pixels::Loops().undistort(px.size(), &px[0].x, lens(), kUndistortIterations, kUndistortEps_px, &out[0].x);
   return out;
 }
 

@@ -17,6 +17,7 @@
 
 #include "engine/core/error.h"
 #include "vision/camera_model.h"
+#include "vision/pixel_loops.h"
 
 namespace twin::vision {
 
@@ -43,6 +44,8 @@ struct Calibration {
   static constexpr int kUndistortIterations = 100;
   static constexpr double kUndistortEps_px = 1e-12;
   std::vector<cv::Point2d> Undistort(const std::vector<cv::Point2d>& px) const;
+  // K and D as the pixel loops' undistortion takes them
+  pixels::Lens lens() const { return {K(0, 0), K(1, 1), K(0, 2), K(1, 2), D[0], D[1], D[2], D[3], D[4]}; }
 
   Pixel Project(const cv::Vec3d& p_W) const;
   // the points of the plane z = z_W seen at the pixels, (x_W, y_W); false for a ray

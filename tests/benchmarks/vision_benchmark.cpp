@@ -157,10 +157,9 @@ void BM_UndistortFrame(benchmark::State& state) {
     state.SkipWithError("this CPU does not run the level");
     return;
   }
-  const vision::pixels::Lens lens{c.K(0, 0), c.K(1, 1), c.K(0, 2), c.K(1, 2), c.D[0], c.D[1], c.D[2], c.D[3], c.D[4]};
   out.resize(px.size());
   for (auto _ : state) {
-    vision::pixels::LoopsOf(level).undistort(px.size(), &px[0].x, lens, vision::Calibration::kUndistortIterations,
+    vision::pixels::LoopsOf(level).undistort(px.size(), &px[0].x, c.lens(), vision::Calibration::kUndistortIterations,
                                              vision::Calibration::kUndistortEps_px, &out[0].x);
     benchmark::DoNotOptimize(out.data());
   }

@@ -176,7 +176,7 @@ TEST(PixelLoops, EveryLevelUndistortsInOpenCVsBits) {
   int reset = 0;
   for (const Calibration& c : TestLenses()) {
     const std::vector<cv::Point2d> px = TestPixels(c);
-    const Lens lens{c.K(0, 0), c.K(1, 1), c.K(0, 2), c.K(1, 2), c.D[0], c.D[1], c.D[2], c.D[3], c.D[4]};
+    const Lens lens = c.lens();
     // the calibration's criteria, and a count that stops most points before they settle
     for (const int count : {Calibration::kUndistortIterations, 3}) {
       const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, count,
