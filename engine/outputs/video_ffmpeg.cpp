@@ -14,6 +14,13 @@
 // itself libx264 takes 1.5 threads a CPU of the process's affinity, so the same run
 // gave other bytes pinned to one CPU than on two. The count is fixed at 3, libx264's own
 // choice for 2 CPUs, so a run writes the same file on any machine.
+//
+// No B-frames, whatever the preset: the sensor's temporal noise (EMVA 1288 shot and dark
+// noise, fresh in every frame) leaves B-frames little to predict, and choosing and
+// coding them was a quarter of the encoder's work. On the 30 s bench_nipvss video with
+// its panel at veryfast, B-frames took the file from 403 to 348 kb/s (−14 %) at the same
+// quality (x264's own PSNR of Y 41.92 against 41.86 dB, SSIM 0.9837 against 0.9833)
+// and the run 1.35× as long. Without them frames are also coded in their order.
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
@@ -81,6 +88,7 @@ bool H264Encoder::Open(const std::string& file, double fps, const cv::Size& size
   if (format_->oformat->flags & AVFMT_GLOBALHEADER) codec_->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   if (av_opt_set(codec_->priv_data, "preset", preset.c_str(), 0) < 0) return false;
   av_opt_set(codec_->priv_data, "crf", kH264Crf, 0);
+  codec_->max_b_frames = 0;  // libx264's bframes, over the preset's
   codec_->thread_count = kH264Threads;
   if (avcodec_open2(codec_, codec, nullptr) < 0) return false;
   if (avcodec_parameters_from_context(stream_->codecpar, codec_) < 0) return false;

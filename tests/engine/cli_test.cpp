@@ -364,7 +364,8 @@ TEST(CliVideo, WritesAnH264VideoWithOneFramePerSample) {
 }
 
 // --video-preset reaches libx264, which names its settings in the stream: ultrafast
-// codes without CABAC, the default veryfast with it; a preset libx264 lacks is refused
+// codes without CABAC, the default veryfast with it, and neither they nor medium (three
+// B-frames of its own) code B-frames; a preset libx264 lacks is refused
 TEST(CliVideo, ThePresetAskedForIsTheOneWritten) {
   testing::TempDir dir;
   auto settings = [&](const std::string& preset) {
@@ -376,10 +377,14 @@ TEST(CliVideo, ThePresetAskedForIsTheOneWritten) {
     EXPECT_EQ(r.exit_code, 0) << r.output;
     const std::string bytes = testing::ReadFile(video);
     const size_t at = bytes.find("options: ");
-    return at == std::string::npos ? std::string() : bytes.substr(at, 200);
+    return at == std::string::npos ? std::string() : bytes.substr(at, 700);
   };
-  EXPECT_NE(settings("ultrafast").find("cabac=0"), std::string::npos);
-  EXPECT_NE(settings("").find("cabac=1"), std::string::npos);
+  const std::string ultrafast = settings("ultrafast"), veryfast = settings(""), medium = settings("medium");
+  EXPECT_NE(ultrafast.find("cabac=0"), std::string::npos);
+  EXPECT_NE(veryfast.find("cabac=1"), std::string::npos);
+  for (const std::string* s : {&ultrafast, &veryfast, &medium})
+    EXPECT_NE(s->find(" bframes=0 "), std::string::npos) << *s;
+  EXPECT_NE(medium.find(" subme=7 "), std::string::npos) << medium;  // medium's own search
   const auto bad = testing::RunCommand(kTwin + " run " + testing::SourcePath("scenes/nipvss.yaml") +
                                        " --video v.mp4 --video-preset fastest --out " + (dir.path() / "bad").string());
   EXPECT_EQ(bad.exit_code, 2);
