@@ -3,6 +3,7 @@
 // internal failure; 130 or 143 when stopped by SIGINT or SIGTERM (nothing left behind).
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
 #include <utility>
 #include <vector>
 
@@ -25,9 +26,14 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
-  // the commands that film the bench (their buffers are large; validate stays quick)
+  // the commands that film the bench (their buffers are large; validate stays quick).
+  // OpenCV works on the calling thread: twin shares the CPUs out itself (the second
+  // renderer, a bench's rollouts side by side, the writers' threads), and OpenCV's pool,
+  // across which Canny splits its region of interest, woke a worker for each frame that
+  // then spun waiting for more (a 30 s vision run takes 0.85 of its CPU time without it,
+  // at the same wall time; the edges are the same).
   for (const char* name : {"run", "frame", "bench", "calibrate", "vision-check"})
-    if (app.got_subcommand(name)) twin::core::HeapOnHugePages();
+    if (app.got_subcommand(name)) twin::core::HeapOnHugePages(), cv::setNumThreads(1);
   twin::core::InstallStopHandlers();
   try {
     for (const twin::cli::Command& c : commands)

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
@@ -120,6 +121,33 @@ TEST(Estimator, ConvertingOnlyWhatItReadsGivesTheWholeFramesEstimates) {
   }
   std::cout << "the estimator asked for " << 100.0 * asked / total << " % of the pixels\n";
   EXPECT_LT(asked, total / 3);
+}
+
+// twin runs OpenCV on the calling thread (engine/cli/main.cpp); Canny, which splits its
+// region of interest across OpenCV's pool otherwise, gives the same edges either way
+TEST(Estimator, OpenCvsThreadsLeaveTheEstimatesAsTheyAre) {
+  CameraConfig cam;
+  const BenchBodies g;
+  CameraSensor sensor(cam, LightConfig{}, g, Normals(4));
+  Estimator pooled(Calibration::Ideal(cam), g, EstimatorConfig{}), alone(Calibration::Ideal(cam), g, EstimatorConfig{});
+  // Canny takes as many stripes as CPUs the process may use, up to the pool's threads
+  if (cv::getNumberOfCPUs() < 2) GTEST_SKIP() << "one CPU: OpenCV's pool would not split Canny's region";
+  const int threads = cv::getNumThreads();
+  ASSERT_GT(threads, 1);
+  for (int k = 0; k < 40; ++k) {
+    const BenchPose p{0.2 * std::sin(0.1 * k), 0.25 * std::sin(0.15 * k)};
+    if (k == 20) pooled.Reset(), alone.Reset();  // a search over all angles
+    const cv::Mat frame = sensor.Expose(std::vector<BenchPose>(4, p), 0.0, 1000 * k);
+    cv::setNumThreads(threads);
+    const auto a = pooled.Estimate(frame);
+    cv::setNumThreads(1);
+    const auto b = alone.Estimate(frame);
+    ASSERT_TRUE(a && b) << k;
+    EXPECT_EQ(a->alpha_m, b->alpha_m) << k;
+    EXPECT_EQ(a->theta_rad, b->theta_rad) << k;
+    EXPECT_EQ(a->rod_rows, b->rod_rows) << k;
+  }
+  cv::setNumThreads(threads);
 }
 
 TEST(Estimator, FramesWithoutTheBenchGiveNoEstimate) {
