@@ -174,6 +174,13 @@ std::unique_ptr<CameraSensor::Rig> CameraSensor::TakeRig(const CameraConfig& cam
 }
 
 CameraSensor::~CameraSensor() {
+  if (!ahead_.empty()) {
+    try {
+      helper_->Wait();  // the rig's next sensor finds its helper idle
+    } catch (const RenderError&) {
+      rig_->helper.reset();  // ended: the next sensor makes another
+    }
+  }
   RigPool& pool = ThreadPool();
   pool.idle.emplace_back(std::move(rig_key_), std::move(rig_));
   if (pool.idle.size() > RigPool::kIdle) pool.idle.erase(pool.idle.begin());
@@ -336,6 +343,19 @@ cv::Mat CameraSensor::ExposeDeferred(const std::vector<BenchPose>& poses, double
   return ExposeFrame(poses, trigger_s, noise_offset, true);
 }
 
+void CameraSensor::DrawAhead(const std::vector<BenchPose>& first_poses) {
+  const int n = static_cast<int>(SubframeOffsets().size());
+  if (!helper_ || first_poses.empty() || !ahead_.empty() || static_cast<int>(first_poses.size()) >= n) return;
+  std::vector<RenderProcess::Job> jobs;
+  for (int i = 0; i < static_cast<int>(first_poses.size()); ++i) {
+    const auto [ju, jv] = Jitter(i, n);
+    const BenchPose& pose = first_poses[static_cast<size_t>(i)];
+    jobs.push_back({pose, ju, jv, renderer_.MovingBox(pose, ju, jv)});
+  }
+  helper_->Start(jobs, 0);
+  ahead_ = first_poses;
+}
+
 double CameraSensor::Convert(const cv::Rect& region) {
   const cv::Rect r = region & cv::Rect(0, 0, CameraConfig::kWidthPx, CameraConfig::kHeightPx);
   if (r.empty() || deferred_.frame.empty()) return 0.0;
@@ -387,16 +407,34 @@ cv::Mat CameraSensor::ExposeFrame(const std::vector<BenchPose>& poses, double tr
     all = {std::min(all.col0, boxes.back().col0), std::min(all.row0, boxes.back().row0),
            std::max(all.col1, boxes.back().col1), std::max(all.row1, boxes.back().row1)};
   }
-  // the helper's copy of the renderer draws the odd sub-frames from here on, while this
-  // thread draws the even ones (and first readies the sum)
-  const int step = helper_ ? 2 : 1;
+  // the helper's copy of the renderer draws the sub-frames it drew ahead (DrawAhead),
+  // then every other one of the rest from the second on, while this thread draws the
+  // others (and first readies the sum). helper_slot_[i]: the helper's slot of
+  // sub-frame i, or −1 for this thread's
+  size_t ahead = 0;
+  if (!ahead_.empty()) {
+    const bool same =
+        ahead_.size() <= poses.size() &&
+        std::equal(ahead_.begin(), ahead_.end(), poses.begin(), [](const BenchPose& a, const BenchPose& b) {
+          return a.cart_position_m == b.cart_position_m && a.pendulum_angle_rad == b.pendulum_angle_rad;
+        });
+    if (same) {
+      ahead = ahead_.size();
+    } else {
+      helper_->Wait();  // drawn for other poses: its slots are free again once drawn
+    }
+    ahead_.clear();
+  }
+  helper_slot_.assign(static_cast<size_t>(n), -1);
+  for (size_t i = 0; i < ahead; ++i) helper_slot_[i] = static_cast<int>(i);
   if (helper_) {
     std::vector<RenderProcess::Job> jobs;
-    for (int i = 1; i < n; i += 2) {
+    for (int i = static_cast<int>(ahead) + 1; i < n; i += 2) {
       const auto [ju, jv] = Jitter(i, n);
+      helper_slot_[static_cast<size_t>(i)] = static_cast<int>(ahead + jobs.size());
       jobs.push_back({poses[static_cast<size_t>(i)], ju, jv, boxes[static_cast<size_t>(i)]});
     }
-    helper_->Start(jobs);
+    if (!jobs.empty()) helper_->Start(jobs, ahead);
   }
   // the output pixels the boxes reach through the lens (without a blur, which spreads
   // every pixel)
@@ -418,7 +456,8 @@ cv::Mat CameraSensor::ExposeFrame(const std::vector<BenchPose>& poses, double tr
   // shared with it)
   const Clock::time_point render_start = Clock::now();
   subframe_boxes_.resize(static_cast<size_t>(n));
-  for (int i = 0; i < n; i += step) {
+  for (int i = 0; i < n; ++i) {
+    if (helper_slot_[static_cast<size_t>(i)] >= 0) continue;
     const auto [ju, jv] = Jitter(i, n);
     const Renderer::PixelBox& box = boxes[static_cast<size_t>(i)];
     std::vector<float>& out = subframe_boxes_[static_cast<size_t>(i)];
@@ -433,8 +472,9 @@ cv::Mat CameraSensor::ExposeFrame(const std::vector<BenchPose>& poses, double tr
     const auto [ju, jv] = Jitter(i, n);
     const Renderer::PixelBox& box = boxes[static_cast<size_t>(i)];
     const std::vector<float>& layer = renderer_.StaticLayer(ju, jv);
+    const int slot = helper_slot_[static_cast<size_t>(i)];
     const float* img =
-        i % step ? helper_->Output(static_cast<size_t>(i / 2)) : subframe_boxes_[static_cast<size_t>(i)].data();
+        slot >= 0 ? helper_->Output(static_cast<size_t>(slot)) : subframe_boxes_[static_cast<size_t>(i)].data();
     const size_t box_w = static_cast<size_t>(box.col1 - box.col0 + 1);
     const float w = weights[static_cast<size_t>(i)];
     // acc += w · (the render inside this sub-frame's box, the static layer outside it)
@@ -473,7 +513,7 @@ cv::Mat CameraSensor::ExposeFrame(const std::vector<BenchPose>& poses, double tr
   // the helper's copy of the renderer is made once this one has drawn a frame: the copy
   // then holds this frame's static layers and compiled shaders as they are
   if (wants_helper_ && !helper_) {
-    if (!rig_->helper) rig_->helper = std::make_unique<RenderProcess>(renderer_, static_cast<size_t>(n / 2));
+    if (!rig_->helper) rig_->helper = std::make_unique<RenderProcess>(renderer_, static_cast<size_t>(n));
     helper_ = rig_->helper.get();
   }
   return frame;

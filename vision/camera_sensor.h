@@ -101,6 +101,13 @@ class CameraSensor {
   // the whole frame gives it. The frame is valid until the next exposure; pixels not
   // yet converted read 0. With a blur filter the frame is converted whole at once.
   cv::Mat ExposeDeferred(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset);
+  // With a second renderer, it starts drawing these first sub-frames of the next
+  // exposure now, while the caller goes on (with the estimator of the last frame); the
+  // next Expose* whose first poses these are takes them from it (other poses: drawn
+  // again). Nothing without a second renderer, with poses drawn ahead already, or with
+  // every sub-frame's pose (the exposure is then taken at once). The frames are the
+  // same either way.
+  void DrawAhead(const std::vector<BenchPose>& first_poses);
   // converts the pixels of `region` (clipped to the frame) of ExposeDeferred's last
   // frame that are not yet; returns the wall time it took, seconds
   double Convert(const cv::Rect& region);
@@ -179,6 +186,8 @@ class CameraSensor {
   std::vector<float> static_weights_;
   bool wants_helper_ = false;                       // render_threads = 2, with sub-frames to share
   RenderProcess* helper_ = nullptr;                 // the rig's, once made
+  std::vector<BenchPose> ahead_;                    // the poses it is drawing ahead, in slots 0, 1, …
+  std::vector<int> helper_slot_;                    // ExposeFrame's: its slot of each sub-frame, or −1
   std::vector<std::vector<float>> subframe_boxes_;  // each sub-frame's moving box, composed
   Renderer::PixelBox last_union_{0, 0, -1, -1};     // the last frame's moving boxes in wide_
   cv::Rect last_output_;                            // and the output pixels they reached

@@ -22,7 +22,7 @@ namespace twin::vision {
 namespace {
 
 struct Request {
-  std::uint32_t count = 0;
+  std::uint32_t count = 0, first_slot = 0;
   RenderProcess::Job jobs[RenderProcess::kMaxJobs];
 };
 struct Reply {
@@ -73,7 +73,8 @@ std::string SystemError(const char* what) {
     try {
       for (std::uint32_t j = 0; j < request.count; ++j) {
         const RenderProcess::Job& job = request.jobs[j];
-        renderer.ComposeMoving(job.pose, job.jitter_u_px, job.jitter_v_px, job.box, shared + j * slot_floats,
+        renderer.ComposeMoving(job.pose, job.jitter_u_px, job.jitter_v_px, job.box,
+                               shared + (request.first_slot + j) * slot_floats,
                                static_cast<size_t>(job.box.col1 - job.box.col0 + 1));
       }
     } catch (const std::exception& e) {
@@ -150,11 +151,10 @@ RenderProcess::~RenderProcess() {
   ::munmap(shared_, shared_bytes_);
 }
 
-void RenderProcess::Start(const std::vector<Job>& jobs) {
-  if (jobs.size() > max_jobs_)
-    throw RenderError("render process: " + std::to_string(jobs.size()) + " jobs, made for " +
-                      std::to_string(max_jobs_));
-  Wait();  // a frame left unfinished by an error: its reply first
+void RenderProcess::Start(const std::vector<Job>& jobs, size_t first_slot) {
+  if (first_slot + jobs.size() > max_jobs_)
+    throw RenderError("render process: jobs for slots " + std::to_string(first_slot) + " to " +
+                      std::to_string(first_slot + jobs.size()) + ", made for " + std::to_string(max_jobs_));
   for (const Job& job : jobs) {
     if (static_cast<size_t>(job.box.col1 - job.box.col0 + 1) * static_cast<size_t>(job.box.row1 - job.box.row0 + 1) >
         slot_floats_)
@@ -162,19 +162,24 @@ void RenderProcess::Start(const std::vector<Job>& jobs) {
   }
   Request request;
   request.count = static_cast<std::uint32_t>(jobs.size());
+  request.first_slot = static_cast<std::uint32_t>(first_slot);
   std::copy(jobs.begin(), jobs.end(), request.jobs);
   if (!SendAll(socket_, &request, sizeof request))
     throw RenderError("the render process (pid " + std::to_string(pid_) + ") has ended");
-  busy_ = true;
+  ++requests_;
 }
 
 void RenderProcess::Wait() {
-  if (!busy_) return;
-  busy_ = false;
-  Reply reply;
-  if (!ReceiveAll(socket_, &reply, sizeof reply))
-    throw RenderError("the render process (pid " + std::to_string(pid_) + ") ended before its frame was drawn");
-  if (reply.failed) throw RenderError(std::string("the render process: ") + reply.message);
+  std::string failure;
+  for (; requests_ > 0; --requests_) {
+    Reply reply;
+    if (!ReceiveAll(socket_, &reply, sizeof reply)) {
+      requests_ = 0;
+      throw RenderError("the render process (pid " + std::to_string(pid_) + ") ended before its frame was drawn");
+    }
+    if (reply.failed && failure.empty()) failure = reply.message;
+  }
+  if (!failure.empty()) throw RenderError("the render process: " + failure);
 }
 
 }  // namespace twin::vision

@@ -7,8 +7,9 @@
 // alone (renderer.h), so the copy's boxes are the caller's bits.
 //
 // The copy reads its jobs from a socket and composes each job's box (Renderer::
-// ComposeMoving) into memory shared with the caller; it ends when the caller's end of
-// the socket closes, or when the thread that made it ends (PR_SET_PDEATHSIG).
+// ComposeMoving) into memory shared with the caller, one slot a job; it ends when the
+// caller's end of the socket closes, or when the thread that made it ends
+// (PR_SET_PDEATHSIG). Requests queue in the socket: the copy serves them in order.
 //
 // Fork copies only the calling thread: no other thread may be drawing with OSMesa at
 // the time, and llvmpipe must rasterize in the calling thread (LP_NUM_THREADS = 0, as
@@ -35,7 +36,7 @@ class RenderProcess {
     double jitter_u_px = 0, jitter_v_px = 0;
     Renderer::PixelBox box;
   };
-  static constexpr size_t kMaxJobs = 16;  // half of CameraConfig's 32 sub-frames
+  static constexpr size_t kMaxJobs = 32;  // CameraConfig's 32 sub-frames
 
   // Forks a copy of `renderer`, for up to `max_jobs` boxes at once, each as large as the
   // renderer's view at most. Throws RenderError when it cannot (LP_NUM_THREADS set to
@@ -48,10 +49,11 @@ class RenderProcess {
   RenderProcess(const RenderProcess&) = delete;
   RenderProcess& operator=(const RenderProcess&) = delete;
 
-  // the copy composes job j's box into Output(j), rows box width apart
-  void Start(const std::vector<Job>& jobs);
-  // until the copy has composed Start's jobs; throws RenderError with what the copy
-  // threw, or when it ended
+  // the copy composes job j's box into Output(first_slot + j), rows box width apart,
+  // after the jobs started before (whose slots these must not be)
+  void Start(const std::vector<Job>& jobs, size_t first_slot = 0);
+  // until the copy has composed every job started; throws RenderError with what the
+  // copy threw, or when it ended
   void Wait();
   const float* Output(size_t j) const { return shared_ + j * slot_floats_; }
   pid_t pid() const { return pid_; }
@@ -62,7 +64,7 @@ class RenderProcess {
   size_t shared_bytes_ = 0;
   int socket_ = -1;  // the caller's end
   pid_t pid_ = -1;
-  bool busy_ = false;
+  int requests_ = 0;  // started and not yet answered
 };
 
 }  // namespace twin::vision

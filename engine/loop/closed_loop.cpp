@@ -220,7 +220,9 @@ bool RunEvents(LoopState& loop) {
     if (stop && stop->load(std::memory_order_relaxed)) return false;
     const Event e = loop.queue.Pop();
     const Clock::time_point t0 = now();
-    loop.plant->AdvanceTo(e.time_ns);
+    // a frame's sending reads nothing of the plant: its instant is no step boundary
+    // (the integration is the one without such events)
+    if (e.type != EventType::kFrameSent) loop.plant->AdvanceTo(e.time_ns);
     const Clock::time_point t1 = now();
     StageProfile& p = loop.result.profile;
     p.physics_s += Seconds(t1 - t0);
@@ -229,6 +231,7 @@ bool RunEvents(LoopState& loop) {
     switch (e.type) {
       case EventType::kSample: OnSample(loop, e); break;
       case EventType::kExposure: loop.sensing->OnExposure(loop, e.index); break;
+      case EventType::kFrameSent: loop.sensing->OnFrameSent(loop, e.index); break;
       case EventType::kControl: OnControl(loop, e), stage = &p.control_s; break;
       case EventType::kMeasurementArrival: OnMeasurementArrival(loop, e), stage = &p.network_s; break;
       case EventType::kCommandArrival: OnCommandArrival(loop, e), stage = &p.network_s; break;
@@ -256,6 +259,7 @@ void Finish(LoopState& loop, bool completed) {
   RunResult& r = loop.result;
   const Plant& plant = *loop.plant;
   r.status = completed ? plant.status() : RunStatus::kInterrupted;
+  loop.sensing->Flush(loop);
   const bool at_now = r.status == RunStatus::kOk || r.status == RunStatus::kInterrupted;
   r.end_time_s = TicksToSeconds(at_now ? std::min(plant.now(), loop.end_ns) : plant.status_time());
   r.simulated_s = r.end_time_s;

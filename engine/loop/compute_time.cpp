@@ -12,6 +12,7 @@ class Measured : public ComputeTime {
  public:
   explicit Measured(const MeasuredCompute& c) : scale_(c.scale), offset_s_(c.offset_s) {}
   double Seconds(std::int64_t, double measured_s) override { return offset_s_ + measured_s * scale_; }
+  bool ReadsMeasured() const override { return true; }
   double Bound_s() const override { return offset_s_; }
 
  private:

@@ -21,6 +21,9 @@ class ComputeTime {
   virtual double Seconds(std::int64_t k, double measured_s) = 0;
   // the largest compute time the mode can give, s (measured: its fixed offset)
   virtual double Bound_s() const = 0;
+  // whether Seconds reads `measured_s` (otherwise frame k's time is known before its
+  // estimator runs)
+  virtual bool ReadsMeasured() const { return false; }
 };
 
 std::unique_ptr<ComputeTime> MakeComputeTime(const ComputeTimeConfig& config, std::uint64_t seed);

@@ -1,6 +1,7 @@
 // The one queue that drives the loop: events ordered by time, then by a class
-// (arrivals before the sensor, the sensor before the controller, so an update at
-// s_k sees everything that arrived by s_k), then by insertion order.
+// (a packet's sending before its arrival, arrivals before the sensor, the sensor
+// before the controller, so an update at s_k sees everything that arrived by s_k),
+// then by insertion order.
 #pragma once
 
 #include <cstdint>
@@ -14,13 +15,14 @@ namespace twin::engine {
 using core::Tick;
 
 enum class EventType : int {
-  kMeasurementArrival = 0,  // ξ_k: x(s_k) reaches the controller
-  kCommandArrival = 1,      // t_k: u_k reaches the actuator
-  kImpulse = 2,             // a disturbance impulse
-  kExposure = 3,            // a sub-frame instant of the exposure after s_k
-  kSample = 4,              // s_k: camera trigger / sensor
-  kControl = 5,             // s_k: controller update
-  kEnd = 6,
+  kFrameSent = 0,           // frame k's measurement enters the network (before anything it can reach)
+  kMeasurementArrival = 1,  // ξ_k: x(s_k) reaches the controller
+  kCommandArrival = 2,      // t_k: u_k reaches the actuator
+  kImpulse = 3,             // a disturbance impulse
+  kExposure = 4,            // a sub-frame instant of the exposure after s_k
+  kSample = 5,              // s_k: camera trigger / sensor
+  kControl = 6,             // s_k: controller update
+  kEnd = 7,
 };
 
 struct Event {

@@ -2,6 +2,7 @@
 
 #include <cassert>
 #include <cmath>
+#include <deque>
 
 #include "engine/core/random.h"
 #include "engine/loop/compute_time.h"
@@ -97,34 +98,92 @@ class Vision : public Sensing {
     exposure_poses_.push_back(loop.plant->Bodies()->Pose());
     if (exposure_poses_.size() < subframes_.size()) return;
     exposing_.reset();
+    // the sensor is about to take the next frame: the one it holds has its estimate now
+    if (!waiting_.empty() && !waiting_.back().estimated) Estimate(loop, waiting_.back());
     SampleRecord& s = loop.Record(k);
-    RunResult& r = loop.result;
-    const CapturedFrame frame = camera_.Capture(exposure_poses_, s.t_s);
-    ++r.frames;
-    r.measured_compute_s.push_back(frame.compute_s);
-    double compute_s = compute_->Seconds(k, frame.compute_s);
-    s.processing_s = compute_s;
-    loop.RecordCompute(k, network::TraceEntry{false, SecondsToTicks(compute_s)});
-    compute_s *= loop.sc_scale;
-    const Tick sent_ns = SecondsToTicks(s.t_s + camera_.camera_latency_s() * loop.sc_scale);
-    if (frame.state) {
-      s.detected = true;
-      // the cart-pendulum's state layout of (90): [α, θ, α', θ']
-      s.x_measured = Eigen::Vector4d(frame.state->alpha_m, frame.state->theta_rad, frame.state->alpha_dot_mps,
-                                     frame.state->theta_dot_radps);
-      velocity_.Apply(s.t_s, s.x_measured);
-      loop.SendMeasurement(s, sent_ns, SecondsToTicks(compute_s), false);
-    } else {
-      ++r.frames_without_detection;
+    Waiting w;
+    w.k = k;
+    w.trigger_pose = trigger_pose_;
+    w.frame = camera_.Form(exposure_poses_, s.t_s);
+    ++loop.result.frames;
+    w.sent_ns = SecondsToTicks(s.t_s + camera_.camera_latency_s() * loop.sc_scale);
+    if (compute_->ReadsMeasured()) {
+      Estimate(loop, w);
+      Send(loop, w);
+      return;
     }
-    loop.EmitFrame(s, frame, trigger_pose_);
+    w.sender_delay_ns = SenderDelay(loop, s, 0.0);
+    const Tick due_ns = w.sent_ns + w.sender_delay_ns;
+    waiting_.push_back(std::move(w));
+    if (due_ns > loop.plant->now()) {
+      loop.queue.Push(due_ns, EventType::kFrameSent, k);
+    } else {
+      OnFrameSent(loop, k);
+    }
+  }
+  // frame k's packet, and those of the frames before it still waiting (the packets
+  // leave in k's order, as the channel draws their delays)
+  void OnFrameSent(LoopState& loop, std::int64_t k) override {
+    while (!waiting_.empty() && waiting_.front().k <= k) {
+      Waiting& w = waiting_.front();
+      if (!w.estimated) {
+        // the second renderer draws the next exposure's sub-frames known so far meanwhile
+        if (exposing_) camera_.DrawAhead(exposure_poses_);
+        Estimate(loop, w);
+      }
+      Send(loop, w);
+      waiting_.pop_front();
+    }
+  }
+  void Flush(LoopState& loop) override {
+    if (!waiting_.empty()) OnFrameSent(loop, waiting_.back().k);
   }
   void AfterControl(LoopState&, const SampleRecord&) override {}
   double SenderDelayBound_s() const override { return camera_.camera_latency_s() + compute_->Bound_s(); }
   vision::ExposureTiming CameraTiming() const override { return camera_.timing(); }
-  std::optional<std::int64_t> Exposing() const override { return exposing_; }
+  std::optional<std::int64_t> Exposing() const override {
+    return waiting_.empty() ? exposing_ : std::optional<std::int64_t>(waiting_.front().k);
+  }
 
  private:
+  // a formed frame whose packet has not left yet
+  struct Waiting {
+    std::int64_t k = 0;
+    CapturedFrame frame;
+    bool estimated = false;
+    vision::BenchPose trigger_pose;
+    Tick sent_ns = 0, sender_delay_ns = 0;
+  };
+  // frame k's compute time (from the estimator's `measured_s` where the mode reads
+  // it) as the sender's delay, recorded on s
+  Tick SenderDelay(LoopState& loop, SampleRecord& s, double measured_s) {
+    double compute_s = compute_->Seconds(s.k, measured_s);
+    s.processing_s = compute_s;
+    loop.RecordCompute(s.k, network::TraceEntry{false, SecondsToTicks(compute_s)});
+    compute_s *= loop.sc_scale;
+    return SecondsToTicks(compute_s);
+  }
+  void Estimate(LoopState& loop, Waiting& w) {
+    camera_.Estimate(w.frame, loop.Record(w.k).t_s);
+    loop.result.measured_compute_s.push_back(w.frame.compute_s);
+    w.estimated = true;
+  }
+  void Send(LoopState& loop, Waiting& w) {
+    SampleRecord& s = loop.Record(w.k);
+    if (compute_->ReadsMeasured()) w.sender_delay_ns = SenderDelay(loop, s, w.frame.compute_s);
+    if (w.frame.state) {
+      s.detected = true;
+      // the cart-pendulum's state layout of (90): [α, θ, α', θ']
+      s.x_measured = Eigen::Vector4d(w.frame.state->alpha_m, w.frame.state->theta_rad, w.frame.state->alpha_dot_mps,
+                                     w.frame.state->theta_dot_radps);
+      velocity_.Apply(s.t_s, s.x_measured);
+      loop.SendMeasurement(s, w.sent_ns, w.sender_delay_ns, false);
+    } else {
+      ++loop.result.frames_without_detection;
+    }
+    loop.EmitFrame(s, w.frame, w.trigger_pose);
+  }
+  std::deque<Waiting> waiting_;  // in k's order
   std::optional<std::int64_t> exposing_;
   VisionPipeline camera_;
   std::unique_ptr<ComputeTime> compute_;

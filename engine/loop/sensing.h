@@ -8,6 +8,12 @@
 //                 the last, the frame is formed and estimated (vision_pipeline.h) and
 //                 sent at s_k + camera latency with the compute time (compute_time.h)
 //                 as the sender's delay; a frame without a detection sends nothing.
+//                 Where the compute time does not read the estimator's clock, the
+//                 estimator runs when the packet enters the network (an event at
+//                 s_k + latency + compute time), or before the next frame is formed if
+//                 that comes first, and the packets go out in k's order: the results
+//                 are those of estimating at once, and a second renderer draws the next
+//                 exposure's first sub-frames meanwhile.
 #pragma once
 
 #include <memory>
@@ -23,13 +29,18 @@ class Sensing {
   virtual void OnTrigger(LoopState& loop, SampleRecord& s, Tick t_ns) = 0;
   // a sub-frame instant of sample k's exposure
   virtual void OnExposure(LoopState& loop, std::int64_t k) = 0;
+  // frame k's packet enters the network (an event the strategy scheduled)
+  virtual void OnFrameSent(LoopState&, std::int64_t) {}
+  // at the run's end: what the strategy still holds is sent
+  virtual void Flush(LoopState&) {}
   // after the controller's update at s_k
   virtual void AfterControl(LoopState& loop, const SampleRecord& s) = 0;
   // the largest delay the sender adds before the network at scale 1, s
   virtual double SenderDelayBound_s() const = 0;
   // the camera's render and image-formation time so far (none without a camera)
   virtual vision::ExposureTiming CameraTiming() const { return {}; }
-  // the sample whose frame is still being exposed, which it will change when done
+  // the first sample whose frame is still being exposed or estimated, which it will
+  // change when done
   virtual std::optional<std::int64_t> Exposing() const { return std::nullopt; }
 };
 

@@ -44,9 +44,19 @@ VisionPipeline::VisionPipeline(const LoopConfig& config, std::uint64_t seed, int
 }
 
 CapturedFrame VisionPipeline::Capture(const std::vector<vision::BenchPose>& poses, double t_s) {
+  CapturedFrame f = Form(poses, t_s);
+  Estimate(f, t_s);
+  return f;
+}
+
+CapturedFrame VisionPipeline::Form(const std::vector<vision::BenchPose>& poses, double t_s) {
   CapturedFrame f;
   const std::uint32_t noise_offset = static_cast<std::uint32_t>(rng_.Next());
   f.image = whole_frames_ ? sensor_.Expose(poses, t_s, noise_offset) : sensor_.ExposeDeferred(poses, t_s, noise_offset);
+  return f;
+}
+
+void VisionPipeline::Estimate(CapturedFrame& f, double t_s) {
   double converting_s = 0;
   const vision::Estimator::PixelDemand convert = [&](const cv::Rect& r) { converting_s += sensor_.Convert(r); };
   const auto start = std::chrono::steady_clock::now();
@@ -54,7 +64,6 @@ CapturedFrame VisionPipeline::Capture(const std::vector<vision::BenchPose>& pose
   if (f.detection) f.state = velocity_.Update(t_s, f.detection->alpha_m, f.detection->theta_rad);
   f.compute_s =
       std::max(0.0, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - converting_s);
-  return f;
 }
 
 }  // namespace twin::engine

@@ -34,8 +34,16 @@ class VisionPipeline {
   std::vector<double> SubframeOffsets() const { return sensor_.SubframeOffsets(); }
   double camera_latency_s() const { return sensor_.config().latency_s(); }
   const vision::ExposureTiming& timing() const { return sensor_.timing(); }
-  // `poses` at SubframeOffsets() after the trigger s_k = t_s
+  // `poses` at SubframeOffsets() after the trigger s_k = t_s: Form, then Estimate
   CapturedFrame Capture(const std::vector<vision::BenchPose>& poses, double t_s);
+  // the frame of `poses` without its estimate (detection and state empty)
+  CapturedFrame Form(const std::vector<vision::BenchPose>& poses, double t_s);
+  // the estimator on the frame Form gave last (the sensor converts its pixels on demand
+  // until the next Form), with the trigger t_s
+  void Estimate(CapturedFrame& f, double t_s);
+  // with a second renderer, it draws the next exposure's first sub-frames (these
+  // poses) while the caller goes on (vision::CameraSensor::DrawAhead)
+  void DrawAhead(const std::vector<vision::BenchPose>& first_poses) { sensor_.DrawAhead(first_poses); }
 
  private:
   core::Rng rng_;

@@ -300,6 +300,35 @@ TEST(ClosedLoopVision, ARunAfterOneOfItsSeedMeasuresWhatAFirstRunDoes) {
   EXPECT_NE(other, first);
 }
 
+// Where the compute time does not read the estimator's clock, the estimator runs when
+// its frame's packet leaves (sensing.h) while a second renderer draws the next
+// exposure's first sub-frames: the results are those of estimating each frame at once,
+// which the measured mode does (with scale 0 it is a constant offset, as the model is).
+// With 15 ms the packet leaves before the next frame is formed; with 30 ms after it, so
+// the frame is estimated then and two frames wait at a time.
+TEST(ClosedLoopVision, EstimatingWhenThePacketLeavesGivesTheResultsOfEstimatingAtOnce) {
+  for (const std::string compute_s : {"0.015", "0.03"}) {
+    const Scene at_once = LoadScene(
+        SourcePath("scenes/nipvss.yaml"),
+        {"simulation.duration_s=1", "vision.compute_time={mode: measured, scale: 0, offset_s: " + compute_s + "}"});
+    const Scene waiting =
+        LoadScene(SourcePath("scenes/nipvss.yaml"),
+                  {"simulation.duration_s=1",
+                   "vision.compute_time={mode: model, delay: {model: constant, value_s: " + compute_s + "}}"});
+    for (const int render_threads : {1, 2}) {
+      RunOptions o;
+      o.render_threads = render_threads;
+      const RunResult a = RunClosedLoop(at_once, o), b = RunClosedLoop(waiting, o);
+      ASSERT_EQ(a.status, RunStatus::kOk) << compute_s;
+      EXPECT_EQ(b.frames, a.frames) << compute_s;
+      EXPECT_EQ(b.sensor_to_controller.sent, a.sensor_to_controller.sent) << compute_s;
+      EXPECT_EQ(b.sensor_to_controller.accepted, a.sensor_to_controller.accepted) << compute_s;
+      EXPECT_EQ(b.sensor_to_controller.overtaking, a.sensor_to_controller.overtaking) << compute_s;
+      EXPECT_EQ(SamplesCsv(waiting, b), SamplesCsv(at_once, a)) << compute_s << " s, " << render_threads;
+    }
+  }
+}
+
 TEST(ClosedLoopVision, MeasuredComputeTimeEntersTauSc) {
   const RunResult r =
       RunScene("scenes/nipvss.yaml", {"simulation.duration_s=2", "vision.compute_time={mode: measured, scale: 1}"});

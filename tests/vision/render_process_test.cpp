@@ -50,6 +50,29 @@ TEST(RenderProcess, TheCopyDrawsTheRenderersBits) {
   EXPECT_THROW(copy.Start(Jobs(renderer, {{0, 0}, {0, 0}, {0, 0}, {0, 0}})), RenderError);  // more than made for
 }
 
+// requests queue: two started before a Wait are both drawn, each job into its slot
+// (the first request's into 0 and 1, the second's from 2), and a job beyond the slots
+// made is refused
+TEST(RenderProcess, QueuedRequestsFillTheirOwnSlots) {
+  CameraConfig cam;
+  Renderer renderer(cam, BenchBodies{});
+  renderer.Render({0.0, 0.0}, 0.0, 0.0);
+  RenderProcess copy(renderer, 4);
+  const std::vector<RenderProcess::Job> jobs = Jobs(renderer, {{0.05, 0.1}, {-0.1, 0.3}, {0.2, -0.4}, {0.1, 0.2}});
+  copy.Start({jobs[0], jobs[1]}, 0);
+  copy.Start({jobs[2], jobs[3]}, 2);
+  copy.Wait();
+  for (size_t j = 0; j < jobs.size(); ++j) {
+    const RenderProcess::Job& job = jobs[j];
+    std::vector<float> own(BoxPixels(job.box));
+    renderer.ComposeMoving(job.pose, job.jitter_u_px, job.jitter_v_px, job.box, own.data(),
+                           static_cast<size_t>(job.box.col1 - job.box.col0 + 1));
+    EXPECT_EQ(std::memcmp(own.data(), copy.Output(j), own.size() * sizeof(float)), 0) << "job " << j;
+  }
+  EXPECT_THROW(copy.Start({jobs[0]}, 4), RenderError);
+  copy.Wait();  // nothing was started: returns at once
+}
+
 TEST(RenderProcess, ACopyThatEndedIsAnError) {
   Renderer renderer(CameraConfig{}, BenchBodies{});
   RenderProcess copy(renderer, 1);

@@ -205,14 +205,20 @@ TEST(Renderer, TheMovingBoxHoldsTheWholeFramesPixels) {
 
 // the frames of a swing seen by a sensor made for (cam, light, g), flickering light
 // so that the sub-frames' weights change from frame to frame
+// `ahead`: the first sub-frames handed to DrawAhead before each exposure, at other
+// poses than the exposure's where `other_poses`
 std::vector<cv::Mat> SwingFrames(const CameraConfig& cam, const LightConfig& light, const BenchBodies& g,
-                                 int render_threads = 1) {
+                                 int render_threads = 1, size_t ahead = 0, bool other_poses = false) {
   CameraSensor sensor(cam, light, g, Normals(4), render_threads);
   std::vector<cv::Mat> frames;
   const size_t n = sensor.SubframeOffsets().size();
   for (int k = 0; k < 6; ++k) {
     std::vector<BenchPose> poses;
     for (size_t i = 0; i < n; ++i) poses.push_back({0.02 * k + 0.001 * i, 0.1 * std::sin(0.7 * k) + 0.002 * i});
+    std::vector<BenchPose> first(poses.begin(), poses.begin() + static_cast<std::ptrdiff_t>(std::min(ahead, n)));
+    if (other_poses)
+      for (BenchPose& p : first) p.pendulum_angle_rad += 0.05;
+    sensor.DrawAhead(first);
     frames.push_back(sensor.Expose(poses, 0.02 * k, 1000u * k));
   }
   return frames;
@@ -268,7 +274,9 @@ TEST(CameraSensor, ARigFromThePoolGivesTheFramesOfANewOne) {
 // A second renderer (a copy in a process of its own, from the second frame on) drawing
 // every other sub-frame gives the same frames bit for bit, with motion blur's four
 // sub-frames, with three (the copy draws one) and without blur (none is made), and a
-// rig keeps its copy for the next sensor.
+// rig keeps its copy for the next sensor. So does the copy drawing the first sub-frames
+// ahead (DrawAhead), and drawing them ahead at other poses than the exposure's (drawn
+// again then).
 TEST(CameraSensor, TwoRenderThreadsGiveTheFramesOfOne) {
   CameraConfig cam;
   cam.focal_length_mm = 4.03;  // this test's own rigs
@@ -281,6 +289,10 @@ TEST(CameraSensor, TwoRenderThreadsGiveTheFramesOfOne) {
     const std::vector<cv::Mat> one = SwingFrames(c, light, g, 1);
     EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 2))) << subframes << " sub-frames";
     EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 2))) << subframes << " sub-frames, the rig's helper again";
+    for (size_t ahead = 1; ahead <= static_cast<size_t>(subframes); ++ahead) {
+      EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 2, ahead))) << subframes << " sub-frames, " << ahead;
+      EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 2, ahead, true))) << subframes << " sub-frames, " << ahead;
+    }
   }
   EXPECT_THROW(CameraSensor(cam, light, g, Normals(4), 3), std::invalid_argument);
 }
