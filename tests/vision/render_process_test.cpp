@@ -26,6 +26,19 @@ size_t BoxPixels(const Renderer::PixelBox& b) {
   return static_cast<size_t>(b.col1 - b.col0 + 1) * static_cast<size_t>(b.row1 - b.row0 + 1);
 }
 
+// each job's box in the copy's slot j against the renderer's own drawing of it
+void ExpectTheRenderersBits(Renderer& renderer, const RenderProcess& copy,
+                            const std::vector<RenderProcess::Job>& jobs) {
+  for (size_t j = 0; j < jobs.size(); ++j) {
+    const RenderProcess::Job& job = jobs[j];
+    std::vector<float> own(BoxPixels(job.box));
+    renderer.ComposeMoving(job.pose, job.jitter_u_px, job.jitter_v_px, job.box, own.data(),
+                           static_cast<size_t>(job.box.col1 - job.box.col0 + 1));
+    ASSERT_GT(own.size(), 100u);
+    EXPECT_EQ(std::memcmp(own.data(), copy.Output(j), own.size() * sizeof(float)), 0) << "job " << j;
+  }
+}
+
 // the copy's boxes, for poses before and after it was made and for jitters whose static
 // layers the renderer had not drawn when it was made, against the renderer's own
 TEST(RenderProcess, TheCopyDrawsTheRenderersBits) {
@@ -38,14 +51,7 @@ TEST(RenderProcess, TheCopyDrawsTheRenderersBits) {
     const std::vector<RenderProcess::Job> jobs = Jobs(renderer, poses);
     copy.Start(jobs);
     copy.Wait();
-    for (size_t j = 0; j < jobs.size(); ++j) {
-      const RenderProcess::Job& job = jobs[j];
-      std::vector<float> own(BoxPixels(job.box));
-      renderer.ComposeMoving(job.pose, job.jitter_u_px, job.jitter_v_px, job.box, own.data(),
-                             static_cast<size_t>(job.box.col1 - job.box.col0 + 1));
-      ASSERT_GT(own.size(), 100u);
-      EXPECT_EQ(std::memcmp(own.data(), copy.Output(j), own.size() * sizeof(float)), 0) << "job " << j;
-    }
+    ExpectTheRenderersBits(renderer, copy, jobs);
   }
   EXPECT_THROW(copy.Start(Jobs(renderer, {{0, 0}, {0, 0}, {0, 0}, {0, 0}})), RenderError);  // more than made for
 }
@@ -62,13 +68,7 @@ TEST(RenderProcess, QueuedRequestsFillTheirOwnSlots) {
   copy.Start({jobs[0], jobs[1]}, 0);
   copy.Start({jobs[2], jobs[3]}, 2);
   copy.Wait();
-  for (size_t j = 0; j < jobs.size(); ++j) {
-    const RenderProcess::Job& job = jobs[j];
-    std::vector<float> own(BoxPixels(job.box));
-    renderer.ComposeMoving(job.pose, job.jitter_u_px, job.jitter_v_px, job.box, own.data(),
-                           static_cast<size_t>(job.box.col1 - job.box.col0 + 1));
-    EXPECT_EQ(std::memcmp(own.data(), copy.Output(j), own.size() * sizeof(float)), 0) << "job " << j;
-  }
+  ExpectTheRenderersBits(renderer, copy, jobs);
   EXPECT_THROW(copy.Start({jobs[0]}, 4), RenderError);
   copy.Wait();  // nothing was started: returns at once
 }
