@@ -12,6 +12,9 @@ namespace twin::vision {
 struct BenchPose {
   double cart_position_m = 0.0;     // α
   double pendulum_angle_rad = 0.0;  // θ
+  bool operator==(const BenchPose& o) const {
+    return cart_position_m == o.cart_position_m && pendulum_angle_rad == o.pendulum_angle_rad;
+  }
 };
 
 // The bench's bodies (sizes, reflectances): engine/core/bench_bodies.h.

@@ -413,12 +413,7 @@ cv::Mat CameraSensor::ExposeFrame(const std::vector<BenchPose>& poses, double tr
   // sub-frame i, or −1 for this thread's
   size_t ahead = 0;
   if (!ahead_.empty()) {
-    const bool same =
-        ahead_.size() <= poses.size() &&
-        std::equal(ahead_.begin(), ahead_.end(), poses.begin(), [](const BenchPose& a, const BenchPose& b) {
-          return a.cart_position_m == b.cart_position_m && a.pendulum_angle_rad == b.pendulum_angle_rad;
-        });
-    if (same) {
+    if (ahead_.size() <= poses.size() && std::equal(ahead_.begin(), ahead_.end(), poses.begin())) {
       ahead = ahead_.size();
     } else {
       helper_->Wait();  // drawn for other poses: its slots are free again once drawn
