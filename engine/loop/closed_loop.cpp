@@ -20,6 +20,11 @@ namespace {
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
+// packet k is on its channel: kept in k order (where packets leave in k order, at the end)
+void SentOn(std::vector<std::int64_t>& in_flight, std::int64_t k) {
+  in_flight.insert(std::upper_bound(in_flight.begin(), in_flight.end(), k), k);
+}
+
 PlantRunOptions PlantOptions(const LoopConfig& c) {
   PlantRunOptions o;
   const std::vector<double>& x0 = c.simulation.initial_state;
@@ -60,7 +65,7 @@ void LoopState::SendMeasurement(SampleRecord& s, Tick sent_ns, Tick sender_delay
   s.tau_sc_s = TicksToSeconds(t.arrival_ns()) - s.t_s;
   result.sensor_to_controller.overtaking += t.overtook;
   result.sensor_to_controller.held += t.held;
-  in_flight_measurements[s.k] = s.x_measured;
+  SentOn(measurements_in_flight, s.k);
   queue.Push(t.arrival_ns(), EventType::kMeasurementArrival, s.k);
 }
 
@@ -69,8 +74,8 @@ void LoopState::Settle(bool all) {
   std::int64_t frontier = first_open_k + static_cast<std::int64_t>(open.size());
   if (!all) {
     if (!open.empty() && open.back().u.size() == 0) frontier = open.back().k;
-    if (!in_flight_measurements.empty()) frontier = std::min(frontier, in_flight_measurements.begin()->first);
-    if (!in_flight_commands.empty()) frontier = std::min(frontier, in_flight_commands.begin()->first);
+    if (!measurements_in_flight.empty()) frontier = std::min(frontier, measurements_in_flight.front());
+    if (!commands_in_flight.empty()) frontier = std::min(frontier, commands_in_flight.front());
     if (const std::optional<std::int64_t> k = sensing->Exposing()) frontier = std::min(frontier, *k);
   }
   while (first_open_k < frontier) {
@@ -140,12 +145,12 @@ void OnSample(LoopState& loop, const Event& e) {
 void OnControl(LoopState& loop, const Event& e) {
   const std::optional<control::Measurement>& usable =
       loop.newest && loop.newest->k >= e.index ? loop.previous : loop.newest;
-  const control::ControlUpdate upd = loop.controller.Update(e.index, usable ? &*usable : nullptr);
+  control::ControlUpdate upd = loop.controller.Update(e.index, usable ? &*usable : nullptr);
   SampleRecord& s = loop.Record(e.index);
-  s.u = upd.u;
+  s.u = std::move(upd.u);
   s.d = upd.d;
   s.beyond_N1 = upd.beyond_N1;
-  s.x_gain = upd.x_used;
+  s.x_gain = std::move(upd.x_used);
   if (usable) {
     s.used_k = usable->k;
     s.x_used = usable->x;
@@ -160,37 +165,47 @@ void OnControl(LoopState& loop, const Event& e) {
     s.tau_ca_s = TicksToSeconds(t.arrival_ns() - e.time_ns);
     link.overtaking += t.overtook;
     link.held += t.held;
-    loop.in_flight_commands[e.index] = upd.u;
+    SentOn(loop.commands_in_flight, e.index);
     loop.queue.Push(t.arrival_ns(), EventType::kCommandArrival, e.index);
   }
   loop.sensing->AfterControl(loop, s);
 }
 
+// packet k is off its channel
+void Arrived(std::vector<std::int64_t>& in_flight, std::int64_t k) {
+  const auto it = std::lower_bound(in_flight.begin(), in_flight.end(), k);
+  assert(it != in_flight.end() && *it == k && "one arrival a packet");
+  if (it != in_flight.end() && *it == k) in_flight.erase(it);
+}
+
 // ξ_k: x(s_k) reaches the controller's receiver
 void OnMeasurementArrival(LoopState& loop, const Event& e) {
-  auto it = loop.in_flight_measurements.find(e.index);
+  SampleRecord& s = loop.Record(e.index);
   if (loop.sc_rx.OnArrival(e.index) == network::Verdict::kAccepted) {
     ++loop.result.sensor_to_controller.accepted;
-    loop.previous = loop.newest;
-    loop.newest = control::Measurement{e.index, it->second};
+    // the newest becomes the previous, and the previous's storage takes the arrival
+    std::swap(loop.previous, loop.newest);
+    if (!loop.newest) loop.newest.emplace();
+    loop.newest->k = e.index;
+    loop.newest->x = s.x_measured;
   } else {
     ++loop.result.sensor_to_controller.rejected;
-    loop.Record(e.index).sc_rejected = true;
+    s.sc_rejected = true;
   }
-  loop.in_flight_measurements.erase(it);
+  Arrived(loop.measurements_in_flight, e.index);
 }
 
 // t_k: u_k reaches the actuator, which applies it unless it is stale
 void OnCommandArrival(LoopState& loop, const Event& e) {
-  auto it = loop.in_flight_commands.find(e.index);
+  SampleRecord& s = loop.Record(e.index);
   if (loop.ca_rx.OnArrival(e.index) == network::Verdict::kAccepted) {
     ++loop.result.controller_to_actuator.accepted;
-    loop.plant->SetInput(it->second);
+    loop.plant->SetInput(s.u);
   } else {
     ++loop.result.controller_to_actuator.rejected;
-    loop.Record(e.index).ca_rejected = true;
+    s.ca_rejected = true;
   }
-  loop.in_flight_commands.erase(it);
+  Arrived(loop.commands_in_flight, e.index);
 }
 
 void OnImpulse(LoopState& loop, const Event& e) {

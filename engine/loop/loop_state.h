@@ -6,7 +6,6 @@
 
 #include <cassert>
 #include <deque>
-#include <map>
 #include <memory>
 #include <optional>
 
@@ -36,7 +35,10 @@ struct LoopState {
   network::Channel sc, ca;
   network::Receiver sc_rx, ca_rx;
   EventQueue queue;
-  std::map<std::int64_t, Eigen::VectorXd> in_flight_measurements, in_flight_commands;
+  // the samples whose measurement or command is on its channel, in k order (packets
+  // leave in k order); what a packet carries is its record's x_measured or u, which
+  // stays open until the packet has arrived or is lost
+  std::vector<std::int64_t> measurements_in_flight, commands_in_flight;
   // the newest accepted measurement, and the one before it: a measurement that
   // arrives at its own sampling instant (τsc = 0) is used from the next update on
   std::optional<control::Measurement> newest, previous;
