@@ -29,9 +29,14 @@ Vector InputLog::At(std::int64_t i) const {
 }
 
 Vector InputLog::Stacked(std::int64_t k, int count) const {
-  Vector out(static_cast<Eigen::Index>(count) * m_);
-  for (int i = 0; i < count; ++i) CopyTo(k - 1 - i, out.data() + static_cast<std::ptrdiff_t>(i) * m_);
+  Vector out;
+  StackInto(k, count, out);
   return out;
+}
+
+void InputLog::StackInto(std::int64_t k, int count, Vector& out) const {
+  out.resize(static_cast<Eigen::Index>(count) * m_);
+  for (int i = 0; i < count; ++i) CopyTo(k - 1 - i, out.data() + static_cast<std::ptrdiff_t>(i) * m_);
 }
 
 void InputLog::Push(const Vector& u) {

@@ -44,6 +44,8 @@ class InputLog {
   Vector At(std::int64_t i) const;
   // [u_{k-1}; u_{k-2}; ...; u_{k-count}] stacked
   Vector Stacked(std::int64_t k, int count) const;
+  // the same into `out`, whose storage is reused when it has the size already
+  void StackInto(std::int64_t k, int count, Vector& out) const;
   void Push(const Vector& u);
   // the number of inputs pushed
   std::int64_t size() const { return first_ + stored(); }

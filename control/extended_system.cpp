@@ -70,10 +70,15 @@ Vector PredictState(const Discretization& disc, const ExtendedSystem& ext, int d
 }
 
 Vector ExtendedState(const ExtendedSystem& ext, const VectorRef& x, const VectorRef& history) {
-  Vector z(ext.dim());
+  Vector z;
+  ExtendedStateInto(ext, x, history, z);
+  return z;
+}
+
+void ExtendedStateInto(const ExtendedSystem& ext, const VectorRef& x, const VectorRef& history, Vector& z) {
+  z.resize(ext.dim());
   z.head(ext.n) = x;
   z.tail(ext.history * ext.m) = history.head(ext.history * ext.m);
-  return z;
 }
 
 Matrix DStepGain(const Discretization& disc, const ExtendedSystem& ext, const MatrixRef& K, int d) {

@@ -50,6 +50,8 @@ Vector PredictState(const Discretization& disc, const ExtendedSystem& ext, int d
 
 // z = [x; the first H inputs of `history`], the extended state (50).
 Vector ExtendedState(const ExtendedSystem& ext, const VectorRef& x, const VectorRef& history);
+// the same into `z`, whose storage is reused when it has the size already
+void ExtendedStateInto(const ExtendedSystem& ext, const VectorRef& x, const VectorRef& history, Vector& z);
 
 // K_d = [K_x Phi, K_u + K_x Psi]: the gain of (42) composed with (13) for d steps.
 Matrix DStepGain(const Discretization& disc, const ExtendedSystem& ext, const MatrixRef& K, int d);

@@ -15,12 +15,18 @@ class Predictor : public GainLaw {
   explicit Predictor(const Design& d) : GainLaw(d, d.K) {}
   LawOutput Compute(std::int64_t k, int d, const Vector& x, const InputLog& log) const override {
     const int inputs = std::max(ext_.history, ext_.N2 + d + 1);
-    const Vector history = log.Stacked(k, inputs);
+    log.StackInto(k, inputs, history_);
     LawOutput out;
-    out.x_used = PredictState(disc_, ext_, d, x, history);
-    out.u = K_ * ExtendedState(ext_, out.x_used, history);
+    out.x_used = PredictState(disc_, ext_, d, x, history_);
+    ExtendedStateInto(ext_, out.x_used, history_, z_);
+    out.u = K_ * z_;
     return out;
   }
+
+ private:
+  // the update's inputs and extended state, kept for their storage (a law serves one
+  // controller, updated on one thread)
+  mutable Vector history_, z_;
 };
 
 }  // namespace
