@@ -8,6 +8,7 @@
 #include <deque>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "control/controller.h"
 #include "engine/loop/closed_loop.h"
