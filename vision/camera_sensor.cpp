@@ -1,6 +1,7 @@
 #include "vision/camera_sensor.h"
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -344,6 +345,7 @@ cv::Mat CameraSensor::ExposeDeferred(const std::vector<BenchPose>& poses, double
 }
 
 void CameraSensor::DrawAhead(const std::vector<BenchPose>& first_poses) {
+  assert(!pending_.active && "the exposure begun is finished first: the second renderer is drawing for it");
   const int n = static_cast<int>(SubframeOffsets().size());
   if (!helper_ || first_poses.empty() || !ahead_.empty() || static_cast<int>(first_poses.size()) >= n) return;
   std::vector<RenderProcess::Job> jobs;
@@ -391,16 +393,35 @@ double CameraSensor::Convert(const cv::Rect& region) {
 
 cv::Mat CameraSensor::ExposeFrame(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset,
                                   bool deferred) {
+  BeginExposure(poses, trigger_s, noise_offset, deferred);
+  return FinishExposure();
+}
+
+void CameraSensor::BeginExposeDeferred(const std::vector<BenchPose>& poses, double trigger_s,
+                                       std::uint32_t noise_offset) {
+  BeginExposure(poses, trigger_s, noise_offset, true);
+}
+
+void CameraSensor::BeginExposure(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset,
+                                 bool deferred) {
   using Clock = std::chrono::steady_clock;
+  assert(!pending_.active && "an exposure is finished before the next begins");
   const Clock::time_point start = Clock::now();
   deferred_.frame = cv::Mat();  // the last deferred frame's photons are about to go
   const int n = static_cast<int>(poses.size());
-  const std::vector<float> weights = SubframeWeights(n, trigger_s);
+  Pending& p = pending_;
+  p.active = true;
+  p.deferred = deferred;
+  p.noise_offset = noise_offset;
+  p.weights = SubframeWeights(n, trigger_s);
+  const std::vector<float>& weights = p.weights;
   // Σ_i w_i I_i, pixel by pixel in the order i = 0, 1, ...: outside every sub-frame's
   // moving box I_i is the static layer, so that sum is kept while the weights (the
   // light) stay the same; inside the boxes' union it is summed afresh
-  std::vector<Renderer::PixelBox> boxes;
-  Renderer::PixelBox all{optics_.view.width_px, optics_.view.height_px, -1, -1};
+  std::vector<Renderer::PixelBox>& boxes = p.boxes;
+  boxes.clear();
+  Renderer::PixelBox& all = p.all;
+  all = {optics_.view.width_px, optics_.view.height_px, -1, -1};
   for (int i = 0; i < n; ++i) {
     const auto [ju, jv] = Jitter(i, n);
     boxes.push_back(renderer_.MovingBox(poses[static_cast<size_t>(i)], ju, jv));
@@ -433,8 +454,10 @@ cv::Mat CameraSensor::ExposeFrame(const std::vector<BenchPose>& poses, double tr
   }
   // the output pixels the boxes reach through the lens (without a blur, which spreads
   // every pixel)
-  const cv::Rect output = optics_.blur_sigma_px == 0 && all.col1 >= all.col0 ? OutputRegion(all) : cv::Rect();
-  double render_s = 0;
+  p.output = optics_.blur_sigma_px == 0 && all.col1 >= all.col0 ? OutputRegion(all) : cv::Rect();
+  const cv::Rect& output = p.output;
+  double& render_s = p.render_s;
+  render_s = 0;
   if (weights != static_weights_) {
     const Clock::time_point t = Clock::now();
     KeepStatic(weights);
@@ -460,8 +483,27 @@ cv::Mat CameraSensor::ExposeFrame(const std::vector<BenchPose>& poses, double tr
     renderer_.ComposeMoving(poses[static_cast<size_t>(i)], ju, jv, box, out.data(),
                             static_cast<size_t>(box.col1 - box.col0 + 1));
   }
+  const Clock::time_point end = Clock::now();
+  render_s += std::chrono::duration<double>(end - render_start).count();
+  p.elapsed_s = std::chrono::duration<double>(end - start).count();
+}
+
+cv::Mat CameraSensor::FinishExposure() {
+  using Clock = std::chrono::steady_clock;
+  assert(pending_.active && "an exposure begun");
+  Pending& p = pending_;
+  p.active = false;
+  const Clock::time_point start = Clock::now();
+  const int n = static_cast<int>(p.weights.size());
+  const std::vector<float>& weights = p.weights;
+  const std::vector<Renderer::PixelBox>& boxes = p.boxes;
+  const Renderer::PixelBox& all = p.all;
+  const std::uint32_t noise_offset = p.noise_offset;
+  const int width = optics_.view.width_px;
+  float* acc = wide_.ptr<float>();
+  double render_s = p.render_s;
   if (helper_) helper_->Wait();
-  render_s += std::chrono::duration<double>(Clock::now() - render_start).count();
+  render_s += std::chrono::duration<double>(Clock::now() - start).count();
   const pixels::Table& loops = pixels::Loops();
   for (int i = 0; i < n; ++i) {
     const auto [ju, jv] = Jitter(i, n);
@@ -492,9 +534,9 @@ cv::Mat CameraSensor::ExposeFrame(const std::vector<BenchPose>& poses, double tr
   } else {
     // the output pixels the boxes reached through the lens; the others hold the kept
     // static image
-    last_output_ = output;
+    last_output_ = p.output;
     Lens(wide_, last_output_, photons_);
-    if (deferred) {
+    if (p.deferred) {
       frame = cv::Mat::zeros(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_8UC1);
       deferred_.frame = frame;
       deferred_.noise_offset = noise_offset;
@@ -504,7 +546,7 @@ cv::Mat CameraSensor::ExposeFrame(const std::vector<BenchPose>& poses, double tr
     }
   }
   timing_.render_s += render_s;
-  timing_.sensor_s += std::chrono::duration<double>(Clock::now() - start).count() - render_s;
+  timing_.sensor_s += p.elapsed_s + std::chrono::duration<double>(Clock::now() - start).count() - render_s;
   // the helper's copy of the renderer is made once this one has drawn a frame: the copy
   // then holds this frame's static layers and compiled shaders as they are
   if (wants_helper_ && !helper_) {

@@ -101,6 +101,12 @@ class CameraSensor {
   // the whole frame gives it. The frame is valid until the next exposure; pixels not
   // yet converted read 0. With a blur filter the frame is converted whole at once.
   cv::Mat ExposeDeferred(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset);
+  // ExposeDeferred in two halves, for a caller with more to do while the second
+  // renderer draws: BeginExposeDeferred draws this thread's sub-frames and hands the
+  // others to the second renderer; FinishExposure waits for it and forms the frame.
+  // Between the two the caller may do anything but use this sensor. The same frame.
+  void BeginExposeDeferred(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset);
+  cv::Mat FinishExposure();
   // With a second renderer, it starts drawing these first sub-frames of the next
   // exposure now, while the caller goes on (with the estimator of the last frame); the
   // next Expose* whose first poses these are takes them from it (other poses: drawn
@@ -165,6 +171,7 @@ class CameraSensor {
   // terms elsewhere
   cv::Mat DigitizeKept(std::uint32_t noise_offset);
   cv::Mat ExposeFrame(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset, bool deferred);
+  void BeginExposure(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset, bool deferred);
   void KeepStatic(const std::vector<float>& weights);  // static_sum_, static_photons_ for these weights
   // wide_ and photons_ back to the kept static ones where the last frame changed them
   // and this frame's union of boxes (in wide_) and its output pixels will not write
@@ -189,8 +196,18 @@ class CameraSensor {
   std::vector<BenchPose> ahead_;                    // the poses it is drawing ahead, in slots 0, 1, …
   std::vector<int> helper_slot_;                    // ExposeFrame's: its slot of each sub-frame, or −1
   std::vector<std::vector<float>> subframe_boxes_;  // each sub-frame's moving box, composed
-  Renderer::PixelBox last_union_{0, 0, -1, -1};     // the last frame's moving boxes in wide_
-  cv::Rect last_output_;                            // and the output pixels they reached
+  // the exposure begun and not yet finished (BeginExposure to FinishExposure)
+  struct Pending {
+    bool active = false, deferred = false;
+    std::uint32_t noise_offset = 0;
+    std::vector<float> weights;             // the sub-frames'
+    std::vector<Renderer::PixelBox> boxes;  // their moving boxes
+    Renderer::PixelBox all{0, 0, -1, -1};   // the boxes' union
+    cv::Rect output;                        // the output pixels it reaches
+    double render_s = 0, elapsed_s = 0;     // so far
+  } pending_;
+  Renderer::PixelBox last_union_{0, 0, -1, -1};  // the last frame's moving boxes in wide_
+  cv::Rect last_output_;                         // and the output pixels they reached
   // ExposeDeferred's last frame: its noise offset and, per row, the columns [first,
   // second) converted so far
   struct Deferred {

@@ -104,7 +104,9 @@ class Vision : public Sensing {
     Waiting w;
     w.k = k;
     w.trigger_pose = trigger_pose_;
-    w.frame = camera_.Form(exposure_poses_, s.t_s);
+    // formed once the frame is needed (Finish): the simulation goes on meanwhile, while
+    // the second renderer draws the sub-frames it took
+    camera_.BeginForm(exposure_poses_, s.t_s);
     ++loop.result.frames;
     w.sent_ns = SecondsToTicks(s.t_s + camera_.camera_latency_s() * loop.sc_scale);
     if (compute_->ReadsMeasured()) {
@@ -127,6 +129,7 @@ class Vision : public Sensing {
     while (!waiting_.empty() && waiting_.front().k <= k) {
       Waiting& w = waiting_.front();
       if (!w.estimated) {
+        Finish(w);
         // the second renderer draws the next exposure's sub-frames known so far meanwhile
         if (exposing_) camera_.DrawAhead(exposure_poses_);
         Estimate(loop, w);
@@ -150,7 +153,7 @@ class Vision : public Sensing {
   struct Waiting {
     std::int64_t k = 0;
     CapturedFrame frame;
-    bool estimated = false;
+    bool formed = false, estimated = false;
     vision::BenchPose trigger_pose;
     Tick sent_ns = 0, sender_delay_ns = 0;
   };
@@ -163,7 +166,14 @@ class Vision : public Sensing {
     compute_s *= loop.sc_scale;
     return SecondsToTicks(compute_s);
   }
+  // the frame's forming, begun at its exposure's end, completed
+  void Finish(Waiting& w) {
+    if (w.formed) return;
+    w.frame = camera_.FinishForm();
+    w.formed = true;
+  }
   void Estimate(LoopState& loop, Waiting& w) {
+    Finish(w);
     camera_.Estimate(w.frame, loop.Record(w.k).t_s);
     loop.result.measured_compute_s.push_back(w.frame.compute_s);
     w.estimated = true;

@@ -56,6 +56,25 @@ CapturedFrame VisionPipeline::Form(const std::vector<vision::BenchPose>& poses, 
   return f;
 }
 
+void VisionPipeline::BeginForm(const std::vector<vision::BenchPose>& poses, double t_s) {
+  if (whole_frames_) {
+    formed_ = Form(poses, t_s);
+    return;
+  }
+  sensor_.BeginExposeDeferred(poses, t_s, static_cast<std::uint32_t>(rng_.Next()));
+}
+
+CapturedFrame VisionPipeline::FinishForm() {
+  CapturedFrame f;
+  if (formed_) {
+    f = std::move(*formed_);
+    formed_.reset();
+  } else {
+    f.image = sensor_.FinishExposure();
+  }
+  return f;
+}
+
 void VisionPipeline::Estimate(CapturedFrame& f, double t_s) {
   double converting_s = 0;
   const vision::Estimator::PixelDemand convert = [&](const cv::Rect& r) { converting_s += sensor_.Convert(r); };

@@ -38,6 +38,12 @@ class VisionPipeline {
   CapturedFrame Capture(const std::vector<vision::BenchPose>& poses, double t_s);
   // the frame of `poses` without its estimate (detection and state empty)
   CapturedFrame Form(const std::vector<vision::BenchPose>& poses, double t_s);
+  // Form in two halves (vision::CameraSensor::BeginExposeDeferred): the caller may go
+  // on with the simulation between them while the second renderer draws; the same
+  // frame. With whole frames BeginForm forms it all. FinishForm before anything else
+  // of this pipeline.
+  void BeginForm(const std::vector<vision::BenchPose>& poses, double t_s);
+  CapturedFrame FinishForm();
   // the estimator on the frame Form gave last (the sensor converts its pixels on demand
   // until the next Form), with the trigger t_s
   void Estimate(CapturedFrame& f, double t_s);
@@ -51,6 +57,7 @@ class VisionPipeline {
   vision::Estimator estimator_;
   vision::VelocityByDifference velocity_;
   bool whole_frames_;
+  std::optional<CapturedFrame> formed_;  // BeginForm's, with whole frames
 };
 
 }  // namespace twin::engine

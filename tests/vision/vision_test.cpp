@@ -206,9 +206,11 @@ TEST(Renderer, TheMovingBoxHoldsTheWholeFramesPixels) {
 // the frames of a swing seen by a sensor made for (cam, light, g), flickering light
 // so that the sub-frames' weights change from frame to frame
 // `ahead`: the first sub-frames handed to DrawAhead before each exposure, at other
-// poses than the exposure's where `other_poses`
+// poses than the exposure's where `other_poses`; `halves`: each frame exposed in two
+// halves (BeginExposeDeferred, FinishExposure) and then converted whole
 std::vector<cv::Mat> SwingFrames(const CameraConfig& cam, const LightConfig& light, const BenchBodies& g,
-                                 int render_threads = 1, size_t ahead = 0, bool other_poses = false) {
+                                 int render_threads = 1, size_t ahead = 0, bool other_poses = false,
+                                 bool halves = false) {
   CameraSensor sensor(cam, light, g, Normals(4), render_threads);
   std::vector<cv::Mat> frames;
   const size_t n = sensor.SubframeOffsets().size();
@@ -219,7 +221,14 @@ std::vector<cv::Mat> SwingFrames(const CameraConfig& cam, const LightConfig& lig
     if (other_poses)
       for (BenchPose& p : first) p.pendulum_angle_rad += 0.05;
     sensor.DrawAhead(first);
-    frames.push_back(sensor.Expose(poses, 0.02 * k, 1000u * k));
+    if (!halves) {
+      frames.push_back(sensor.Expose(poses, 0.02 * k, 1000u * k));
+      continue;
+    }
+    sensor.BeginExposeDeferred(poses, 0.02 * k, 1000u * k);
+    const cv::Mat frame = sensor.FinishExposure();
+    sensor.Convert(cv::Rect(0, 0, frame.cols, frame.rows));
+    frames.push_back(frame.clone());
   }
   return frames;
 }
@@ -276,7 +285,7 @@ TEST(CameraSensor, ARigFromThePoolGivesTheFramesOfANewOne) {
 // sub-frames, with three (the copy draws one) and without blur (none is made), and a
 // rig keeps its copy for the next sensor. So does the copy drawing the first sub-frames
 // ahead (DrawAhead), and drawing them ahead at other poses than the exposure's (drawn
-// again then).
+// again then), and exposing a frame in two halves (the copy drawing between them).
 TEST(CameraSensor, TwoRenderThreadsGiveTheFramesOfOne) {
   CameraConfig cam;
   cam.focal_length_mm = 4.03;  // this test's own rigs
@@ -292,7 +301,10 @@ TEST(CameraSensor, TwoRenderThreadsGiveTheFramesOfOne) {
     for (size_t ahead = 1; ahead <= static_cast<size_t>(subframes); ++ahead) {
       EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 2, ahead))) << subframes << " sub-frames, " << ahead;
       EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 2, ahead, true))) << subframes << " sub-frames, " << ahead;
+      EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 2, ahead, false, true)))
+          << subframes << " sub-frames, " << ahead << ", in halves";
     }
+    EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 1, 0, false, true))) << subframes << " sub-frames, halves";
   }
   EXPECT_THROW(CameraSensor(cam, light, g, Normals(4), 3), std::invalid_argument);
 }
