@@ -1,5 +1,7 @@
 // core::HeapOnHugePages (engine/core/heap.h). Each case runs in a child process of its
-// own, since the call changes the process's malloc for good.
+// own, since the call changes the process's malloc for good; the one that grows the heap
+// in a fresh one (this binary run again), since a heap the other tests have used may
+// hold free blocks that serve the growth's allocation, as a command's new heap does not.
 #include "engine/core/heap.h"
 
 #include <gtest/gtest.h>
@@ -7,6 +9,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <string>
@@ -36,6 +39,23 @@ int InChild(const std::function<int()>& check) {
   return WEXITSTATUS(status);
 }
 
+// `check` in this test binary run again for this test alone, where it starts with a
+// heap of its own: its exit code, as InChild's
+int InFreshProcess(const char* test, const std::function<int()>& check) {
+  constexpr const char* kChild = "TWIN_HEAP_TEST_CHILD";
+  if (std::getenv(kChild)) ::_exit(check());  // the fresh process
+  const std::string filter = std::string("--gtest_filter=HeapOnHugePages.") + test;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::setenv(kChild, "1", 1);
+    ::execl("/proc/self/exe", "/proc/self/exe", filter.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int status = 0;
+  if (pid < 0 || ::waitpid(pid, &status, 0) != pid || !WIFEXITED(status)) return -1;
+  return WEXITSTATUS(status);
+}
+
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 constexpr bool kSanitizersAllocate = true;  // their allocators have no heap to advise
 #else
@@ -43,7 +63,7 @@ constexpr bool kSanitizersAllocate = false;
 #endif
 
 TEST(HeapOnHugePages, AdvisesTheGrownHeapAndServesLargeBlocksFromIt) {
-  const int failed = InChild([] {
+  const int failed = InFreshProcess("AdvisesTheGrownHeapAndServesLargeBlocksFromIt", [] {
     ::unsetenv("GLIBC_TUNABLES");
     const HeapRange range = HeapOnHugePages();
     if (kSanitizersAllocate) return range.hi == range.lo ? 0 : 16;
