@@ -30,24 +30,16 @@ std::string VmFlagsAt(std::uintptr_t address) {
 }
 
 // the exit code of `check` run in a child process: 0 when every expectation held, else
-// the bit of the first that failed
-int InChild(const std::function<int()>& check) {
-  const pid_t pid = ::fork();
-  if (pid == 0) ::_exit(check());
-  int status = 0;
-  if (pid < 0 || ::waitpid(pid, &status, 0) != pid || !WIFEXITED(status)) return -1;
-  return WEXITSTATUS(status);
-}
-
-// `check` in this test binary run again for this test alone, where it starts with a
-// heap of its own: its exit code, as InChild's
-int InFreshProcess(const char* test, const std::function<int()>& check) {
-  constexpr const char* kChild = "TWIN_HEAP_TEST_CHILD";
-  if (std::getenv(kChild)) ::_exit(check());  // the fresh process
-  const std::string filter = std::string("--gtest_filter=HeapOnHugePages.") + test;
+// the bit of the first that failed. With `fresh_test`, the child is this test binary run
+// again for that test alone, where `check` starts with a heap of its own
+int InChild(const std::function<int()>& check, const char* fresh_test = nullptr) {
+  constexpr const char* kFresh = "TWIN_HEAP_TEST_FRESH";
+  if (fresh_test && std::getenv(kFresh)) ::_exit(check());  // the fresh run itself
   const pid_t pid = ::fork();
   if (pid == 0) {
-    ::setenv(kChild, "1", 1);
+    if (!fresh_test) ::_exit(check());
+    ::setenv(kFresh, "1", 1);
+    const std::string filter = std::string("--gtest_filter=HeapOnHugePages.") + fresh_test;
     ::execl("/proc/self/exe", "/proc/self/exe", filter.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
@@ -63,23 +55,25 @@ constexpr bool kSanitizersAllocate = false;
 #endif
 
 TEST(HeapOnHugePages, AdvisesTheGrownHeapAndServesLargeBlocksFromIt) {
-  const int failed = InFreshProcess("AdvisesTheGrownHeapAndServesLargeBlocksFromIt", [] {
-    ::unsetenv("GLIBC_TUNABLES");
-    const HeapRange range = HeapOnHugePages();
-    if (kSanitizersAllocate) return range.hi == range.lo ? 0 : 16;
-    if (range.hi - range.lo < static_cast<std::uintptr_t>(kHugeHeap_MiB - 4) << 20) return 1;
-    if (VmFlagsAt(range.lo).find(" hg ") == std::string::npos) return 2;
-    // a frame-sized block comes from that heap, not from a mapping of its own
-    const auto top = reinterpret_cast<std::uintptr_t>(sbrk(0));
-    char* block = static_cast<char*>(std::malloc(8 << 20));
-    const auto at = reinterpret_cast<std::uintptr_t>(block);
-    if (at < range.lo - (2 << 20) || at + (8 << 20) > top) return 4;
-    for (size_t i = 0; i < (8u << 20); i += 4096) block[i] = 1;
-    std::free(block);
-    // and what is freed stays for the next blocks
-    if (reinterpret_cast<std::uintptr_t>(sbrk(0)) != top) return 8;
-    return 0;
-  });
+  const int failed = InChild(
+      [] {
+        ::unsetenv("GLIBC_TUNABLES");
+        const HeapRange range = HeapOnHugePages();
+        if (kSanitizersAllocate) return range.hi == range.lo ? 0 : 16;
+        if (range.hi - range.lo < static_cast<std::uintptr_t>(kHugeHeap_MiB - 4) << 20) return 1;
+        if (VmFlagsAt(range.lo).find(" hg ") == std::string::npos) return 2;
+        // a frame-sized block comes from that heap, not from a mapping of its own
+        const auto top = reinterpret_cast<std::uintptr_t>(sbrk(0));
+        char* block = static_cast<char*>(std::malloc(8 << 20));
+        const auto at = reinterpret_cast<std::uintptr_t>(block);
+        if (at < range.lo - (2 << 20) || at + (8 << 20) > top) return 4;
+        for (size_t i = 0; i < (8u << 20); i += 4096) block[i] = 1;
+        std::free(block);
+        // and what is freed stays for the next blocks
+        if (reinterpret_cast<std::uintptr_t>(sbrk(0)) != top) return 8;
+        return 0;
+      },
+      "AdvisesTheGrownHeapAndServesLargeBlocksFromIt");
   EXPECT_EQ(failed, 0);
 }
 
