@@ -145,6 +145,13 @@ struct CameraSensor::RigPool {
   static constexpr size_t kIdle = 2;
   std::vector<std::pair<std::string, std::unique_ptr<Rig>>> idle;
   RigCounts counts;
+  bool left_to_process_end = false;
+  ~RigPool() {
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+    if (left_to_process_end)
+      for (auto& entry : idle) static_cast<void>(entry.second.release());
+#endif
+  }
 };
 
 CameraSensor::RigPool& CameraSensor::ThreadPool() {
@@ -153,6 +160,8 @@ CameraSensor::RigPool& CameraSensor::ThreadPool() {
 }
 
 RigCounts CameraSensor::ThreadRigCounts() { return ThreadPool().counts; }
+
+void CameraSensor::LeaveRigsToProcessEnd() { ThreadPool().left_to_process_end = true; }
 
 std::unique_ptr<CameraSensor::Rig> CameraSensor::TakeRig(const CameraConfig& camera, const LightConfig& light,
                                                          const BenchBodies& geometry, std::string* key, bool* reused) {

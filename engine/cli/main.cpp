@@ -11,6 +11,7 @@
 #include "engine/core/error.h"
 #include "engine/core/heap.h"
 #include "engine/core/interrupt.h"
+#include "vision/camera_sensor.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"twin: digital twin of a networked visual-servo inverted pendulum"};
@@ -38,6 +39,8 @@ int main(int argc, char** argv) {
   try {
     for (const twin::cli::Command& c : commands)
       if (*c.cmd) c.run();
+    // its outputs are written: what the camera holds goes with the process
+    twin::vision::CameraSensor::LeaveRigsToProcessEnd();
   } catch (const twin::core::Interrupted& e) {
     std::cerr << "twin: " << e.what() << "\n";
     return 128 + e.signal();
