@@ -9,13 +9,19 @@ namespace {
 // The last one made on this thread is kept with the stream's state after it: a bench
 // worker takes the jobs of one seed one after another (RunBench), and each run would
 // draw the same 2^19 normals again (Box–Muller, some 8 ms). Cost, not result.
-vision::NormalDraws TableOf(std::uint64_t seed, core::Rng* rng) {
-  struct Drawn {
-    std::uint64_t seed = 0;
-    vision::NormalDraws table;
-    core::Rng after{0};
-  };
+struct Drawn {
+  std::uint64_t seed = 0;
+  vision::NormalDraws table;
+  core::Rng after{0};
+};
+
+Drawn& LastDrawn() {
   thread_local Drawn last;
+  return last;
+}
+
+vision::NormalDraws TableOf(std::uint64_t seed, core::Rng* rng) {
+  Drawn& last = LastDrawn();
   if (!last.table || last.seed != seed) {
     last.table = vision::NormalTable(*rng);
     last.seed = seed;
@@ -27,6 +33,11 @@ vision::NormalDraws TableOf(std::uint64_t seed, core::Rng* rng) {
 }
 
 }  // namespace
+
+void PrepareVisionThread() {
+  LastDrawn();
+  vision::CameraSensor::ThreadRigCounts();
+}
 
 VisionPipeline::VisionPipeline(const LoopConfig& config, std::uint64_t seed, int render_threads, bool whole_frames)
     : rng_(seed, "camera/noise"),
