@@ -148,8 +148,11 @@ struct CameraSensor::RigPool {
   bool left_to_process_end = false;
   ~RigPool() {
 #if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
-    if (left_to_process_end)
-      for (auto& entry : idle) static_cast<void>(entry.second.release());
+    if (!left_to_process_end) return;
+    for (auto& entry : idle) {
+      entry.second->helper.reset();  // its second renderer ended and waited for, as the destructor would
+      static_cast<void>(entry.second.release());
+    }
 #endif
   }
 };

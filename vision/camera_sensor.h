@@ -86,9 +86,10 @@ class CameraSensor {
   CameraSensor& operator=(const CameraSensor&) = delete;
   static RigCounts ThreadRigCounts();
   // the calling thread's idle rigs left to the process's end, which frees their memory
-  // and ends their second renderers anyway: destroying their GL contexts and LLVM's
-  // code would take some 20 ms of a command's exit. For a command's last step on the
-  // main thread; builds with sanitizers still destroy them (no leak to report).
+  // anyway: destroying their GL contexts and LLVM's code would take some 20 ms of a
+  // command's exit (their second renderers are still ended and waited for). For a
+  // command's last step on the main thread; builds with sanitizers still destroy them
+  // (no leak to report).
   static void LeaveRigsToProcessEnd();
   // whether this sensor took its rig from the pool (its shaders compiled, its layers drawn)
   bool reused_rig() const { return reused_rig_; }
