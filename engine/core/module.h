@@ -95,7 +95,7 @@ inline void OpenModuleAhead(const std::string& file) {
   m.ahead.emplace(file, std::thread([file] {
                     try {
                       detail::ModuleHandle(file);
-                    } catch (const ModuleError&) {
+                    } catch (...) {  // ModuleSymbol opens it again and throws the same
                     }
                   }));
 }
