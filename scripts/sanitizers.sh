@@ -27,7 +27,7 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export TWIN_FUZZ_MUTANTS=${TWIN_FUZZ_MUTANTS:-300}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-ctest --test-dir "$build" --output-on-failure -j"$(nproc)"
+ctest --test-dir "$build" --output-on-failure --timeout 300 -j"$(nproc)"
 for scene in scenes/*.yaml scenes/faults/*.yaml scenes/studies/*.yaml; do
   name=$(basename "$scene" .yaml)
   "$build/twin" run "$scene" --out "$out/$name" --force --set simulation.duration_s=0.5 >/dev/null

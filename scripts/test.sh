@@ -6,6 +6,7 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DTWIN_WERROR=ON
 cmake --build build -j"$(nproc)"
-ctest --test-dir build --output-on-failure -j"$(nproc)"
+# a test that hangs fails after 5 minutes rather than holding the suite
+ctest --test-dir build --output-on-failure --timeout 300 -j"$(nproc)"
 # the same suite under ASan + UBSan, and short runs of every shipped scene
 bash scripts/sanitizers.sh
