@@ -6,7 +6,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <immintrin.h>
+#include <sched.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <csignal>
 #include <cstdint>
@@ -14,44 +18,92 @@
 #include <cstring>
 #include <exception>
 #include <mutex>
+#include <new>
 #include <string>
 #include <type_traits>
 #include <vector>
 
 namespace twin::vision {
+
+// the shared memory's head: a ring of requests and their replies, the counts each side
+// has written (only the caller writes `posted`, only the copy `served`), and each side's
+// flag that it sleeps on the socket
+struct RenderChannel {
+  static constexpr std::uint32_t kRing = 4;  // requests in flight; a frame starts two
+  struct Request {
+    std::uint32_t count = 0, first_slot = 0;
+    RenderProcess::Job jobs[RenderProcess::kMaxJobs];
+  };
+  struct Reply {
+    std::uint8_t failed = 0;
+    char message[255] = {};
+  };
+  std::atomic<std::uint32_t> posted{0}, served{0};
+  std::atomic<std::uint32_t> copy_asleep{0}, caller_asleep{0};
+  Request requests[kRing];
+  Reply replies[kRing];
+};
+
 namespace {
 
-struct Request {
-  std::uint32_t count = 0, first_slot = 0;
-  RenderProcess::Job jobs[RenderProcess::kMaxJobs];
-};
-struct Reply {
-  std::uint8_t failed = 0;
-  char message[255] = {};
-};
-static_assert(std::is_trivially_copyable_v<Request> && std::is_trivially_copyable_v<Reply>);
+static_assert(std::atomic<std::uint32_t>::is_always_lock_free, "atomics shared between processes");
+static_assert(std::is_trivially_copyable_v<RenderChannel::Request> &&
+              std::is_trivially_copyable_v<RenderChannel::Reply>);
 
-bool SendAll(int fd, const void* data, size_t n) {
-  const char* p = static_cast<const char*>(data);
-  while (n > 0) {
-    const ssize_t k = ::send(fd, p, n, MSG_NOSIGNAL);  // a copy that ended is an error, not SIGPIPE
-    if (k < 0 && errno == EINTR) continue;
-    if (k <= 0) return false;
-    p += k, n -= static_cast<size_t>(k);
+// true once `ready()` holds, spinning up to `spin`; false when it still does not
+template <class Ready>
+bool Spin(std::chrono::nanoseconds spin, Ready ready) {
+  if (ready()) return true;
+  if (spin.count() <= 0) return false;
+  const auto until = std::chrono::steady_clock::now() + spin;
+  for (;;) {
+    for (int i = 0; i < 64; ++i) {
+      _mm_pause();
+      if (ready()) return true;
+    }
+    if (std::chrono::steady_clock::now() >= until) return ready();
   }
-  return true;
 }
 
-bool ReceiveAll(int fd, void* data, size_t n) {
-  char* p = static_cast<char*>(data);
-  while (n > 0) {
-    const ssize_t k = ::recv(fd, p, n, 0);
+// one wake-up byte; false when the other end has closed
+bool SendByte(int fd) {
+  const char byte = 1;
+  for (;;) {
+    const ssize_t k = ::send(fd, &byte, 1, MSG_NOSIGNAL);  // an end that closed is an error, not SIGPIPE
+    if (k == 1) return true;
     if (k < 0 && errno == EINTR) continue;
-    if (k <= 0) return false;
-    p += k, n -= static_cast<size_t>(k);
+    return false;
   }
-  return true;
 }
+bool ReceiveByte(int fd) {
+  char byte;
+  for (;;) {
+    const ssize_t k = ::recv(fd, &byte, 1, 0);
+    if (k == 1) return true;
+    if (k < 0 && errno == EINTR) continue;
+    return false;
+  }
+}
+
+// until `ready()` (which the other side makes true, then takes `asleep` with an
+// exchange and, when it was set, sends a byte): spins, then sleeps on the socket. False
+// when the socket's other end closed first
+template <class Ready>
+bool Await(std::chrono::nanoseconds spin, std::atomic<std::uint32_t>& asleep, int fd, Ready ready) {
+  if (Spin(spin, ready)) return true;
+  for (;;) {
+    asleep.store(1);
+    if (ready()) {
+      // the flag taken back, or taken by the other side, whose byte is then on its way
+      return asleep.exchange(0) == 1 || ReceiveByte(fd);
+    }
+    if (!ReceiveByte(fd)) return false;  // the other side took the flag
+    if (ready()) return true;
+  }
+}
+
+// after making the other side's `ready()` true
+bool Wake(std::atomic<std::uint32_t>& asleep, int fd) { return asleep.exchange(0) == 0 || SendByte(fd); }
 
 // the callers' ends of the live copies' sockets: a copy made later closes them, or the
 // earlier copies would never read their ends close
@@ -62,14 +114,16 @@ std::string SystemError(const char* what) {
   return std::string("render process: ") + what + ": " + std::strerror(errno);
 }
 
-// the copy: serves jobs until the caller's end closes; never returns
-[[noreturn]] void Serve(Renderer& renderer, int fd, float* shared, size_t slot_floats, pid_t parent) {
+// the copy: serves requests until the caller's end closes; never returns
+[[noreturn]] void Serve(Renderer& renderer, int fd, RenderChannel& channel, float* shared, size_t slot_floats,
+                        pid_t parent, std::chrono::nanoseconds spin) {
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (::getppid() != parent) std::_Exit(0);  // the caller ended before the line above
-  for (;;) {
-    Request request;
-    if (!ReceiveAll(fd, &request, sizeof request)) std::_Exit(0);
-    Reply reply;
+  for (std::uint32_t next = 0;; ++next) {
+    if (!Await(spin, channel.copy_asleep, fd, [&] { return channel.posted.load() != next; })) std::_Exit(0);
+    const RenderChannel::Request& request = channel.requests[next % RenderChannel::kRing];
+    RenderChannel::Reply& reply = channel.replies[next % RenderChannel::kRing];
+    reply = RenderChannel::Reply{};
     try {
       for (std::uint32_t j = 0; j < request.count; ++j) {
         const RenderProcess::Job& job = request.jobs[j];
@@ -84,8 +138,15 @@ std::string SystemError(const char* what) {
       reply.failed = 1;
       std::strncpy(reply.message, "an unknown error", sizeof reply.message - 1);
     }
-    if (!SendAll(fd, &reply, sizeof reply)) std::_Exit(0);
+    channel.served.store(next + 1);
+    if (!Wake(channel.caller_asleep, fd)) std::_Exit(0);
   }
+}
+
+// CPUs this process may run on
+int UsableCpus() {
+  cpu_set_t cpus;
+  return ::sched_getaffinity(0, sizeof cpus, &cpus) == 0 ? CPU_COUNT(&cpus) : 1;
 }
 
 }  // namespace
@@ -99,20 +160,23 @@ std::string RenderProcess::Obstacle() {
          lp + ", not 0";
 }
 
-RenderProcess::RenderProcess(Renderer& renderer, size_t max_jobs)
+RenderProcess::RenderProcess(Renderer& renderer, size_t max_jobs, std::chrono::microseconds spin)
     : max_jobs_(max_jobs),
-      slot_floats_(static_cast<size_t>(renderer.view().width_px) * static_cast<size_t>(renderer.view().height_px)) {
+      slot_floats_(static_cast<size_t>(renderer.view().width_px) * static_cast<size_t>(renderer.view().height_px)),
+      spin_(UsableCpus() >= 2 ? std::chrono::nanoseconds(spin) : std::chrono::nanoseconds(0)) {
   if (max_jobs_ < 1 || max_jobs_ > kMaxJobs)
     throw RenderError("render process: 1 to " + std::to_string(kMaxJobs) + " jobs at once");
   if (const std::string why = Obstacle(); !why.empty()) throw RenderError(why);
-  shared_bytes_ = max_jobs_ * slot_floats_ * sizeof(float);
+  constexpr size_t kHead = (sizeof(RenderChannel) + 63) / 64 * 64;
+  shared_bytes_ = kHead + max_jobs_ * slot_floats_ * sizeof(float);
   void* shared = ::mmap(nullptr, shared_bytes_, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
   if (shared == MAP_FAILED) throw RenderError(SystemError("mmap"));
-  shared_ = static_cast<float*>(shared);
+  channel_ = new (shared) RenderChannel;
+  shared_ = reinterpret_cast<float*>(static_cast<char*>(shared) + kHead);
   int fds[2];
   if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds) != 0) {
     const std::string error = SystemError("socketpair");
-    ::munmap(shared_, shared_bytes_);
+    ::munmap(channel_, shared_bytes_);
     throw RenderError(error);
   }
   const pid_t parent = ::getpid();
@@ -125,13 +189,13 @@ RenderProcess::RenderProcess(Renderer& renderer, size_t max_jobs)
   if (pid_ < 0) {
     const std::string error = SystemError("fork");
     ::close(fds[0]), ::close(fds[1]);
-    ::munmap(shared_, shared_bytes_);
+    ::munmap(channel_, shared_bytes_);
     throw RenderError(error);
   }
   if (pid_ == 0) {
     ::close(fds[0]);
     for (int fd : others) ::close(fd);
-    Serve(renderer, fds[1], shared_, slot_floats_, parent);
+    Serve(renderer, fds[1], *channel_, shared_, slot_floats_, parent, spin_);
   }
   ::close(fds[1]);
   socket_ = fds[0];
@@ -148,7 +212,7 @@ RenderProcess::~RenderProcess() {
   ::kill(pid_, SIGKILL);  // the copy holds nothing to save
   while (::waitpid(pid_, nullptr, 0) < 0 && errno == EINTR) {
   }
-  ::munmap(shared_, shared_bytes_);
+  ::munmap(channel_, shared_bytes_);
 }
 
 void RenderProcess::Start(const std::vector<Job>& jobs, size_t first_slot) {
@@ -160,26 +224,41 @@ void RenderProcess::Start(const std::vector<Job>& jobs, size_t first_slot) {
         slot_floats_)
       throw RenderError("render process: a box larger than the view");
   }
-  Request request;
+  auto ended = [&] { return RenderError("the render process (pid " + std::to_string(pid_) + ") has ended"); };
+  if (ended_) throw ended();
+  if (posted_ - read_ == RenderChannel::kRing) Collect(read_ + 1);  // the ring's oldest reply read
+  RenderChannel::Request& request = channel_->requests[posted_ % RenderChannel::kRing];
   request.count = static_cast<std::uint32_t>(jobs.size());
   request.first_slot = static_cast<std::uint32_t>(first_slot);
   std::copy(jobs.begin(), jobs.end(), request.jobs);
-  if (!SendAll(socket_, &request, sizeof request))
-    throw RenderError("the render process (pid " + std::to_string(pid_) + ") has ended");
-  ++requests_;
+  channel_->posted.store(++posted_);
+  if (!Wake(channel_->copy_asleep, socket_)) {
+    ended_ = true;
+    throw ended();
+  }
+}
+
+void RenderProcess::Collect(std::uint32_t count) {
+  if (read_ == count) return;
+  // served ≥ count, as the counts wrap
+  auto answered = [&] { return channel_->served.load() - count < 0x80000000u; };
+  if (ended_ || !Await(spin_, channel_->caller_asleep, socket_, answered)) {
+    ended_ = true;
+    read_ = posted_;
+    throw RenderError("the render process (pid " + std::to_string(pid_) + ") ended before its frame was drawn");
+  }
+  for (; read_ != count; ++read_) {
+    const RenderChannel::Reply& reply = channel_->replies[read_ % RenderChannel::kRing];
+    if (reply.failed && failure_.empty()) failure_ = reply.message;
+  }
 }
 
 void RenderProcess::Wait() {
-  std::string failure;
-  for (; requests_ > 0; --requests_) {
-    Reply reply;
-    if (!ReceiveAll(socket_, &reply, sizeof reply)) {
-      requests_ = 0;
-      throw RenderError("the render process (pid " + std::to_string(pid_) + ") ended before its frame was drawn");
-    }
-    if (reply.failed && failure.empty()) failure = reply.message;
-  }
-  if (!failure.empty()) throw RenderError("the render process: " + failure);
+  Collect(posted_);
+  if (failure_.empty()) return;
+  const std::string failure = std::move(failure_);
+  failure_.clear();
+  throw RenderError("the render process: " + failure);
 }
 
 }  // namespace twin::vision

@@ -6,21 +6,31 @@
 // compiled shaders and static layers), and what a renderer draws depends on its inputs
 // alone (renderer.h), so the copy's boxes are the caller's bits.
 //
-// The copy reads its jobs from a socket and composes each job's box (Renderer::
-// ComposeMoving) into memory shared with the caller, one slot a job; it ends when the
-// caller's end of the socket closes, or when the thread that made it ends
-// (PR_SET_PDEATHSIG). Requests queue in the socket: the copy serves them in order.
+// The copy reads its jobs from memory shared with the caller and composes each job's
+// box (Renderer::ComposeMoving) into that memory, one slot a job; requests queue and the
+// copy serves them in order. Each side waits for the other by spinning a while (up to
+// `spin`, where the process may run on two CPUs or more), then by sleeping on a Unix
+// socket that carries only wake-ups: the sleeper sets its flag before it looks again,
+// and the other side, once it has written, takes the flag with an exchange and sends a
+// byte only when the flag was set. The copy ends when the caller's end of the socket
+// closes, or when the thread that made it ends (PR_SET_PDEATHSIG); the caller learns
+// that the copy ended when its sleep reads the socket's end.
 //
 // Fork copies only the calling thread: no other thread may be drawing with OSMesa at
 // the time, and llvmpipe must rasterize in the calling thread (LP_NUM_THREADS = 0, as
 // renderer_gl.cpp sets unless the user did), since its own threads would not be copied.
-// Cost: a job's round trip is a write and a read on a Unix socket (some 20 µs of wake-
-// ups); the copy shares the caller's memory until either writes it.
+// Cost: a sleeper's wake-up is a write and a read on the socket, some 20 µs of
+// scheduling on this kind of machine, which spinning saves in a run's steady state (a
+// 30 s `twin run scenes/bench_nipvss.yaml` on two CPUs: 0.94 of the wall time it took
+// with every request and reply carried by the socket). The copy shares the caller's
+// memory until either writes it.
 #pragma once
 
 #include <sys/types.h>
 
+#include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -28,6 +38,8 @@
 #include "vision/renderer.h"
 
 namespace twin::vision {
+
+struct RenderChannel;  // the memory shared with the copy (render_process.cpp)
 
 class RenderProcess {
  public:
@@ -37,11 +49,17 @@ class RenderProcess {
     Renderer::PixelBox box;
   };
   static constexpr size_t kMaxJobs = 32;  // CameraConfig's 32 sub-frames
+  // a run's gaps between requests, and its waits for replies, are mostly shorter (a
+  // frame's work is some 0.8 ms in `twin run` on two CPUs); there 100 µs took 1.03 of
+  // this one's wall time and 2 ms the same
+  static constexpr std::chrono::microseconds kDefaultSpin{500};
 
   // Forks a copy of `renderer`, for up to `max_jobs` boxes at once, each as large as the
-  // renderer's view at most. Throws RenderError when it cannot (LP_NUM_THREADS set to
-  // other than 0, more than kMaxJobs, or the system refuses the socket, memory or fork).
-  RenderProcess(Renderer& renderer, size_t max_jobs);
+  // renderer's view at most; each side spins up to `spin` before it sleeps (none where
+  // the process may use one CPU only). Throws RenderError when it cannot (LP_NUM_THREADS
+  // set to other than 0, more than kMaxJobs, or the system refuses the socket, memory or
+  // fork).
+  RenderProcess(Renderer& renderer, size_t max_jobs, std::chrono::microseconds spin = kDefaultSpin);
   // why no copy can be made in this process, or "" when one can: LP_NUM_THREADS set to
   // other than 0 (checked before anything is drawn, so that a run fails at its start)
   static std::string Obstacle();
@@ -50,7 +68,8 @@ class RenderProcess {
   RenderProcess& operator=(const RenderProcess&) = delete;
 
   // the copy composes job j's box into Output(first_slot + j), rows box width apart,
-  // after the jobs started before (whose slots these must not be)
+  // after the jobs started before (whose slots these must not be); throws RenderError
+  // when the copy is known to have ended
   void Start(const std::vector<Job>& jobs, size_t first_slot = 0);
   // until the copy has composed every job started; throws RenderError with what the
   // copy threw, or when it ended
@@ -59,12 +78,19 @@ class RenderProcess {
   pid_t pid() const { return pid_; }
 
  private:
+  // until the copy has answered the first `count` requests, their replies read
+  void Collect(std::uint32_t count);
+
   size_t max_jobs_, slot_floats_;
+  RenderChannel* channel_ = nullptr;  // at the start of the shared memory, the slots after it
   float* shared_ = nullptr;
   size_t shared_bytes_ = 0;
   int socket_ = -1;  // the caller's end
   pid_t pid_ = -1;
-  int requests_ = 0;  // started and not yet answered
+  std::chrono::nanoseconds spin_;
+  std::uint32_t posted_ = 0, read_ = 0;  // requests written, replies read
+  std::string failure_;                  // the first failed reply's message since the last Wait
+  bool ended_ = false;
 };
 
 }  // namespace twin::vision

@@ -1,13 +1,16 @@
 // RenderProcess: a copy of a renderer in a process of its own draws the renderer's bits,
-// and a copy that ended is an error, not a hang.
+// and a copy that ended is an error, not a hang; with each side spinning for the other
+// and with each side always sleeping on the socket (no spin).
 #include "vision/render_process.h"
 
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace twin::vision {
@@ -39,13 +42,19 @@ void ExpectTheRenderersBits(Renderer& renderer, const RenderProcess& copy,
   }
 }
 
+// how long each side spins for the other before it sleeps
+class RenderProcessSpin : public ::testing::TestWithParam<int> {
+ protected:
+  std::chrono::microseconds spin() const { return std::chrono::microseconds(GetParam()); }
+};
+
 // the copy's boxes, for poses before and after it was made and for jitters whose static
 // layers the renderer had not drawn when it was made, against the renderer's own
-TEST(RenderProcess, TheCopyDrawsTheRenderersBits) {
+TEST_P(RenderProcessSpin, TheCopyDrawsTheRenderersBits) {
   CameraConfig cam;
   Renderer renderer(cam, BenchBodies{});
   renderer.Render({0.05, 0.1}, 0.125, 0.375);
-  RenderProcess copy(renderer, 3);
+  RenderProcess copy(renderer, 3, spin());
   for (const std::vector<BenchPose>& poses : {std::vector<BenchPose>{{0.05, 0.1}, {-0.1, 0.3}},
                                               std::vector<BenchPose>{{0.2, -0.4}, {0.0, 0.0}, {0.3, 1.2}}}) {
     const std::vector<RenderProcess::Job> jobs = Jobs(renderer, poses);
@@ -59,11 +68,11 @@ TEST(RenderProcess, TheCopyDrawsTheRenderersBits) {
 // requests queue: two started before a Wait are both drawn, each job into its slot
 // (the first request's into 0 and 1, the second's from 2), and a job beyond the slots
 // made is refused
-TEST(RenderProcess, QueuedRequestsFillTheirOwnSlots) {
+TEST_P(RenderProcessSpin, QueuedRequestsFillTheirOwnSlots) {
   CameraConfig cam;
   Renderer renderer(cam, BenchBodies{});
   renderer.Render({0.0, 0.0}, 0.0, 0.0);
-  RenderProcess copy(renderer, 4);
+  RenderProcess copy(renderer, 4, spin());
   const std::vector<RenderProcess::Job> jobs = Jobs(renderer, {{0.05, 0.1}, {-0.1, 0.3}, {0.2, -0.4}, {0.1, 0.2}});
   copy.Start({jobs[0], jobs[1]}, 0);
   copy.Start({jobs[2], jobs[3]}, 2);
@@ -73,9 +82,33 @@ TEST(RenderProcess, QueuedRequestsFillTheirOwnSlots) {
   copy.Wait();  // nothing was started: returns at once
 }
 
-TEST(RenderProcess, ACopyThatEndedIsAnError) {
+// more requests started before a Wait than the shared ring holds (4): the oldest
+// replies are read to make room, and every box still lands in its slot. Then requests
+// that find the copy asleep (started long after its spin ran out) and a Wait that
+// sleeps until the copy is done
+TEST_P(RenderProcessSpin, ManyQueuedRequestsAndRequestsToASleepingCopy) {
+  CameraConfig cam;
+  Renderer renderer(cam, BenchBodies{});
+  renderer.Render({0.0, 0.0}, 0.0, 0.0);
+  RenderProcess copy(renderer, 7, spin());
+  const std::vector<RenderProcess::Job> jobs =
+      Jobs(renderer, {{0.05, 0.1}, {-0.1, 0.3}, {0.2, -0.4}, {0.1, 0.2}, {-0.3, -0.1}, {0.0, 0.5}, {0.25, 0.05}});
+  for (size_t j = 0; j < jobs.size(); ++j) copy.Start({jobs[j]}, j);
+  copy.Wait();
+  ExpectTheRenderersBits(renderer, copy, jobs);
+  for (int round = 0; round < 3; ++round) {
+    std::this_thread::sleep_for(spin() + std::chrono::milliseconds(5));
+    copy.Start({jobs[0], jobs[1], jobs[2]}, 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    copy.Start({jobs[3]}, 3);
+    copy.Wait();
+    ExpectTheRenderersBits(renderer, copy, {jobs[0], jobs[1], jobs[2], jobs[3]});
+  }
+}
+
+TEST_P(RenderProcessSpin, ACopyThatEndedIsAnError) {
   Renderer renderer(CameraConfig{}, BenchBodies{});
-  RenderProcess copy(renderer, 1);
+  RenderProcess copy(renderer, 1, spin());
   ASSERT_EQ(::kill(copy.pid(), SIGKILL), 0);
   EXPECT_THROW(
       {
@@ -83,7 +116,23 @@ TEST(RenderProcess, ACopyThatEndedIsAnError) {
         copy.Wait();
       },
       RenderError);
+  EXPECT_THROW(copy.Start(Jobs(renderer, {{0.0, 0.1}})), RenderError);  // and stays one
+  // ended while the caller waits for its reply
+  RenderProcess other(renderer, 1, spin());
+  other.Start(Jobs(renderer, {{0.0, 0.1}}));
+  other.Wait();
+  ASSERT_EQ(::kill(other.pid(), SIGSTOP), 0);  // the request below is never served
+  other.Start(Jobs(renderer, {{0.1, 0.2}}));
+  std::thread killer([&] {
+    std::this_thread::sleep_for(spin() + std::chrono::milliseconds(20));
+    ::kill(other.pid(), SIGKILL);
+  });
+  EXPECT_THROW(other.Wait(), RenderError);
+  killer.join();
 }
+
+INSTANTIATE_TEST_SUITE_P(SpinOrSleep, RenderProcessSpin,
+                         ::testing::Values(0, static_cast<int>(RenderProcess::kDefaultSpin.count())));
 
 TEST(RenderProcess, RefusesWhatItCannotCopy) {
   Renderer renderer(CameraConfig{}, BenchBodies{});
