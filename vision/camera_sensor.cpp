@@ -134,8 +134,8 @@ CameraSensor::Optics CameraSensor::MakeOptics(const CameraConfig& camera, const 
 
 CameraSensor::Rig::Rig(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry)
     : optics(MakeOptics(camera, light)),
-      renderer(camera, geometry, optics.view, light),
-      sensor(camera.sensor, CameraConfig::kWidthPx, CameraConfig::kHeightPx) {}
+      sensor(camera.sensor, CameraConfig::kWidthPx, CameraConfig::kHeightPx),
+      renderer(camera, geometry, optics.view, light) {}
 
 CameraSensor::Rig::~Rig() = default;
 

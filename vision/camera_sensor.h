@@ -156,8 +156,10 @@ class CameraSensor {
     Rig(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry);
     ~Rig();
     Optics optics;
+    // made before the renderer, whose first one waits for the GL module (when
+    // core::OpenModuleAhead opens it meanwhile)
+    SensorModel sensor;  // with the camera's fixed pattern (PRNU, DSNU)
     Renderer renderer;
-    SensorModel sensor;                     // with the camera's fixed pattern (PRNU, DSNU)
     std::unique_ptr<RenderProcess> helper;  // the second renderer, made when first asked for
   };
   struct RigPool;
