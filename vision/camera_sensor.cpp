@@ -187,7 +187,7 @@ std::unique_ptr<CameraSensor::Rig> CameraSensor::TakeRig(const CameraConfig& cam
 }
 
 CameraSensor::~CameraSensor() {
-  if (!ahead_.empty()) {
+  if (helper_ && (!ahead_.empty() || pending_.active)) {
     try {
       helper_->Wait();  // the rig's next sensor finds its helper idle
     } catch (const RenderError&) {
@@ -357,7 +357,6 @@ cv::Mat CameraSensor::ExposeDeferred(const std::vector<BenchPose>& poses, double
 }
 
 void CameraSensor::DrawAhead(const std::vector<BenchPose>& first_poses) {
-  assert(!pending_.active && "the exposure begun is finished first: the second renderer is drawing for it");
   const int n = static_cast<int>(SubframeOffsets().size());
   if (!helper_ || first_poses.empty() || !ahead_.empty() || static_cast<int>(first_poses.size()) >= n) return;
   std::vector<RenderProcess::Job> jobs;
@@ -366,7 +365,8 @@ void CameraSensor::DrawAhead(const std::vector<BenchPose>& first_poses) {
     const BenchPose& pose = first_poses[static_cast<size_t>(i)];
     jobs.push_back({pose, ju, jv, renderer_.MovingBox(pose, ju, jv)});
   }
-  helper_->Start(jobs, 0);
+  // into the next exposure's half of the slots: an exposure begun may still read its own
+  ahead_ticket_ = helper_->Start(jobs, static_cast<size_t>(next_half_ * n));
   ahead_ = first_poses;
 }
 
@@ -443,26 +443,31 @@ void CameraSensor::BeginExposure(const std::vector<BenchPose>& poses, double tri
   // the helper's copy of the renderer draws the sub-frames it drew ahead (DrawAhead),
   // then every other one of the rest from the second on, while this thread draws the
   // others (and first readies the sum). helper_slot_[i]: the helper's slot of
-  // sub-frame i, or −1 for this thread's
+  // sub-frame i, or −1 for this thread's. The exposures take the helper's two halves
+  // of slots in turn, so that the next one's can be drawn ahead while this one's are read
+  const int base = next_half_ * n;
+  next_half_ = 1 - next_half_;
   size_t ahead = 0;
+  p.helper_ticket.reset();
   if (!ahead_.empty()) {
     if (ahead_.size() <= poses.size() && std::equal(ahead_.begin(), ahead_.end(), poses.begin())) {
       ahead = ahead_.size();
+      p.helper_ticket = ahead_ticket_;
     } else {
-      helper_->Wait();  // drawn for other poses: its slots are free again once drawn
+      helper_->Wait(ahead_ticket_);  // drawn for other poses: its slots are free again once drawn
     }
     ahead_.clear();
   }
   helper_slot_.assign(static_cast<size_t>(n), -1);
-  for (size_t i = 0; i < ahead; ++i) helper_slot_[i] = static_cast<int>(i);
+  for (size_t i = 0; i < ahead; ++i) helper_slot_[i] = base + static_cast<int>(i);
   if (helper_) {
     std::vector<RenderProcess::Job> jobs;
     for (int i = static_cast<int>(ahead) + 1; i < n; i += 2) {
       const auto [ju, jv] = Jitter(i, n);
-      helper_slot_[static_cast<size_t>(i)] = static_cast<int>(ahead + jobs.size());
+      helper_slot_[static_cast<size_t>(i)] = base + static_cast<int>(ahead + jobs.size());
       jobs.push_back({poses[static_cast<size_t>(i)], ju, jv, boxes[static_cast<size_t>(i)]});
     }
-    if (!jobs.empty()) helper_->Start(jobs, ahead);
+    if (!jobs.empty()) p.helper_ticket = helper_->Start(jobs, static_cast<size_t>(base) + ahead);
   }
   // the output pixels the boxes reach through the lens (without a blur, which spreads
   // every pixel)
@@ -514,7 +519,7 @@ cv::Mat CameraSensor::FinishExposure() {
   const int width = optics_.view.width_px;
   float* acc = wide_.ptr<float>();
   double render_s = p.render_s;
-  if (helper_) helper_->Wait();
+  if (p.helper_ticket) helper_->Wait(*p.helper_ticket);  // not what DrawAhead started since
   render_s += std::chrono::duration<double>(Clock::now() - start).count();
   const pixels::Table& loops = pixels::Loops();
   for (int i = 0; i < n; ++i) {
@@ -562,7 +567,8 @@ cv::Mat CameraSensor::FinishExposure() {
   // the helper's copy of the renderer is made once this one has drawn a frame: the copy
   // then holds this frame's static layers and compiled shaders as they are
   if (wants_helper_ && !helper_) {
-    if (!rig_->helper) rig_->helper = std::make_unique<RenderProcess>(renderer_, static_cast<size_t>(n));
+    // two exposures' slots (BeginExposure)
+    if (!rig_->helper) rig_->helper = std::make_unique<RenderProcess>(renderer_, 2 * static_cast<size_t>(n));
     helper_ = rig_->helper.get();
   }
   return frame;

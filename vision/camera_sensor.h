@@ -44,6 +44,7 @@
 #include <cstdint>
 #include <memory>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -110,11 +111,13 @@ class CameraSensor {
   // ExposeDeferred in two halves, for a caller with more to do while the second
   // renderer draws: BeginExposeDeferred draws this thread's sub-frames and hands the
   // others to the second renderer; FinishExposure waits for it and forms the frame.
-  // Between the two the caller may do anything but use this sensor. The same frame.
+  // Between the two the caller may do anything but use this sensor (DrawAhead aside).
+  // The same frame.
   void BeginExposeDeferred(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset);
   cv::Mat FinishExposure();
   // With a second renderer, it starts drawing these first sub-frames of the next
-  // exposure now, while the caller goes on (with the estimator of the last frame); the
+  // exposure now, while the caller goes on (with the estimator of the last frame, or
+  // with FinishExposure of the exposure begun, whose sub-frames it draws first); the
   // next Expose* whose first poses these are takes them from it (other poses: drawn
   // again). Nothing without a second renderer, with poses drawn ahead already, or with
   // every sub-frame's pose (the exposure is then taken at once). The frames are the
@@ -201,18 +204,21 @@ class CameraSensor {
   std::vector<float> static_weights_;
   bool wants_helper_ = false;                       // render_threads = 2, with sub-frames to share
   RenderProcess* helper_ = nullptr;                 // the rig's, once made
-  std::vector<BenchPose> ahead_;                    // the poses it is drawing ahead, in slots 0, 1, …
+  std::vector<BenchPose> ahead_;                    // the poses it is drawing ahead, in next_half_'s slots
+  RenderProcess::Ticket ahead_ticket_ = 0;          // of their request
+  int next_half_ = 0;                               // of the helper's slots, for the next exposure
   std::vector<int> helper_slot_;                    // ExposeFrame's: its slot of each sub-frame, or −1
   std::vector<std::vector<float>> subframe_boxes_;  // each sub-frame's moving box, composed
   // the exposure begun and not yet finished (BeginExposure to FinishExposure)
   struct Pending {
     bool active = false, deferred = false;
     std::uint32_t noise_offset = 0;
-    std::vector<float> weights;             // the sub-frames'
-    std::vector<Renderer::PixelBox> boxes;  // their moving boxes
-    Renderer::PixelBox all{0, 0, -1, -1};   // the boxes' union
-    cv::Rect output;                        // the output pixels it reaches
-    double render_s = 0, elapsed_s = 0;     // so far
+    std::vector<float> weights;                          // the sub-frames'
+    std::vector<Renderer::PixelBox> boxes;               // their moving boxes
+    Renderer::PixelBox all{0, 0, -1, -1};                // the boxes' union
+    cv::Rect output;                                     // the output pixels it reaches
+    double render_s = 0, elapsed_s = 0;                  // so far
+    std::optional<RenderProcess::Ticket> helper_ticket;  // the helper's last request for it
   } pending_;
   Renderer::PixelBox last_union_{0, 0, -1, -1};  // the last frame's moving boxes in wide_
   cv::Rect last_output_;                         // and the output pixels they reached

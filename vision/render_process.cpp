@@ -215,7 +215,7 @@ RenderProcess::~RenderProcess() {
   ::munmap(channel_, shared_bytes_);
 }
 
-void RenderProcess::Start(const std::vector<Job>& jobs, size_t first_slot) {
+RenderProcess::Ticket RenderProcess::Start(const std::vector<Job>& jobs, size_t first_slot) {
   if (first_slot + jobs.size() > max_jobs_)
     throw RenderError("render process: jobs for slots " + std::to_string(first_slot) + " to " +
                       std::to_string(first_slot + jobs.size()) + ", made for " + std::to_string(max_jobs_));
@@ -236,6 +236,7 @@ void RenderProcess::Start(const std::vector<Job>& jobs, size_t first_slot) {
     ended_ = true;
     throw ended();
   }
+  return posted_;
 }
 
 void RenderProcess::Collect(std::uint32_t count) {
@@ -253,8 +254,11 @@ void RenderProcess::Collect(std::uint32_t count) {
   }
 }
 
-void RenderProcess::Wait() {
-  Collect(posted_);
+void RenderProcess::Wait() { Wait(posted_); }
+
+void RenderProcess::Wait(Ticket ticket) {
+  if (posted_ - ticket >= 0x80000000u) throw RenderError("render process: a ticket no request was given");
+  if (ticket - read_ < 0x80000000u) Collect(ticket);  // not read already
   if (failure_.empty()) return;
   const std::string failure = std::move(failure_);
   failure_.clear();

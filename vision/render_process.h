@@ -48,7 +48,8 @@ class RenderProcess {
     double jitter_u_px = 0, jitter_v_px = 0;
     Renderer::PixelBox box;
   };
-  static constexpr size_t kMaxJobs = 32;  // CameraConfig's 32 sub-frames
+  static constexpr size_t kMaxJobs = 64;  // two exposures of CameraConfig's 32 sub-frames
+  using Ticket = std::uint32_t;           // a request's, for Wait
   // a run's gaps between requests, and its waits for replies, are mostly shorter (a
   // frame's work is some 0.8 ms in `twin run` on two CPUs); there 100 µs took 1.03 of
   // this one's wall time and 2 ms the same
@@ -68,12 +69,15 @@ class RenderProcess {
   RenderProcess& operator=(const RenderProcess&) = delete;
 
   // the copy composes job j's box into Output(first_slot + j), rows box width apart,
-  // after the jobs started before (whose slots these must not be); throws RenderError
-  // when the copy is known to have ended
-  void Start(const std::vector<Job>& jobs, size_t first_slot = 0);
+  // after the jobs started before (whose slots these must not be, until waited for);
+  // throws RenderError when the copy is known to have ended
+  Ticket Start(const std::vector<Job>& jobs, size_t first_slot = 0);
   // until the copy has composed every job started; throws RenderError with what the
   // copy threw, or when it ended
   void Wait();
+  // the same for the jobs of the request `ticket` and those started before it (the
+  // later ones go on)
+  void Wait(Ticket ticket);
   const float* Output(size_t j) const { return shared_ + j * slot_floats_; }
   pid_t pid() const { return pid_; }
 

@@ -129,8 +129,8 @@ class Vision : public Sensing {
     while (!waiting_.empty() && waiting_.front().k <= k) {
       Waiting& w = waiting_.front();
       if (!w.estimated) {
-        Finish(w);
-        // the second renderer draws the next exposure's sub-frames known so far meanwhile
+        // the second renderer draws the next exposure's sub-frames known so far once done
+        // with this frame's, while this thread forms and estimates it
         if (exposing_) camera_.DrawAhead(exposure_poses_);
         Estimate(loop, w);
       }

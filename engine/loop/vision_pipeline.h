@@ -47,7 +47,7 @@ class VisionPipeline {
   // Form in two halves (vision::CameraSensor::BeginExposeDeferred): the caller may go
   // on with the simulation between them while the second renderer draws; the same
   // frame. With whole frames BeginForm forms it all. FinishForm before anything else
-  // of this pipeline.
+  // of this pipeline but DrawAhead.
   void BeginForm(const std::vector<vision::BenchPose>& poses, double t_s);
   CapturedFrame FinishForm();
   // the estimator on the frame Form gave last (the sensor converts its pixels on demand

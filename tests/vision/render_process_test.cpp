@@ -66,8 +66,8 @@ TEST_P(RenderProcessSpin, TheCopyDrawsTheRenderersBits) {
 }
 
 // requests queue: two started before a Wait are both drawn, each job into its slot
-// (the first request's into 0 and 1, the second's from 2), and a job beyond the slots
-// made is refused
+// (the first request's into 0 and 1, the second's from 2), a Wait for one request
+// waits for it and those before, and a job beyond the slots made is refused
 TEST_P(RenderProcessSpin, QueuedRequestsFillTheirOwnSlots) {
   CameraConfig cam;
   Renderer renderer(cam, BenchBodies{});
@@ -78,6 +78,16 @@ TEST_P(RenderProcessSpin, QueuedRequestsFillTheirOwnSlots) {
   copy.Start({jobs[2], jobs[3]}, 2);
   copy.Wait();
   ExpectTheRenderersBits(renderer, copy, jobs);
+  // waiting for the first of two requests: its slots are drawn, the second's go on
+  const RenderProcess::Ticket first = copy.Start({jobs[1], jobs[0]}, 0);
+  const RenderProcess::Ticket second = copy.Start({jobs[3], jobs[2]}, 2);
+  EXPECT_EQ(second, first + 1);
+  copy.Wait(first);
+  ExpectTheRenderersBits(renderer, copy, {jobs[1], jobs[0]});
+  copy.Wait(second);
+  ExpectTheRenderersBits(renderer, copy, {jobs[1], jobs[0], jobs[3], jobs[2]});
+  copy.Wait(first);                                  // answered already: returns at once
+  EXPECT_THROW(copy.Wait(second + 1), RenderError);  // no such request yet
   EXPECT_THROW(copy.Start({jobs[0]}, 4), RenderError);
   copy.Wait();  // nothing was started: returns at once
 }

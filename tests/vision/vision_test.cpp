@@ -208,24 +208,38 @@ TEST(Renderer, TheMovingBoxHoldsTheWholeFramesPixels) {
 // `ahead`: the first sub-frames handed to DrawAhead before each exposure, at other
 // poses than the exposure's where `other_poses`; `halves`: each frame exposed in two
 // halves (BeginExposeDeferred, FinishExposure) and then converted whole
+// how SwingFrames exposes: each frame at once, in two halves, or in two halves with the
+// next frame's first sub-frames drawn ahead between them (as the vision loop does)
+enum class Halves { kNone, kTwo, kTwoDrawingAheadBetween };
+
 std::vector<cv::Mat> SwingFrames(const CameraConfig& cam, const LightConfig& light, const BenchBodies& g,
                                  int render_threads = 1, size_t ahead = 0, bool other_poses = false,
-                                 bool halves = false) {
+                                 Halves halves = Halves::kNone) {
   CameraSensor sensor(cam, light, g, Normals(4), render_threads);
   std::vector<cv::Mat> frames;
   const size_t n = sensor.SubframeOffsets().size();
-  for (int k = 0; k < 6; ++k) {
+  constexpr int kFrames = 6;
+  auto poses_of = [&](int k) {
     std::vector<BenchPose> poses;
     for (size_t i = 0; i < n; ++i) poses.push_back({0.02 * k + 0.001 * i, 0.1 * std::sin(0.7 * k) + 0.002 * i});
+    return poses;
+  };
+  auto draw_ahead = [&](int k) {
+    const std::vector<BenchPose> poses = poses_of(k);
     std::vector<BenchPose> first(poses.begin(), poses.begin() + static_cast<std::ptrdiff_t>(std::min(ahead, n)));
     if (other_poses)
       for (BenchPose& p : first) p.pendulum_angle_rad += 0.05;
     sensor.DrawAhead(first);
-    if (!halves) {
+  };
+  for (int k = 0; k < kFrames; ++k) {
+    const std::vector<BenchPose> poses = poses_of(k);
+    if (halves != Halves::kTwoDrawingAheadBetween || k == 0) draw_ahead(k);
+    if (halves == Halves::kNone) {
       frames.push_back(sensor.Expose(poses, 0.02 * k, 1000u * k));
       continue;
     }
     sensor.BeginExposeDeferred(poses, 0.02 * k, 1000u * k);
+    if (halves == Halves::kTwoDrawingAheadBetween && k + 1 < kFrames) draw_ahead(k + 1);
     const cv::Mat frame = sensor.FinishExposure();
     sensor.Convert(cv::Rect(0, 0, frame.cols, frame.rows));
     frames.push_back(frame.clone());
@@ -285,7 +299,8 @@ TEST(CameraSensor, ARigFromThePoolGivesTheFramesOfANewOne) {
 // sub-frames, with three (the copy draws one) and without blur (none is made), and a
 // rig keeps its copy for the next sensor. So does the copy drawing the first sub-frames
 // ahead (DrawAhead), and drawing them ahead at other poses than the exposure's (drawn
-// again then), and exposing a frame in two halves (the copy drawing between them).
+// again then), and exposing a frame in two halves (the copy drawing between them), also
+// with the next frame's first sub-frames drawn ahead between the halves.
 TEST(CameraSensor, TwoRenderThreadsGiveTheFramesOfOne) {
   CameraConfig cam;
   cam.focal_length_mm = 4.03;  // this test's own rigs
@@ -301,10 +316,14 @@ TEST(CameraSensor, TwoRenderThreadsGiveTheFramesOfOne) {
     for (size_t ahead = 1; ahead <= static_cast<size_t>(subframes); ++ahead) {
       EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 2, ahead))) << subframes << " sub-frames, " << ahead;
       EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 2, ahead, true))) << subframes << " sub-frames, " << ahead;
-      EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 2, ahead, false, true)))
+      EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 2, ahead, false, Halves::kTwo)))
           << subframes << " sub-frames, " << ahead << ", in halves";
+      for (const bool other : {false, true})
+        EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 2, ahead, other, Halves::kTwoDrawingAheadBetween)))
+            << subframes << " sub-frames, " << ahead << (other ? ", other poses" : "") << ", ahead between halves";
     }
-    EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 1, 0, false, true))) << subframes << " sub-frames, halves";
+    EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 1, 0, false, Halves::kTwo)))
+        << subframes << " sub-frames, halves";
   }
   EXPECT_THROW(CameraSensor(cam, light, g, Normals(4), 3), std::invalid_argument);
 }
