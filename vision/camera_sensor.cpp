@@ -377,9 +377,15 @@ double CameraSensor::Convert(const cv::Rect& region) {
   // demands fall on pixels an earlier one converted
   std::optional<std::chrono::steady_clock::time_point> start;
   const SensorModel::PixelRect changed = LastChanged();
+  const cv::Rect& lens = deferred_.lens;
   auto convert = [&](int row, int from, int to) {
     if (from >= to) return;
     if (!start) start = std::chrono::steady_clock::now();
+    // the lens of these pixels first, where FinishExposure left it to the pixels read
+    if (row >= lens.y && row < lens.y + lens.height) {
+      const int a = std::max(from, lens.x), b = std::min(to, lens.x + lens.width);
+      if (a < b) Lens(wide_, cv::Rect(a, row, b - a, 1), photons_);
+    }
     sensor_.DigitizeKept(photons_.ptr<float>(), static_mean_e_, static_sigma_e_, changed,
                          Normals(deferred_.noise_offset), camera_.exposure_s, deferred_.frame.ptr<std::uint8_t>(),
                          SensorModel::PixelRect{from, row, to, row + 1});
@@ -420,6 +426,7 @@ void CameraSensor::BeginExposure(const std::vector<BenchPose>& poses, double tri
   assert(!pending_.active && "an exposure is finished before the next begins");
   const Clock::time_point start = Clock::now();
   deferred_.frame = cv::Mat();  // the last deferred frame's photons are about to go
+  deferred_.lens = cv::Rect();
   const int n = static_cast<int>(poses.size());
   Pending& p = pending_;
   p.active = true;
@@ -552,13 +559,16 @@ cv::Mat CameraSensor::FinishExposure() {
     // the output pixels the boxes reached through the lens; the others hold the kept
     // static image
     last_output_ = p.output;
-    Lens(wide_, last_output_, photons_);
     if (p.deferred) {
+      // the lens too on demand (Convert), pixel by pixel as here: the pixels no one
+      // reads keep older photons, which the next frame's UndoLastBoxes or Lens replaces
       frame = cv::Mat::zeros(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_8UC1);
       deferred_.frame = frame;
       deferred_.noise_offset = noise_offset;
       deferred_.converted.assign(CameraConfig::kHeightPx, {0, 0});
+      deferred_.lens = last_output_;
     } else {
+      Lens(wide_, last_output_, photons_);
       frame = DigitizeKept(noise_offset);
     }
   }

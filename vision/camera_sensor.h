@@ -21,8 +21,9 @@
 // each frame sums afresh only the union of the moving bodies' boxes, in the same order,
 // and sends through the lens only the output tiles that read it, so the frame is the
 // one the whole computation gives, bit for bit (with a blur, the whole frame goes
-// through the lens). ExposeDeferred converts a frame's pixels only as a consumer asks
-// for them (Convert): in the loop the estimator reads about a fifth of the frame.
+// through the lens). ExposeDeferred sends a frame's pixels through the lens and
+// converts them only as a consumer asks for them (Convert): in the loop the estimator
+// reads about a fifth of the frame.
 //
 // Cost, not result: the optics' maps, the renderer (its GL context, compiled shaders
 // and static layers: some 0.12 s of each run's set-up) and the sensor's fixed pattern
@@ -102,11 +103,12 @@ class CameraSensor {
   // `poses` at SubframeOffsets() after the trigger at `trigger_s` (the light's clock);
   // returns the Mono8 frame.
   cv::Mat Expose(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset);
-  // Expose, but the frame's pixels are converted (EMVA 1288) only when Convert asks for
-  // them, so that what no consumer reads is never converted: the noise of pixel i is
-  // the table's draw at the frame's offset + i, so a pixel converted alone has the bits
-  // the whole frame gives it. The frame is valid until the next exposure; pixels not
-  // yet converted read 0. With a blur filter the frame is converted whole at once.
+  // Expose, but the frame's pixels go through the lens and are converted (EMVA 1288)
+  // only when Convert asks for them, so that what no consumer reads is never converted:
+  // the lens maps each output pixel alone, and the noise of pixel i is the table's draw
+  // at the frame's offset + i, so a pixel converted alone has the bits the whole frame
+  // gives it. The frame is valid until the next exposure; pixels not yet converted read
+  // 0. With a blur filter the frame is converted whole at once.
   cv::Mat ExposeDeferred(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset);
   // ExposeDeferred in two halves, for a caller with more to do while the second
   // renderer draws: BeginExposeDeferred draws this thread's sub-frames and hands the
@@ -228,6 +230,7 @@ class CameraSensor {
     cv::Mat frame;
     std::uint32_t noise_offset = 0;
     std::vector<std::pair<int, int>> converted;
+    cv::Rect lens;  // the output pixels whose lens is applied as they are converted
   } deferred_;
   ExposureTiming timing_;
 };
