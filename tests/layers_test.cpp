@@ -28,7 +28,7 @@ const std::map<std::string, Layer>& Layers() {
   };
   static const std::map<std::string, Layer> layers{
       // (dlopen for the modules, module.h; malloc's heap and madvise, heap.h)
-      {"engine/core", {{"engine/core"}, {"dlfcn.h", "malloc.h", "sys", "unistd.h"}}},
+      {"engine/core", {{"engine/core"}, {"dlfcn.h", "malloc.h", "sched.h", "sys", "unistd.h"}}},
       {"network", {{"network", "engine/core"}, {}}},
       {"control", {{"control", "engine/core"}, {"Eigen"}}},
       // (POSIX for the renderer's copy in a process of its own, render_process.h)

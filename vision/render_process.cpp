@@ -7,7 +7,6 @@
 #include <unistd.h>
 
 #include <immintrin.h>
-#include <sched.h>
 
 #include <algorithm>
 #include <atomic>
@@ -22,6 +21,8 @@
 #include <string>
 #include <type_traits>
 #include <vector>
+
+#include "engine/core/cpus.h"
 
 namespace twin::vision {
 
@@ -102,6 +103,9 @@ bool Await(std::chrono::nanoseconds spin, std::atomic<std::uint32_t>& asleep, in
   }
 }
 
+// count ≥ target, for counts that wrap past 2³² (the two within 2³¹ of each other)
+bool Reached(std::uint32_t count, std::uint32_t target) { return count - target < 0x80000000u; }
+
 // after making the other side's `ready()` true
 bool Wake(std::atomic<std::uint32_t>& asleep, int fd) { return asleep.exchange(0) == 0 || SendByte(fd); }
 
@@ -143,12 +147,6 @@ std::string SystemError(const char* what) {
   }
 }
 
-// CPUs this process may run on
-int UsableCpus() {
-  cpu_set_t cpus;
-  return ::sched_getaffinity(0, sizeof cpus, &cpus) == 0 ? CPU_COUNT(&cpus) : 1;
-}
-
 }  // namespace
 
 std::string RenderProcess::Obstacle() {
@@ -163,7 +161,7 @@ std::string RenderProcess::Obstacle() {
 RenderProcess::RenderProcess(Renderer& renderer, size_t max_jobs, std::chrono::microseconds spin)
     : max_jobs_(max_jobs),
       slot_floats_(static_cast<size_t>(renderer.view().width_px) * static_cast<size_t>(renderer.view().height_px)),
-      spin_(UsableCpus() >= 2 ? std::chrono::nanoseconds(spin) : std::chrono::nanoseconds(0)) {
+      spin_(core::UsableCpus() >= 2 ? std::chrono::nanoseconds(spin) : std::chrono::nanoseconds(0)) {
   if (max_jobs_ < 1 || max_jobs_ > kMaxJobs)
     throw RenderError("render process: 1 to " + std::to_string(kMaxJobs) + " jobs at once");
   if (const std::string why = Obstacle(); !why.empty()) throw RenderError(why);
@@ -241,8 +239,7 @@ RenderProcess::Ticket RenderProcess::Start(const std::vector<Job>& jobs, size_t 
 
 void RenderProcess::Collect(std::uint32_t count) {
   if (read_ == count) return;
-  // served ≥ count, as the counts wrap
-  auto answered = [&] { return channel_->served.load() - count < 0x80000000u; };
+  auto answered = [&] { return Reached(channel_->served.load(), count); };
   if (ended_ || !Await(spin_, channel_->caller_asleep, socket_, answered)) {
     ended_ = true;
     read_ = posted_;
@@ -257,8 +254,8 @@ void RenderProcess::Collect(std::uint32_t count) {
 void RenderProcess::Wait() { Wait(posted_); }
 
 void RenderProcess::Wait(Ticket ticket) {
-  if (posted_ - ticket >= 0x80000000u) throw RenderError("render process: a ticket no request was given");
-  if (ticket - read_ < 0x80000000u) Collect(ticket);  // not read already
+  if (!Reached(posted_, ticket)) throw RenderError("render process: a ticket no request was given");
+  if (!Reached(read_, ticket)) Collect(ticket);
   if (failure_.empty()) return;
   const std::string failure = std::move(failure_);
   failure_.clear();

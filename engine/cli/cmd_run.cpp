@@ -2,8 +2,6 @@
 // rollout; samples.csv, summary.json and, with the camera in the loop,
 // compute_times.csv (replayable), and optionally a video.
 
-#include <sched.h>
-
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -14,6 +12,7 @@
 
 #include "control/controller.h"
 #include "engine/cli/cli.h"
+#include "engine/core/cpus.h"
 #include "engine/core/interrupt.h"
 #include "engine/core/module.h"
 #include "engine/loop/vision_pipeline.h"
@@ -43,19 +42,12 @@ struct RunFlags {
   std::string render_threads = "auto";
 };
 
-// the CPUs this process may run on
-int UsableCpus() {
-  cpu_set_t cpus;
-  CPU_ZERO(&cpus);
-  return sched_getaffinity(0, sizeof cpus, &cpus) == 0 ? CPU_COUNT(&cpus) : 1;
-}
-
 // --render-threads auto: two renderers when this process may run on two CPUs or more,
 // writes no video and can copy its renderer (vision/render_process.h)
 int RenderThreads(const std::string& flag, bool video) {
   if (flag != "auto") return std::stoi(flag);
   if (!vision::RenderProcess::Obstacle().empty()) return 1;
-  return UsableCpus() >= 2 && !video ? 2 : 1;
+  return core::UsableCpus() >= 2 && !video ? 2 : 1;
 }
 
 // samples.csv and, with the camera, compute_times.csv (replayable with
@@ -65,7 +57,7 @@ int RenderThreads(const std::string& flag, bool video) {
 // text is made on a thread of its own where the process may run on two CPUs.
 struct StreamedSamples {
   StreamedSamples(const engine::Scene& scene, const std::string& out_dir)
-      : file(out_dir + "/samples.csv"), writer(scene, file.stream(), UsableCpus() >= 2) {
+      : file(out_dir + "/samples.csv"), writer(scene, file.stream(), core::UsableCpus() >= 2) {
     if (scene.vision_sensing()) {
       compute_file = std::make_unique<engine::AtomicFile>(out_dir + "/compute_times.csv");
       compute_writer = std::make_unique<network::TraceCsvWriter>(compute_file->stream());
@@ -135,7 +127,7 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine:
   }
   const engine::OutputDir out(out_dir, owned, flags.force);
   // the modules are mapped on the second CPU while this one sets the camera up
-  if (UsableCpus() >= 2) {
+  if (core::UsableCpus() >= 2) {
     engine::PrepareVisionThread();
     if (scene.vision_sensing() || writer) core::OpenModuleAhead(vision::kGlModule);
     if (writer) core::OpenModuleAhead(engine::kVideoModule);
