@@ -29,6 +29,16 @@ std::string VmFlagsAt(std::uintptr_t address) {
   return "";
 }
 
+// the start of the brk heap (the "[heap]" line of /proc/self/maps), 0 when there is none
+std::uintptr_t HeapStart() {
+  std::ifstream maps("/proc/self/maps");
+  for (std::string line; std::getline(maps, line);) {
+    unsigned long lo = 0, hi = 0;
+    if (line.find("[heap]") != std::string::npos && std::sscanf(line.c_str(), "%lx-%lx ", &lo, &hi) == 2) return lo;
+  }
+  return 0;
+}
+
 // the exit code of `check` run in a child process: 0 when every expectation held, else
 // the bit of the first that failed. With `fresh_test`, the child is this test binary run
 // again for that test alone, where `check` starts with a heap of its own
@@ -62,11 +72,12 @@ TEST(HeapOnHugePages, AdvisesTheGrownHeapAndServesLargeBlocksFromIt) {
         if (kSanitizersAllocate) return range.hi == range.lo ? 0 : 16;
         if (range.hi - range.lo < static_cast<std::uintptr_t>(kHugeHeap_MiB - 4) << 20) return 1;
         if (VmFlagsAt(range.lo).find(" hg ") == std::string::npos) return 2;
-        // a frame-sized block comes from that heap, not from a mapping of its own
+        // a frame-sized block comes from that heap, not from a mapping of its own. It may
+        // start in the free top the heap had before it grew, below range.lo
         const auto top = reinterpret_cast<std::uintptr_t>(sbrk(0));
         char* block = static_cast<char*>(std::malloc(8 << 20));
         const auto at = reinterpret_cast<std::uintptr_t>(block);
-        if (at < range.lo - (2 << 20) || at + (8 << 20) > top) return 4;
+        if (at < HeapStart() || at + (8 << 20) > top) return 4;
         for (size_t i = 0; i < (8u << 20); i += 4096) block[i] = 1;
         std::free(block);
         // and what is freed stays for the next blocks
