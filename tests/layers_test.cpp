@@ -35,9 +35,9 @@ const std::map<std::string, Layer>& Layers() {
       {"vision",
        {{"vision", "engine/core"},
         with({"Eigen", "opencv2", "GL", "png.h", "assimp", "emmintrin.h", "immintrin.h"}, posix)}},
-      // (SSE2 for the exponential in Eigen's packets, pade_exponential.cpp)
+      // (SSE2 and AVX for the exponential in Eigen's packets, pade_levels.cpp)
       {"engine/plant",
-       {{"engine/plant", "engine/core", "control", "network", "vision"}, {"Eigen", "bullet", "emmintrin.h"}}},
+       {{"engine/plant", "engine/core", "control", "network", "vision"}, {"Eigen", "bullet", "immintrin.h"}}},
       {"engine/loop",
        {{"engine/loop", "engine/plant", "engine/core", "control", "network", "vision"}, {"Eigen", "opencv2"}}},
       {"engine/scene",

@@ -11,14 +11,18 @@
 // entry in order, from +0 in the rows it takes two at a time and from the first product
 // in the others; its column sums of |M| add lanes pairwise; its triangular solves work in
 // panels of four rows. Where the build differs (other vector widths, fused products,
-// another Eigen), PadeExponential is Eigen's own exp(). The test compares the two bit
-// for bit (tests/engine/linear_plant_test.cpp).
+// another Eigen), PadeExponential is Eigen's own exp(). The steps are built per x86-64
+// level (pade_levels.h) and the widest this CPU runs is taken. The test compares each
+// level with Eigen bit for bit (tests/engine/linear_plant_test.cpp).
 //
 // Timing: Section VI's augmented 5 × 5 system over its sampling period, 0.36 µs against
-// 1.01 µs for Eigen's exp() (BM_PlantExponential in tests/benchmarks/loop_benchmark.cpp).
+// 1.01 µs for Eigen's exp() at the baseline (BM_PlantExponential in
+// tests/benchmarks/loop_benchmark.cpp, with the figure of each level).
 #pragma once
 
 #include <Eigen/Core>
+
+#include "engine/plant/pade_levels.h"
 
 namespace twin::engine {
 
@@ -28,12 +32,14 @@ inline constexpr int kMaxStackExpDim = 8;
 using StackMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxStackExpDim, kMaxStackExpDim>;
 using StackVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStackExpDim, 1>;
 
-// up to this size the exponential is the code of pade_exponential.cpp; above it Eigen's
-// products of small matrices take its blocked path (rows + columns + depth ≥ 20), and
-// PadeExponential is Eigen's exp()
-inline constexpr int kMaxPadeDim = 6;
+// up to this size the exponential is the steps of pade_levels.cpp; above it Eigen's
+// products of small matrices take its blocked path, and PadeExponential is Eigen's exp()
+inline constexpr int kMaxPadeDim = pade::kMaxDim;
 
-// E = exp(M) for M square; E's bits are Eigen's M.exp()'s
+// E = exp(M) for M square; E's bits are Eigen's M.exp()'s. The first form takes the
+// widest level this CPU runs; the second the one named, and throws std::invalid_argument
+// where this CPU does not run it
 void PadeExponential(const StackMatrix& M, StackMatrix& E);
+void PadeExponential(const StackMatrix& M, StackMatrix& E, pade::Level level);
 
 }  // namespace twin::engine

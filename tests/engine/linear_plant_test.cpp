@@ -42,8 +42,8 @@ TEST(LinearPlant, FixedSizeExponentialsGiveTheDynamicBits) {
   EXPECT_EQ(unequal, 0) << " of " << compared;
 }
 
-// PadeExponential against Eigen's exp(), bit for bit, for every size up to the stack's
-// capacity: random matrices of norms from 1e-4 to 1e3 (every Padé degree and up to a
+// PadeExponential at each level this CPU runs against Eigen's exp(), bit for bit, for
+// every size up to the stack's capacity: random matrices of norms from 1e-4 to 1e3 (every Padé degree and up to a
 // dozen squarings), with entries that are ±0 (zero signs reach the result through the
 // products' +0 starts), small integers (pivots of equal size: the first is taken) and
 // zero columns (zero pivots), and the augmented matrices of linear_plant.h times
@@ -54,15 +54,23 @@ TEST(LinearPlant, PadeExponentialGivesEigensBits) {
   std::uniform_int_distribution<int> small_int(-2, 2), pick(0, 5);
   std::uniform_real_distribution<double> interval_s(0.0, 2.0);
   int compared = 0, unequal = 0, zero_entries = 0;
+  int levels = 0;
+  for (pade::Level level : pade::kLevels) levels += pade::Runs(level);
   const auto compare = [&](const StackMatrix& M, const char* kind) {
-    StackMatrix mine;
-    PadeExponential(M, mine);
     const StackMatrix eigen = M.exp();
-    ++compared;
-    if (mine.rows() != eigen.rows() || mine.cols() != eigen.cols() ||
-        std::memcmp(mine.data(), eigen.data(), sizeof(double) * static_cast<size_t>(eigen.size())) != 0) {
-      if (++unequal <= 5)
-        ADD_FAILURE() << kind << ", " << M.rows() << " rows:\n" << M << "\ngives\n" << mine << "\nagainst\n" << eigen;
+    for (pade::Level level : pade::kLevels) {
+      if (!pade::Runs(level)) continue;
+      StackMatrix mine;
+      PadeExponential(M, mine, level);
+      ++compared;
+      if (mine.rows() != eigen.rows() || mine.cols() != eigen.cols() ||
+          std::memcmp(mine.data(), eigen.data(), sizeof(double) * static_cast<size_t>(eigen.size())) != 0) {
+        if (++unequal <= 5)
+          ADD_FAILURE() << pade::Name(level) << ", " << kind << ", " << M.rows() << " rows:\n"
+                        << M << "\ngives\n"
+                        << mine << "\nagainst\n"
+                        << eigen;
+      }
     }
   };
   for (int dim = 1; dim <= kMaxStackExpDim; ++dim) {
@@ -98,7 +106,7 @@ TEST(LinearPlant, PadeExponentialGivesEigensBits) {
     }
   }
   EXPECT_EQ(unequal, 0) << " of " << compared;
-  EXPECT_GT(compared, 5000);
+  EXPECT_GT(compared, 5000 * levels);
   EXPECT_GT(zero_entries, 1000);
 }
 
