@@ -55,9 +55,11 @@ class SamplesCsvWriter {
   void Work();
 
   std::ostream& out_;
-  std::string buffer_;
   Eigen::Index n_ = 0, m_ = 0;
-  Block block_;
+  // the text, which the thread writes, and the block the run fills, on cache lines of
+  // their own: sharing one, each write of either took the line from the other's CPU
+  alignas(64) std::string buffer_;
+  alignas(64) Block block_;
   // the thread's: the block handed over, whether one is, whether to stop, and the
   // error its writing threw
   struct Background;
