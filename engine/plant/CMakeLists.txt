@@ -1,8 +1,9 @@
 # plant: the Bullet cart-pendulum with its servo drive and the exact LTI plant.
 # The only engine library that sees Bullet.
 add_library(twin_plant plant.cpp actuator.cpp bullet_plant.cpp linear_plant.cpp pade_exponential.cpp)
-# Eigen's exponential in its bits: no product fused with a sum (pade_exponential.h)
-set_source_files_properties(pade_exponential.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# Eigen's exponential and its product with the state in their bits: no product fused
+# with a sum (pade_exponential.h, linear_plant.cpp)
+set_source_files_properties(pade_exponential.cpp linear_plant.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(twin_plant PUBLIC twin_core twin_control twin_network twin_vision PRIVATE twin_warnings twin_bullet)
 # the exponential's steps, built once per x86-64 level, each in a namespace of its own
 # (pade_levels.h; GCC 12 names the levels in __builtin_cpu_supports)

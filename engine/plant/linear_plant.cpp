@@ -52,15 +52,21 @@ void LinearPlant::AdvanceTo(Tick t_ns) {
     // Fibonacci hashing: the product's top kKeptSlotBits bits
     KeptExponential& k =
         kept_[(static_cast<std::uint64_t>(interval_ns) * 0x9E3779B97F4A7C15ull) >> (64 - kKeptSlotBits)];
+    const int n = static_cast<int>(M_.rows());
     if (k.interval_ns != interval_ns) {
-      Mh_ = M_ * h;
-      const StackMatrix M = Mh_;
-      PadeExponential(M, k.E);
+      double Mh[kMaxStackExpDim * kMaxStackExpDim];
+      for (int p = 0; p < n * n; ++p) Mh[p] = M_.data()[p] * h;  // M_ * h, entry by entry
+      PadeExponential(n, Mh, k.E);
       k.interval_ns = interval_ns;
     }
-    const StackVector x = xi_;
-    const StackVector y = k.E * x;
-    xi_ = y;
+    // ξ ← E ξ as Eigen's product of a dynamic matrix and a vector sums each entry
+    // (GeneralMatrixVector.h): from +0, column by column, a product then its sum
+    double y[kMaxStackExpDim] = {};
+    for (int j = 0; j < n; ++j) {
+      const double xj = xi_(j);
+      for (int i = 0; i < n; ++i) y[i] = k.E[i + n * j] * xj + y[i];
+    }
+    for (int i = 0; i < n; ++i) xi_(i) = y[i];
   }
   now_ = t_ns;
   const auto x = xi_.head(n_);

@@ -70,7 +70,7 @@ class LinearPlant : public Plant {
  private:
   Eigen::Index n_, m_;
   Eigen::MatrixXd M_;   // augmented generator
-  Eigen::MatrixXd Mh_;  // M_ times the interval, kept to reuse its storage
+  Eigen::MatrixXd Mh_;  // M_ times the interval, kept to reuse its storage (above kMaxStackExpDim)
   Eigen::VectorXd xi_;  // [x; u; s; c]
   // exp(M_ h) of the intervals met so far, up to kMaxStackExpDim: a table of 256 by the
   // interval's ticks, each slot holding the last interval that fell on it. A schedule's
@@ -80,7 +80,7 @@ class LinearPlant : public Plant {
   // forms: ExpTimes' bits.
   struct KeptExponential {
     Tick interval_ns = -1;
-    StackMatrix E;
+    double E[kMaxStackExpDim * kMaxStackExpDim];  // column-major, n_ + m_ + 2 rows
   };
   static constexpr int kKeptSlotBits = 8;
   static constexpr size_t kKeptSlots = size_t{1} << kKeptSlotBits;

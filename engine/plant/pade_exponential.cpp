@@ -81,6 +81,14 @@ void Steps(const pade::Exponentials& steps, const StackMatrix& M, StackMatrix& E
 
 void PadeExponential(const StackMatrix& M, StackMatrix& E) { Steps(pade::Widest(), M, E); }
 
+void PadeExponential(int n, const double* m, double* e) {
+#ifdef TWIN_PADE_AS_EIGEN_SSE2
+  if (n <= kMaxPadeDim) return pade::Widest()[n - 1](m, e);
+#endif
+  const StackMatrix M = Eigen::Map<const Eigen::MatrixXd>(m, n, n);
+  Eigen::Map<Eigen::MatrixXd>(e, n, n) = M.exp();
+}
+
 void PadeExponential(const StackMatrix& M, StackMatrix& E, pade::Level level) { Steps(pade::StepsOf(level), M, E); }
 
 }  // namespace twin::engine

@@ -41,5 +41,7 @@ inline constexpr int kMaxPadeDim = pade::kMaxDim;
 // where this CPU does not run it
 void PadeExponential(const StackMatrix& M, StackMatrix& E);
 void PadeExponential(const StackMatrix& M, StackMatrix& E, pade::Level level);
+// the same for column-major n × n arrays, 1 ≤ n ≤ kMaxStackExpDim, at the widest level
+void PadeExponential(int n, const double* m, double* e);
 
 }  // namespace twin::engine
