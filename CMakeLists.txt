@@ -11,6 +11,15 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# GCC turns a malloc followed by a memset of the block to zero (Eigen's temporaries of
+# products, which start from zero) into calloc, and glibc's calloc (2.36) passes by the
+# thread's cache of freed blocks: each such temporary then took the heap's lock, and
+# the blocks freed into the cache, never taken from it by calloc, filled it, so that
+# the other frees of their size took the lock too
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fno-optimize-strlen)
+endif()
+
 option(TWIN_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(TWIN_BUILD_TESTS "Build the GoogleTest suites" ON)
 
