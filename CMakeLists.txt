@@ -51,6 +51,37 @@ function(twin_module target)
   install(TARGETS ${target} LIBRARY DESTINATION lib/twin)
 endfunction()
 
+# One source built once per x86-64 level into `target`, each object with -march=LEVEL
+# (none for the baseline) and with DEFINE set to the level's name (x86_64_v3, …) for
+# the namespace it builds in; products are never fused with sums (-ffp-contract=off),
+# so every level gives the same bits. The wide levels (GCC 12 names them in
+# __builtin_cpu_supports) are built where the compiler and the target allow; there
+# `target` gets WIDE_DEFINE. Options: OPTIONS for the objects' compile options.
+function(twin_levels target source)
+  cmake_parse_arguments(PARSE_ARGV 2 arg "" "DEFINE;WIDE_DEFINE" "WIDE;OPTIONS")
+  set(levels baseline)
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"
+     AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12)
+    list(APPEND levels ${arg_WIDE})
+    target_compile_definitions(${target} PRIVATE ${arg_WIDE_DEFINE})
+  endif()
+  get_filename_component(stem ${source} NAME_WE)
+  foreach(level ${levels})
+    string(REPLACE "-" "_" name ${level})
+    set(object ${target}_${stem}_${name})
+    add_library(${object} OBJECT ${source})
+    target_include_directories(${object} PRIVATE ${PROJECT_SOURCE_DIR})
+    target_compile_definitions(${object} PRIVATE ${arg_DEFINE}=${name})
+    target_compile_options(${object} PRIVATE -ffp-contract=off ${arg_OPTIONS})
+    if(NOT level STREQUAL "baseline")
+      target_compile_options(${object} PRIVATE -march=${level})
+    endif()
+    set_target_properties(${object} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_link_libraries(${object} PRIVATE twin_warnings)
+    target_sources(${target} PRIVATE $<TARGET_OBJECTS:${object}>)
+  endforeach()
+endfunction()
+
 # dependencies point one way: engine's layers -> {control, network, vision} -> engine/core
 add_subdirectory(engine/core)
 add_subdirectory(control)

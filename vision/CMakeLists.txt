@@ -31,26 +31,8 @@ target_link_libraries(twin_vision PUBLIC opencv_core opencv_imgproc opencv_calib
 # The per-pixel loops (pixel_loops.h), built once per x86-64 level, each in a namespace
 # of its own: products and sums never fused, so that every level gives the same bits,
 # and sqrt without errno, so that the square root vectorizes
-set(twin_pixel_levels baseline)
-# (GCC 12 names the levels in __builtin_cpu_supports)
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"
-   AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12)
-  list(APPEND twin_pixel_levels x86-64-v3 x86-64-v4)
-  target_compile_definitions(twin_vision PRIVATE TWIN_PIXEL_WIDE_LEVELS)
-endif()
-foreach(level ${twin_pixel_levels})
-  string(REPLACE "-" "_" name ${level})
-  add_library(twin_pixels_${name} OBJECT pixel_loops.cpp)
-  target_include_directories(twin_pixels_${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_definitions(twin_pixels_${name} PRIVATE TWIN_PIXEL_LEVEL=${name})
-  target_compile_options(twin_pixels_${name} PRIVATE -ffp-contract=off -fno-math-errno)
-  if(NOT level STREQUAL "baseline")
-    target_compile_options(twin_pixels_${name} PRIVATE -march=${level})
-  endif()
-  set_target_properties(twin_pixels_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  target_link_libraries(twin_pixels_${name} PRIVATE twin_warnings)
-  target_sources(twin_vision PRIVATE $<TARGET_OBJECTS:twin_pixels_${name}>)
-endforeach()
+twin_levels(twin_vision pixel_loops.cpp DEFINE TWIN_PIXEL_LEVEL WIDE_DEFINE TWIN_PIXEL_WIDE_LEVELS
+            WIDE x86-64-v3 x86-64-v4 OPTIONS -fno-math-errno)
 # the Hough votes as OpenCV's baseline build computes them: a product and a sum, never fused
 set_source_files_properties(hough_near.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
