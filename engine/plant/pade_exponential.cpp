@@ -85,8 +85,11 @@ void PadeExponential(int n, const double* m, double* e) {
 #ifdef TWIN_PADE_AS_EIGEN_SSE2
   if (n <= kMaxPadeDim) return pade::Widest()[n - 1](m, e);
 #endif
+  // Eigen's exp() into a matrix of the stack's type, as PadeExponential(M, E) forms it:
+  // its squarings' products take the path of that type
   const StackMatrix M = Eigen::Map<const Eigen::MatrixXd>(m, n, n);
-  Eigen::Map<Eigen::MatrixXd>(e, n, n) = M.exp();
+  const StackMatrix E = M.exp();
+  Eigen::Map<Eigen::MatrixXd>(e, n, n) = E;
 }
 
 void PadeExponential(const StackMatrix& M, StackMatrix& E, pade::Level level) { Steps(pade::StepsOf(level), M, E); }

@@ -119,7 +119,7 @@ TEST(LinearPlant, KeptExponentialsGiveTheBitsOfFreshOnes) {
   std::normal_distribution<double> normal;
   std::uniform_int_distribution<Tick> random_ns(1, 2'000'000'000);
   const std::vector<Tick> fixed_ns = {100'000'000, 200'000'000, 300'000'000, 500'000'000, 800'000'000};
-  for (const auto& [n, m] : {std::pair<int, int>{2, 1}, {3, 2}, {6, 3}}) {
+  for (const auto& [n, m] : {std::pair<int, int>{2, 1}, {3, 2}, {4, 2}, {6, 3}}) {
     control::PlantModel model;
     model.A = Eigen::MatrixXd(n, n);
     model.B = Eigen::MatrixXd(n, m);
