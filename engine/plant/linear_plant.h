@@ -78,7 +78,8 @@ class LinearPlant : public Plant {
   // events fall on a few intervals again and again (the sampling period and its parts
   // between fixed delays: 38 % of Section VI's intervals), random delays' intervals once
   // each. The exponential is PadeExponential's, and the product with it the one ExpTimes
-  // forms: ExpTimes' bits.
+  // forms: ExpTimes' bits (a zero of the exponential whose sign differs from Eigen's,
+  // where the last rows of M_ h are zero, adds ±0 to a sum that starts at +0).
   struct KeptExponential {
     Tick interval_ns = -1;
     double E[kMaxStackExpDim * kMaxStackExpDim];  // column-major, n_ + m_ + 2 rows

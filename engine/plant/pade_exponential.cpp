@@ -18,11 +18,13 @@ namespace pade {
 
 namespace baseline {
 extern const Exponentials kExponentials;
-}
+extern const HeldExponentials kHeldExponentials;
+}  // namespace baseline
 #ifdef TWIN_PADE_WIDE_LEVELS
 namespace x86_64_v3 {
 extern const Exponentials kExponentials;
-}
+extern const HeldExponentials kHeldExponentials;
+}  // namespace x86_64_v3
 #endif
 
 const char* Name(Level level) { return level == Level::kX86_64_V3 ? "x86-64-v3" : "baseline"; }
@@ -40,17 +42,39 @@ bool Runs(Level level) {
 
 namespace {
 
-const Exponentials& StepsOf(Level level) {
+struct Steps {
+  const Exponentials& dense;
+  const HeldExponentials& held;
+};
+
+Steps StepsOf(Level level) {
   if (!Runs(level)) throw std::invalid_argument(std::string("this CPU does not run the exponential of ") + Name(level));
 #ifdef TWIN_PADE_WIDE_LEVELS
-  if (level == Level::kX86_64_V3) return x86_64_v3::kExponentials;
+  if (level == Level::kX86_64_V3) return {x86_64_v3::kExponentials, x86_64_v3::kHeldExponentials};
 #endif
-  return baseline::kExponentials;
+  return {baseline::kExponentials, baseline::kHeldExponentials};
 }
 
-const Exponentials& Widest() {
-  static const Exponentials& widest = StepsOf(Runs(Level::kX86_64_V3) ? Level::kX86_64_V3 : Level::kBaseline);
+const Steps& Widest() {
+  static const Steps widest = StepsOf(Runs(Level::kX86_64_V3) ? Level::kX86_64_V3 : Level::kBaseline);
   return widest;
+}
+
+// the rows before m's last rows of zeros (n × n, column-major)
+int RowsBeforeZeros(int n, const double* m) {
+  int r = n;
+  for (; r > 0; --r)
+    for (int j = 0; j < n; ++j)
+      if (m[r - 1 + n * j] != 0.0) return r;
+  return r;
+}
+
+// e = exp(m) by the level's steps, 1 ≤ n ≤ kMaxPadeDim
+PadePath ExponentialOf(const Steps& steps, int n, const double* m, double* e) {
+  const int r = RowsBeforeZeros(n, m);
+  if (r > 0 && r < n && steps.held[n - 1](m, e, r)) return PadePath::kHeld;
+  steps.dense[n - 1](m, e);
+  return PadePath::kDense;
 }
 
 }  // namespace
@@ -58,32 +82,36 @@ const Exponentials& Widest() {
 
 namespace {
 
-void Steps(const pade::Exponentials& steps, const StackMatrix& M, StackMatrix& E) {
+PadePath ExponentialBy(const pade::Steps& steps, const StackMatrix& M, StackMatrix& E) {
 #ifdef TWIN_PADE_AS_EIGEN_SSE2
-  const Eigen::Index n = M.rows();
+  const int n = static_cast<int>(M.rows());
   if (n >= 1 && n <= kMaxPadeDim && M.cols() == n) {
-    double m[kMaxPadeDim * kMaxPadeDim], e[kMaxPadeDim * kMaxPadeDim];
-    for (Eigen::Index j = 0; j < n; ++j)
-      for (Eigen::Index i = 0; i < n; ++i) m[i + n * j] = M(i, j);
-    steps[n - 1](m, e);
+    double m[kMaxPadeDim * kMaxPadeDim] = {}, e[kMaxPadeDim * kMaxPadeDim];
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) m[i + n * j] = M(i, j);
+    const PadePath path = pade::ExponentialOf(steps, n, m, e);
     E.resize(n, n);
-    for (Eigen::Index j = 0; j < n; ++j)
-      for (Eigen::Index i = 0; i < n; ++i) E(i, j) = e[i + n * j];
-    return;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) E(i, j) = e[i + n * j];
+    return path;
   }
 #else
   (void)steps;
 #endif
   E = M.exp();
+  return PadePath::kEigen;
 }
 
 }  // namespace
 
-void PadeExponential(const StackMatrix& M, StackMatrix& E) { Steps(pade::Widest(), M, E); }
+void PadeExponential(const StackMatrix& M, StackMatrix& E) { ExponentialBy(pade::Widest(), M, E); }
 
 void PadeExponential(int n, const double* m, double* e) {
 #ifdef TWIN_PADE_AS_EIGEN_SSE2
-  if (n <= kMaxPadeDim) return pade::Widest()[n - 1](m, e);
+  if (n <= kMaxPadeDim) {
+    pade::ExponentialOf(pade::Widest(), n, m, e);
+    return;
+  }
 #endif
   // Eigen's exp() into a matrix of the stack's type, as PadeExponential(M, E) forms it:
   // its squarings' products take the path of that type
@@ -92,6 +120,8 @@ void PadeExponential(int n, const double* m, double* e) {
   Eigen::Map<Eigen::MatrixXd>(e, n, n) = E;
 }
 
-void PadeExponential(const StackMatrix& M, StackMatrix& E, pade::Level level) { Steps(pade::StepsOf(level), M, E); }
+PadePath PadeExponential(const StackMatrix& M, StackMatrix& E, pade::Level level) {
+  return ExponentialBy(pade::StepsOf(level), M, E);
+}
 
 }  // namespace twin::engine

@@ -13,11 +13,19 @@
 // panels of four rows. Where the build differs (other vector widths, fused products,
 // another Eigen), PadeExponential is Eigen's own exp(). The steps are built per x86-64
 // level (pade_levels.h) and the widest this CPU runs is taken. The test compares each
-// level with Eigen bit for bit (tests/engine/linear_plant_test.cpp).
+// level with Eigen bit for bit, but for the zeros' signs below
+// (tests/engine/linear_plant_test.cpp).
 //
-// Timing: Section VI's augmented 5 × 5 system over its sampling period, 0.36 µs against
-// 1.01 µs for Eigen's exp() at the baseline (BM_PlantExponential in
-// tests/benchmarks/loop_benchmark.cpp, with the figure of each level).
+// Where the generator's last rows are zero (the held inputs of the zero-order hold, and
+// the disturbance's oscillator where it does not turn), the steps skip the products with
+// those rows' zeros (pade_levels.h's HeldExponential): the same values, in the same
+// order, but for the sign a zero may take.
+//
+// Timing (BM_PlantExponential in tests/benchmarks/loop_benchmark.cpp, medians, pinned):
+// Section VI's augmented 5 × 5 system over its sampling period, without the disturbance
+// as the scene is shipped (the held rows' steps), 136 ns at the baseline and 132 ns at
+// x86-64-v3; with it (the dense steps) 231 and 216 ns; Eigen's exp() 484 ns without it
+// and 500 ns with it.
 #pragma once
 
 #include <Eigen/Core>
@@ -36,11 +44,16 @@ using StackVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStackExpDim,
 // products of small matrices take its blocked path, and PadeExponential is Eigen's exp()
 inline constexpr int kMaxPadeDim = pade::kMaxDim;
 
-// E = exp(M) for M square; E's bits are Eigen's M.exp()'s. The first form takes the
-// widest level this CPU runs; the second the one named, and throws std::invalid_argument
-// where this CPU does not run it
+// which steps gave an exponential: the dense ones, those of a generator whose last rows
+// are zero (pade_levels.h's HeldExponential), or Eigen's exp()
+enum class PadePath { kDense, kHeld, kEigen };
+
+// E = exp(M) for M square; E's bits are Eigen's M.exp()'s, but that where M's last rows
+// are zero (the held inputs of linear_plant.h, an oscillator at rest) a zero entry may
+// have the other sign. The first form takes the widest level this CPU runs; the second
+// the one named, and throws std::invalid_argument where this CPU does not run it
 void PadeExponential(const StackMatrix& M, StackMatrix& E);
-void PadeExponential(const StackMatrix& M, StackMatrix& E, pade::Level level);
+PadePath PadeExponential(const StackMatrix& M, StackMatrix& E, pade::Level level);
 // the same for column-major n × n arrays, 1 ≤ n ≤ kMaxStackExpDim, at the widest level
 void PadeExponential(int n, const double* m, double* e);
 

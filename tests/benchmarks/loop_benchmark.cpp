@@ -124,29 +124,34 @@ BENCHMARK(BM_GroundTruthLoop)->Arg(1)->Arg(10)->Unit(benchmark::kMillisecond);
 
 // The exact LTI plant's exponential of Section VI's augmented 5 × 5 system over one of
 // its intervals: PadeExponential at the baseline (/0) and at x86-64-v3 (/1; skipped where
-// this CPU lacks it) against Eigen's exp() (/2), the same bits
+// this CPU lacks it) against Eigen's exp() (/2). The second argument is the disturbance:
+// /1 with w = 0.2 sin 2t, /0 without, as the scene is shipped, where the last two rows
+// (the held input and the oscillator at rest) are zero and PadeExponential takes the
+// held rows' steps. The same values as Eigen's
 //   ./build/tests/twin_benchmarks --benchmark_filter=BM_PlantExponential --benchmark_repetitions=3
 void BM_PlantExponential(benchmark::State& state) {
-  const bool eigen = state.range(0) == 2;
+  const bool eigen = state.range(0) == 2, disturbance = state.range(1) == 1;
   const engine::pade::Level level = engine::pade::kLevels[eigen ? 0 : state.range(0)];
   if (!engine::pade::Runs(level)) {
     state.SkipWithError("this CPU does not run the level");
     return;
   }
-  state.SetLabel(eigen ? "Eigen" : engine::pade::Name(level));
   engine::StackMatrix M = engine::StackMatrix::Zero(5, 5);
-  M.topLeftCorner(2, 3) << -1, 0.7, 0, -0.4, 0, 0.02;       // (83): A and B
-  M(0, 3) = 0.2, M(1, 3) = 0.4, M(3, 4) = 2, M(4, 3) = -2;  // (84): D w with w = 0.2 sin 2t
+  M.topLeftCorner(2, 3) << -1, 0.7, 0, -0.4, 0, 0.02;                        // (83): A and B
+  if (disturbance) M(0, 3) = 0.2, M(1, 3) = 0.4, M(3, 4) = 2, M(4, 3) = -2;  // (84): D w
   M *= 0.8;
   engine::StackMatrix E;
+  engine::PadePath path = engine::PadePath::kEigen;
   for (auto _ : state) {
     benchmark::DoNotOptimize(M.data());
     if (eigen) {
       E = M.exp();
     } else {
-      engine::PadeExponential(M, E, level);
+      path = engine::PadeExponential(M, E, level);
     }
     benchmark::DoNotOptimize(E.data());
   }
+  const char* steps = path == engine::PadePath::kHeld ? "held rows" : path == engine::PadePath::kDense ? "dense" : "";
+  state.SetLabel(std::string(eigen ? "Eigen" : engine::pade::Name(level)) + (eigen ? "" : ", ") + steps);
 }
-BENCHMARK(BM_PlantExponential)->DenseRange(0, 2)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_PlantExponential)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kNanosecond);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <limits>
 #include <random>
 #include <unsupported/Eigen/MatrixFunctions>
 
@@ -42,35 +43,54 @@ TEST(LinearPlant, FixedSizeExponentialsGiveTheDynamicBits) {
   EXPECT_EQ(unequal, 0) << " of " << compared;
 }
 
+// the rows before M's last rows of zeros (±0)
+int RowsBeforeZeros(const StackMatrix& M) {
+  int r = static_cast<int>(M.rows());
+  while (r > 0 && (M.row(r - 1).array() == 0.0).all()) --r;
+  return r;
+}
+
 // PadeExponential at each level this CPU runs against Eigen's exp(), bit for bit, for
-// every size up to the stack's capacity: random matrices of norms from 1e-4 to 1e3 (every Padé degree and up to a
-// dozen squarings), with entries that are ±0 (zero signs reach the result through the
-// products' +0 starts), small integers (pivots of equal size: the first is taken) and
-// zero columns (zero pivots), and the augmented matrices of linear_plant.h times
-// intervals up to 2 s
+// every size up to the stack's capacity: random matrices of norms from 1e-4 to 1e3 (every
+// Padé degree and up to a dozen squarings), with entries that are ±0 (zero signs reach
+// the result through the products' +0 starts), small integers (pivots of equal size: the
+// first is taken), zero columns (zero pivots) and last rows of zeros (the held rows'
+// steps), and the augmented matrices of linear_plant.h times intervals up to 2 s. Where
+// the last rows are zero, a zero may have the other sign; every other entry has
+// Eigen's bits, infinities and NaNs included
 TEST(LinearPlant, PadeExponentialGivesEigensBits) {
   std::mt19937_64 rng(13);
   std::normal_distribution<double> normal;
   std::uniform_int_distribution<int> small_int(-2, 2), pick(0, 5);
   std::uniform_real_distribution<double> interval_s(0.0, 2.0);
-  int compared = 0, unequal = 0, zero_entries = 0;
+  int compared = 0, unequal = 0, zero_entries = 0, held = 0, eigen_path = 0, held_rows = 0, steps_held_rows = 0;
   int levels = 0;
   for (pade::Level level : pade::kLevels) levels += pade::Runs(level);
   const auto compare = [&](const StackMatrix& M, const char* kind) {
     const StackMatrix eigen = M.exp();
+    const int r = RowsBeforeZeros(M);
+    const bool has_held_rows = r > 0 && r < M.rows();
+    held_rows += has_held_rows;
     for (pade::Level level : pade::kLevels) {
       if (!pade::Runs(level)) continue;
       StackMatrix mine;
-      PadeExponential(M, mine, level);
-      ++compared;
-      if (mine.rows() != eigen.rows() || mine.cols() != eigen.cols() ||
-          std::memcmp(mine.data(), eigen.data(), sizeof(double) * static_cast<size_t>(eigen.size())) != 0) {
-        if (++unequal <= 5)
-          ADD_FAILURE() << pade::Name(level) << ", " << kind << ", " << M.rows() << " rows:\n"
-                        << M << "\ngives\n"
-                        << mine << "\nagainst\n"
-                        << eigen;
+      const PadePath path = PadeExponential(M, mine, level);
+      held += path == PadePath::kHeld;
+      if (M.rows() <= kMaxPadeDim) {
+        eigen_path += path == PadePath::kEigen;
+        steps_held_rows += has_held_rows;
       }
+      ++compared;
+      bool same = mine.rows() == eigen.rows() && mine.cols() == eigen.cols();
+      for (Eigen::Index p = 0; same && p < eigen.size(); ++p) {
+        const double a = mine.data()[p], b = eigen.data()[p];
+        same = std::memcmp(&a, &b, sizeof a) == 0 || (r < M.rows() && a == 0.0 && b == 0.0);
+      }
+      if (!same && ++unequal <= 5)
+        ADD_FAILURE() << pade::Name(level) << ", " << kind << ", " << M.rows() << " rows:\n"
+                      << M << "\ngives\n"
+                      << mine << "\nagainst\n"
+                      << eigen;
     }
   };
   for (int dim = 1; dim <= kMaxStackExpDim; ++dim) {
@@ -87,6 +107,7 @@ TEST(LinearPlant, PadeExponentialGivesEigensBits) {
           }
         }
         if (trial % 7 == 3) M.col(trial % dim).setZero();
+        if (trial % 3 == 1 && dim > 1) M.bottomRows(1 + trial / 3 % (dim - 1)).setConstant(trial % 2 ? 0.0 : -0.0);
         compare(M, "random");
       }
     }
@@ -105,21 +126,31 @@ TEST(LinearPlant, PadeExponentialGivesEigensBits) {
       compare(Mh, "augmented");
     }
   }
+  // not finite: the held rows' steps leave them to the dense steps
+  for (int dim = 2; dim <= kMaxPadeDim; ++dim) {
+    StackMatrix M = StackMatrix::Zero(dim, dim);
+    M(0, 0) = 800.0, M(0, dim - 1) = 1.0;
+    compare(M, "overflowing");
+    M(0, 0) = std::numeric_limits<double>::quiet_NaN();
+    compare(M, "NaN");
+  }
   EXPECT_EQ(unequal, 0) << " of " << compared;
   EXPECT_GT(compared, 5000 * levels);
   EXPECT_GT(zero_entries, 1000);
+  EXPECT_GT(held_rows, 1500);
+  // where the steps run (not Eigen's exp()), the held rows' steps take all but the
+  // matrices whose values overflow
+  if (eigen_path == 0) {
+    EXPECT_GT(held, steps_held_rows * 9 / 10);
+  }
 }
 
-// The plant keeps the exponentials of intervals it meets again: its states are those of
-// an exponential formed afresh for every interval, bit for bit, whether an interval
-// comes back, is new, or has taken the slot of another (2 000 random intervals share
-// 256 slots) that then comes back.
 TEST(LinearPlant, KeptExponentialsGiveTheBitsOfFreshOnes) {
   std::mt19937_64 rng(11);
   std::normal_distribution<double> normal;
   std::uniform_int_distribution<Tick> random_ns(1, 2'000'000'000);
   const std::vector<Tick> fixed_ns = {100'000'000, 200'000'000, 300'000'000, 500'000'000, 800'000'000};
-  for (const auto& [n, m] : {std::pair<int, int>{2, 1}, {3, 2}, {4, 2}, {6, 3}}) {
+  for (const auto& [n, m] : {std::pair<int, int>{1, 1}, {2, 1}, {2, 2}, {3, 1}, {3, 2}, {4, 2}, {6, 3}}) {
     control::PlantModel model;
     model.A = Eigen::MatrixXd(n, n);
     model.B = Eigen::MatrixXd(n, m);
