@@ -2,6 +2,7 @@
 // and PadeExponential gives Eigen's exp()'s.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -57,7 +58,9 @@ int RowsBeforeZeros(const StackMatrix& M) {
 // first is taken), zero columns (zero pivots) and last rows of zeros (the held rows'
 // steps), and the augmented matrices of linear_plant.h times intervals up to 2 s. Where
 // the last rows are zero, a zero may have the other sign; every other entry has
-// Eigen's bits, infinities and NaNs included
+// Eigen's bits, infinities included, but that a NaN need only be a NaN: which operand's
+// NaN an IEEE sum passes on depends on the order the compiler gives its operands (the
+// sanitizers' build gives other NaN signs than the release build)
 TEST(LinearPlant, PadeExponentialGivesEigensBits) {
   std::mt19937_64 rng(13);
   std::normal_distribution<double> normal;
@@ -84,7 +87,8 @@ TEST(LinearPlant, PadeExponentialGivesEigensBits) {
       bool same = mine.rows() == eigen.rows() && mine.cols() == eigen.cols();
       for (Eigen::Index p = 0; same && p < eigen.size(); ++p) {
         const double a = mine.data()[p], b = eigen.data()[p];
-        same = std::memcmp(&a, &b, sizeof a) == 0 || (r < M.rows() && a == 0.0 && b == 0.0);
+        same = std::memcmp(&a, &b, sizeof a) == 0 || (r < M.rows() && a == 0.0 && b == 0.0) ||
+               (std::isnan(a) && std::isnan(b));
       }
       if (!same && ++unequal <= 5)
         ADD_FAILURE() << pade::Name(level) << ", " << kind << ", " << M.rows() << " rows:\n"
