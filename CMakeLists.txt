@@ -11,15 +11,6 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-# GCC turns a malloc followed by a memset of the block to zero (Eigen's temporaries of
-# products, which start from zero) into calloc, and glibc's calloc (2.36) passes by the
-# thread's cache of freed blocks: each such temporary then took the heap's lock, and
-# the blocks freed into the cache, never taken from it by calloc, filled it, so that
-# the other frees of their size took the lock too
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  add_compile_options(-fno-optimize-strlen)
-endif()
-
 option(TWIN_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(TWIN_BUILD_TESTS "Build the GoogleTest suites" ON)
 
@@ -82,8 +73,9 @@ function(twin_levels target source)
   endforeach()
 endfunction()
 
-# dependencies point one way: engine's layers -> {control, network, vision} -> engine/core
+# dependencies point one way: engine's layers -> {control, network, vision} -> engine/rig -> engine/core
 add_subdirectory(engine/core)
+add_subdirectory(engine/rig)
 add_subdirectory(control)
 add_subdirectory(network)
 add_subdirectory(vision)

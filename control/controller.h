@@ -123,7 +123,10 @@ struct ControllerInfo {
   const char* summary = "";     // one line for --help, README and reports
   bool needs_baseline = false;  // uses the LQR gain of the `baseline` section
   std::unique_ptr<ControllerLaw> (*make)(const Design& design) = nullptr;
+  bool is_baseline = false;  // the baseline itself: what a bench normalizes to by default
 };
+// the registered baseline controller (the one with is_baseline), null when none is
+const ControllerInfo* BaselineController();
 
 // Every registered controller, in registration order.
 const std::vector<ControllerInfo>& Controllers();

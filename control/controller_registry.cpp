@@ -29,6 +29,12 @@ const ControllerInfo* FindController(std::string_view name) {
   return it == all.end() ? nullptr : &*it;
 }
 
+const ControllerInfo* BaselineController() {
+  const auto& all = Controllers();
+  const auto it = std::find_if(all.begin(), all.end(), [](const ControllerInfo& c) { return c.is_baseline; });
+  return it == all.end() ? nullptr : &*it;
+}
+
 std::string ControllerNames() {
   std::string out;
   for (const ControllerInfo& c : Controllers()) out += (out.empty() ? "" : ", ") + std::string(c.name);

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the example meshes of assets/meshes (engine/core/bench_bodies.h: cart.mesh,
+"""Writes the example meshes of assets/meshes (engine/rig/bodies.h: cart.mesh,
 clutter), both of them plausible shapes, not measured ones:
 
 - cart_belt_clamp.obj, in metres, in the cart's frame (origin at the pivot, x along

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Writes assets/textures/lab_wall.png: a lab wall behind the bench, 2.0 m x 1.5 m at
-2.5 mm a pixel, grey level = diffuse reflectance x 255 (engine/core/bench_bodies.h).
+2.5 mm a pixel, grey level = diffuse reflectance x 255 (engine/rig/bodies.h).
 Painted wall (0.78 with a little unevenness), a poster, a cable duct and a cable, a
 socket, a skirting board. Seeded: the same file every run."""
 import sys

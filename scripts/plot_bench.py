@@ -47,22 +47,25 @@ def main(out_dir):
     fig.savefig(os.path.join(out_dir, "fig7_timeseries.png"), dpi=120)
     plt.close(fig)
 
-    # Fig. 8: MCP, SCP, MPA, SPA normalized to LQR; the interval of a ratio of means
-    # to first order: r·√((h_c/m_c)² + (h_lqr/m_lqr)²), h the 95% half-widths
+    # Fig. 8: MCP, SCP, MPA, SPA normalized to the scene's bench.normalize_to (results.json's
+    # normalized_to_NAME); the interval of a ratio of means to first order:
+    # r·√((h_c/m_c)² + (h_b/m_b)²), h the 95% half-widths
     indices = ["MCP_m", "SCP_m", "MPA_rad", "SPA_rad"]
-    if all("normalized_to_lqr" in results["controllers"][c] for c in controllers):
-        lqr = results["controllers"]["lqr"]["metrics"]
+    base = normalized_to(results)
+    key = "normalized_to_" + base if base else None
+    if base:
+        to = results["controllers"][base]["metrics"]
         fig, ax = plt.subplots(figsize=(7, 4))
         width = 0.8 / len(controllers)
         for i, name in enumerate(controllers):
             c = results["controllers"][name]
-            values = [c["normalized_to_lqr"][k] or 0 for k in indices]
-            errors = [ratio_error(v, c["metrics"][k], lqr[k]) for v, k in zip(values, indices)]
+            values = [c[key][k] or 0 for k in indices]
+            errors = [ratio_error(v, c["metrics"][k], to[k]) for v, k in zip(values, indices)]
             ax.bar([j + i * width for j in range(4)], values, width, yerr=errors, capsize=3, label=name)
         ax.set_xticks([j + width * (len(controllers) - 1) / 2 for j in range(4)])
         ax.set_xticklabels(["MCP", "SCP", "MPA", "SPA"])
         ax.axhline(1.0, color="k", linewidth=0.8)
-        ax.set_ylabel("normalized to LQR (smaller is better)")
+        ax.set_ylabel("normalized to " + base + " (smaller is better)")
         ax.legend()
         fig.tight_layout()
         fig.savefig(os.path.join(out_dir, "fig8_normalized.png"), dpi=120)
@@ -113,18 +116,18 @@ def main(out_dir):
         fig.savefig(os.path.join(out_dir, "sweep", safe(key) + ".png"), dpi=110)
         plt.close(fig)
 
-    # heat maps of a two-key grid: SCP and SPA of each controller normalized to LQR
-    if first and all(len(p["settings"]) == 2 for p in first) and "lqr" in controllers:
+    # heat maps of a two-key grid: SCP and SPA of each controller normalized to the base
+    if first and all(len(p["settings"]) == 2 for p in first) and base:
         k1, k2 = list(first[0]["settings"].keys())
         v1 = unique([p["settings"][k1] for p in first])
         v2 = unique([p["settings"][k2] for p in first])
-        others = [c for c in controllers if c != "lqr"] or controllers
+        others = [c for c in controllers if c != base] or controllers
         fig, axes = plt.subplots(2, len(others), figsize=(4.5 * len(others), 7), squeeze=False)
         for col, name in enumerate(others):
             for row, m in enumerate(["SCP_m", "SPA_rad"]):
                 grid = [[math.nan] * len(v2) for _ in v1]
                 for p in sweeps[name]:
-                    r = p.get("normalized_to_lqr", {}).get(m)
+                    r = p.get(key, {}).get(m)
                     grid[v1.index(p["settings"][k1])][v2.index(p["settings"][k2])] = r if r is not None else math.nan
                 ax = axes[row][col]
                 im = ax.imshow(grid, origin="lower", aspect="auto", cmap="coolwarm", vmin=0, vmax=2)
@@ -134,7 +137,7 @@ def main(out_dir):
                 ax.set_yticklabels(v1)
                 ax.set_xlabel(k2)
                 ax.set_ylabel(k1)
-                ax.set_title(name + ": " + m + " / LQR")
+                ax.set_title(name + ": " + m + " / " + base)
                 fig.colorbar(im, ax=ax)
         fig.tight_layout()
         fig.savefig(os.path.join(out_dir, "grid_heatmap.png"), dpi=110)
@@ -162,6 +165,14 @@ def save_fraction_plot(fig, ax, xlabel, ylabel, path):
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def normalized_to(results):
+    """The controller the indices are normalized to (results.json's normalized_to_NAME
+    entries), or None where it has none."""
+    first = next(iter(results["controllers"].values()), {})
+    names = [k[len("normalized_to_"):] for k in first if k.startswith("normalized_to_")]
+    return names[0] if names and names[0] in results["controllers"] else None
 
 
 def ratio_error(ratio, metric, base):

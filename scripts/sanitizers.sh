@@ -34,5 +34,5 @@ for scene in scenes/*.yaml scenes/faults/*.yaml scenes/studies/*.yaml; do
 done
 # the bench with meshes: the mesh module and the meshes' drawing in a run
 "$build/twin" run scenes/nipvss.yaml --out "$out/cluttered" --force --set simulation.duration_s=0.5 \
-  --set 'plant.bodies={file: ../assets/bench/nipvss_cluttered.yaml}' >/dev/null
+  --set 'plant.bodies={file: ../assets/rig/nipvss_cluttered.yaml}' >/dev/null
 echo "sanitizers: tests and short runs of every shipped scene clean"

@@ -30,7 +30,7 @@ twin_test(engine_tests
   engine/scene_roundtrip_test.cpp
   engine/cli_test.cpp
   engine/bullet_plant_test.cpp
-  engine/bench_bodies_test.cpp
+  engine/rig_bodies_test.cpp
   engine/closed_loop_test.cpp
   engine/bench_test.cpp
   engine/reliability_test.cpp
@@ -38,7 +38,6 @@ twin_test(engine_tests
   engine/fault_scenes_test.cpp
   engine/model_ingredients_test.cpp
   engine/linear_plant_test.cpp
-  engine/heap_test.cpp
 )
 target_link_libraries(engine_tests PRIVATE twin_bullet opencv_imgcodecs opencv_videoio)
 target_compile_definitions(engine_tests PRIVATE TWIN_BINARY="$<TARGET_FILE:twin>")
@@ -68,7 +67,10 @@ add_test(NAME Assets.MeshesAreWhatTheirScriptMakesAndLoad
          COMMAND bash -c "set -e; d=$(mktemp -d); trap 'rm -rf $d' EXIT
            python3 ${PROJECT_SOURCE_DIR}/scripts/make_meshes.py $d
            for f in cart_belt_clamp.obj power_supply.stl; do cmp $d/$f ${PROJECT_SOURCE_DIR}/assets/meshes/$f; done
-           $<TARGET_FILE:twin> validate ${PROJECT_SOURCE_DIR}/scenes/nipvss.yaml --set 'plant.bodies={file: ../assets/bench/nipvss_cluttered.yaml}' > /dev/null")
+           $<TARGET_FILE:twin> validate ${PROJECT_SOURCE_DIR}/scenes/nipvss.yaml --set 'plant.bodies={file: ../assets/rig/nipvss_cluttered.yaml}' > /dev/null")
+
+# the reference in docs/ reads in a terminal: no line over 120 characters
+add_test(NAME Docs.NoLineOver120Characters COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs_line_length.py ${PROJECT_SOURCE_DIR})
 
 # an installed copy runs from another folder with its scripts and scenes
 add_test(NAME Install.RelocatableCopyRunsFromAnotherFolder

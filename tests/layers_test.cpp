@@ -27,33 +27,34 @@ const std::map<std::string, Layer>& Layers() {
     return a;
   };
   static const std::map<std::string, Layer> layers{
-      // (dlopen for the modules, module.h; malloc's heap and madvise, heap.h)
-      {"engine/core", {{"engine/core"}, {"dlfcn.h", "malloc.h", "sched.h", "sys", "unistd.h"}}},
+      // (dlopen for the modules, module.h; the usable CPUs, cpus.h)
+      {"engine/core", {{"engine/core"}, {"dlfcn.h", "sched.h"}}},
+      // the physical lab bench as data, below the plant and vision alike
+      {"engine/rig", {{"engine/rig", "engine/core"}, {}}},
       {"network", {{"network", "engine/core"}, {}}},
       {"control", {{"control", "engine/core"}, {"Eigen"}}},
       // (POSIX for the renderer's copy in a process of its own, render_process.h)
       {"vision",
-       {{"vision", "engine/core"},
+       {{"vision", "engine/rig", "engine/core"},
         with({"Eigen", "opencv2", "GL", "png.h", "assimp", "emmintrin.h", "immintrin.h"}, posix)}},
-      // (SSE2 and AVX for the exponential in Eigen's packets, pade_levels.cpp)
       {"engine/plant",
-       {{"engine/plant", "engine/core", "control", "network", "vision"}, {"Eigen", "bullet", "immintrin.h"}}},
+       {{"engine/plant", "engine/rig", "engine/core", "control", "network"}, {"Eigen", "bullet"}}},
       {"engine/loop",
-       {{"engine/loop", "engine/plant", "engine/core", "control", "network", "vision"}, {"Eigen", "opencv2"}}},
+       {{"engine/loop", "engine/plant", "engine/rig", "engine/core", "control", "network", "vision"}, {"Eigen", "opencv2"}}},
       {"engine/scene",
-       {{"engine/scene", "engine/loop", "engine/plant", "engine/core", "control", "network", "vision"},
+       {{"engine/scene", "engine/loop", "engine/plant", "engine/rig", "engine/core", "control", "network", "vision"},
         {"Eigen", "opencv2", "yaml-cpp", "nlohmann"}}},
       {"engine/outputs",
-       {{"engine/outputs", "engine/loop", "engine/plant", "engine/scene", "engine/core", "control", "network",
-         "vision"},
+       {{"engine/outputs", "engine/loop", "engine/plant", "engine/scene", "engine/rig", "engine/core", "control",
+         "network", "vision"},
         with({"Eigen", "opencv2", "nlohmann", "libavcodec", "libavformat", "libavutil"}, posix)}},
       {"engine/bench",
-       {{"engine/bench", "engine/outputs", "engine/loop", "engine/plant", "engine/scene", "engine/core", "control",
-         "network", "vision"},
+       {{"engine/bench", "engine/outputs", "engine/loop", "engine/plant", "engine/scene", "engine/rig", "engine/core",
+         "control", "network", "vision"},
         with({"Eigen", "opencv2", "nlohmann", "boost"}, posix)}},
       {"engine/cli",
-       {{"engine/cli", "engine/bench", "engine/outputs", "engine/loop", "engine/plant", "engine/scene", "engine/core",
-         "control", "network", "vision"},
+       {{"engine/cli", "engine/bench", "engine/outputs", "engine/loop", "engine/plant", "engine/scene", "engine/rig",
+         "engine/core", "control", "network", "vision"},
         with({"Eigen", "opencv2", "nlohmann", "CLI"}, posix)}},
   };
   return layers;
@@ -134,6 +135,10 @@ TEST(Layers, ClassifiesIncludes) {
   EXPECT_FALSE(Layers().at("engine/loop").project.count(ProjectFolder("engine/scene/scene.h")));
   EXPECT_FALSE(Layers().at("engine/plant").project.count(ProjectFolder("engine/loop/closed_loop.h")));
   EXPECT_FALSE(Layers().at("network").project.count(ProjectFolder("control/types.h")));
+  // the plant sees the rig's data, never the camera or the estimator
+  EXPECT_FALSE(Layers().at("engine/plant").project.count(ProjectFolder("vision/camera_sensor.h")));
+  EXPECT_TRUE(Layers().at("engine/plant").project.count(ProjectFolder("engine/rig/pose.h")));
+  EXPECT_FALSE(Layers().at("engine/rig").project.count(ProjectFolder("vision/renderer.h")));
   EXPECT_EQ(ExternalFamily("vector"), "");
   EXPECT_EQ(ExternalFamily("btBulletDynamicsCommon.h"), "bullet");
   EXPECT_EQ(ExternalFamily("opencv2/core.hpp"), "opencv2");

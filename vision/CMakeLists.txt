@@ -1,5 +1,5 @@
 # vision: the renderer, the virtual acA640-120gm camera and the OpenCV estimator. Sees
-# a BenchPose, never the physics engine. Two libraries:
+# the rig's bodies and a rig::Pose (engine/rig), never the physics engine. Three libraries:
 # - twin_vision, linked into the twin: OpenCV's core, imgproc and calib3d and libpng;
 # - twin_gl, the OSMesa drawing (renderer_gl.cpp, the only code that includes GL), a
 #   module opened on the first render (engine/core/module.h), so that commands which
@@ -26,7 +26,7 @@ add_library(twin_vision
 )
 target_include_directories(twin_vision PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(twin_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(twin_vision PUBLIC opencv_core opencv_imgproc opencv_calib3d PRIVATE PNG::PNG ${CMAKE_DL_LIBS}
+target_link_libraries(twin_vision PUBLIC twin_rig opencv_core opencv_imgproc opencv_calib3d PRIVATE PNG::PNG ${CMAKE_DL_LIBS}
                       twin_warnings)
 # The per-pixel loops (pixel_loops.h), built once per x86-64 level, each in a namespace
 # of its own: products and sums never fused, so that every level gives the same bits,

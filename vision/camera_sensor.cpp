@@ -132,7 +132,7 @@ CameraSensor::Optics CameraSensor::MakeOptics(const CameraConfig& camera, const 
   return o;
 }
 
-CameraSensor::Rig::Rig(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry)
+CameraSensor::Rig::Rig(const CameraConfig& camera, const LightConfig& light, const rig::Bodies& geometry)
     : optics(MakeOptics(camera, light)),
       sensor(camera.sensor, CameraConfig::kWidthPx, CameraConfig::kHeightPx),
       renderer(camera, geometry, optics.view, light) {}
@@ -167,7 +167,7 @@ RigCounts CameraSensor::ThreadRigCounts() { return ThreadPool().counts; }
 void CameraSensor::LeaveRigsToProcessEnd() { ThreadPool().left_to_process_end = true; }
 
 std::unique_ptr<CameraSensor::Rig> CameraSensor::TakeRig(const CameraConfig& camera, const LightConfig& light,
-                                                         const BenchBodies& geometry, std::string* key, bool* reused) {
+                                                         const rig::Bodies& geometry, std::string* key, bool* reused) {
   char rail[40];  // drawn, but not a key of the bodies
   std::snprintf(rail, sizeof rail, "%a", geometry.rail_half_length_m);
   *key =
@@ -199,12 +199,12 @@ CameraSensor::~CameraSensor() {
   if (pool.idle.size() > RigPool::kIdle) pool.idle.erase(pool.idle.begin());
 }
 
-CameraSensor::CameraSensor(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry,
+CameraSensor::CameraSensor(const CameraConfig& camera, const LightConfig& light, const rig::Bodies& geometry,
                            std::vector<float> normal_table, int render_threads)
     : CameraSensor(camera, light, geometry, std::make_shared<const std::vector<float>>(std::move(normal_table)),
                    render_threads) {}
 
-CameraSensor::CameraSensor(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry,
+CameraSensor::CameraSensor(const CameraConfig& camera, const LightConfig& light, const rig::Bodies& geometry,
                            NormalDraws normal_table, int render_threads)
     : camera_(camera),
       light_(light),
@@ -347,22 +347,22 @@ void CameraSensor::UndoLastBoxes(const cv::Rect& next_union, const cv::Rect& nex
   if (optics_.blur_sigma_px == 0) CopyOutside(static_photons_, photons_, last_output_, next_output);
 }
 
-cv::Mat CameraSensor::Expose(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset) {
+cv::Mat CameraSensor::Expose(const std::vector<rig::Pose>& poses, double trigger_s, std::uint32_t noise_offset) {
   return ExposeFrame(poses, trigger_s, noise_offset, false);
 }
 
-cv::Mat CameraSensor::ExposeDeferred(const std::vector<BenchPose>& poses, double trigger_s,
+cv::Mat CameraSensor::ExposeDeferred(const std::vector<rig::Pose>& poses, double trigger_s,
                                      std::uint32_t noise_offset) {
   return ExposeFrame(poses, trigger_s, noise_offset, true);
 }
 
-void CameraSensor::DrawAhead(const std::vector<BenchPose>& first_poses) {
+void CameraSensor::DrawAhead(const std::vector<rig::Pose>& first_poses) {
   const int n = static_cast<int>(SubframeOffsets().size());
   if (!helper_ || first_poses.empty() || !ahead_.empty() || static_cast<int>(first_poses.size()) >= n) return;
   std::vector<RenderProcess::Job> jobs;
   for (int i = 0; i < static_cast<int>(first_poses.size()); ++i) {
     const auto [ju, jv] = Jitter(i, n);
-    const BenchPose& pose = first_poses[static_cast<size_t>(i)];
+    const rig::Pose& pose = first_poses[static_cast<size_t>(i)];
     jobs.push_back({pose, ju, jv, renderer_.MovingBox(pose, ju, jv)});
   }
   // into the next exposure's half of the slots: an exposure begun may still read its own
@@ -409,18 +409,18 @@ double CameraSensor::Convert(const cv::Rect& region) {
   return s;
 }
 
-cv::Mat CameraSensor::ExposeFrame(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset,
+cv::Mat CameraSensor::ExposeFrame(const std::vector<rig::Pose>& poses, double trigger_s, std::uint32_t noise_offset,
                                   bool deferred) {
   BeginExposure(poses, trigger_s, noise_offset, deferred);
   return FinishExposure();
 }
 
-void CameraSensor::BeginExposeDeferred(const std::vector<BenchPose>& poses, double trigger_s,
+void CameraSensor::BeginExposeDeferred(const std::vector<rig::Pose>& poses, double trigger_s,
                                        std::uint32_t noise_offset) {
   BeginExposure(poses, trigger_s, noise_offset, true);
 }
 
-void CameraSensor::BeginExposure(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset,
+void CameraSensor::BeginExposure(const std::vector<rig::Pose>& poses, double trigger_s, std::uint32_t noise_offset,
                                  bool deferred) {
   using Clock = std::chrono::steady_clock;
   assert(!pending_.active && "an exposure is finished before the next begins");

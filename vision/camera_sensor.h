@@ -50,7 +50,8 @@
 #include <vector>
 
 #include "engine/core/random.h"
-#include "vision/bench_pose.h"
+#include "engine/rig/bodies.h"
+#include "engine/rig/pose.h"
 #include "vision/calibration.h"
 #include "vision/camera_model.h"
 #include "vision/render_process.h"
@@ -79,9 +80,9 @@ class CameraSensor {
   // `normal_table` must hold at least one frame of draws (659 × 494).
   // render_threads: 1, or 2 for a second renderer (in a process of its own) that draws
   // every other sub-frame
-  CameraSensor(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry,
+  CameraSensor(const CameraConfig& camera, const LightConfig& light, const rig::Bodies& geometry,
                NormalDraws normal_table, int render_threads = 1);
-  CameraSensor(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry,
+  CameraSensor(const CameraConfig& camera, const LightConfig& light, const rig::Bodies& geometry,
                std::vector<float> normal_table, int render_threads = 1);
   ~CameraSensor();  // gives the rig to this thread's pool
   CameraSensor(const CameraSensor&) = delete;
@@ -102,20 +103,20 @@ class CameraSensor {
 
   // `poses` at SubframeOffsets() after the trigger at `trigger_s` (the light's clock);
   // returns the Mono8 frame.
-  cv::Mat Expose(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset);
+  cv::Mat Expose(const std::vector<rig::Pose>& poses, double trigger_s, std::uint32_t noise_offset);
   // Expose, but the frame's pixels go through the lens and are converted (EMVA 1288)
   // only when Convert asks for them, so that what no consumer reads is never converted:
   // the lens maps each output pixel alone, and the noise of pixel i is the table's draw
   // at the frame's offset + i, so a pixel converted alone has the bits the whole frame
   // gives it. The frame is valid until the next exposure; pixels not yet converted read
   // 0. With a blur filter the frame is converted whole at once.
-  cv::Mat ExposeDeferred(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset);
+  cv::Mat ExposeDeferred(const std::vector<rig::Pose>& poses, double trigger_s, std::uint32_t noise_offset);
   // ExposeDeferred in two halves, for a caller with more to do while the second
   // renderer draws: BeginExposeDeferred draws this thread's sub-frames and hands the
   // others to the second renderer; FinishExposure waits for it and forms the frame.
   // Between the two the caller may do anything but use this sensor (DrawAhead aside).
   // The same frame.
-  void BeginExposeDeferred(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset);
+  void BeginExposeDeferred(const std::vector<rig::Pose>& poses, double trigger_s, std::uint32_t noise_offset);
   cv::Mat FinishExposure();
   // With a second renderer, it starts drawing these first sub-frames of the next
   // exposure now, while the caller goes on (with the estimator of the last frame, or
@@ -124,7 +125,7 @@ class CameraSensor {
   // again). Nothing without a second renderer, with poses drawn ahead already, or with
   // every sub-frame's pose (the exposure is then taken at once). The frames are the
   // same either way.
-  void DrawAhead(const std::vector<BenchPose>& first_poses);
+  void DrawAhead(const std::vector<rig::Pose>& first_poses);
   // converts the pixels of `region` (clipped to the frame) of ExposeDeferred's last
   // frame that are not yet; returns the wall time it took, seconds
   double Convert(const cv::Rect& region);
@@ -158,7 +159,7 @@ class CameraSensor {
   };
   // what the configuration alone makes (see the top of this file)
   struct Rig {
-    Rig(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry);
+    Rig(const CameraConfig& camera, const LightConfig& light, const rig::Bodies& geometry);
     ~Rig();
     Optics optics;
     // made before the renderer, whose first one waits for the GL module (when
@@ -169,7 +170,7 @@ class CameraSensor {
   };
   struct RigPool;
   static RigPool& ThreadPool();
-  static std::unique_ptr<Rig> TakeRig(const CameraConfig& camera, const LightConfig& light, const BenchBodies& geometry,
+  static std::unique_ptr<Rig> TakeRig(const CameraConfig& camera, const LightConfig& light, const rig::Bodies& geometry,
                                       std::string* key, bool* reused);
   static Optics MakeOptics(const CameraConfig& camera, const LightConfig& light);
   static std::vector<Optics::Tile> Tiles(const cv::Mat& map_u, const cv::Mat& map_v);
@@ -183,8 +184,8 @@ class CameraSensor {
   // the frame from photons_ where the last frame's boxes reached, from the kept static
   // terms elsewhere
   cv::Mat DigitizeKept(std::uint32_t noise_offset);
-  cv::Mat ExposeFrame(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset, bool deferred);
-  void BeginExposure(const std::vector<BenchPose>& poses, double trigger_s, std::uint32_t noise_offset, bool deferred);
+  cv::Mat ExposeFrame(const std::vector<rig::Pose>& poses, double trigger_s, std::uint32_t noise_offset, bool deferred);
+  void BeginExposure(const std::vector<rig::Pose>& poses, double trigger_s, std::uint32_t noise_offset, bool deferred);
   void KeepStatic(const std::vector<float>& weights);  // static_sum_, static_photons_ for these weights
   // wide_ and photons_ back to the kept static ones where the last frame changed them
   // and this frame's union of boxes (in wide_) and its output pixels will not write
@@ -206,7 +207,7 @@ class CameraSensor {
   std::vector<float> static_weights_;
   bool wants_helper_ = false;                       // render_threads = 2, with sub-frames to share
   RenderProcess* helper_ = nullptr;                 // the rig's, once made
-  std::vector<BenchPose> ahead_;                    // the poses it is drawing ahead, in next_half_'s slots
+  std::vector<rig::Pose> ahead_;                    // the poses it is drawing ahead, in next_half_'s slots
   RenderProcess::Ticket ahead_ticket_ = 0;          // of their request
   int next_half_ = 0;                               // of the helper's slots, for the next exposure
   std::vector<int> helper_slot_;                    // ExposeFrame's: its slot of each sub-frame, or −1

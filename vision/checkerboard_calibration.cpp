@@ -47,7 +47,7 @@ std::vector<cv::Point2f> FindCorners(const cv::Mat& frame, const CheckerboardTar
 }
 
 CalibrationResult CalibrateWithCheckerboard(const CameraConfig& camera, const LightConfig& light,
-                                            const BenchBodies& bench, const CalibrationOptions& o) {
+                                            const rig::Bodies& bench, const CalibrationOptions& o) {
   core::Rng noise(o.seed, "calibrate/noise");
   CameraSensor sensor(camera, light, bench, NormalTable(noise));
   const Calibration truth = Calibration::Ideal(camera);  // only to keep the board in view

@@ -33,7 +33,7 @@ struct CalibrationResult {
 
 // Throws CalibrationError when too few views show the board.
 CalibrationResult CalibrateWithCheckerboard(const CameraConfig& camera, const LightConfig& light,
-                                            const BenchBodies& bench, const CalibrationOptions& options);
+                                            const rig::Bodies& bench, const CalibrationOptions& options);
 
 // The board's inner corners in its frame, row-major from (0, 0)
 std::vector<cv::Point3f> BoardCorners(const CheckerboardTarget& board);

@@ -8,7 +8,7 @@
 
 namespace twin::vision {
 
-Estimator::Estimator(const Calibration& calibration, const BenchBodies& geometry, const EstimatorConfig& config)
+Estimator::Estimator(const Calibration& calibration, const rig::Bodies& geometry, const EstimatorConfig& config)
     : calib_(calibration), geometry_(geometry), config_(config) {
   // a band across the cart body, below the pivot and above the rail
   const double y_top = -0.015, y_bottom = geometry.cart.top_above_pivot_m - geometry.cart.height_m + 0.01;

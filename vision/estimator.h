@@ -34,7 +34,8 @@
 #include <utility>
 #include <vector>
 
-#include "vision/bench_pose.h"
+#include "engine/rig/bodies.h"
+#include "engine/rig/pose.h"
 #include "vision/calibration.h"
 #include "vision/camera_model.h"
 #include "vision/hough_near.h"
@@ -71,7 +72,7 @@ struct Detection {
 
 class Estimator {
  public:
-  Estimator(const Calibration& calibration, const BenchBodies& geometry, const EstimatorConfig& config);
+  Estimator(const Calibration& calibration, const rig::Bodies& geometry, const EstimatorConfig& config);
   // Told each region of the frame before the estimator reads it, for a frame whose
   // pixels are converted when first asked for (CameraSensor::ExposeDeferred)
   using PixelDemand = std::function<void(const cv::Rect&)>;
@@ -99,7 +100,7 @@ class Estimator {
   // the angle to sub-pixel, and the rod rows it came from
   std::optional<std::pair<double, int>> RefinedAngle(const cv::Mat& frame, const Detection& det, double theta) const;
   Calibration calib_;
-  BenchBodies geometry_;
+  rig::Bodies geometry_;
   EstimatorConfig config_;
   int band_top_ = 0, band_bottom_ = 0;
   std::optional<double> last_theta_;

@@ -10,7 +10,7 @@
 #include <opencv2/core/matx.hpp>
 #include <string>
 
-#include "vision/bench_pose.h"
+#include "engine/rig/pose.h"
 #include "vision/camera_model.h"
 #include "vision/mesh.h"
 
@@ -48,14 +48,14 @@ inline ViewPoint SeenAt(const RenderView& view, const cv::Matx33d& R_CW, const c
           depth};
 }
 
-// the calibration target (engine/core/bench_bodies.h)
-using core::CheckerboardTarget;
+// the calibration target (engine/rig/bodies.h)
+using rig::CheckerboardTarget;
 
 struct GlSceneSetup {
   RenderView view;
   LightConfig light;
   CameraPose pose;
-  BenchBodies bodies;
+  rig::Bodies bodies;
   cv::Mat wall_texture;  // 8-bit grey, when bodies.wall has a texture
   // bodies.cart.mesh and bodies.clutter's meshes, read
   std::optional<Mesh> cart_mesh;
@@ -78,7 +78,7 @@ class GlScene {
   // inside `box` only: what moves, with the rail, the stops and the clutter it may pass
   // in front of or behind; where nothing was drawn the depth says so and the colour is
   // any
-  virtual BoxPixels DrawMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px, const PixelBox& box) = 0;
+  virtual BoxPixels DrawMoving(const rig::Pose& pose, double jitter_u_px, double jitter_v_px, const PixelBox& box) = 0;
   // the board alone before a uniform grey background at p_C = R p_B + t
   virtual const std::uint8_t* DrawBoard(const CheckerboardTarget& board, const cv::Matx33d& R_CB, const cv::Vec3d& t_CB,
                                         double jitter_u_px, double jitter_v_px) = 0;

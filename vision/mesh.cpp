@@ -8,7 +8,7 @@
 
 namespace twin::vision {
 
-Mesh ReadMesh(const core::MeshPlacement& placement) {
+Mesh ReadMesh(const rig::MeshPlacement& placement) {
   const std::string& file = placement.file;
   if (!std::filesystem::is_regular_file(file)) throw RenderError(file + ": cannot open the file");
   static ReadMeshFn* const read = core::ModuleFunction<ReadMeshFn>(kMeshModule, "twin_read_mesh");

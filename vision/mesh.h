@@ -1,4 +1,4 @@
-// Triangle meshes for the renderer (core::MeshPlacement): OBJ and STL files read by
+// Triangle meshes for the renderer (rig::MeshPlacement): OBJ and STL files read by
 // Assimp in the module libtwin_mesh.so (mesh_assimp.cpp), which is opened on the first
 // mesh, so that scenes without meshes never load it. Triangulated, with the file's
 // node transforms applied, then scaled and offset into the body's frame.
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/core/bench_bodies.h"
+#include "engine/rig/bodies.h"
 
 namespace twin::vision {
 
@@ -22,7 +22,7 @@ struct Mesh {
 // Throws RenderError naming the file when it cannot be read, holds no triangle or
 // more than kMaxMeshTriangles, and core::ModuleError when the module is not installed.
 inline constexpr size_t kMaxMeshTriangles = 2'000'000;
-Mesh ReadMesh(const core::MeshPlacement& placement);
+Mesh ReadMesh(const rig::MeshPlacement& placement);
 
 // the module's entry point: the raw triangles in the file's units, or false with `error`
 using ReadMeshFn = bool(const std::string& file, std::vector<float>* xyz, std::string* error);

@@ -34,7 +34,7 @@
 #include <string>
 #include <vector>
 
-#include "vision/bench_pose.h"
+#include "engine/rig/pose.h"
 #include "vision/renderer.h"
 
 namespace twin::vision {
@@ -44,7 +44,7 @@ struct RenderChannel;  // the memory shared with the copy (render_process.cpp)
 class RenderProcess {
  public:
   struct Job {
-    BenchPose pose;
+    rig::Pose pose;
     double jitter_u_px = 0, jitter_v_px = 0;
     Renderer::PixelBox box;
   };

@@ -31,10 +31,10 @@ cv::Mat ReadReflectanceImage(const std::string& file) {
   return image;
 }
 
-Renderer::Renderer(const CameraConfig& camera, const BenchBodies& geometry, const LightConfig& light)
+Renderer::Renderer(const CameraConfig& camera, const rig::Bodies& geometry, const LightConfig& light)
     : Renderer(camera, geometry, RenderView::Native(camera), light) {}
 
-Renderer::Renderer(const CameraConfig& camera, const BenchBodies& geometry, const RenderView& view,
+Renderer::Renderer(const CameraConfig& camera, const rig::Bodies& geometry, const RenderView& view,
                    const LightConfig& light)
     : view_(view), geometry_(geometry), pose_(LookAt(camera)) {
   GlSceneSetup setup{view, light, pose_, geometry, {}, {}, {}};
@@ -43,7 +43,7 @@ Renderer::Renderer(const CameraConfig& camera, const BenchBodies& geometry, cons
     setup.cart_mesh = ReadMesh(*geometry.cart.mesh);
     cart_mesh_bounds_ = std::pair{setup.cart_mesh->lo_m, setup.cart_mesh->hi_m};
   }
-  for (const core::ClutterBody& c : geometry.clutter) setup.clutter.push_back(ReadMesh(c.mesh));
+  for (const rig::ClutterBody& c : geometry.clutter) setup.clutter.push_back(ReadMesh(c.mesh));
   gl_ = MakeGlScene(setup);
   gray_.resize(static_cast<size_t>(view_.width_px) * static_cast<size_t>(view_.height_px));
 }
@@ -63,9 +63,9 @@ const std::vector<float>& Renderer::RenderBoard(const CheckerboardTarget& board,
   return gray_;
 }
 
-Renderer::PixelBox Renderer::MovingBox(const BenchPose& pose, double jitter_u_px, double jitter_v_px) const {
+Renderer::PixelBox Renderer::MovingBox(const rig::Pose& pose, double jitter_u_px, double jitter_v_px) const {
   // the render's pinhole image of points around the moving bodies, with a margin
-  const BenchBodies& g = geometry_;
+  const rig::Bodies& g = geometry_;
   const double a = pose.cart_position_m, th = pose.pendulum_angle_rad, r = g.rod.diameter_m / 2;
   const double reach = std::max(r, g.pivot.radius_m);
   const double tip_x = a - g.rod.length_m * std::sin(th), tip_y = g.rod.length_m * std::cos(th);
@@ -109,7 +109,7 @@ const std::vector<float>& Renderer::StaticLayer(double jitter_u_px, double jitte
   return layers_.back().gray;
 }
 
-void Renderer::ComposeMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px, const PixelBox& box,
+void Renderer::ComposeMoving(const rig::Pose& pose, double jitter_u_px, double jitter_v_px, const PixelBox& box,
                              float* out, size_t out_stride) {
   // what moves (and the rail and stops it may pass in front of or behind) inside the
   // box, laid on the static layer where it was drawn
@@ -127,7 +127,7 @@ void Renderer::ComposeMoving(const BenchPose& pose, double jitter_u_px, double j
   }
 }
 
-const std::vector<float>& Renderer::Render(const BenchPose& pose, double jitter_u_px, double jitter_v_px) {
+const std::vector<float>& Renderer::Render(const rig::Pose& pose, double jitter_u_px, double jitter_v_px) {
   // the static bodies drawn once per jitter, each frame only the box the moving ones
   // cover: the same pixels as drawing everything, for the cost of a small box
   const std::vector<float>& layer = StaticLayer(jitter_u_px, jitter_v_px);

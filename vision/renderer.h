@@ -15,7 +15,8 @@
 #include <utility>
 #include <vector>
 
-#include "vision/bench_pose.h"
+#include "engine/rig/bodies.h"
+#include "engine/rig/pose.h"
 #include "vision/camera_model.h"
 #include "vision/gl_scene.h"
 
@@ -34,15 +35,15 @@ class Renderer {
  public:
   // Throws RenderError when no OSMesa context can be created, and core::ModuleError
   // when the OSMesa module is not installed.
-  Renderer(const CameraConfig& camera, const BenchBodies& geometry, const LightConfig& light = {});
-  Renderer(const CameraConfig& camera, const BenchBodies& geometry, const RenderView& view,
+  Renderer(const CameraConfig& camera, const rig::Bodies& geometry, const LightConfig& light = {});
+  Renderer(const CameraConfig& camera, const rig::Bodies& geometry, const RenderView& view,
            const LightConfig& light = {});
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
   // Renders one view; returns intensities in [0, 1], row-major, top row first.
-  const std::vector<float>& Render(const BenchPose& pose, double jitter_u_px = 0.0, double jitter_v_px = 0.0);
+  const std::vector<float>& Render(const rig::Pose& pose, double jitter_u_px = 0.0, double jitter_v_px = 0.0);
   // the board alone before a uniform grey background, lit by the scene's lamp, at the
   // pose p_C = R p_B + t in OpenCV's camera frame (x right, y down, z forward)
   const std::vector<float>& RenderBoard(const CheckerboardTarget& board, const cv::Matx33d& R_CB, const cv::Vec3d& t_CB,
@@ -53,10 +54,10 @@ class Renderer {
   // drawn once and kept, and the box the moving bodies cover, redrawn each time.
   using PixelBox = vision::PixelBox;
   const std::vector<float>& StaticLayer(double jitter_u_px, double jitter_v_px);
-  PixelBox MovingBox(const BenchPose& pose, double jitter_u_px, double jitter_v_px) const;
+  PixelBox MovingBox(const rig::Pose& pose, double jitter_u_px, double jitter_v_px) const;
   // the image inside `box` (which must hold MovingBox's) alone, written to `out` (its
   // top-left pixel first, rows `out_stride` floats apart)
-  void ComposeMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px, const PixelBox& box, float* out,
+  void ComposeMoving(const rig::Pose& pose, double jitter_u_px, double jitter_v_px, const PixelBox& box, float* out,
                      size_t out_stride);
 
  private:
@@ -68,7 +69,7 @@ class Renderer {
   static constexpr size_t kMaxLayers = 64;
 
   RenderView view_;
-  BenchBodies geometry_;
+  rig::Bodies geometry_;
   CameraPose pose_;
   std::optional<std::pair<cv::Vec3d, cv::Vec3d>> cart_mesh_bounds_;  // in the cart's frame
   std::unique_ptr<GlScene> gl_;

@@ -192,7 +192,7 @@ class OsMesaScene final : public GlScene {
   OsMesaScene& operator=(const OsMesaScene&) = delete;
 
   const std::uint8_t* DrawStatic(double jitter_u_px, double jitter_v_px) override;
-  BoxPixels DrawMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px, const PixelBox& box) override;
+  BoxPixels DrawMoving(const rig::Pose& pose, double jitter_u_px, double jitter_v_px, const PixelBox& box) override;
   const std::uint8_t* DrawBoard(const CheckerboardTarget& board, const cv::Matx33d& R_CB, const cv::Vec3d& t_CB,
                                 double jitter_u_px, double jitter_v_px) override;
 
@@ -207,7 +207,7 @@ class OsMesaScene final : public GlScene {
   void DrawWallAndTable();
   void DrawRailAndStops(const BoxCull* cull = nullptr);
   void DrawClutter();
-  void DrawBodies(const BenchPose& pose);
+  void DrawBodies(const rig::Pose& pose);
   const std::uint8_t* Finish();
 
   GlSceneSetup setup_;
@@ -366,9 +366,9 @@ void OsMesaScene::LoadView() {
 }
 
 void OsMesaScene::DrawWallAndTable() {
-  const BenchBodies& g = setup_.bodies;
+  const rig::Bodies& g = setup_.bodies;
   // the wall and the table's front, finely divided for the lamp's fall-off
-  const core::WallBody& w = g.wall;
+  const rig::WallBody& w = g.wall;
   const V3 wall_width{2 * w.half_width_m, 0, 0}, wall_height{0, w.top_m - w.bottom_m, 0};
   if (w.texture) {
     const TextureMap map{w.texture->width_m, w.texture->height_m, w.bottom_m, w.texture->offset_m};
@@ -378,19 +378,19 @@ void OsMesaScene::DrawWallAndTable() {
   } else {
     Panel({-w.half_width_m, w.bottom_m, w.z_m}, wall_width, wall_height, {0, 0, 1}, 30, 16, float(w.reflectance));
   }
-  const core::TableBody& t = g.table;
+  const rig::TableBody& t = g.table;
   Panel({-t.half_width_m, t.bottom_m, t.front_z_m}, {2 * t.half_width_m, 0, 0}, {0, t.top_m - t.bottom_m, 0}, {0, 0, 1},
         30, 4, float(t.reflectance));
 }
 
 void OsMesaScene::DrawRailAndStops(const BoxCull* cull) {
-  const BenchBodies& g = setup_.bodies;
-  const core::RailBody& rail = g.rail;
+  const rig::Bodies& g = setup_.bodies;
+  const rig::RailBody& rail = g.rail;
   const double rail_top = g.cart.top_above_pivot_m - g.cart.height_m + rail.top_above_cart_bottom_m;
   const double rail_back = rail.front_z_m - rail.depth_m;
   Box({-g.rail_half_length_m, rail_top - rail.height_m, rail_back}, {g.rail_half_length_m, rail_top, rail.front_z_m},
       float(rail.reflectance), cull);
-  const core::EndStops& stop = g.end_stops;
+  const rig::EndStops& stop = g.end_stops;
   for (double side : {-1.0, 1.0}) {
     const double x = side * g.rail_half_length_m;
     Box({x - stop.width_m / 2, rail_top - rail.height_m - stop.beyond_rail_m, stop.front_z_m - stop.depth_m},
@@ -403,11 +403,11 @@ void OsMesaScene::DrawClutter() {
     DrawMesh(setup_.clutter[i], float(setup_.bodies.clutter[i].reflectance), 0.0);
 }
 
-void OsMesaScene::DrawBodies(const BenchPose& pose) {
-  const BenchBodies& g = setup_.bodies;
+void OsMesaScene::DrawBodies(const rig::Pose& pose) {
+  const rig::Bodies& g = setup_.bodies;
   // the cart: its front face the plane z = 0, its top edge above the pivot
   const double a = pose.cart_position_m;
-  const core::CartBody& cart = g.cart;
+  const rig::CartBody& cart = g.cart;
   if (setup_.cart_mesh) {
     DrawMesh(*setup_.cart_mesh, float(cart.reflectance), a);
   } else {
@@ -432,7 +432,7 @@ const std::uint8_t* OsMesaScene::DrawStatic(double jitter_u_px, double jitter_v_
   return Finish();
 }
 
-BoxPixels OsMesaScene::DrawMoving(const BenchPose& pose, double jitter_u_px, double jitter_v_px, const PixelBox& box) {
+BoxPixels OsMesaScene::DrawMoving(const rig::Pose& pose, double jitter_u_px, double jitter_v_px, const PixelBox& box) {
   // the box's colour is not cleared (a scissored colour clear was 0.06 ms of each
   // sub-frame): its depth is, and a pixel this draw reached has a depth below the
   // cleared 1.0 (every draw here is depth-tested, with writes, and lies well inside the

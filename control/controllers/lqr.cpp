@@ -15,7 +15,7 @@ class Lqr : public GainLaw {
 }  // namespace
 
 ControllerInfo LqrController() {
-  return {"lqr", "(96): the continuous LQR gain on the newest measurement", true, &MakeLaw<Lqr>};
+  return {"lqr", "(96): the continuous LQR gain on the newest measurement", true, &MakeLaw<Lqr>, true};
 }
 
 }  // namespace twin::control

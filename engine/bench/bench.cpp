@@ -145,7 +145,7 @@ void RandomizeCamera(Scene& s, const CameraRandomization& r, std::uint64_t seed)
   s.camera.position_m[1] += r.position_mm * 1e-3 * dy;
   s.camera.position_m[2] += r.position_mm * 1e-3 * dz;
   s.camera.focal_length_mm *= 1 + r.focal_length_pct / 100 * focal;
-  core::WallBody& w = s.vision.geometry.wall;
+  rig::WallBody& w = s.vision.geometry.wall;
   if (!r.wall_reflectance.empty())
     w.reflectance = r.wall_reflectance[0] + (r.wall_reflectance[1] - r.wall_reflectance[0]) * wall;
   if (r.wall_texture_shift && w.texture) w.texture->offset_m += w.texture->width_m * shift;
@@ -484,9 +484,15 @@ void RunInProcesses(const Scene& scene, const std::vector<BenchJob>& jobs, int w
 
 }  // namespace
 
+std::string BenchPool::Describe() const {
+  return std::to_string(workers) + " worker " + (processes ? "process" : "thread") +
+         (workers == 1 ? "" : (processes ? "es" : "s"));
+}
+
 std::vector<BenchRun> RunBench(const Scene& scene, const Shard& shard, int workers,
                                const std::function<void(int, int)>& progress,
-                               const std::function<void(const BenchJob&, const std::string&)>& samples_of) {
+                               const std::function<void(const BenchJob&, const std::string&)>& samples_of,
+                               BenchPool* pool) {
   std::vector<BenchJob> mine;
   for (const BenchJob& j : BenchJobs(scene))
     if (j.index % shard.count == shard.index) mine.push_back(j);
@@ -507,11 +513,14 @@ std::vector<BenchRun> RunBench(const Scene& scene, const Shard& shard, int worke
     if (csv && samples_of) samples_of(mine[i], *csv);
     if (progress) progress(++done, static_cast<int>(mine.size()));
   };
-  workers = std::max(1, std::min<int>(workers, static_cast<int>(mine.size())));
-  if (workers > 1 && SingleThreaded())
-    RunInProcesses(scene, queue, workers, static_cast<bool>(samples_of), finished);
+  BenchPool used;
+  used.workers = std::max(1, std::min<int>(workers, static_cast<int>(mine.size())));
+  used.processes = used.workers > 1 && SingleThreaded();
+  if (pool) *pool = used;
+  if (used.processes)
+    RunInProcesses(scene, queue, used.workers, static_cast<bool>(samples_of), finished);
   else
-    RunInThreads(scene, queue, workers, static_cast<bool>(samples_of), finished);
+    RunInThreads(scene, queue, used.workers, static_cast<bool>(samples_of), finished);
   core::ThrowIfStopped();
   if (std::find(have.begin(), have.end(), false) != have.end())
     throw std::runtime_error("bench: a worker ended before its runs were done");
@@ -639,10 +648,13 @@ nlohmann::json MarginResults(const Scene& scene, const std::vector<BenchRun>& ru
           {"per_seed", per_seed}};
 }
 
-nlohmann::json Normalized(const std::vector<double>& m, const std::vector<double>& lqr) {
+// results.json's key of the indices normalized to the controller `base`
+std::string NormalizedKey(const std::string& base) { return "normalized_to_" + base; }
+
+nlohmann::json Normalized(const std::vector<double>& m, const std::vector<double>& to) {
   nlohmann::json norm;
   for (size_t i = 0; i < 4; ++i) {
-    const double base = std::abs(lqr[i]);
+    const double base = std::abs(to[i]);
     norm[kMetricNames[i]] = base > 0 ? nlohmann::json(std::abs(m[i]) / base) : nlohmann::json(nullptr);
   }
   return norm;
@@ -674,13 +686,14 @@ nlohmann::json BenchResults(const Scene& scene, const std::vector<BenchRun>& run
           jc["sweep"][p]["margin"] = MarginResults(scene, runs, name, static_cast<int>(p));
     }
   }
-  // Fig. 8: the four indices relative to the LQR baseline (absolute values of the means)
-  if (means.count("lqr")) {
+  // Fig. 8: the four indices relative to bench.normalize_to's (absolute values of the means)
+  const std::string& base = scene.bench.normalize_to;
+  if (means.count(base)) {
+    const std::string key = NormalizedKey(base);
     for (auto& [name, m] : means) {
-      out["controllers"][name]["normalized_to_lqr"] = Normalized(m, means["lqr"]);
+      out["controllers"][name][key] = Normalized(m, means[base]);
       for (size_t p = 0; p < point_means[name].size(); ++p)
-        out["controllers"][name]["sweep"][p]["normalized_to_lqr"] =
-            Normalized(point_means[name][p], point_means["lqr"][p]);
+        out["controllers"][name]["sweep"][p][key] = Normalized(point_means[name][p], point_means[base][p]);
     }
   }
   return out;
@@ -703,35 +716,35 @@ std::string BenchReport(const Scene& scene, const nlohmann::json& results, const
       o << " " << c["metrics"][m]["mean"].get<double>() << " ± " << c["metrics"][m]["ci95"].get<double>() << " |";
     o << "\n";
   }
-  if (results["controllers"].contains("lqr")) {
-    o << "\n## Normalized to LQR (Fig. 8; smaller is better)\n\n| controller | MCP | SCP | MPA | SPA "
+  const std::string& base = scene.bench.normalize_to;
+  const std::string key = NormalizedKey(base);
+  if (results["controllers"].contains(base)) {
+    o << "\n## Normalized to " << base << " (Fig. 8; smaller is better)\n\n| controller | MCP | SCP | MPA | SPA "
          "|\n|---|---|---|---|---|\n";
     for (const auto& [name, c] : results["controllers"].items()) {
       o << "| " << name << " |";
       for (const char* m : {"MCP_m", "SCP_m", "MPA_rad", "SPA_rad"}) {
-        const auto& v = c["normalized_to_lqr"][m];
+        const auto& v = c[key][m];
         o << " " << (v.is_null() ? std::string("–") : std::to_string(v.get<double>()).substr(0, 6)) << " |";
       }
       o << "\n";
     }
-    std::vector<std::string> lqr_wins;
-    if (results["controllers"].contains("predictor")) {
-      for (const char* m : kMetricNames) {
-        const double p = std::abs(results["controllers"]["predictor"]["metrics"][m]["mean"].get<double>());
-        const double l = std::abs(results["controllers"]["lqr"]["metrics"][m]["mean"].get<double>());
-        if (l < p) lqr_wins.push_back(m);
-      }
-    }
-    o << "\nLQR beats the predictor on: " << (lqr_wins.empty() ? std::string("nothing") : "");
-    for (size_t i = 0; i < lqr_wins.size(); ++i) o << (i ? ", " : "") << lqr_wins[i];
+    // where each controller does better than the one normalized to (a ratio below 1)
     o << "\n";
+    for (const auto& [name, c] : results["controllers"].items()) {
+      if (name == base) continue;
+      std::string better;
+      for (const char* m : {"MCP_m", "SCP_m", "MPA_rad", "SPA_rad"})
+        if (!c[key][m].is_null() && c[key][m].get<double>() < 1) better += (better.empty() ? "" : ", ") + std::string(m);
+      o << "- " << name << " does better than " << base << " on: " << (better.empty() ? "nothing" : better) << "\n";
+    }
   }
   if (scene.bench.sweep) {
     o << "\n## Sweep (" << (scene.bench.sweep->mode == SweepMode::kGrid ? "grid" : "one key at a time") << ", "
       << scene.bench.sweep->duration_s
-      << " s runs; mean over seeds; normalized to LQR at the same point)\n\n| point | controller | survival | SCP_m "
-         "| SPA_rad | MCP/LQR | SCP/LQR | MPA/LQR | SPA/LQR | margin median (min) "
-         "|\n|---|---|---|---|---|---|---|---|---|---|\n";
+      << " s runs; mean over seeds; normalized to " << base << " at the same point)\n\n| point | controller | "
+      << "survival | SCP_m | SPA_rad | MCP/" << base << " | SCP/" << base << " | MPA/" << base << " | SPA/" << base
+      << " | margin median (min) |\n|---|---|---|---|---|---|---|---|---|---|\n";
     const auto& controllers = results["controllers"];
     const size_t n_points = controllers.begin()->at("sweep").size();
     for (size_t p = 0; p < n_points; ++p) {
@@ -744,7 +757,7 @@ std::string BenchReport(const Scene& scene, const nlohmann::json& results, const
           << e["metrics"]["SCP_m"]["mean"].get<double>() << " | " << e["metrics"]["SPA_rad"]["mean"].get<double>()
           << " |";
         for (const char* m : {"MCP_m", "SCP_m", "MPA_rad", "SPA_rad"}) {
-          const nlohmann::json v = e.contains("normalized_to_lqr") ? e["normalized_to_lqr"][m] : nlohmann::json();
+          const nlohmann::json v = e.contains(key) ? e[key][m] : nlohmann::json();
           o << " " << (v.is_null() ? std::string("–") : std::to_string(v.get<double>()).substr(0, 6)) << " |";
         }
         if (e.contains("margin")) {
@@ -778,7 +791,7 @@ std::string BenchReport(const Scene& scene, const nlohmann::json& results, const
   utsname u{};
   uname(&u);
   o << "\n## Machine and versions\n\n- " << std::thread::hardware_concurrency() << " hardware threads, " << u.sysname
-    << " " << u.release << " " << u.machine << "\n- twin 0.1.0, Bullet " << BulletVersion() << " (double), OpenCV "
+    << " " << u.release << " " << u.machine << "\n- twin " TWIN_VERSION ", Bullet " << BulletVersion() << " (double), OpenCV "
     << CV_VERSION << ", Eigen " << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION << "." << EIGEN_MINOR_VERSION
     << "\n- " << runs.size() << " runs, " << wall << " s of run wall time in all\n"
     << "\n## Scene (resolved)\n\n```json\n"

@@ -89,15 +89,24 @@ struct Shard {
   int index = 0, count = 1;
 };
 
+// How a shard's jobs ran: on this many workers, processes or threads.
+struct BenchPool {
+  int workers = 1;
+  bool processes = false;
+  std::string Describe() const;  // "2 worker processes", "1 worker thread"
+};
+
 // Runs this shard's jobs on `workers` workers, each with its own renderer: forked
 // processes when there are two or more and this process has one thread (llvmpipe
 // rasterizes one process's contexts in turn, under its screen's lock: two worker
 // threads took 1.41 of two processes' wall time for the shipped bench), else threads.
 // Calls progress(done, total) as runs finish and `samples_of` with the rows of the
 // nominal runs of the first seed (for the time-series plot), both in this thread.
+// Where `pool` is given, it is set to the workers the jobs ran on.
 std::vector<BenchRun> RunBench(const Scene& scene, const Shard& shard, int workers,
                                const std::function<void(int, int)>& progress,
-                               const std::function<void(const BenchJob&, const std::string& csv)>& samples_of);
+                               const std::function<void(const BenchJob&, const std::string& csv)>& samples_of,
+                               BenchPool* pool = nullptr);
 
 // Aggregates over all runs (every job of the scene once). Throws std::runtime_error
 // when runs are missing or duplicated.

@@ -69,17 +69,19 @@ OutputDir MakeDirs(const std::string& dir, bool force) {
 
 }  // namespace
 
-void BenchToDirectory(const Scene& scene, const BenchMeta& meta, const std::string& out_dir, int workers, bool plots,
-                      bool show_progress, bool force) {
+BenchPool BenchToDirectory(const Scene& scene, const BenchMeta& meta, const std::string& out_dir, int workers,
+                           bool plots, bool show_progress, bool force) {
   const OutputDir out = MakeDirs(out_dir, force);
   auto progress = [&](int done, int total) {
     if (show_progress) std::fprintf(stderr, "\r  %d / %d runs", done, total), std::fflush(stderr);
   };
   std::vector<std::pair<std::string, std::string>> series;
   std::vector<BenchRun> runs;
+  BenchPool pool;
   try {
-    runs = RunBench(scene, meta.shard, workers, progress,
-                    [&](const BenchJob& j, const std::string& csv) { series.emplace_back(j.controller, csv); });
+    runs = RunBench(
+        scene, meta.shard, workers, progress,
+        [&](const BenchJob& j, const std::string& csv) { series.emplace_back(j.controller, csv); }, &pool);
   } catch (const core::Interrupted&) {
     out.Abandon();
     throw;
@@ -89,22 +91,38 @@ void BenchToDirectory(const Scene& scene, const BenchMeta& meta, const std::stri
   WriteFileAtomically(out_dir + "/runs.json", RunsToJson(runs).dump(1) + "\n");
   WriteFileAtomically(out_dir + "/bench_meta.json", MetaToJson(meta).dump(2) + "\n");
   if (meta.shard.count == 1) WriteAggregates(scene, runs, out_dir, plots);
+  return pool;
 }
 
 void MergeBenchDirectories(const std::vector<std::string>& shard_dirs, const std::string& out_dir, bool plots,
                            bool force) {
   std::vector<BenchRun> runs;
   nlohmann::json first_meta;
+  // a shard's file that is not what a bench writes is the user's to mend, named
+  auto read_json = [](const std::string& file, const auto& use) {
+    std::ifstream in(file);
+    if (!in) throw OutputError(file + ": not a bench output (missing)");
+    try {
+      use(nlohmann::json::parse(in));
+    } catch (const nlohmann::json::exception& e) {
+      throw OutputError(file + ": not a bench output file of this version (" + e.what() + ")");
+    }
+  };
   for (const std::string& dir : shard_dirs) {
-    std::ifstream meta_in(dir + "/bench_meta.json"), runs_in(dir + "/runs.json");
-    if (!meta_in || !runs_in) throw OutputError(dir + ": not a bench output (no bench_meta.json or runs.json)");
-    nlohmann::json meta = nlohmann::json::parse(meta_in);
+    nlohmann::json meta;
+    read_json(dir + "/bench_meta.json", [&](const nlohmann::json& j) {
+      meta = j;
+      (void)meta.at("scene_file").get<std::string>();
+      (void)meta.at("overrides").get<std::vector<std::string>>();
+    });
     if (first_meta.is_null()) {
       first_meta = meta;
     } else if (meta["scene_file"] != first_meta["scene_file"] || meta["overrides"] != first_meta["overrides"]) {
       throw OutputError(dir + ": this shard ran another scene or other overrides than " + shard_dirs.front());
     }
-    for (const BenchRun& r : RunsFromJson(nlohmann::json::parse(runs_in))) runs.push_back(r);
+    read_json(dir + "/runs.json", [&](const nlohmann::json& j) {
+      for (const BenchRun& r : RunsFromJson(j)) runs.push_back(r);
+    });
   }
   const Scene scene =
       LoadScene(first_meta["scene_file"].get<std::string>(), first_meta["overrides"].get<std::vector<std::string>>());

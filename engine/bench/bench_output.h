@@ -21,15 +21,16 @@ struct BenchMeta {
   Shard shard;
 };
 
-// Runs a bench (or one shard) and writes its files. Throws OutputError for an
-// unwritable directory.
+// Runs a bench (or one shard) and writes its files; returns the workers it ran on.
+// Throws OutputError for an unwritable directory.
 // A non-empty `out_dir` needs `force` (output_dir.h); SIGINT/SIGTERM remove what was
 // written and throw core::Interrupted.
-void BenchToDirectory(const Scene& scene, const BenchMeta& meta, const std::string& out_dir, int workers, bool plots,
-                      bool show_progress, bool force);
+BenchPool BenchToDirectory(const Scene& scene, const BenchMeta& meta, const std::string& out_dir, int workers,
+                           bool plots, bool show_progress, bool force);
 
 // Combines shard directories into `out_dir`, as one unsharded run would have written
-// it. Throws SceneError/std::runtime_error when the shards do not fit together.
+// it. Throws SceneError/OutputError when the shards do not fit together or a shard's
+// file is not a bench output.
 void MergeBenchDirectories(const std::vector<std::string>& shard_dirs, const std::string& out_dir, bool plots, bool force);
 
 // The controllers of `bench.controllers` side by side on the first seed (labelled).

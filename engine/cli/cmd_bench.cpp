@@ -60,10 +60,11 @@ Command AddBench(CLI::App& app) {
           RequireCartPendulum(scene, "a video");
           engine::CheckVideoPath(args->video, args->out);
         }
-        engine::BenchToDirectory(scene, meta, args->out, args->jobs, !args->no_plots, StderrIsTerminal(), args->force);
+        const engine::BenchPool pool = engine::BenchToDirectory(scene, meta, args->out, args->jobs,
+                                                                !args->no_plots, StderrIsTerminal(), args->force);
         std::cout << "wrote " << args->out
                   << (meta.shard.count == 1 ? "/results.json and report.md" : "/runs.json (shard " + args->shard + ")")
-                  << "\n";
+                  << " (" << pool.Describe() << ")\n";
         if (!args->video.empty())
           std::cout << "wrote " << engine::BenchVideo(scene, args->video, args->video_speed) << "\n";
       }};

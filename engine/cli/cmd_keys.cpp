@@ -1,5 +1,5 @@
 // `twin keys`: the key reference of every scene section (markdown), generated from
-// the sections' field lists; README's Scenes section holds the same table.
+// the sections' field lists; docs/scene-keys.md holds the same reference.
 #include <iostream>
 
 #include "engine/cli/cli.h"

@@ -108,7 +108,7 @@ void LoopState::RecordCompute(std::int64_t k, const network::TraceEntry& e) {
   if (options.keep_samples) result.compute_trace[k] = e;
 }
 
-void LoopState::EmitFrame(const SampleRecord& s, const CapturedFrame& frame, const vision::BenchPose& true_pose) const {
+void LoopState::EmitFrame(const SampleRecord& s, const CapturedFrame& frame, const rig::Pose& true_pose) const {
   if (!options.frame_sink || s.u.size() == 0 || SecondsToTicks(s.t_s) >= end_ns) return;
   FrameView v;
   v.k = s.k;

@@ -117,7 +117,7 @@ struct FrameView {
   double t_s = 0;
   const cv::Mat* image = nullptr;
   const std::optional<vision::Detection>* detection = nullptr;
-  vision::BenchPose true_pose;  // at s_k
+  rig::Pose true_pose;  // at s_k
   Eigen::VectorXd u;            // u_k
   double tau_sc_s = -1, tau_ca_s = -1;
   int d = -1;

@@ -53,10 +53,14 @@ class Replay : public ComputeTime {
 
 }  // namespace
 
+std::unique_ptr<ComputeTime> MeasuredCompute::Make(std::uint64_t) const { return std::make_unique<Measured>(*this); }
+std::unique_ptr<ComputeTime> ModelCompute::Make(std::uint64_t seed) const {
+  return std::make_unique<Model>(*this, seed);
+}
+std::unique_ptr<ComputeTime> ReplayCompute::Make(std::uint64_t) const { return std::make_unique<Replay>(*this); }
+
 std::unique_ptr<ComputeTime> MakeComputeTime(const ComputeTimeConfig& c, std::uint64_t seed) {
-  if (const auto* m = std::get_if<ModelCompute>(&c)) return std::make_unique<Model>(*m, seed);
-  if (const auto* r = std::get_if<ReplayCompute>(&c)) return std::make_unique<Replay>(*r);
-  return std::make_unique<Measured>(std::get<MeasuredCompute>(c));
+  return std::visit([&](const auto& mode) { return mode.Make(seed); }, c);
 }
 
 }  // namespace twin::engine

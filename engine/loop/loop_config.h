@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <variant>
@@ -15,7 +16,8 @@
 #include "engine/core/fields.h"
 #include "engine/plant/plants.h"
 #include "network/channel.h"
-#include "vision/bench_pose.h"
+#include "engine/rig/bodies.h"
+#include "engine/rig/pose.h"
 #include "vision/calibration.h"
 #include "vision/camera_model.h"
 #include "vision/estimator.h"
@@ -71,7 +73,10 @@ struct SensingConfig {
   }
 };
 
-// vision.compute_time: the estimator's time that becomes part of τsc
+// vision.compute_time: the estimator's time that becomes part of τsc; each mode makes
+// its strategy (compute_time.h)
+class ComputeTime;
+
 struct MeasuredCompute {
   static constexpr const char* kTag = "mode";
   static constexpr const char* kName = "measured";
@@ -82,6 +87,7 @@ struct MeasuredCompute {
     v.Field("scale", scale, core::Between(0, 1000), "multiplies the measured steady-clock time");
     v.Field("offset_s", offset_s, core::NonNegative(), "added to it, s (slower hardware)");
   }
+  std::unique_ptr<ComputeTime> Make(std::uint64_t seed) const;
 };
 
 struct ModelCompute {
@@ -97,6 +103,7 @@ struct ModelCompute {
     return std::nullopt;
   }
   static constexpr const char* kComputeChannel = "vision_compute";
+  std::unique_ptr<ComputeTime> Make(std::uint64_t seed) const;
 };
 
 struct ReplayCompute {
@@ -116,6 +123,7 @@ struct ReplayCompute {
     }
     return std::nullopt;
   }
+  std::unique_ptr<ComputeTime> Make(std::uint64_t seed) const;
 };
 
 using ComputeTimeConfig = std::variant<MeasuredCompute, ModelCompute, ReplayCompute>;
@@ -144,7 +152,7 @@ struct VisionConfig {
   vision::EstimatorConfig estimator;
   std::optional<CalibrationFileConfig> calibration;
   ComputeTimeConfig compute_time;
-  vision::BenchBodies geometry;  // from the plant; not a scene key
+  rig::Bodies geometry;  // from the plant; not a scene key
 
   template <class V>
   void Fields(V& v) {

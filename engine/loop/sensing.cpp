@@ -53,7 +53,7 @@ class GroundTruth : public Sensing {
     loop.SendMeasurement(s, t_ns, SecondsToTicks(p.delay_s * loop.sc_scale), p.lost);
     if (camera_) {
       const CartPendulumBodies& bodies = *loop.plant->Bodies();
-      std::vector<vision::BenchPose> poses;
+      std::vector<rig::Pose> poses;
       for (double dt : camera_->SubframeOffsets()) poses.push_back(bodies.ExtrapolatedPose(dt));
       pending_pose_ = bodies.Pose();
       pending_frame_ = camera_->Capture(poses, s.t_s);
@@ -75,7 +75,7 @@ class GroundTruth : public Sensing {
   VelocityEstimator velocity_;
   std::unique_ptr<VisionPipeline> camera_;  // frames for people only
   CapturedFrame pending_frame_;             // rendered at s_k, shown after the update
-  vision::BenchPose pending_pose_;
+  rig::Pose pending_pose_;
 };
 
 class Vision : public Sensing {
@@ -155,7 +155,7 @@ class Vision : public Sensing {
     std::int64_t k = 0;
     CapturedFrame frame;
     bool formed = false, estimated = false;
-    vision::BenchPose trigger_pose;
+    rig::Pose trigger_pose;
     Tick sent_ns = 0, sender_delay_ns = 0;
   };
   // frame k's compute time (from the estimator's `measured_s` where the mode reads
@@ -200,8 +200,8 @@ class Vision : public Sensing {
   std::unique_ptr<ComputeTime> compute_;
   std::vector<double> subframes_;
   VelocityEstimator velocity_;
-  std::vector<vision::BenchPose> exposure_poses_;
-  vision::BenchPose trigger_pose_;
+  std::vector<rig::Pose> exposure_poses_;
+  rig::Pose trigger_pose_;
 };
 
 }  // namespace

@@ -50,24 +50,24 @@ VisionPipeline::VisionPipeline(const LoopConfig& config, std::uint64_t seed, int
   if (sensor_.reused_rig()) return;
   vision::Estimator warm_up(config.vision.EstimatorCalibration(config.camera), config.vision.geometry,
                             config.vision.estimator);
-  const std::vector<vision::BenchPose> upright(sensor_.SubframeOffsets().size());
+  const std::vector<rig::Pose> upright(sensor_.SubframeOffsets().size());
   for (int i = 0; i < 3; ++i) warm_up.Estimate(sensor_.Expose(upright, 0.0, 0));
 }
 
-CapturedFrame VisionPipeline::Capture(const std::vector<vision::BenchPose>& poses, double t_s) {
+CapturedFrame VisionPipeline::Capture(const std::vector<rig::Pose>& poses, double t_s) {
   CapturedFrame f = Form(poses, t_s);
   Estimate(f, t_s);
   return f;
 }
 
-CapturedFrame VisionPipeline::Form(const std::vector<vision::BenchPose>& poses, double t_s) {
+CapturedFrame VisionPipeline::Form(const std::vector<rig::Pose>& poses, double t_s) {
   CapturedFrame f;
   const std::uint32_t noise_offset = static_cast<std::uint32_t>(rng_.Next());
   f.image = whole_frames_ ? sensor_.Expose(poses, t_s, noise_offset) : sensor_.ExposeDeferred(poses, t_s, noise_offset);
   return f;
 }
 
-void VisionPipeline::BeginForm(const std::vector<vision::BenchPose>& poses, double t_s) {
+void VisionPipeline::BeginForm(const std::vector<rig::Pose>& poses, double t_s) {
   if (whole_frames_) {
     formed_ = Form(poses, t_s);
     return;

@@ -41,21 +41,21 @@ class VisionPipeline {
   double camera_latency_s() const { return sensor_.config().latency_s(); }
   const vision::ExposureTiming& timing() const { return sensor_.timing(); }
   // `poses` at SubframeOffsets() after the trigger s_k = t_s: Form, then Estimate
-  CapturedFrame Capture(const std::vector<vision::BenchPose>& poses, double t_s);
+  CapturedFrame Capture(const std::vector<rig::Pose>& poses, double t_s);
   // the frame of `poses` without its estimate (detection and state empty)
-  CapturedFrame Form(const std::vector<vision::BenchPose>& poses, double t_s);
+  CapturedFrame Form(const std::vector<rig::Pose>& poses, double t_s);
   // Form in two halves (vision::CameraSensor::BeginExposeDeferred): the caller may go
   // on with the simulation between them while the second renderer draws; the same
   // frame. With whole frames BeginForm forms it all. FinishForm before anything else
   // of this pipeline but DrawAhead.
-  void BeginForm(const std::vector<vision::BenchPose>& poses, double t_s);
+  void BeginForm(const std::vector<rig::Pose>& poses, double t_s);
   CapturedFrame FinishForm();
   // the estimator on the frame Form gave last (the sensor converts its pixels on demand
   // until the next Form), with the trigger t_s
   void Estimate(CapturedFrame& f, double t_s);
   // with a second renderer, it draws the next exposure's first sub-frames (these
   // poses) while the caller goes on (vision::CameraSensor::DrawAhead)
-  void DrawAhead(const std::vector<vision::BenchPose>& first_poses) { sensor_.DrawAhead(first_poses); }
+  void DrawAhead(const std::vector<rig::Pose>& first_poses) { sensor_.DrawAhead(first_poses); }
 
  private:
   core::Rng rng_;

@@ -60,7 +60,7 @@ std::vector<VisionCheckRow> Measure(const Scene& scene, int grid, bool true_came
       for (int j = 0; j < grid; ++j) {
         const double a0 = grid > 1 ? -0.45 + 0.9 * i / (grid - 1) : 0.0;
         const double t0 = grid > 1 ? -0.3 + 0.6 * j / (grid - 1) : 0.0;
-        std::vector<vision::BenchPose> poses;
+        std::vector<rig::Pose> poses;
         for (double dt : offsets) poses.push_back({a0 + m.alpha_dot_mps * dt, t0 + m.theta_dot_radps * dt});
         estimator.Reset();
         const auto d = estimator.Estimate(sensor.Expose(poses, 0.0137 * frame, static_cast<std::uint32_t>(rng.Next())));

@@ -53,6 +53,7 @@ BulletCartPendulum::BulletCartPendulum(const BulletPlantOptions& options, const 
       actuator_(options.actuator),
       step_ns_(core::SecondsToTicks(1.0 / options.physics_rate_hz)),
       force_rng_(options.seed, "disturbance/force"),
+      force_(MakeForce(options.force)),
       world_(std::make_unique<World>()) {
   const CartPendulumParams& p = options.params;
   world_->world.setGravity(btVector3(0, static_cast<btScalar>(-p.gravity_mps2), 0));
@@ -61,11 +62,11 @@ BulletCartPendulum::BulletCartPendulum(const BulletPlantOptions& options, const 
   const btScalar M = static_cast<btScalar>(p.cart_mass_kg());
   body->setupPrismatic(kCart, M, btVector3(M * 0.01f, M * 0.01f, M * 0.01f), -1, btQuaternion::getIdentity(),
                        btVector3(1, 0, 0), btVector3(0, 0, 0), btVector3(0, 0, 0), true);
-  // pendulum: the rod of the bench description, COM at l above the pivot when upright,
-  // J about the pivot (core/bench_bodies.h); m r²/2 about its own axis
+  // pendulum: the rod of the rig description, COM at l above the pivot when upright,
+  // J about the pivot (engine/rig/bodies.h); m r²/2 about its own axis
   const double I_com = p.inertia_pivot_kgm2() - p.pendulum_mass_kg() * p.com_length_m() * p.com_length_m();
   const btScalar Ic = static_cast<btScalar>(std::max(I_com, 1e-9));
-  const double r = p.bench.rod.diameter_m / 2;
+  const double r = p.rig_bodies.rod.diameter_m / 2;
   const btScalar I_axis = static_cast<btScalar>(p.pendulum_mass_kg() * r * r / 2);
   body->setupRevolute(kPendulum, static_cast<btScalar>(p.pendulum_mass_kg()), btVector3(Ic, I_axis, Ic), kCart,
                       btQuaternion::getIdentity(), btVector3(0, 0, 1), btVector3(0, 0, 0),
@@ -112,12 +113,12 @@ Eigen::VectorXd BulletCartPendulum::State() const {
   return x;
 }
 
-vision::BenchPose BulletCartPendulum::Pose() const {
+rig::Pose BulletCartPendulum::Pose() const {
   const btMultiBody& b = *world_->body;
   return {b.getJointPos(kCart), b.getJointPos(kPendulum)};
 }
 
-vision::BenchPose BulletCartPendulum::ExtrapolatedPose(double dt_s) const {
+rig::Pose BulletCartPendulum::ExtrapolatedPose(double dt_s) const {
   const btMultiBody& b = *world_->body;
   return {b.getJointPos(kCart) + b.getJointVel(kCart) * dt_s,
           b.getJointPos(kPendulum) + b.getJointVel(kPendulum) * dt_s};
@@ -136,23 +137,6 @@ void BulletCartPendulum::ApplyPendulumImpulse(double angular_impulse_Nms) {
                                                  angular_impulse_Nms / options_.params.inertia_pivot_kgm2()));
 }
 
-double BulletCartPendulum::DisturbanceForce(double t_s) {
-  if (const auto* f = std::get_if<SineForce>(&options_.force))
-    return f->amplitude_N * std::sin(f->frequency_rad_s * t_s + f->phase_rad);
-  if (const auto* f = std::get_if<RandomForce>(&options_.force)) {
-    if (now_ >= next_force_draw_) {
-      held_force_N_ = force_rng_.Normal(0.0, f->amplitude_N);
-      next_force_draw_ = now_ + core::SecondsToTicks(f->hold_s);
-    }
-    return held_force_N_;
-  }
-  if (const auto* f = std::get_if<BandLimitedForce>(&options_.force)) {
-    if (!band_limited_) band_limited_.emplace(*f);
-    return band_limited_->At(now_, force_rng_);
-  }
-  return 0.0;
-}
-
 void BulletCartPendulum::Step(Tick dt_ns) {
   btMultiBody& b = *world_->body;
   const double dt = core::TicksToSeconds(dt_ns);
@@ -169,7 +153,7 @@ void BulletCartPendulum::Step(Tick dt_ns) {
   if (world_->pivot_coulomb)
     world_->pivot_coulomb->setMaxAppliedImpulse(static_cast<btScalar>(p.pivot_coulomb_Nm * dt));
   if (world_->rail_coulomb) world_->rail_coulomb->setMaxAppliedImpulse(static_cast<btScalar>(p.rail_coulomb_N * dt));
-  const double f = DisturbanceForce(core::TicksToSeconds(now_));
+  const double f = force_ ? force_->At_N(now_, force_rng_) : 0.0;
   if (f != 0.0) b.addLinkForce(kPendulum, btVector3(static_cast<btScalar>(f), 0, 0));
   world_->world.stepSimulation(static_cast<btScalar>(dt), 0);
 }
@@ -193,6 +177,18 @@ void BulletCartPendulum::AdvanceTo(Tick t_ns) {
     if (status_ != RunStatus::kOk) status_time_ = now_;
   }
   if (status_ != RunStatus::kOk) now_ = std::max(now_, t_ns);
+}
+
+std::unique_ptr<Plant> CartPendulumParams::Make(const ActuatorConfig& actuator, const DisturbanceConfig& disturbance,
+                                                const PlantRunOptions& options) const {
+  BulletPlantOptions o;
+  o.params = *this;
+  o.actuator = actuator;
+  o.force = disturbance.force;
+  o.physics_rate_hz = options.physics_rate_hz;
+  o.fall_angle_rad = options.fall_angle_rad;
+  o.seed = options.seed;
+  return std::make_unique<BulletCartPendulum>(o, options.x0);
 }
 
 }  // namespace twin::engine

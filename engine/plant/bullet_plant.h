@@ -28,7 +28,7 @@
 #include <string>
 
 #include "control/design.h"
-#include "engine/core/bench_bodies.h"
+#include "engine/rig/bodies.h"
 #include "engine/core/fields.h"
 #include "engine/core/random.h"
 #include "engine/plant/actuator.h"
@@ -41,22 +41,22 @@ class btMultiBodyJointMotor;
 
 namespace twin::engine {
 
-// A bench description file (core/bench_bodies.h), read by the scene layer.
+// A rig description file (engine/rig/bodies.h), read by the scene layer.
 struct BodiesFile {
   std::string file;
   template <class V>
   void Fields(V& v) {
-    v.Path("file", file, "a bench description (assets/bench/*.yaml), relative to the scene's folder");
+    v.Path("file", file, "a rig description (assets/rig/*.yaml), relative to the scene's folder");
   }
 };
 
-// The NIPVSS cart-pendulum (Table I) and the bench around it. The pendulum's m, l and
-// J are those of the rod the bench description gives (core/bench_bodies.h).
+// The NIPVSS cart-pendulum (Table I) and the rig around it. The pendulum's m, l and
+// J are those of the rod the rig description gives (engine/rig/bodies.h).
 struct CartPendulumParams {
   static constexpr const char* kTag = "type";
   static constexpr const char* kName = "cart_pendulum";
-  std::optional<BodiesFile> bodies;         // absent: core::BenchBodies' defaults (the NIPVSS bench)
-  core::BenchBodies bench;                  // the bodies read from `bodies` (not a key)
+  std::optional<BodiesFile> bodies;         // absent: rig::Bodies' defaults (the NIPVSS rig)
+  rig::Bodies rig_bodies;             // the bodies read from `bodies` (not a key)
   double gravity_mps2 = 9.81;               // g
   double rail_half_length_m = 0.5;          // travel is [-half, +half]
   double pivot_friction_Nms_per_rad = 0.0;  // viscous, at the revolute joint
@@ -70,7 +70,7 @@ struct CartPendulumParams {
 
   template <class V>
   void Fields(V& v) {
-    v.Field("bodies", bodies, "the bench's bodies: masses, sizes, reflectances (default: the NIPVSS bench's)");
+    v.Field("bodies", bodies, "the rig's bodies: masses, sizes, reflectances (default: the NIPVSS rig's)");
     v.Field("gravity_mps2", gravity_mps2, core::Positive(), "g, m/s²");
     v.Field("rail_half_length_m", rail_half_length_m, core::Positive(), "the cart travels in [-half, +half], m");
     v.Field("pivot_friction_Nms_per_rad", pivot_friction_Nms_per_rad, core::NonNegative(),
@@ -83,10 +83,10 @@ struct CartPendulumParams {
     v.Field("design_ml_over_J_factor", design_ml_over_J_factor, core::Between(0.1, 10),
             "the controllers' design models: ml/J × this (model error)");
   }
-  double pendulum_mass_kg() const { return bench.rod.mass_kg; }                 // m
-  double com_length_m() const { return bench.rod.com_length_m(); }              // l
-  double inertia_pivot_kgm2() const { return bench.rod.inertia_pivot_kgm2(); }  // J
-  double cart_mass_kg() const { return bench.cart.mass_kg; }
+  double pendulum_mass_kg() const { return rig_bodies.rod.mass_kg; }                 // m
+  double com_length_m() const { return rig_bodies.rod.com_length_m(); }              // l
+  double inertia_pivot_kgm2() const { return rig_bodies.rod.inertia_pivot_kgm2(); }  // J
+  double cart_mass_kg() const { return rig_bodies.cart.mass_kg; }
   // (90): x = [α, θ, α', θ'], θ'' = (lmg/J) θ + (ml/J) u, u the cart acceleration
   control::PlantModel Linearized() const {
     return control::CartPendulumModel(com_length_m() * pendulum_mass_kg() * gravity_mps2 / inertia_pivot_kgm2(),
@@ -98,6 +98,9 @@ struct CartPendulumParams {
         design_lmg_over_J_factor * com_length_m() * pendulum_mass_kg() * gravity_mps2 / inertia_pivot_kgm2(),
         design_ml_over_J_factor * pendulum_mass_kg() * com_length_m() / inertia_pivot_kgm2());
   }
+  // the Bullet cart-pendulum below
+  std::unique_ptr<Plant> Make(const ActuatorConfig& actuator, const DisturbanceConfig& disturbance,
+                              const PlantRunOptions& options) const;
 };
 
 struct BulletPlantOptions {
@@ -124,8 +127,8 @@ class BulletCartPendulum : public Plant, public CartPendulumBodies {
   RunStatus status() const override { return status_; }
   Tick status_time() const override { return status_time_; }
   CartPendulumBodies* Bodies() override { return this; }
-  vision::BenchPose Pose() const override;
-  vision::BenchPose ExtrapolatedPose(double dt_s) const override;
+  rig::Pose Pose() const override;
+  rig::Pose ExtrapolatedPose(double dt_s) const override;
   void ApplyPendulumImpulse(double angular_impulse_Nms) override;
 
   // mechanical energy of the pendulum in the cart frame, J (for tests)
@@ -133,7 +136,6 @@ class BulletCartPendulum : public Plant, public CartPendulumBodies {
 
  private:
   void Step(Tick dt_ns);
-  double DisturbanceForce(double t_s);
 
   BulletPlantOptions options_;
   Actuator actuator_;
@@ -142,9 +144,7 @@ class BulletCartPendulum : public Plant, public CartPendulumBodies {
   RunStatus status_ = RunStatus::kOk;
   Tick status_time_ = 0;
   core::Rng force_rng_;
-  double held_force_N_ = 0.0;
-  Tick next_force_draw_ = 0;
-  std::optional<GaussMarkovForce> band_limited_;
+  std::unique_ptr<ForceProcess> force_;  // null: none
 
   struct World;
   std::unique_ptr<World> world_;

@@ -9,8 +9,8 @@
 //              stepped exactly, f ← a f + amplitude_N √(1 - a²) ξ with a = e^{-2π B h})
 //   w          w(t) = amplitude ⊙ sin(ω t + φ) through D of (73), as (84)'s 0.2 sin 2t
 //              (LTI plants)
-// Adding a force kind: its struct here and its type in ForceConfig; the Bullet plant
-// draws it in DisturbanceForce.
+// Adding a force kind: its file in forces/ (its fields, its checks, its Make and its
+// ForceProcess) and its type in ForceConfig below.
 #pragma once
 
 #include <cmath>
@@ -21,6 +21,10 @@
 #include "engine/core/fields.h"
 #include "engine/core/random.h"
 #include "engine/core/tick.h"
+#include "engine/plant/forces/band_limited.h"
+#include "engine/plant/forces/none.h"
+#include "engine/plant/forces/random.h"
+#include "engine/plant/forces/sine.h"
 
 namespace twin::engine {
 
@@ -35,72 +39,17 @@ struct ImpulseConfig {
   }
 };
 
-struct NoForce {
-  static constexpr const char* kTag = "type";
-  static constexpr const char* kName = "none";
-  template <class V>
-  void Fields(V&) {}
-};
 
-struct SineForce {
-  static constexpr const char* kTag = "type";
-  static constexpr const char* kName = "sine";
-  double amplitude_N = 0.0, frequency_rad_s = 0.0, phase_rad = 0.0;
-  template <class V>
-  void Fields(V& v) {
-    v.Field("amplitude_N", amplitude_N, core::NonNegative(), "amplitude, N");
-    v.Field("frequency_rad_s", frequency_rad_s, core::NonNegative(), "ω, rad/s");
-    v.Field("phase_rad", phase_rad, core::Any(), "φ, rad");
-  }
-};
 
-struct RandomForce {
-  static constexpr const char* kTag = "type";
-  static constexpr const char* kName = "random";
-  double amplitude_N = 0.0, hold_s = 0.01;
-  template <class V>
-  void Fields(V& v) {
-    v.Field("amplitude_N", amplitude_N, core::NonNegative(), "standard deviation, N");
-    v.Field("hold_s", hold_s, core::Positive(), "the force is redrawn every hold_s, s");
-  }
-};
 
-struct BandLimitedForce {
-  static constexpr const char* kTag = "type";
-  static constexpr const char* kName = "band_limited";
-  double amplitude_N = 0.0, bandwidth_hz = 5.0;
-  template <class V>
-  void Fields(V& v) {
-    v.Field("amplitude_N", amplitude_N, core::NonNegative(), "standard deviation, N");
-    v.Field("bandwidth_hz", bandwidth_hz, core::Between(1e-3, 1e5), "corner frequency of its spectrum, Hz");
-  }
-};
 
 using ForceConfig = std::variant<NoForce, SineForce, RandomForce, BandLimitedForce>;
 
-// The band_limited force's process at non-decreasing times; the first value is drawn
-// from its stationary distribution N(0, amplitude²).
-class GaussMarkovForce {
- public:
-  explicit GaussMarkovForce(const BandLimitedForce& config) : config_(config) {}
-  double At(core::Tick t_ns, core::Rng& rng) {
-    if (!started_) {
-      f_N_ = rng.Normal(0.0, config_.amplitude_N);
-      started_ = true;
-    } else if (t_ns > t_ns_) {
-      const double a = std::exp(-2 * M_PI * config_.bandwidth_hz * core::TicksToSeconds(t_ns - t_ns_));
-      f_N_ = a * f_N_ + config_.amplitude_N * std::sqrt(1 - a * a) * rng.Normal(0.0, 1.0);
-    }
-    t_ns_ = t_ns;
-    return f_N_;
-  }
+// the process of a force kind; null for none
+inline std::unique_ptr<ForceProcess> MakeForce(const ForceConfig& config) {
+  return std::visit([](const auto& f) { return f.Make(); }, config);
+}
 
- private:
-  BandLimitedForce config_;
-  bool started_ = false;
-  core::Tick t_ns_ = 0;
-  double f_N_ = 0.0;
-};
 
 struct SineDisturbanceConfig {
   static constexpr const char* kTag = "type";

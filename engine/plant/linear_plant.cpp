@@ -5,17 +5,6 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 namespace twin::engine {
-void ExpTimes(const Eigen::MatrixXd& Mh, Eigen::VectorXd& v) {
-  if (Mh.rows() > kMaxStackExpDim) {
-    v = Mh.exp() * v;
-    return;
-  }
-  const StackMatrix M = Mh;
-  const StackVector x = v;
-  const StackVector y = M.exp() * x;
-  v = y;
-}
-
 LinearPlant::LinearPlant(const control::PlantModel& model, const SineDisturbanceConfig* w_or_null,
                          const Eigen::VectorXd& x0, double divergence_norm)
     : n_(model.A.rows()), m_(model.B.cols()), divergence_norm_(divergence_norm) {
@@ -35,7 +24,7 @@ LinearPlant::LinearPlant(const control::PlantModel& model, const SineDisturbance
   xi_.head(n_) = x0;
   xi_(n_ + m_) = std::sin(w.phase_rad);
   xi_(n_ + m_ + 1) = std::cos(w.phase_rad);
-  if (dim <= kMaxStackExpDim) kept_.resize(kKeptSlots);
+  kept_.resize(size_t{1} << kKeptSlotBits);
 }
 
 void LinearPlant::AdvanceTo(Tick t_ns) {
@@ -44,36 +33,26 @@ void LinearPlant::AdvanceTo(Tick t_ns) {
     return;
   }
   const Tick interval_ns = t_ns - now_;
-  const double h = core::TicksToSeconds(interval_ns);
-  if (M_.rows() > kMaxStackExpDim) {
-    Mh_ = M_ * h;
-    ExpTimes(Mh_, xi_);
-  } else {
-    // Fibonacci hashing: the product's top kKeptSlotBits bits
-    KeptExponential& k =
-        kept_[(static_cast<std::uint64_t>(interval_ns) * 0x9E3779B97F4A7C15ull) >> (64 - kKeptSlotBits)];
-    const int n = static_cast<int>(M_.rows());
-    if (k.interval_ns != interval_ns) {
-      double Mh[kMaxStackExpDim * kMaxStackExpDim];
-      for (int p = 0; p < n * n; ++p) Mh[p] = M_.data()[p] * h;  // M_ * h, entry by entry
-      PadeExponential(n, Mh, k.E);
-      k.interval_ns = interval_ns;
-    }
-    // ξ ← E ξ as Eigen's product of a dynamic matrix and a vector sums each entry
-    // (GeneralMatrixVector.h): from +0, column by column, a product then its sum
-    double y[kMaxStackExpDim] = {};
-    for (int j = 0; j < n; ++j) {
-      const double xj = xi_(j);
-      for (int i = 0; i < n; ++i) y[i] = k.E[i + n * j] * xj + y[i];
-    }
-    for (int i = 0; i < n; ++i) xi_(i) = y[i];
+  // Fibonacci hashing: the product's top kKeptSlotBits bits
+  KeptExponential& k =
+      kept_[(static_cast<std::uint64_t>(interval_ns) * 0x9E3779B97F4A7C15ull) >> (64 - kKeptSlotBits)];
+  if (k.interval_ns != interval_ns) {
+    k.E = (M_ * core::TicksToSeconds(interval_ns)).exp();
+    k.interval_ns = interval_ns;
   }
+  next_.noalias() = k.E * xi_;
+  xi_.swap(next_);
   now_ = t_ns;
   const auto x = xi_.head(n_);
   if (!x.allFinite() || x.norm() > divergence_norm_) {
     status_ = RunStatus::kDiverged;
     status_time_ = now_;
   }
+}
+
+std::unique_ptr<Plant> LtiPlantConfig::Make(const ActuatorConfig&, const DisturbanceConfig& disturbance,
+                                            const PlantRunOptions& options) const {
+  return std::make_unique<LinearPlant>(model, disturbance.sine_w(), options.x0, options.divergence_norm);
 }
 
 }  // namespace twin::engine

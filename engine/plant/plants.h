@@ -1,6 +1,7 @@
-// The registered plants: each alternative of PlantConfig is a plant's configuration
-// (its fields and checks, next to its implementation), made by MakePlant. Adding a
-// plant is its implementation file and one line in the variant and in MakePlant.
+// The registered plants: each alternative of PlantConfig is one kind's configuration
+// (its fields and checks, its DesignModel and its Make, next to its implementation).
+// Adding a plant is its files and its type in the variant below; a kind without
+// DesignModel or Make does not compile.
 #pragma once
 
 #include <memory>
@@ -14,17 +15,13 @@ namespace twin::engine {
 using PlantConfig = std::variant<CartPendulumParams, LtiPlantConfig>;
 
 // the linear model the controllers are designed on: (90) for the cart-pendulum
-control::PlantModel DesignModel(const PlantConfig& plant);
+inline control::PlantModel DesignModel(const PlantConfig& plant) {
+  return std::visit([](const auto& p) { return p.DesignModel(); }, plant);
+}
 
-struct PlantRunOptions {
-  Eigen::VectorXd x0;               // x(0)
-  double physics_rate_hz = 1000.0;  // simulated plants
-  double fall_angle_rad = 0.8;      // cart-pendulum: |θ| beyond this is `fell`
-  double divergence_norm = 1e6;     // LTI: ‖x‖ beyond this is `diverged`
-  std::uint64_t seed = 1;           // the disturbance streams
-};
-
-std::unique_ptr<Plant> MakePlant(const PlantConfig& plant, const ActuatorConfig& actuator,
-                                 const DisturbanceConfig& disturbance, const PlantRunOptions& options);
+inline std::unique_ptr<Plant> MakePlant(const PlantConfig& plant, const ActuatorConfig& actuator,
+                                        const DisturbanceConfig& disturbance, const PlantRunOptions& options) {
+  return std::visit([&](const auto& p) { return p.Make(actuator, disturbance, options); }, plant);
+}
 
 }  // namespace twin::engine

@@ -1,5 +1,7 @@
 #include "engine/scene/scene.h"
 
+#include <algorithm>
+
 #include "vision/mesh.h"
 #include "vision/renderer.h"
 
@@ -140,7 +142,7 @@ void CheckSensingAndCamera(Scene& s, const SceneNode& root) {
   }
 }
 
-// The bench description a cart-pendulum names: read as strictly as a scene, its errors
+// The rig description a cart-pendulum names: read as strictly as a scene, its errors
 // located in its own file and reported at the scene key that names it.
 void ResolveBodies(Scene& s, const SceneNode& root) {
   CartPendulumParams* p = std::get_if<CartPendulumParams>(&s.plant);
@@ -148,20 +150,20 @@ void ResolveBodies(Scene& s, const SceneNode& root) {
     const std::string& file = p->bodies->file;
     try {
       const SceneNode asset = LoadSceneYaml(file, {});
-      p->bench = core::BenchBodies{};
-      YamlReader::ReadStruct(asset, p->bench, ReadContext{std::filesystem::path(file).parent_path().string()});
-      if (p->bench.wall.texture) vision::ReadReflectanceImage(p->bench.wall.texture->file);
+      p->rig_bodies = rig::Bodies{};
+      YamlReader::ReadStruct(asset, p->rig_bodies, ReadContext{std::filesystem::path(file).parent_path().string()});
+      if (p->rig_bodies.wall.texture) vision::ReadReflectanceImage(p->rig_bodies.wall.texture->file);
       // a mesh is read whole, its errors located at its key in the asset
-      auto check_mesh = [](const core::MeshPlacement& m, const SceneNode& at, const std::string& key) {
+      auto check_mesh = [](const rig::MeshPlacement& m, const SceneNode& at, const std::string& key) {
         try {
           vision::ReadMesh(m);
         } catch (const vision::RenderError& e) {
           Fail(at, key, e.what());
         }
       };
-      if (p->bench.cart.mesh) check_mesh(*p->bench.cart.mesh, asset, "cart.mesh.file");
-      for (size_t i = 0; i < p->bench.clutter.size(); ++i)
-        check_mesh(p->bench.clutter[i].mesh, asset.Child("clutter").At(i), "mesh.file");
+      if (p->rig_bodies.cart.mesh) check_mesh(*p->rig_bodies.cart.mesh, asset, "cart.mesh.file");
+      for (size_t i = 0; i < p->rig_bodies.clutter.size(); ++i)
+        check_mesh(p->rig_bodies.clutter[i].mesh, asset.Child("clutter").At(i), "mesh.file");
     } catch (const SceneError& e) {
       Fail(root, "plant.bodies.file", e.what());
     } catch (const vision::RenderError& e) {
@@ -171,7 +173,7 @@ void ResolveBodies(Scene& s, const SceneNode& root) {
     }
   }
   // the camera films the bodies the physics moves; the rail reaches beyond the travel
-  s.vision.geometry = p ? p->bench : core::BenchBodies{};
+  s.vision.geometry = p ? p->rig_bodies : rig::Bodies{};
   s.vision.geometry.rail_half_length_m =
       (p ? p->rail_half_length_m : CartPendulumParams{}.rail_half_length_m) + s.vision.geometry.rail.overhang_m;
 }
@@ -220,6 +222,13 @@ void ResolveRun(Scene& s, const SceneNode& root) {
     CheckController(s, root, "bench.controllers", list[i]);
     for (size_t j = 0; j < i; ++j)
       if (list[j] == list[i]) Fail(root, "bench.controllers", "'" + list[i] + "' is listed twice");
+  }
+  std::string& base = s.bench.normalize_to;
+  if (base.empty()) {
+    const control::ControllerInfo* baseline = control::BaselineController();
+    if (baseline && std::find(list.begin(), list.end(), baseline->name) != list.end()) base = baseline->name;
+  } else if (std::find(list.begin(), list.end(), base) == list.end()) {
+    Fail(root, "bench.normalize_to", "'" + base + "' is not among bench.controllers");
   }
 }
 
@@ -384,10 +393,9 @@ Scene LoadScenePoint(const std::string& file, const std::vector<std::string>& ov
 nlohmann::ordered_json SceneToJson(const Scene& scene) { return JsonWriter::Write(scene); }
 
 std::string SceneKeyReference() {
-  const std::string head = "| key | default | allowed | what |\n|---|---|---|---|\n";
-  return head + DocWriter::Document("", Scene{}) +
-         "\nA bench description (`plant.bodies.file`, e.g. `assets/bench/nipvss.yaml`):\n\n" + head +
-         DocWriter::Document("", core::BenchBodies{});
+  return "### Scene\n\n" + DocWriter::Document("", Scene{}) +
+         "\n### A rig description (`plant.bodies.file`, e.g. `assets/rig/nipvss.yaml`)\n\n" +
+         DocWriter::Document("", rig::Bodies{});
 }
 
 }  // namespace twin::engine

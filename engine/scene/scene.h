@@ -223,6 +223,7 @@ struct BenchConfig {
   std::optional<SweepConfig> sweep;
   std::optional<MarginConfig> margin;
   std::optional<CameraRandomization> randomize_camera;
+  std::string normalize_to;  // a name of `controllers`; empty: the baseline where it is listed
   template <class V>
   void Fields(V& v) {
     v.Field("seeds", seeds, core::Between(1, 100000), "seeds per controller");
@@ -231,6 +232,8 @@ struct BenchConfig {
     v.Field("sweep", sweep, "runs over a grid of scene keys (or τsc scaled) for `sweep.duration_s` each");
     v.Field("margin", margin, "the largest value of a key each seed survives, by bisection");
     v.Field("randomize_camera", randomize_camera, "per seed, draw the camera's light, pose, lens and background");
+    v.Field("normalize_to", normalize_to,
+            "the controller the indices are normalized to (Fig. 8; default: the baseline, lqr, where it is listed)");
   }
 };
 

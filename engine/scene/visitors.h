@@ -291,8 +291,14 @@ class JsonWriter {
   nlohmann::ordered_json out_ = nlohmann::ordered_json::object();
 };
 
+// Markdown text wrapped at kDocColumns characters (UTF-8 code points), later lines
+// indented by two spaces, as a list item's continuation; a word longer than a line
+// stands alone on its own
+inline constexpr size_t kDocColumns = 120;
+std::string WrapItem(const std::string& text);
+
 // ---------------------------------------------------------------- documentation
-// One markdown row per key: | key | default | allowed | what |
+// One markdown list item per key: its default, what is allowed and what it is
 class DocWriter {
  public:
   template <class S>
@@ -339,10 +345,11 @@ class DocWriter {
     return w.out_.str();
   }
   std::string Key(const char* key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  // one list item: `- `key` (default D; allowed): what`, wrapped at kDocColumns
   void Line(const std::string& key, const std::string& def, const std::string& allowed, const std::string& doc) {
-    std::string text;
-    for (char c : doc) text += c == '|' ? std::string("\\|") : std::string(1, c);  // a table cell
-    out_ << "| `" << key << "` | " << def << " | " << allowed << " | " << text << " |\n";
+    std::string facts = def == "required" ? def : def.empty() ? "" : "default " + def;
+    if (!allowed.empty()) facts += (facts.empty() ? "" : "; ") + (allowed == "section" ? "a section" : allowed);
+    out_ << WrapItem("- `" + key + "`" + (facts.empty() ? "" : " (" + facts + ")") + ": " + doc);
   }
   template <class T>
   void Row(const char* key, const T& value, core::Range r, const char* doc, bool required) {

@@ -6,10 +6,10 @@
 # (scenes/studies/README.md reports it).
 plant:
   type: cart_pendulum
-  # Table I's pendulum, a uniform rod of 0.109 kg and 0.5 m (assets/bench/nipvss.yaml);
+  # Table I's pendulum, a uniform rod of 0.109 kg and 0.5 m (assets/rig/nipvss.yaml);
   # the predictor is designed on (90) built from it (lmg/J = 29.427, ml/J = 2.9997),
   # which reproduces (93)-(94)
-  bodies: {file: ../../assets/bench/nipvss.yaml}
+  bodies: {file: ../../assets/rig/nipvss.yaml}
   gravity_mps2: 9.81
   rail_half_length_m: 0.5
 

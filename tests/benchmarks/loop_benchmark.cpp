@@ -20,11 +20,9 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <memory>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "engine/loop/closed_loop.h"
 #include "engine/plant/bullet_plant.h"
-#include "engine/plant/pade_exponential.h"
 #include "engine/scene/scene.h"
 
 namespace {
@@ -56,7 +54,7 @@ void BM_BulletAlone(benchmark::State& state) {
     const double M = p.cart_mass_kg(), m = p.pendulum_mass_kg(), l = p.com_length_m();
     body.setupPrismatic(0, M, btVector3(M * 0.01, M * 0.01, M * 0.01), -1, btQuaternion::getIdentity(),
                         btVector3(1, 0, 0), btVector3(0, 0, 0), btVector3(0, 0, 0), true);
-    const double Ic = p.inertia_pivot_kgm2() - m * l * l, r = p.bench.rod.diameter_m / 2;
+    const double Ic = p.inertia_pivot_kgm2() - m * l * l, r = p.rig_bodies.rod.diameter_m / 2;
     body.setupRevolute(1, m, btVector3(Ic, m * r * r / 2, Ic), 0, btQuaternion::getIdentity(), btVector3(0, 0, 1),
                        btVector3(0, 0, 0), btVector3(0, l, 0), true);
     body.finalizeMultiDof();
@@ -121,37 +119,3 @@ void BM_GroundTruthLoop(benchmark::State& state) {
 BENCHMARK(BM_GroundTruthLoop)->Arg(1)->Arg(10)->Unit(benchmark::kMillisecond);
 
 }  // namespace
-
-// The exact LTI plant's exponential of Section VI's augmented 5 × 5 system over one of
-// its intervals: PadeExponential at the baseline (/0) and at x86-64-v3 (/1; skipped where
-// this CPU lacks it) against Eigen's exp() (/2). The second argument is the disturbance:
-// /1 with w = 0.2 sin 2t, /0 without, as the scene is shipped, where the last two rows
-// (the held input and the oscillator at rest) are zero and PadeExponential takes the
-// held rows' steps. The same values as Eigen's
-//   ./build/tests/twin_benchmarks --benchmark_filter=BM_PlantExponential --benchmark_repetitions=3
-void BM_PlantExponential(benchmark::State& state) {
-  const bool eigen = state.range(0) == 2, disturbance = state.range(1) == 1;
-  const engine::pade::Level level = engine::pade::kLevels[eigen ? 0 : state.range(0)];
-  if (!engine::pade::Runs(level)) {
-    state.SkipWithError("this CPU does not run the level");
-    return;
-  }
-  engine::StackMatrix M = engine::StackMatrix::Zero(5, 5);
-  M.topLeftCorner(2, 3) << -1, 0.7, 0, -0.4, 0, 0.02;                        // (83): A and B
-  if (disturbance) M(0, 3) = 0.2, M(1, 3) = 0.4, M(3, 4) = 2, M(4, 3) = -2;  // (84): D w
-  M *= 0.8;
-  engine::StackMatrix E;
-  engine::PadePath path = engine::PadePath::kEigen;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(M.data());
-    if (eigen) {
-      E = M.exp();
-    } else {
-      path = engine::PadeExponential(M, E, level);
-    }
-    benchmark::DoNotOptimize(E.data());
-  }
-  const char* steps = path == engine::PadePath::kHeld ? "held rows" : path == engine::PadePath::kDense ? "dense" : "";
-  state.SetLabel(std::string(eigen ? "Eigen" : engine::pade::Name(level)) + (eigen ? "" : ", ") + steps);
-}
-BENCHMARK(BM_PlantExponential)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kNanosecond);

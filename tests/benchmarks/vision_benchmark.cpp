@@ -37,8 +37,8 @@ std::vector<float> Normals() {
 }
 
 // the poses of a balancing pendulum over one exposure: each frame a little further
-std::vector<vision::BenchPose> Poses(int subframes, int frame) {
-  std::vector<vision::BenchPose> p;
+std::vector<rig::Pose> Poses(int subframes, int frame) {
+  std::vector<rig::Pose> p;
   for (int i = 0; i < subframes; ++i) p.push_back({0.1 + 1e-4 * frame, 0.05 + 1e-4 * (frame + 0.25 * i)});
   return p;
 }

@@ -80,6 +80,36 @@ TEST(Bench, RandomizedCamerasArePerSeedAndWithinTheirRanges) {
   EXPECT_EQ(still.light.flicker->phase_rad, scene.light.flicker->phase_rad);
 }
 
+// bench.normalize_to: the baseline by default, any listed controller when set, and
+// no other
+TEST(Bench, IndicesNormalizeToTheControllerTheSceneNames) {
+  const std::string file = SourcePath("scenes/bench_nipvss_fast.yaml");
+  EXPECT_EQ(LoadScene(file, {"bench.controllers=[predictor, lqr]"}).bench.normalize_to, "lqr");
+  EXPECT_EQ(LoadScene(file, {"bench.controllers=[predictor, nonpredictive]"}).bench.normalize_to, "");
+  Scene scene =
+      LoadScene(file, {"bench.seeds=2", "bench.controllers=[predictor, lqr]", "bench.normalize_to=predictor"});
+  EXPECT_THROW(LoadScene(file, {"bench.controllers=[predictor, lqr]", "bench.normalize_to=nonpredictive"}),
+               SceneError);
+  std::vector<BenchRun> runs;
+  for (const BenchJob& j : BenchJobs(scene)) {
+    BenchRun r;
+    r.job = j;
+    r.status = "ok";
+    r.metrics.SCP_m = j.controller == "predictor" ? 0.05 : 0.1;
+    r.metrics.SPA_rad = j.controller == "predictor" ? 0.02 : 0.01;
+    runs.push_back(r);
+  }
+  const nlohmann::json res = BenchResults(scene, runs);
+  const auto& l = res["controllers"]["lqr"];
+  EXPECT_FALSE(l.contains("normalized_to_lqr"));
+  EXPECT_DOUBLE_EQ(l["normalized_to_predictor"]["SCP_m"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(l["normalized_to_predictor"]["SPA_rad"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(res["controllers"]["predictor"]["normalized_to_predictor"]["SCP_m"].get<double>(), 1.0);
+  const std::string report = BenchReport(scene, res, runs);
+  EXPECT_NE(report.find("Normalized to predictor"), std::string::npos) << report;
+  EXPECT_NE(report.find("- lqr does better than predictor on: SPA_rad"), std::string::npos) << report;
+}
+
 TEST(Bench, ResultsNormalizeToLqrAndFindTheDelayMargin) {
   Scene scene = LoadScene(SourcePath("scenes/bench_nipvss_fast.yaml"),
                           {"bench.seeds=2", "bench.controllers=[predictor, lqr]",
@@ -230,6 +260,8 @@ TEST(Bench, WorkerProcessesGiveTheOneWorkersResults) {
     const std::string out = (dir.path() / ("jobs" + std::to_string(jobs))).string();
     const auto r = RunCommand(kTwin + common + " --jobs " + std::to_string(jobs) + " --out " + out);
     ASSERT_EQ(r.exit_code, 0) << r.output;
+    // the jobs ran where the command says: two forked workers, not threads of one
+    EXPECT_NE(r.output.find(jobs == 1 ? "(1 worker thread)" : "(2 worker processes)"), std::string::npos) << r.output;
     results[jobs - 1] = twin::testing::ReadFile(out + "/results.json");
   }
   EXPECT_GT(results[0].size(), 500u);

@@ -15,6 +15,7 @@
 #include <opencv2/videoio.hpp>
 #include <regex>
 
+#include "engine/core/cpus.h"
 #include "engine/outputs/video_codec.h"
 #include "engine/outputs/video_writer.h"
 #include "scene_test_util.h"
@@ -64,11 +65,28 @@ TEST(Cli, DesignJsonHasTheDocumentedKeys) {
   EXPECT_TRUE(j["controllable"].get<bool>());
 }
 
+// γ enters Theorem 1's bound: the design with another γ gives another μ*, not only
+// the echoed key
 TEST(Cli, SetOverridesReachTheDesign) {
-  const auto r = RunCommand(
-      kTwin + " design " + SourcePath("scenes/paper_section6.yaml") + " --json --set analysis.gamma=0.2", false);
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_DOUBLE_EQ(nlohmann::json::parse(r.output)["gamma"].get<double>(), 0.2);
+  auto design = [](const std::string& set) {
+    const auto r = RunCommand(kTwin + " design " + SourcePath("scenes/paper_section6.yaml") + " --json" + set, false);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return nlohmann::json::parse(r.output);
+  };
+  const nlohmann::json shipped = design(""), changed = design(" --set analysis.gamma=0.2");
+  ASSERT_NE(shipped["gamma"].get<double>(), 0.2);
+  EXPECT_DOUBLE_EQ(changed["gamma"].get<double>(), 0.2);
+  EXPECT_NE(changed["mu_star"].get<double>(), shipped["mu_star"].get<double>());
+}
+
+// the version has one source, CMake's project(VERSION)
+TEST(Cli, VersionIsTheProjectsVersion) {
+  std::smatch m;
+  const std::string cmake = testing::ReadFile(SourcePath("CMakeLists.txt"));
+  ASSERT_TRUE(std::regex_search(cmake, m, std::regex("project\\(twin VERSION ([0-9.]+)")));
+  const auto r = RunCommand(kTwin + " --version", false);
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.output, "twin " + m[1].str() + "\n");
 }
 
 TEST(Cli, BadScenesExitTwoWithLocation) {
@@ -395,6 +413,7 @@ TEST(CliVideo, ThePresetAskedForIsTheOneWritten) {
 // libx264's thread count changes the stream, and left to itself it follows the CPUs the
 // process may use: a run pinned to one CPU writes the same file as a run on all of them
 TEST(CliVideo, TheSameRunWritesTheSameFileOnOneCpuAsOnAll) {
+  if (core::UsableCpus() < 2) GTEST_SKIP() << "needs two usable CPUs: on one, both runs are pinned alike";
   testing::TempDir dir;
   auto video = [&](const std::string& name, const std::string& prefix) {
     const std::string file = (dir.path() / (name + ".mp4")).string();
@@ -677,7 +696,7 @@ namespace {
 TEST(CliVisionCheck, ErrorsAreSmallStillAndLagHalfTheExposureMoving) {
   // before a plain wall: the shipped bench without its wall texture
   TempDir dir;
-  std::ifstream in(SourcePath("assets/bench/nipvss.yaml"));
+  std::ifstream in(SourcePath("assets/rig/nipvss.yaml"));
   std::string asset, line;
   while (std::getline(in, line))
     if (line.find("texture:") == std::string::npos) asset += line + "\n";

@@ -114,7 +114,7 @@ TEST(ModelIngredients, BandLimitedForceHasItsVarianceAndCorrelation) {
   core::Rng rng(3, "test/force");
   const int n = 200000, lag = 20;  // 20 ms
   std::vector<double> x(n);
-  for (int i = 0; i < n; ++i) x[i] = f.At(SecondsToTicks(i * 1e-3), rng);
+  for (int i = 0; i < n; ++i) x[i] = f.At_N(SecondsToTicks(i * 1e-3), rng);
   double mean = 0, var = 0, cov = 0;
   for (double v : x) mean += v / n;
   for (int i = 0; i < n; ++i) var += (x[i] - mean) * (x[i] - mean) / n;
@@ -124,7 +124,7 @@ TEST(ModelIngredients, BandLimitedForceHasItsVarianceAndCorrelation) {
   EXPECT_NEAR(cov / var, std::exp(-2 * M_PI * 5.0 * 0.020), 0.03);
   EXPECT_NEAR(mean, 0.0, 0.3 * 0.05);
   // the same time twice gives the same force (the plant splits steps at events)
-  EXPECT_EQ(f.At(SecondsToTicks((n - 1) * 1e-3), rng), x.back());
+  EXPECT_EQ(f.At_N(SecondsToTicks((n - 1) * 1e-3), rng), x.back());
 }
 
 TEST(ModelIngredients, VelocityEstimatesFollowTheirDifferenceEquations) {

@@ -32,7 +32,7 @@ struct CornerErrors {
 
 // corner errors of a rendered view against cv::projectPoints with the true K and D
 CornerErrors CornerErrorsPx(const CameraConfig& cam, const BoardView& view, const CheckerboardTarget& board) {
-  CameraSensor sensor(cam, LightConfig{}, BenchBodies{}, Normals(3));
+  CameraSensor sensor(cam, LightConfig{}, rig::Bodies{}, Normals(3));
   const cv::Mat frame = sensor.ExposeBoard(board, view.R, view.t, 0.0, 99);
   const std::vector<cv::Point2f> found = FindCorners(frame, board);
   EXPECT_EQ(found.size(), static_cast<size_t>(board.cols * board.rows));
@@ -82,7 +82,7 @@ TEST(Distortion, TheDistortionIsInTheImage) {
   CameraConfig straight;
   straight.distortion.assign(5, 0.0);
   CameraConfig bent;
-  CameraSensor sensor(straight, LightConfig{}, BenchBodies{}, Normals(3));
+  CameraSensor sensor(straight, LightConfig{}, rig::Bodies{}, Normals(3));
   const std::vector<cv::Point2f> found = FindCorners(sensor.ExposeBoard(board, Tilted().R, Tilted().t, 0.0, 1), board);
   ASSERT_FALSE(found.empty());
   cv::Vec3d rvec;
@@ -101,7 +101,7 @@ TEST(Distortion, PlumbLineCurvesAsK1PredictsAndIsStraightUndistorted) {
   CameraConfig cam;
   cam.sensor.noise = false;
   const BoardView view{cv::Matx33d::eye(), cv::Vec3d(-0.36, -0.29, 1.0)};
-  CameraSensor sensor(cam, LightConfig{}, BenchBodies{}, Normals(3));
+  CameraSensor sensor(cam, LightConfig{}, rig::Bodies{}, Normals(3));
   const std::vector<cv::Point2f> found = FindCorners(sensor.ExposeBoard(board, view.R, view.t, 0.0, 1), board);
   ASSERT_EQ(found.size(), 39u);
   const std::vector<cv::Point2f> row(found.begin(), found.begin() + 13);
@@ -135,7 +135,7 @@ TEST(Distortion, PlumbLineCurvesAsK1PredictsAndIsStraightUndistorted) {
 TEST(Calibrate, RecoversTheCameraAndTheRailPlane) {
   const CameraConfig cam;  // with sensor noise
   const CalibrationOptions options;
-  const CalibrationResult r = CalibrateWithCheckerboard(cam, LightConfig{}, BenchBodies{}, options);
+  const CalibrationResult r = CalibrateWithCheckerboard(cam, LightConfig{}, rig::Bodies{}, options);
   const Calibration truth = Calibration::Ideal(cam);
   const Calibration& c = r.calibration;
   std::cout << "views " << r.views_used << "/" << r.views_rendered << ", RMS " << r.rms_px << " px; fx " << c.K(0, 0)
@@ -195,16 +195,16 @@ TEST(Calibrate, TheFileReadsBackAndBadFilesAreNamed) {
 
 TEST(Calibrate, TheEstimatorWithTheCalibrationFindsTheBench) {
   const CameraConfig cam;
-  const CalibrationResult r = CalibrateWithCheckerboard(cam, LightConfig{}, BenchBodies{}, CalibrationOptions{});
-  CameraSensor sensor(cam, LightConfig{}, BenchBodies{}, Normals(4));
-  Estimator calibrated(r.calibration, BenchBodies{}, EstimatorConfig{});
+  const CalibrationResult r = CalibrateWithCheckerboard(cam, LightConfig{}, rig::Bodies{}, CalibrationOptions{});
+  CameraSensor sensor(cam, LightConfig{}, rig::Bodies{}, Normals(4));
+  Estimator calibrated(r.calibration, rig::Bodies{}, EstimatorConfig{});
   double sum_a = 0, sum_t = 0;
   int n = 0;
   for (int i = 0; i < 7; ++i) {
     for (int j = 0; j < 7; ++j) {
-      const BenchPose p{-0.4 + 0.8 * i / 6.0, -0.25 + 0.5 * j / 6.0};
+      const rig::Pose p{-0.4 + 0.8 * i / 6.0, -0.25 + 0.5 * j / 6.0};
       calibrated.Reset();
-      const auto d = calibrated.Estimate(sensor.Expose(std::vector<BenchPose>(4, p), 0.0, 1000 * (7 * i + j)));
+      const auto d = calibrated.Estimate(sensor.Expose(std::vector<rig::Pose>(4, p), 0.0, 1000 * (7 * i + j)));
       ASSERT_TRUE(d) << i << " " << j;
       sum_a += std::pow(d->alpha_m - p.cart_position_m, 2);
       sum_t += std::pow(d->theta_rad - p.pendulum_angle_rad, 2);

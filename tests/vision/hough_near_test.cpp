@@ -80,7 +80,7 @@ TEST(HoughNear, TheLinesNearAPointAreTheFullTransformsBitForBit) {
   }
   // the estimator's case: Canny of rendered frames of the rod at several angles, the
   // point the pivot
-  CameraSensor sensor(CameraConfig{}, LightConfig{}, BenchBodies{}, testing::Normals(5));
+  CameraSensor sensor(CameraConfig{}, LightConfig{}, rig::Bodies{}, testing::Normals(5));
   for (int i = 0; i < 4; ++i) {
     const double theta = -0.3 + 0.2 * i;
     const cv::Mat frame = sensor.Expose({{0.02 * i, theta}}, 0.02 * i, 1000u * i);

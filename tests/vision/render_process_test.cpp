@@ -16,7 +16,7 @@
 namespace twin::vision {
 namespace {
 
-std::vector<RenderProcess::Job> Jobs(const Renderer& r, const std::vector<BenchPose>& poses) {
+std::vector<RenderProcess::Job> Jobs(const Renderer& r, const std::vector<rig::Pose>& poses) {
   std::vector<RenderProcess::Job> jobs;
   for (size_t i = 0; i < poses.size(); ++i) {
     const double ju = 0.25 * static_cast<double>(i) - 0.375, jv = 0.125 - 0.25 * static_cast<double>(i);
@@ -52,11 +52,11 @@ class RenderProcessSpin : public ::testing::TestWithParam<int> {
 // layers the renderer had not drawn when it was made, against the renderer's own
 TEST_P(RenderProcessSpin, TheCopyDrawsTheRenderersBits) {
   CameraConfig cam;
-  Renderer renderer(cam, BenchBodies{});
+  Renderer renderer(cam, rig::Bodies{});
   renderer.Render({0.05, 0.1}, 0.125, 0.375);
   RenderProcess copy(renderer, 3, spin());
-  for (const std::vector<BenchPose>& poses : {std::vector<BenchPose>{{0.05, 0.1}, {-0.1, 0.3}},
-                                              std::vector<BenchPose>{{0.2, -0.4}, {0.0, 0.0}, {0.3, 1.2}}}) {
+  for (const std::vector<rig::Pose>& poses : {std::vector<rig::Pose>{{0.05, 0.1}, {-0.1, 0.3}},
+                                              std::vector<rig::Pose>{{0.2, -0.4}, {0.0, 0.0}, {0.3, 1.2}}}) {
     const std::vector<RenderProcess::Job> jobs = Jobs(renderer, poses);
     copy.Start(jobs);
     copy.Wait();
@@ -70,7 +70,7 @@ TEST_P(RenderProcessSpin, TheCopyDrawsTheRenderersBits) {
 // waits for it and those before, and a job beyond the slots made is refused
 TEST_P(RenderProcessSpin, QueuedRequestsFillTheirOwnSlots) {
   CameraConfig cam;
-  Renderer renderer(cam, BenchBodies{});
+  Renderer renderer(cam, rig::Bodies{});
   renderer.Render({0.0, 0.0}, 0.0, 0.0);
   RenderProcess copy(renderer, 4, spin());
   const std::vector<RenderProcess::Job> jobs = Jobs(renderer, {{0.05, 0.1}, {-0.1, 0.3}, {0.2, -0.4}, {0.1, 0.2}});
@@ -98,7 +98,7 @@ TEST_P(RenderProcessSpin, QueuedRequestsFillTheirOwnSlots) {
 // sleeps until the copy is done
 TEST_P(RenderProcessSpin, ManyQueuedRequestsAndRequestsToASleepingCopy) {
   CameraConfig cam;
-  Renderer renderer(cam, BenchBodies{});
+  Renderer renderer(cam, rig::Bodies{});
   renderer.Render({0.0, 0.0}, 0.0, 0.0);
   RenderProcess copy(renderer, 7, spin());
   const std::vector<RenderProcess::Job> jobs =
@@ -117,7 +117,7 @@ TEST_P(RenderProcessSpin, ManyQueuedRequestsAndRequestsToASleepingCopy) {
 }
 
 TEST_P(RenderProcessSpin, ACopyThatEndedIsAnError) {
-  Renderer renderer(CameraConfig{}, BenchBodies{});
+  Renderer renderer(CameraConfig{}, rig::Bodies{});
   RenderProcess copy(renderer, 1, spin());
   ASSERT_EQ(::kill(copy.pid(), SIGKILL), 0);
   EXPECT_THROW(
@@ -145,7 +145,7 @@ INSTANTIATE_TEST_SUITE_P(SpinOrSleep, RenderProcessSpin,
                          ::testing::Values(0, static_cast<int>(RenderProcess::kDefaultSpin.count())));
 
 TEST(RenderProcess, RefusesWhatItCannotCopy) {
-  Renderer renderer(CameraConfig{}, BenchBodies{});
+  Renderer renderer(CameraConfig{}, rig::Bodies{});
   EXPECT_THROW(RenderProcess(renderer, 0), RenderError);
   EXPECT_THROW(RenderProcess(renderer, RenderProcess::kMaxJobs + 1), RenderError);
   // llvmpipe's own rasterizer threads would not be in the copy

@@ -279,10 +279,10 @@ TEST(CameraSensor, FlickerMovesFrameBrightnessAsTheExposureIntegral) {
   LightConfig light;
   light.irradiance_w_m2 = 5.0;
   light.flicker = FlickerConfig{50.0, 0.3, 0.4};
-  CameraSensor sensor(cam, light, BenchBodies{}, Normals(7, 1u << 19));
-  Renderer renderer(cam, BenchBodies{});
+  CameraSensor sensor(cam, light, rig::Bodies{}, Normals(7, 1u << 19));
+  Renderer renderer(cam, rig::Bodies{});
   const cv::Rect patch(500, 20, 100, 60);  // the wall
-  const std::vector<float>& img = renderer.Render(BenchPose{});
+  const std::vector<float>& img = renderer.Render(rig::Pose{});
   double radiance = 0;
   for (int r = patch.y; r < patch.y + patch.height; ++r)
     for (int u = patch.x; u < patch.x + patch.width; ++u) radiance += img[static_cast<size_t>(r) * kW + u];
@@ -293,7 +293,7 @@ TEST(CameraSensor, FlickerMovesFrameBrightnessAsTheExposureIntegral) {
   std::mt19937 gen(1);
   for (int k = 0; k < 60; ++k) {
     const double trigger = 0.0137 * k;  // not locked to the 10 ms flicker period
-    const cv::Mat f = sensor.Expose({BenchPose{}}, trigger, static_cast<std::uint32_t>(gen()));
+    const cv::Mat f = sensor.Expose({rig::Pose{}}, trigger, static_cast<std::uint32_t>(gen()));
     measured.push_back(cv::mean(f(patch))[0]);
     const double e =
         c.quantum_efficiency * rate * radiance * light.RelativeExposure(trigger, trigger + cam.exposure_s) +
@@ -347,7 +347,7 @@ TEST(Optics, DefocusBlursAsTheThinLensPredicts) {
   std::vector<double> variance;
   for (const double focus : {1.45, 0.6, 0.45}) {
     cam.focus_distance_m = focus;
-    CameraSensor sensor(cam, light, BenchBodies{}, Normals(1, 1u << 19));
+    CameraSensor sensor(cam, light, rig::Bodies{}, Normals(1, 1u << 19));
     const cv::Mat f = sensor.ExposeBoard(board, R, t, 0.0, 0);
     // a vertical edge of the board, at x = 0.1 in its frame, in the middle of a square row
     const int col = static_cast<int>(std::lround(cam.fx_px() * (t[0] + 0.1) / t[2] + cam.cx_px()));

@@ -30,7 +30,7 @@ struct ErrorStats {
 ErrorStats Sweep(bool noise) {
   CameraConfig cam;
   cam.sensor.noise = noise;
-  const BenchBodies g;
+  const rig::Bodies g;
   CameraSensor sensor(cam, LightConfig{}, g, Normals(3));
   Estimator est(Calibration::Ideal(cam), g, EstimatorConfig{});
   ErrorStats s;
@@ -38,8 +38,8 @@ ErrorStats Sweep(bool noise) {
   std::mt19937 gen(5);
   for (int i = 0; i < 13; ++i) {
     for (int j = 0; j < 13; ++j) {
-      const BenchPose p{-0.45 + 0.9 * i / 12.0, -0.3 + 0.6 * j / 12.0};
-      const std::vector<BenchPose> poses(sensor.SubframeOffsets().size(), p);
+      const rig::Pose p{-0.45 + 0.9 * i / 12.0, -0.3 + 0.6 * j / 12.0};
+      const std::vector<rig::Pose> poses(sensor.SubframeOffsets().size(), p);
       est.Reset();
       const auto d = est.Estimate(sensor.Expose(poses, 0.0, gen()));
       if (!d) {
@@ -75,12 +75,12 @@ TEST(Estimator, AccuracyAcrossAnglesAndTravel) {
 
 TEST(Estimator, TracksAMovingRodWithItsRegionOfInterest) {
   CameraConfig cam;
-  const BenchBodies g;
+  const rig::Bodies g;
   CameraSensor sensor(cam, LightConfig{}, g, Normals(4));
   Estimator est(Calibration::Ideal(cam), g, EstimatorConfig{});
   for (int k = 0; k < 40; ++k) {
-    const BenchPose p{0.2 * std::sin(0.1 * k), 0.25 * std::sin(0.15 * k)};
-    const auto d = est.Estimate(sensor.Expose(std::vector<BenchPose>(4, p), 0.0, 1000 * k));
+    const rig::Pose p{0.2 * std::sin(0.1 * k), 0.25 * std::sin(0.15 * k)};
+    const auto d = est.Estimate(sensor.Expose(std::vector<rig::Pose>(4, p), 0.0, 1000 * k));
     ASSERT_TRUE(d.has_value()) << k;
     EXPECT_NEAR(d->theta_rad, p.pendulum_angle_rad, 0.003) << k;
   }
@@ -90,13 +90,13 @@ TEST(Estimator, ConvertingOnlyWhatItReadsGivesTheWholeFramesEstimates) {
   // two sensors alike, one converting whole frames, one only what the estimator asks
   // for: the same estimates bit for bit, from the same pixels, and a fraction of them
   CameraConfig cam;
-  const BenchBodies g;
+  const rig::Bodies g;
   CameraSensor whole(cam, LightConfig{}, g, Normals(4)), deferred(cam, LightConfig{}, g, Normals(4));
   Estimator a(Calibration::Ideal(cam), g, EstimatorConfig{}), b(Calibration::Ideal(cam), g, EstimatorConfig{});
   size_t asked = 0, total = 0;
   for (int k = 0; k < 40; ++k) {
-    const BenchPose p{0.2 * std::sin(0.1 * k), 0.25 * std::sin(0.15 * k)};
-    const std::vector<BenchPose> poses(4, p);
+    const rig::Pose p{0.2 * std::sin(0.1 * k), 0.25 * std::sin(0.15 * k)};
+    const std::vector<rig::Pose> poses(4, p);
     if (k == 20) a.Reset(), b.Reset();  // a search over all angles
     const cv::Mat full = whole.Expose(poses, 0.0, 1000 * k);
     const cv::Mat part = deferred.ExposeDeferred(poses, 0.0, 1000 * k);
@@ -127,7 +127,7 @@ TEST(Estimator, ConvertingOnlyWhatItReadsGivesTheWholeFramesEstimates) {
 // region of interest across OpenCV's pool otherwise, gives the same edges either way
 TEST(Estimator, OpenCvsThreadsLeaveTheEstimatesAsTheyAre) {
   CameraConfig cam;
-  const BenchBodies g;
+  const rig::Bodies g;
   CameraSensor sensor(cam, LightConfig{}, g, Normals(4));
   Estimator pooled(Calibration::Ideal(cam), g, EstimatorConfig{}), alone(Calibration::Ideal(cam), g, EstimatorConfig{});
   // Canny takes as many stripes as CPUs the process may use, up to the pool's threads
@@ -135,9 +135,9 @@ TEST(Estimator, OpenCvsThreadsLeaveTheEstimatesAsTheyAre) {
   const int threads = cv::getNumThreads();
   ASSERT_GT(threads, 1);
   for (int k = 0; k < 40; ++k) {
-    const BenchPose p{0.2 * std::sin(0.1 * k), 0.25 * std::sin(0.15 * k)};
+    const rig::Pose p{0.2 * std::sin(0.1 * k), 0.25 * std::sin(0.15 * k)};
     if (k == 20) pooled.Reset(), alone.Reset();  // a search over all angles
-    const cv::Mat frame = sensor.Expose(std::vector<BenchPose>(4, p), 0.0, 1000 * k);
+    const cv::Mat frame = sensor.Expose(std::vector<rig::Pose>(4, p), 0.0, 1000 * k);
     cv::setNumThreads(threads);
     const auto a = pooled.Estimate(frame);
     cv::setNumThreads(1);
@@ -152,21 +152,21 @@ TEST(Estimator, OpenCvsThreadsLeaveTheEstimatesAsTheyAre) {
 
 TEST(Estimator, FramesWithoutTheBenchGiveNoEstimate) {
   CameraConfig cam;
-  Estimator est(Calibration::Ideal(cam), BenchBodies{}, EstimatorConfig{});
+  Estimator est(Calibration::Ideal(cam), rig::Bodies{}, EstimatorConfig{});
   const cv::Mat blank(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_8UC1, cv::Scalar(128));
   EXPECT_FALSE(est.Estimate(blank).has_value());
   // the cart there, the rod out of the expected range: no angle is invented
-  CameraSensor sensor(cam, LightConfig{}, BenchBodies{}, Normals(1));
-  const auto d = est.Estimate(sensor.Expose(std::vector<BenchPose>(4, BenchPose{0.0, 1.5}), 0.0, 0));
+  CameraSensor sensor(cam, LightConfig{}, rig::Bodies{}, Normals(1));
+  const auto d = est.Estimate(sensor.Expose(std::vector<rig::Pose>(4, rig::Pose{0.0, 1.5}), 0.0, 0));
   EXPECT_FALSE(d.has_value());
 }
 
 TEST(Renderer, SameSceneSameImageOnOneMachine) {
   CameraConfig cam;
-  Renderer a(cam, BenchBodies{});
+  Renderer a(cam, rig::Bodies{});
   const std::vector<float> first = a.Render({0.1, 0.2});
   const std::vector<float> again = a.Render({0.1, 0.2});
-  Renderer b(cam, BenchBodies{});
+  Renderer b(cam, rig::Bodies{});
   EXPECT_EQ(first, again);
   EXPECT_EQ(first, b.Render({0.1, 0.2}));
   EXPECT_NE(first, b.Render({0.1, 0.21}));
@@ -177,13 +177,13 @@ TEST(Renderer, SameSceneSameImageOnOneMachine) {
 // cart beside a stop, the rod leaning over the rail, at each of the sub-frames' jitters)
 TEST(Renderer, TheMovingBoxHoldsTheWholeFramesPixels) {
   CameraConfig cam;
-  const BenchBodies g;
+  const rig::Bodies g;
   Renderer r(cam, g);
   const int w = r.view().width_px, h = r.view().height_px;
   const Renderer::PixelBox all{0, 0, w - 1, h - 1};
   std::vector<float> whole(static_cast<size_t>(w) * static_cast<size_t>(h));
   int compared = 0;
-  for (const BenchPose pose : {BenchPose{0.0, 0.0}, BenchPose{0.47, 0.3}, BenchPose{-0.5, -1.2}, BenchPose{0.2, 1.5}}) {
+  for (const rig::Pose pose : {rig::Pose{0.0, 0.0}, rig::Pose{0.47, 0.3}, rig::Pose{-0.5, -1.2}, rig::Pose{0.2, 1.5}}) {
     for (const auto& [ju, jv] : {std::pair{0.0, 0.0}, {0.125, 0.375}, {-0.375, 0.125}}) {
       const Renderer::PixelBox box = r.MovingBox(pose, ju, jv);
       const size_t box_w = static_cast<size_t>(box.col1 - box.col0 + 1);
@@ -212,7 +212,7 @@ TEST(Renderer, TheMovingBoxHoldsTheWholeFramesPixels) {
 // next frame's first sub-frames drawn ahead between them (as the vision loop does)
 enum class Halves { kNone, kTwo, kTwoDrawingAheadBetween };
 
-std::vector<cv::Mat> SwingFrames(const CameraConfig& cam, const LightConfig& light, const BenchBodies& g,
+std::vector<cv::Mat> SwingFrames(const CameraConfig& cam, const LightConfig& light, const rig::Bodies& g,
                                  int render_threads = 1, size_t ahead = 0, bool other_poses = false,
                                  Halves halves = Halves::kNone) {
   CameraSensor sensor(cam, light, g, Normals(4), render_threads);
@@ -220,19 +220,19 @@ std::vector<cv::Mat> SwingFrames(const CameraConfig& cam, const LightConfig& lig
   const size_t n = sensor.SubframeOffsets().size();
   constexpr int kFrames = 6;
   auto poses_of = [&](int k) {
-    std::vector<BenchPose> poses;
+    std::vector<rig::Pose> poses;
     for (size_t i = 0; i < n; ++i) poses.push_back({0.02 * k + 0.001 * i, 0.1 * std::sin(0.7 * k) + 0.002 * i});
     return poses;
   };
   auto draw_ahead = [&](int k) {
-    const std::vector<BenchPose> poses = poses_of(k);
-    std::vector<BenchPose> first(poses.begin(), poses.begin() + static_cast<std::ptrdiff_t>(std::min(ahead, n)));
+    const std::vector<rig::Pose> poses = poses_of(k);
+    std::vector<rig::Pose> first(poses.begin(), poses.begin() + static_cast<std::ptrdiff_t>(std::min(ahead, n)));
     if (other_poses)
-      for (BenchPose& p : first) p.pendulum_angle_rad += 0.05;
+      for (rig::Pose& p : first) p.pendulum_angle_rad += 0.05;
     sensor.DrawAhead(first);
   };
   for (int k = 0; k < kFrames; ++k) {
-    const std::vector<BenchPose> poses = poses_of(k);
+    const std::vector<rig::Pose> poses = poses_of(k);
     if (halves != Halves::kTwoDrawingAheadBetween || k == 0) draw_ahead(k);
     if (halves == Halves::kNone) {
       frames.push_back(sensor.Expose(poses, 0.02 * k, 1000u * k));
@@ -259,7 +259,7 @@ TEST(CameraSensor, ARigFromThePoolGivesTheFramesOfANewOne) {
   cam.focal_length_mm = 4.02;  // this test's own: no rig of another test matches
   LightConfig light;
   light.flicker = FlickerConfig{50.0, 0.3, 0.4};
-  const BenchBodies g;
+  const rig::Bodies g;
   const RigCounts before = CameraSensor::ThreadRigCounts();
   const std::vector<cv::Mat> fresh = SwingFrames(cam, light, g);
   const RigCounts after_first = CameraSensor::ThreadRigCounts();
@@ -271,9 +271,9 @@ TEST(CameraSensor, ARigFromThePoolGivesTheFramesOfANewOne) {
   EXPECT_TRUE(SameFrames(fresh, again));
   // any field of the camera, the light or the bodies, and the drawn rail's length,
   // makes a rig of its own
-  BenchBodies grey_rod = g;
+  rig::Bodies grey_rod = g;
   grey_rod.rod.reflectance = 0.5;
-  BenchBodies long_rail = g;
+  rig::Bodies long_rail = g;
   long_rail.rail_half_length_m += 0.05;
   LightConfig dim = light;
   dim.ambient = 0.3;
@@ -306,7 +306,7 @@ TEST(CameraSensor, TwoRenderThreadsGiveTheFramesOfOne) {
   cam.focal_length_mm = 4.03;  // this test's own rigs
   LightConfig light;
   light.flicker = FlickerConfig{50.0, 0.3, 0.4};
-  const BenchBodies g;
+  const rig::Bodies g;
   for (const int subframes : {4, 3, 1}) {
     CameraConfig c = cam;
     c.subframes = subframes;
@@ -341,8 +341,8 @@ TEST(Renderer, BodiesAppearWhereTheCameraModelProjectsThem) {
   CameraConfig cam;
   cam.distortion.assign(5, 0.0);  // the renderer's own pinhole image
   const Calibration pinhole = Calibration::Ideal(cam);
-  Renderer r(cam, BenchBodies{});
-  const BenchPose p{-0.2, 0.1};
+  Renderer r(cam, rig::Bodies{});
+  const rig::Pose p{-0.2, 0.1};
   const std::vector<float>& img = r.Render(p);
   auto at = [&](const cv::Vec3d& w) {
     const Pixel px = pinhole.Project(w);
@@ -350,7 +350,7 @@ TEST(Renderer, BodiesAppearWhereTheCameraModelProjectsThem) {
                static_cast<size_t>(std::lround(px.u))];
   };
   // rod midpoint is dark, a point beside it is wall
-  const double rod_r = BenchBodies{}.rod.diameter_m / 2;
+  const double rod_r = rig::Bodies{}.rod.diameter_m / 2;
   EXPECT_LT(at({-0.2 - 0.25 * std::sin(0.1), 0.25 * std::cos(0.1), 2 * rod_r}), 0.15f);
   EXPECT_GT(at({-0.2 - 0.25 * std::sin(0.1) + 0.05, 0.25 * std::cos(0.1), 0}), 0.55f);
   // the cart's front and top faces as Lambert's law lights them:
@@ -367,7 +367,7 @@ TEST(Renderer, BodiesAppearWhereTheCameraModelProjectsThem) {
 // the bench camera and from above: its back faces are culled, so a wrong winding would
 // show the unlit inside, and an open end would show the cart through the tube.
 TEST(Renderer, TheRodIsASolidCylinderLitOnItsSideAndItsEnd) {
-  BenchBodies g;
+  rig::Bodies g;
   g.rod.reflectance = 0.8;  // bright, so that lit and unlit faces differ widely
   const double r = g.rod.diameter_m / 2;
   const LightConfig light;
@@ -390,7 +390,7 @@ TEST(Renderer, TheRodIsASolidCylinderLitOnItsSideAndItsEnd) {
   EXPECT_GT(std::abs(lambert(end_point, {0, 1, 0}) - 0.8 * light.ambient), 0.1);  // lit, not the ambient alone
 }
 
-// The renderer draws the bench description it is given: a body's reflectance scales
+// The renderer draws the rig description it is given: a body's reflectance scales
 // its pixels, and a wall texture's grey levels are the wall's reflectance.
 TEST(Renderer, DrawsTheBenchDescriptionsReflectancesAndWallTexture) {
   CameraConfig cam;
@@ -401,7 +401,7 @@ TEST(Renderer, DrawsTheBenchDescriptionsReflectancesAndWallTexture) {
     return img[static_cast<size_t>(std::lround(px.v)) * CameraConfig::kWidthPx +
                static_cast<size_t>(std::lround(px.u))];
   };
-  BenchBodies plain, bright;
+  rig::Bodies plain, bright;
   bright.cart.reflectance = 2 * plain.cart.reflectance;
   const cv::Vec3d cart_front(0.03, -0.03, 0);
   const float dim_px = at(Renderer(cam, plain).Render({0, 0}), cart_front);
@@ -413,8 +413,8 @@ TEST(Renderer, DrawsTheBenchDescriptionsReflectancesAndWallTexture) {
   cv::Mat image(2, 8, CV_8U, cv::Scalar(50));
   image.colRange(4, 8).setTo(200);
   ASSERT_TRUE(cv::imwrite(file, image));
-  BenchBodies textured;
-  textured.wall.texture = core::WallTexture{file, 2.0, 0.5};
+  rig::Bodies textured;
+  textured.wall.texture = rig::WallTexture{file, 2.0, 0.5};
   const std::vector<float> with = Renderer(cam, textured).Render({0, 0});
   const std::vector<float> without = Renderer(cam, plain).Render({0, 0});
   for (const auto& [x, grey] : {std::pair{0.5, 50.0}, {-0.5, 200.0}}) {
@@ -477,13 +477,13 @@ TEST(Mesh, ACartMeshOfItsBoxRendersAsTheBoxAndClutterHidesIt) {
   CameraConfig cam;
   cam.distortion.assign(5, 0.0);
   const Calibration pinhole = Calibration::Ideal(cam);
-  const BenchBodies plain;
-  const core::CartBody& c = plain.cart;
+  const rig::Bodies plain;
+  const rig::CartBody& c = plain.cart;
   const std::string stem = (std::filesystem::temp_directory_path() / "twin-mesh-test").string();
   const cv::Vec3d lo(-c.width_m / 2, c.top_above_pivot_m - c.height_m, -c.depth_m),
       hi(c.width_m / 2, c.top_above_pivot_m, 0);
   const BoxFiles box = WriteBoxMeshes(stem, lo, hi);
-  const BenchPose pose{-0.2, 0.1};
+  const rig::Pose pose{-0.2, 0.1};
   auto at = [&](const std::vector<float>& img, const cv::Vec3d& w) {
     const Pixel px = pinhole.Project(w);
     return img[static_cast<size_t>(std::lround(px.v)) * CameraConfig::kWidthPx +
@@ -497,8 +497,8 @@ TEST(Mesh, ACartMeshOfItsBoxRendersAsTheBoxAndClutterHidesIt) {
   const std::vector<float> reference = Renderer(cam, plain).Render(pose);
   std::vector<std::vector<float>> renders;
   for (const auto& [file, scale] : {std::pair{box.obj, 1.0}, {box.ascii_stl, 0.001}, {box.binary_stl, 0.001}}) {
-    BenchBodies meshed = plain;
-    meshed.cart.mesh = core::MeshPlacement{file, scale, {0, 0, 0}};
+    rig::Bodies meshed = plain;
+    meshed.cart.mesh = rig::MeshPlacement{file, scale, {0, 0, 0}};
     renders.push_back(Renderer(cam, meshed).Render(pose));
     const std::vector<float>& img = renders.back();
     // the box's 1 800 pixels differ from the box's own render at its edges only
@@ -509,22 +509,22 @@ TEST(Mesh, ACartMeshOfItsBoxRendersAsTheBoxAndClutterHidesIt) {
   }
   EXPECT_EQ(renders[1], renders[2]);  // ASCII and binary STL
   // the same mesh 3 cm to the side: a column of pixels 3 cm wide changes on each side
-  BenchBodies shifted = plain;
-  shifted.cart.mesh = core::MeshPlacement{box.obj, 1.0, {0.03, 0, 0}};
+  rig::Bodies shifted = plain;
+  shifted.cart.mesh = rig::MeshPlacement{box.obj, 1.0, {0.03, 0, 0}};
   EXPECT_GT(differing(Renderer(cam, shifted).Render(pose), reference), 500);
   // a mast 8 cm above the cart's top, beyond the box the moving bodies are redrawn in
   const BoxFiles mast = WriteBoxMeshes(stem + "_mast", {-0.06, -0.06, -0.06}, {-0.04, 0.09, 0.0});
-  BenchBodies masted = plain;
-  masted.cart.mesh = core::MeshPlacement{mast.obj, 1.0, {0, 0, 0}};
+  rig::Bodies masted = plain;
+  masted.cart.mesh = rig::MeshPlacement{mast.obj, 1.0, {0, 0, 0}};
   Renderer masted_renderer(cam, masted);
   masted_renderer.Render({0.1, 0.0});  // the kept static layer, and a frame elsewhere
   const std::vector<float> moved = masted_renderer.Render(pose);
   EXPECT_LT(at(moved, {-0.25, 0.07, 0}), 0.4f);       // the mast's front
   EXPECT_GT(at(reference, {-0.25, 0.07, 0}), 0.55f);  // the wall without it
   // a box on the table in front of the rail, the cart behind it or away
-  BenchBodies cluttered = plain;
+  rig::Bodies cluttered = plain;
   const BoxFiles crate = WriteBoxMeshes(stem + "_crate", {0.15, -0.12, 0.02}, {0.25, -0.02, 0.08});
-  cluttered.clutter.push_back(core::ClutterBody{core::MeshPlacement{crate.obj, 1.0, {0, 0, 0}}, 0.9});
+  cluttered.clutter.push_back(rig::ClutterBody{rig::MeshPlacement{crate.obj, 1.0, {0, 0, 0}}, 0.9});
   Renderer cluttered_renderer(cam, cluttered);
   const cv::Vec3d crate_front(0.2, -0.03, 0.08);
   const float away = at(cluttered_renderer.Render({-0.3, 0.0}), crate_front);

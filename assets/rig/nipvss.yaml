@@ -1,4 +1,4 @@
-# The NIPVSS bench's bodies (engine/core/bench_bodies.h): one description read by the
+# The NIPVSS rig's bodies (engine/rig/bodies.h): one description read by the
 # Bullet builder (masses, inertia), the renderer (shapes, reflectances) and the
 # estimator (sizes). World frame: x along the rail, y up, z toward the camera; the
 # pivot moves on y = 0, z = 0 and the cart's front face is the plane z = 0.

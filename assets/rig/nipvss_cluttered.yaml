@@ -1,10 +1,10 @@
-# The NIPVSS bench as nipvss.yaml describes it, with two shapes from meshes
+# The NIPVSS rig as nipvss.yaml describes it, with two shapes from meshes
 # (scripts/make_meshes.py): the cart carries its drive belt's clamp and two screws
 # (assets/meshes/cart_belt_clamp.obj), which the estimator's box model of the cart
 # does not know, and a bench power supply stands on the table behind the rail's left
 # end (assets/meshes/power_supply.stl, in millimetres). The physics is nipvss.yaml's.
 #
-# The NIPVSS bench's bodies (engine/core/bench_bodies.h): one description read by the
+# The NIPVSS rig's bodies (engine/rig/bodies.h): one description read by the
 # Bullet builder (masses, inertia), the renderer (shapes, reflectances) and the
 # estimator (sizes). World frame: x along the rail, y up, z toward the camera; the
 # pivot moves on y = 0, z = 0 and the cart's front face is the plane z = 0.

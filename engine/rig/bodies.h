@@ -1,10 +1,11 @@
-// The bench's bodies as data: one description of the cart, the rod and its pivot,
+// The rig's bodies as data (the physical lab bench: rig; `bench` is the benchmark
+// campaign): one description of the cart, the rod and its pivot,
 // the rail and its end stops, the wall and the table, and the checkerboard target,
-// read from an asset file (assets/bench/*.yaml, strict like a scene) and used alike
+// read from an asset file (assets/rig/*.yaml, strict like a scene) and used alike
 // by the Bullet builder (masses and inertia), the renderer (shapes and reflectances)
-// and the estimator's bench model (sizes). Defaults are the NIPVSS bench's.
+// and the estimator's bench model (sizes). Defaults are the NIPVSS rig's.
 //
-// World frame W (vision/bench_pose.h): x along the rail, y up, z toward the camera;
+// World frame W (engine/rig/pose.h): x along the rail, y up, z toward the camera;
 // the pivot moves on the line y = 0, z = 0. The cart's front face is the plane z = 0,
 // the rod a solid cylinder in front of it (axis in the plane z = r), hinged at its
 // lower end. Its mass properties about the pivot (a uniform solid cylinder of mass m,
@@ -32,7 +33,13 @@
 
 #include "engine/core/fields.h"
 
-namespace twin::core {
+namespace twin::rig {
+
+using core::Between;
+using core::NonNegative;
+using core::Positive;
+using core::Probability;
+using core::Problem;
 
 // A triangle mesh file placed in a frame: p = scale · p_file + offset_m. Its triangles'
 // winding or normals in the file need not be consistent: they are lit on both sides.
@@ -193,7 +200,7 @@ struct CheckerboardTarget {
   }
 };
 
-struct BenchBodies {
+struct Bodies {
   CartBody cart;
   RodBody rod;
   PivotCap pivot;
@@ -226,4 +233,4 @@ struct BenchBodies {
   }
 };
 
-}  // namespace twin::core
+}  // namespace twin::rig

@@ -1,7 +1,7 @@
-// The bench description (engine/core/bench_bodies.h): the shipped asset is Table I's
+// The rig description (engine/rig/bodies.h): the shipped asset is Table I's
 // pendulum, the physics and the design model take their masses from it, and its
 // mistakes are reported in its own file.
-#include "engine/core/bench_bodies.h"
+#include "engine/rig/bodies.h"
 
 #include <gtest/gtest.h>
 
@@ -19,7 +19,7 @@ using testing::TempDir;
 
 // J about a transverse axis through one end of a solid cylinder, by a midpoint rule
 // over its volume: ∫ (x² + y²) dm with y along the axis, x across it
-double NumericalInertia(const core::RodBody& rod) {
+double NumericalInertia(const rig::RodBody& rod) {
   const int ny = 400, nd = 60;
   const double r = rod.diameter_m / 2, dy = rod.length_m / ny, dd = 2 * r / nd;
   double sum = 0, volume = 0;
@@ -37,37 +37,37 @@ double NumericalInertia(const core::RodBody& rod) {
   return rod.mass_kg * sum / volume;
 }
 
-TEST(BenchBodies, TheShippedRodIsTableIsPendulum) {
+TEST(RigBodies, TheShippedRodIsTableIsPendulum) {
   const Scene s = LoadScene(SourcePath("scenes/nipvss.yaml"));
   const CartPendulumParams& p = *s.cart_pendulum();
-  EXPECT_NE(p.bodies->file.find("assets/bench/nipvss.yaml"), std::string::npos);
+  EXPECT_NE(p.bodies->file.find("assets/rig/nipvss.yaml"), std::string::npos);
   // Table I: m = 0.109 kg, l = 0.25 m, J = 0.009083 kg m²
   EXPECT_DOUBLE_EQ(p.pendulum_mass_kg(), 0.109);
   EXPECT_DOUBLE_EQ(p.com_length_m(), 0.25);
   EXPECT_NEAR(p.inertia_pivot_kgm2() / 0.009083, 1.0, 2e-4);
-  EXPECT_NEAR(p.inertia_pivot_kgm2() / NumericalInertia(p.bench.rod), 1.0, 1e-4);
+  EXPECT_NEAR(p.inertia_pivot_kgm2() / NumericalInertia(p.rig_bodies.rod), 1.0, 1e-4);
   // (90) on these: lmg/J and ml/J in A and B of the design model
   EXPECT_NEAR(s.design.plant.A(3, 1), 0.25 * 0.109 * 9.81 / p.inertia_pivot_kgm2(), 1e-12);
   EXPECT_NEAR(s.design.plant.B(3, 0), 0.25 * 0.109 / p.inertia_pivot_kgm2(), 1e-12);
   // the camera films the same bodies
-  EXPECT_EQ(s.vision.geometry.rod.length_m, p.bench.rod.length_m);
-  EXPECT_DOUBLE_EQ(s.vision.geometry.rail_half_length_m, p.rail_half_length_m + p.bench.rail.overhang_m);
+  EXPECT_EQ(s.vision.geometry.rod.length_m, p.rig_bodies.rod.length_m);
+  EXPECT_DOUBLE_EQ(s.vision.geometry.rail_half_length_m, p.rail_half_length_m + p.rig_bodies.rail.overhang_m);
 }
 
-TEST(BenchBodies, TheInertiaFormulaMatchesTheVolumeIntegral) {
-  for (const core::RodBody rod :
-       {core::RodBody{0.5, 0.012, 0.109}, core::RodBody{0.3, 0.04, 1.0}, core::RodBody{1.2, 0.1, 2.5}}) {
+TEST(RigBodies, TheInertiaFormulaMatchesTheVolumeIntegral) {
+  for (const rig::RodBody rod :
+       {rig::RodBody{0.5, 0.012, 0.109}, rig::RodBody{0.3, 0.04, 1.0}, rig::RodBody{1.2, 0.1, 2.5}}) {
     EXPECT_NEAR(rod.inertia_pivot_kgm2() / NumericalInertia(rod), 1.0, 2e-4) << rod.length_m;
   }
 }
 
 // The Bullet builder takes the rod of the description: a longer, heavier rod swings
 // with the small-amplitude period 2π √(J / (m g l)) of its own J
-TEST(BenchBodies, BulletSwingsWithTheDescriptionsRod) {
+TEST(RigBodies, BulletSwingsWithTheDescriptionsRod) {
   BulletPlantOptions o;
   o.fall_angle_rad = 100;
   o.params.rail_half_length_m = 100;
-  o.params.bench.rod = core::RodBody{0.8, 0.05, 0.3};
+  o.params.rig_bodies.rod = rig::RodBody{0.8, 0.05, 0.3};
   const double J = 0.3 * (0.8 * 0.8 / 3 + 0.025 * 0.025 / 4), l = 0.4;
   const double T_small = 2 * M_PI * std::sqrt(J / (0.3 * o.params.gravity_mps2 * l));
   Eigen::VectorXd x0(4);
@@ -105,7 +105,7 @@ std::string LoadError(const std::string& file) {
   return "";
 }
 
-TEST(BenchBodies, TheDesignFollowsTheDescription) {
+TEST(RigBodies, TheDesignFollowsTheDescription) {
   TempDir dir;
   const Scene s = LoadScene(SceneWithBodies(dir, "rod: {length_m: 0.8, mass_kg: 0.2}\n"));
   const double J = 0.2 * (0.64 / 3 + 0.006 * 0.006 / 4);
@@ -113,7 +113,7 @@ TEST(BenchBodies, TheDesignFollowsTheDescription) {
   EXPECT_EQ(s.vision.geometry.rod.length_m, 0.8);
 }
 
-TEST(BenchBodies, MistakesInTheAssetNameItsFileLineAndKey) {
+TEST(RigBodies, MistakesInTheAssetNameItsFileLineAndKey) {
   TempDir dir;
   const std::string asset = (dir.path() / "assets" / "bench.yaml").string();
   struct Case {
