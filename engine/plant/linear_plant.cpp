@@ -24,7 +24,6 @@ LinearPlant::LinearPlant(const control::PlantModel& model, const SineDisturbance
   xi_.head(n_) = x0;
   xi_(n_ + m_) = std::sin(w.phase_rad);
   xi_(n_ + m_ + 1) = std::cos(w.phase_rad);
-  kept_.resize(size_t{1} << kKeptSlotBits);
 }
 
 void LinearPlant::AdvanceTo(Tick t_ns) {
@@ -32,16 +31,8 @@ void LinearPlant::AdvanceTo(Tick t_ns) {
     now_ = std::max(now_, t_ns);
     return;
   }
-  const Tick interval_ns = t_ns - now_;
-  // Fibonacci hashing: the product's top kKeptSlotBits bits
-  KeptExponential& k =
-      kept_[(static_cast<std::uint64_t>(interval_ns) * 0x9E3779B97F4A7C15ull) >> (64 - kKeptSlotBits)];
-  if (k.interval_ns != interval_ns) {
-    k.E = (M_ * core::TicksToSeconds(interval_ns)).exp();
-    k.interval_ns = interval_ns;
-  }
-  next_.noalias() = k.E * xi_;
-  xi_.swap(next_);
+  const Eigen::VectorXd next = (M_ * core::TicksToSeconds(t_ns - now_)).exp() * xi_;
+  xi_ = next;
   now_ = t_ns;
   const auto x = xi_.head(n_);
   if (!x.allFinite() || x.norm() > divergence_norm_) {

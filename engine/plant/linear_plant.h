@@ -4,8 +4,7 @@
 //   [x; u; s; c]' = [[A, B, D·diag(amplitude)·1, 0], [0, 0, 0, 0], [0, 0, 0, ω], [0, 0, -ω, 0]] [x; u; s; c]
 // with s = sin(ωt + φ), c = cos(ωt + φ), by Eigen's exp() (scaling and squaring with a
 // Padé approximant). No integration error; used for Section VI and for fast sweeps.
-// Timing: one exponential per event interval, but for intervals met again, whose
-// exponential is kept.
+// Timing: one exponential of an (n + m + 2)-square matrix per event interval.
 #pragma once
 
 #include <optional>
@@ -73,17 +72,6 @@ class LinearPlant : public Plant {
   Eigen::Index n_, m_;
   Eigen::MatrixXd M_;   // augmented generator
   Eigen::VectorXd xi_;  // [x; u; s; c]
-  Eigen::VectorXd next_;
-  // exp(M_ h) of the intervals met so far: a table of 256 by the interval's ticks, each
-  // slot holding the last interval that fell on it. A schedule's events fall on a few
-  // intervals again and again (the sampling period and its parts between fixed delays),
-  // random delays' intervals once each.
-  struct KeptExponential {
-    Tick interval_ns = -1;
-    Eigen::MatrixXd E;
-  };
-  static constexpr int kKeptSlotBits = 8;
-  std::vector<KeptExponential> kept_;
   Tick now_ = 0;
   double divergence_norm_;
   RunStatus status_ = RunStatus::kOk;

@@ -1,11 +1,7 @@
-// The exact LTI plant (linear_plant.h) against closed-form solutions, and its kept
-// exponentials against fresh ones.
+// The exact LTI plant (linear_plant.h) against closed-form solutions.
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
-#include <random>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "engine/plant/linear_plant.h"
 
@@ -38,7 +34,7 @@ TEST(LinearPlant, ScalarSystemWithHeldInputAndSineFollowsTheClosedForm) {
   LinearPlant plant(model, &sine, Eigen::VectorXd::Constant(1, x0));
   const double u = 0.25;
   plant.SetInput(Eigen::VectorXd::Constant(1, u));
-  // uneven intervals, some met twice (the kept exponentials), to 3.7 s
+  // uneven intervals, to 3.7 s
   const std::vector<Tick> steps_ns = {100'000'000, 37'000'000, 100'000'000, 463'000'000, 37'000'000, 3'000'000'000};
   Tick t_ns = 0;
   for (const Tick dt : steps_ns) {
@@ -65,59 +61,6 @@ TEST(LinearPlant, DoubleIntegratorIsAParabola) {
   const double t = 2.5;
   EXPECT_NEAR(plant.State()(0), 0.1 - 0.3 * t + 0.4 * t * t, 1e-12);
   EXPECT_NEAR(plant.State()(1), -0.3 + 0.8 * t, 1e-12);
-}
-
-bool SameBits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
-}
-
-// intervals met again take the kept exponential: the bits of a fresh exp() each time
-TEST(LinearPlant, KeptExponentialsGiveTheBitsOfFreshOnes) {
-  std::mt19937_64 rng(11);
-  std::normal_distribution<double> normal;
-  std::uniform_int_distribution<Tick> random_ns(1, 2'000'000'000);
-  const std::vector<Tick> fixed_ns = {100'000'000, 200'000'000, 300'000'000, 500'000'000, 800'000'000};
-  for (const auto& [n, m] : {std::pair<int, int>{1, 1}, {2, 1}, {3, 2}, {4, 2}, {6, 3}, {9, 2}}) {
-    control::PlantModel model;
-    model.A = Eigen::MatrixXd(n, n);
-    model.B = Eigen::MatrixXd(n, m);
-    for (double& a : model.A.reshaped()) a = 0.3 * normal(rng);
-    model.A -= 1.5 * Eigen::MatrixXd::Identity(n, n);  // stable: the states stay of order 1
-    for (double& b : model.B.reshaped()) b = normal(rng);
-    Eigen::VectorXd x0(n);
-    for (double& x : x0) x = normal(rng);
-    LinearPlant plant(model, nullptr, x0, 1e300);
-    // the augmented system of linear_plant.h without a disturbance: ω = 0, s = 0, c = 1
-    const int dim = n + m + 2;
-    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(dim, dim);
-    M.topLeftCorner(n, n) = model.A;
-    M.block(0, n, n, m) = model.B;
-    Eigen::VectorXd xi = Eigen::VectorXd::Zero(dim);
-    xi.head(n) = x0;
-    xi(n + m + 1) = 1.0;
-    Tick t_ns = 0;
-    int unequal = 0;
-    for (int i = 0; i < 2000 && unequal == 0; ++i) {
-      const Tick dt = i % 2 ? fixed_ns[static_cast<size_t>(i / 2) % fixed_ns.size()] : random_ns(rng);
-      if (i % 3 == 0) {
-        Eigen::VectorXd u(m);
-        for (double& v : u) v = 0.1 * normal(rng);
-        plant.SetInput(u);
-        xi.segment(n, m) = u;
-      }
-      t_ns += dt;
-      plant.AdvanceTo(t_ns);
-      const Eigen::MatrixXd E = (M * core::TicksToSeconds(dt)).exp();
-      const Eigen::VectorXd next = E * xi;
-      xi = next;
-      if (!SameBits(plant.State(), xi.head(n))) {
-        ++unequal;
-        ADD_FAILURE() << "n " << n << ", step " << i << ": " << plant.State().transpose() << " against "
-                      << xi.head(n).transpose();
-      }
-    }
-    EXPECT_EQ(plant.status(), RunStatus::kOk);
-  }
 }
 
 }  // namespace
