@@ -162,8 +162,6 @@ class CameraSensor {
     Rig(const CameraConfig& camera, const LightConfig& light, const rig::Bodies& geometry);
     ~Rig();
     Optics optics;
-    // made before the renderer, whose first one waits for the GL module (when
-    // core::OpenModuleAhead opens it meanwhile)
     SensorModel sensor;  // with the camera's fixed pattern (PRNU, DSNU)
     Renderer renderer;
     std::unique_ptr<RenderProcess> helper;  // the second renderer, made when first asked for

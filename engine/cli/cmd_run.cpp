@@ -14,7 +14,6 @@
 #include "engine/cli/cli.h"
 #include "engine/core/cpus.h"
 #include "engine/core/interrupt.h"
-#include "engine/core/module.h"
 #include "engine/loop/vision_pipeline.h"
 #include "engine/outputs/atomic_file.h"
 #include "engine/outputs/output_dir.h"
@@ -22,7 +21,6 @@
 #include "engine/outputs/video_codec.h"
 #include "engine/outputs/video_writer.h"
 #include "network/trace_io.h"
-#include "vision/gl_scene.h"
 #include "vision/render_process.h"
 
 namespace twin::cli {
@@ -126,12 +124,6 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine:
     }
   }
   const engine::OutputDir out(out_dir, owned, flags.force);
-  // the modules are mapped on the second CPU while this one sets the camera up
-  if (core::UsableCpus() >= 2) {
-    engine::PrepareVisionThread();
-    if (scene.vision_sensing() || writer) core::OpenModuleAhead(vision::kGlModule);
-    if (writer) core::OpenModuleAhead(engine::kVideoModule);
-  }
   StreamedSamples samples(scene, out_dir);
   samples.Connect(options);
   engine::RunResult r;

@@ -19,7 +19,6 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
-#include <thread>
 #include <vector>
 
 namespace twin::core {
@@ -43,17 +42,10 @@ inline std::vector<std::filesystem::path> ModuleDirs() {
 
 namespace detail {
 
-// the modules opened, and the threads opening some ahead (OpenModuleAhead), which are
-// joined before the opened ones are forgotten
+// the modules opened
 struct Modules {
   std::mutex mutex;  // held while a module is opened
   std::map<std::string, void*> opened;
-  std::mutex ahead_mutex;
-  std::map<std::string, std::thread> ahead;
-  ~Modules() {
-    for (auto& [file, thread] : ahead)
-      if (thread.joinable()) thread.join();
-  }
 };
 
 inline Modules& AllModules() {
@@ -84,33 +76,10 @@ inline void* ModuleHandle(const std::string& file) {
 
 }  // namespace detail
 
-// Starts opening `file` on a thread of its own, for a command that will need it and has
-// other work first on a second CPU: mapping and relocating the OSMesa module (with LLVM)
-// or the video one takes some 30 ms, which the camera's set-up then overlaps. The first
-// ModuleSymbol of `file` waits for that thread; a failure there is left for it to report.
-inline void OpenModuleAhead(const std::string& file) {
-  detail::Modules& m = detail::AllModules();
-  const std::lock_guard<std::mutex> lock(m.ahead_mutex);
-  if (m.ahead.count(file)) return;
-  m.ahead.emplace(file, std::thread([file] {
-                    try {
-                      detail::ModuleHandle(file);
-                    } catch (...) {  // ModuleSymbol opens it again and throws the same
-                    }
-                  }));
-}
-
 // The address of `symbol` in the module `file` (for example "libtwin_gl.so"), which is
 // opened once and stays open. Throws ModuleError naming the folders searched, or
 // dlerror()'s message when the file is there but does not load.
 inline void* ModuleSymbol(const std::string& file, const char* symbol) {
-  detail::Modules& m = detail::AllModules();
-  std::thread opening;
-  {
-    const std::lock_guard<std::mutex> lock(m.ahead_mutex);
-    if (const auto it = m.ahead.find(file); it != m.ahead.end()) opening = std::move(it->second);
-  }
-  if (opening.joinable()) opening.join();
   void* address = dlsym(detail::ModuleHandle(file), symbol);
   if (!address) throw ModuleError(file + ": has no symbol " + symbol);
   return address;

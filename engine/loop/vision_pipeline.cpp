@@ -34,11 +34,6 @@ vision::NormalDraws TableOf(std::uint64_t seed, core::Rng* rng) {
 
 }  // namespace
 
-void PrepareVisionThread() {
-  LastDrawn();
-  vision::CameraSensor::ThreadRigCounts();
-}
-
 VisionPipeline::VisionPipeline(const LoopConfig& config, std::uint64_t seed, int render_threads, bool whole_frames)
     : rng_(seed, "camera/noise"),
       sensor_(config.camera, config.light, config.vision.geometry, TableOf(seed, &rng_), render_threads),

@@ -24,12 +24,6 @@ struct CapturedFrame {
   double compute_s = 0.0;                      // measured estimator time
 };
 
-// Makes this thread's caches of the camera (the noise table's, the rigs' pool) now:
-// registering a thread_local with a destructor takes the dynamic loader's lock
-// (__cxa_thread_atexit_impl), which a module opened on another thread meanwhile holds
-// throughout (core::OpenModuleAhead), so a caller that opens one ahead calls this first.
-void PrepareVisionThread();
-
 class VisionPipeline {
  public:
   // render_threads: vision::CameraSensor's. Without whole_frames the image holds only
