@@ -6,7 +6,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <immintrin.h>
 
 #include <algorithm>
 #include <atomic>
@@ -22,7 +21,6 @@
 #include <type_traits>
 #include <vector>
 
-#include "engine/core/cpus.h"
 
 namespace twin::vision {
 
@@ -51,21 +49,6 @@ static_assert(std::atomic<std::uint32_t>::is_always_lock_free, "atomics shared b
 static_assert(std::is_trivially_copyable_v<RenderChannel::Request> &&
               std::is_trivially_copyable_v<RenderChannel::Reply>);
 
-// true once `ready()` holds, spinning up to `spin`; false when it still does not
-template <class Ready>
-bool Spin(std::chrono::nanoseconds spin, Ready ready) {
-  if (ready()) return true;
-  if (spin.count() <= 0) return false;
-  const auto until = std::chrono::steady_clock::now() + spin;
-  for (;;) {
-    for (int i = 0; i < 64; ++i) {
-      _mm_pause();
-      if (ready()) return true;
-    }
-    if (std::chrono::steady_clock::now() >= until) return ready();
-  }
-}
-
 // one wake-up byte; false when the other end has closed
 bool SendByte(int fd) {
   const char byte = 1;
@@ -87,11 +70,11 @@ bool ReceiveByte(int fd) {
 }
 
 // until `ready()` (which the other side makes true, then takes `asleep` with an
-// exchange and, when it was set, sends a byte): spins, then sleeps on the socket. False
-// when the socket's other end closed first
+// exchange and, when it was set, sends a byte): sleeps on the socket. False when the
+// socket's other end closed first
 template <class Ready>
-bool Await(std::chrono::nanoseconds spin, std::atomic<std::uint32_t>& asleep, int fd, Ready ready) {
-  if (Spin(spin, ready)) return true;
+bool Await(std::atomic<std::uint32_t>& asleep, int fd, Ready ready) {
+  if (ready()) return true;
   for (;;) {
     asleep.store(1);
     if (ready()) {
@@ -120,11 +103,11 @@ std::string SystemError(const char* what) {
 
 // the copy: serves requests until the caller's end closes; never returns
 [[noreturn]] void Serve(Renderer& renderer, int fd, RenderChannel& channel, float* shared, size_t slot_floats,
-                        pid_t parent, std::chrono::nanoseconds spin) {
+                        pid_t parent) {
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (::getppid() != parent) std::_Exit(0);  // the caller ended before the line above
   for (std::uint32_t next = 0;; ++next) {
-    if (!Await(spin, channel.copy_asleep, fd, [&] { return channel.posted.load() != next; })) std::_Exit(0);
+    if (!Await(channel.copy_asleep, fd, [&] { return channel.posted.load() != next; })) std::_Exit(0);
     const RenderChannel::Request& request = channel.requests[next % RenderChannel::kRing];
     RenderChannel::Reply& reply = channel.replies[next % RenderChannel::kRing];
     reply = RenderChannel::Reply{};
@@ -158,10 +141,9 @@ std::string RenderProcess::Obstacle() {
          lp + ", not 0";
 }
 
-RenderProcess::RenderProcess(Renderer& renderer, size_t max_jobs, std::chrono::microseconds spin)
+RenderProcess::RenderProcess(Renderer& renderer, size_t max_jobs)
     : max_jobs_(max_jobs),
-      slot_floats_(static_cast<size_t>(renderer.view().width_px) * static_cast<size_t>(renderer.view().height_px)),
-      spin_(core::UsableCpus() >= 2 ? std::chrono::nanoseconds(spin) : std::chrono::nanoseconds(0)) {
+      slot_floats_(static_cast<size_t>(renderer.view().width_px) * static_cast<size_t>(renderer.view().height_px)) {
   if (max_jobs_ < 1 || max_jobs_ > kMaxJobs)
     throw RenderError("render process: 1 to " + std::to_string(kMaxJobs) + " jobs at once");
   if (const std::string why = Obstacle(); !why.empty()) throw RenderError(why);
@@ -193,7 +175,7 @@ RenderProcess::RenderProcess(Renderer& renderer, size_t max_jobs, std::chrono::m
   if (pid_ == 0) {
     ::close(fds[0]);
     for (int fd : others) ::close(fd);
-    Serve(renderer, fds[1], *channel_, shared_, slot_floats_, parent, spin_);
+    Serve(renderer, fds[1], *channel_, shared_, slot_floats_, parent);
   }
   ::close(fds[1]);
   socket_ = fds[0];
@@ -240,7 +222,7 @@ RenderProcess::Ticket RenderProcess::Start(const std::vector<Job>& jobs, size_t 
 void RenderProcess::Collect(std::uint32_t count) {
   if (read_ == count) return;
   auto answered = [&] { return Reached(channel_->served.load(), count); };
-  if (ended_ || !Await(spin_, channel_->caller_asleep, socket_, answered)) {
+  if (ended_ || !Await(channel_->caller_asleep, socket_, answered)) {
     ended_ = true;
     read_ = posted_;
     throw RenderError("the render process (pid " + std::to_string(pid_) + ") ended before its frame was drawn");

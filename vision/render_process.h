@@ -8,8 +8,7 @@
 //
 // The copy reads its jobs from memory shared with the caller and composes each job's
 // box (Renderer::ComposeMoving) into that memory, one slot a job; requests queue and the
-// copy serves them in order. Each side waits for the other by spinning a while (up to
-// `spin`, where the process may run on two CPUs or more), then by sleeping on a Unix
+// copy serves them in order. Each side waits for the other by sleeping on a Unix
 // socket that carries only wake-ups: the sleeper sets its flag before it looks again,
 // and the other side, once it has written, takes the flag with an exchange and sends a
 // byte only when the flag was set. The copy ends when the caller's end of the socket
@@ -19,16 +18,11 @@
 // Fork copies only the calling thread: no other thread may be drawing with OSMesa at
 // the time, and llvmpipe must rasterize in the calling thread (LP_NUM_THREADS = 0, as
 // renderer_gl.cpp sets unless the user did), since its own threads would not be copied.
-// Cost: a sleeper's wake-up is a write and a read on the socket, some 20 µs of
-// scheduling on this kind of machine, which spinning saves in a run's steady state (a
-// 30 s `twin run scenes/bench_nipvss.yaml` on two CPUs: 0.94 of the wall time it took
-// with every request and reply carried by the socket). The copy shares the caller's
-// memory until either writes it.
+// The copy shares the caller's memory until either writes it.
 #pragma once
 
 #include <sys/types.h>
 
-#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -50,17 +44,11 @@ class RenderProcess {
   };
   static constexpr size_t kMaxJobs = 64;  // two exposures of CameraConfig's 32 sub-frames
   using Ticket = std::uint32_t;           // a request's, for Wait
-  // a run's gaps between requests, and its waits for replies, are mostly shorter (a
-  // frame's work is some 0.8 ms in `twin run` on two CPUs); there 100 µs took 1.03 of
-  // this one's wall time and 2 ms the same
-  static constexpr std::chrono::microseconds kDefaultSpin{500};
 
   // Forks a copy of `renderer`, for up to `max_jobs` boxes at once, each as large as the
-  // renderer's view at most; each side spins up to `spin` before it sleeps (none where
-  // the process may use one CPU only). Throws RenderError when it cannot (LP_NUM_THREADS
-  // set to other than 0, more than kMaxJobs, or the system refuses the socket, memory or
-  // fork).
-  RenderProcess(Renderer& renderer, size_t max_jobs, std::chrono::microseconds spin = kDefaultSpin);
+  // renderer's view at most. Throws RenderError when it cannot (LP_NUM_THREADS set to
+  // other than 0, more than kMaxJobs, or the system refuses the socket, memory or fork).
+  RenderProcess(Renderer& renderer, size_t max_jobs);
   // why no copy can be made in this process, or "" when one can: LP_NUM_THREADS set to
   // other than 0 (checked before anything is drawn, so that a run fails at its start)
   static std::string Obstacle();
@@ -91,7 +79,6 @@ class RenderProcess {
   size_t shared_bytes_ = 0;
   int socket_ = -1;  // the caller's end
   pid_t pid_ = -1;
-  std::chrono::nanoseconds spin_;
   std::uint32_t posted_ = 0, read_ = 0;  // requests written, replies read
   std::string failure_;                  // the first failed reply's message since the last Wait
   bool ended_ = false;

@@ -1,6 +1,5 @@
 // RenderProcess: a copy of a renderer in a process of its own draws the renderer's bits,
-// and a copy that ended is an error, not a hang; with each side spinning for the other
-// and with each side always sleeping on the socket (no spin).
+// and a copy that ended is an error, not a hang.
 #include "vision/render_process.h"
 
 #include <gtest/gtest.h>
@@ -42,19 +41,13 @@ void ExpectTheRenderersBits(Renderer& renderer, const RenderProcess& copy,
   }
 }
 
-// how long each side spins for the other before it sleeps
-class RenderProcessSpin : public ::testing::TestWithParam<int> {
- protected:
-  std::chrono::microseconds spin() const { return std::chrono::microseconds(GetParam()); }
-};
-
 // the copy's boxes, for poses before and after it was made and for jitters whose static
 // layers the renderer had not drawn when it was made, against the renderer's own
-TEST_P(RenderProcessSpin, TheCopyDrawsTheRenderersBits) {
+TEST(RenderProcess, TheCopyDrawsTheRenderersBits) {
   CameraConfig cam;
   Renderer renderer(cam, rig::Bodies{});
   renderer.Render({0.05, 0.1}, 0.125, 0.375);
-  RenderProcess copy(renderer, 3, spin());
+  RenderProcess copy(renderer, 3);
   for (const std::vector<rig::Pose>& poses : {std::vector<rig::Pose>{{0.05, 0.1}, {-0.1, 0.3}},
                                               std::vector<rig::Pose>{{0.2, -0.4}, {0.0, 0.0}, {0.3, 1.2}}}) {
     const std::vector<RenderProcess::Job> jobs = Jobs(renderer, poses);
@@ -68,11 +61,11 @@ TEST_P(RenderProcessSpin, TheCopyDrawsTheRenderersBits) {
 // requests queue: two started before a Wait are both drawn, each job into its slot
 // (the first request's into 0 and 1, the second's from 2), a Wait for one request
 // waits for it and those before, and a job beyond the slots made is refused
-TEST_P(RenderProcessSpin, QueuedRequestsFillTheirOwnSlots) {
+TEST(RenderProcess, QueuedRequestsFillTheirOwnSlots) {
   CameraConfig cam;
   Renderer renderer(cam, rig::Bodies{});
   renderer.Render({0.0, 0.0}, 0.0, 0.0);
-  RenderProcess copy(renderer, 4, spin());
+  RenderProcess copy(renderer, 4);
   const std::vector<RenderProcess::Job> jobs = Jobs(renderer, {{0.05, 0.1}, {-0.1, 0.3}, {0.2, -0.4}, {0.1, 0.2}});
   copy.Start({jobs[0], jobs[1]}, 0);
   copy.Start({jobs[2], jobs[3]}, 2);
@@ -94,20 +87,20 @@ TEST_P(RenderProcessSpin, QueuedRequestsFillTheirOwnSlots) {
 
 // more requests started before a Wait than the shared ring holds (4): the oldest
 // replies are read to make room, and every box still lands in its slot. Then requests
-// that find the copy asleep (started long after its spin ran out) and a Wait that
+// that find the copy asleep (started long after its last reply) and a Wait that
 // sleeps until the copy is done
-TEST_P(RenderProcessSpin, ManyQueuedRequestsAndRequestsToASleepingCopy) {
+TEST(RenderProcess, ManyQueuedRequestsAndRequestsToASleepingCopy) {
   CameraConfig cam;
   Renderer renderer(cam, rig::Bodies{});
   renderer.Render({0.0, 0.0}, 0.0, 0.0);
-  RenderProcess copy(renderer, 7, spin());
+  RenderProcess copy(renderer, 7);
   const std::vector<RenderProcess::Job> jobs =
       Jobs(renderer, {{0.05, 0.1}, {-0.1, 0.3}, {0.2, -0.4}, {0.1, 0.2}, {-0.3, -0.1}, {0.0, 0.5}, {0.25, 0.05}});
   for (size_t j = 0; j < jobs.size(); ++j) copy.Start({jobs[j]}, j);
   copy.Wait();
   ExpectTheRenderersBits(renderer, copy, jobs);
   for (int round = 0; round < 3; ++round) {
-    std::this_thread::sleep_for(spin() + std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
     copy.Start({jobs[0], jobs[1], jobs[2]}, 0);
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
     copy.Start({jobs[3]}, 3);
@@ -116,9 +109,9 @@ TEST_P(RenderProcessSpin, ManyQueuedRequestsAndRequestsToASleepingCopy) {
   }
 }
 
-TEST_P(RenderProcessSpin, ACopyThatEndedIsAnError) {
+TEST(RenderProcess, ACopyThatEndedIsAnError) {
   Renderer renderer(CameraConfig{}, rig::Bodies{});
-  RenderProcess copy(renderer, 1, spin());
+  RenderProcess copy(renderer, 1);
   ASSERT_EQ(::kill(copy.pid(), SIGKILL), 0);
   EXPECT_THROW(
       {
@@ -128,21 +121,18 @@ TEST_P(RenderProcessSpin, ACopyThatEndedIsAnError) {
       RenderError);
   EXPECT_THROW(copy.Start(Jobs(renderer, {{0.0, 0.1}})), RenderError);  // and stays one
   // ended while the caller waits for its reply
-  RenderProcess other(renderer, 1, spin());
+  RenderProcess other(renderer, 1);
   other.Start(Jobs(renderer, {{0.0, 0.1}}));
   other.Wait();
   ASSERT_EQ(::kill(other.pid(), SIGSTOP), 0);  // the request below is never served
   other.Start(Jobs(renderer, {{0.1, 0.2}}));
   std::thread killer([&] {
-    std::this_thread::sleep_for(spin() + std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
     ::kill(other.pid(), SIGKILL);
   });
   EXPECT_THROW(other.Wait(), RenderError);
   killer.join();
 }
-
-INSTANTIATE_TEST_SUITE_P(SpinOrSleep, RenderProcessSpin,
-                         ::testing::Values(0, static_cast<int>(RenderProcess::kDefaultSpin.count())));
 
 TEST(RenderProcess, RefusesWhatItCannotCopy) {
   Renderer renderer(CameraConfig{}, rig::Bodies{});
