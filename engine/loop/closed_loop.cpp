@@ -88,12 +88,7 @@ void LoopState::Settle(bool all) {
       options.sample_sink(s);
       if (options.profile) result.profile.outputs_s += Seconds(Clock::now() - t0);
     }
-    if (options.keep_samples) {
-      result.samples.push_back(std::move(s));
-    } else {
-      Spare(spares.x_true, s.x_true), Spare(spares.x_measured, s.x_measured), Spare(spares.x_used, s.x_used);
-      Spare(spares.x_gain, s.x_gain), Spare(spares.u, s.u);
-    }
+    if (options.keep_samples) result.samples.push_back(std::move(s));
     open.pop_front();
     ++first_open_k;
   }
@@ -132,8 +127,7 @@ void OnSample(LoopState& loop, const Event& e) {
   SampleRecord s;
   s.k = e.index;
   s.t_s = TicksToSeconds(e.time_ns);
-  LoopState::TakeSpare(loop.spares.x_true, s.x_true);
-  loop.plant->StateInto(s.x_true);
+  s.x_true = loop.plant->State();
   loop.open.push_back(std::move(s));
   loop.sensing->OnTrigger(loop, loop.open.back(), e.time_ns);
   const std::int64_t total = loop.end_ns / loop.period_ns + 1;
@@ -153,15 +147,12 @@ void OnControl(LoopState& loop, const Event& e) {
       loop.newest && loop.newest->k >= e.index ? loop.previous : loop.newest;
   control::ControlUpdate upd = loop.controller.Update(e.index, usable ? &*usable : nullptr);
   SampleRecord& s = loop.Record(e.index);
-  LoopState::TakeSpare(loop.spares.u, s.u);
   s.u = upd.u;
   s.d = upd.d;
   s.beyond_N1 = upd.beyond_N1;
-  LoopState::TakeSpare(loop.spares.x_gain, s.x_gain);
   s.x_gain = upd.x_used;
   if (usable) {
     s.used_k = usable->k;
-    LoopState::TakeSpare(loop.spares.x_used, s.x_used);
     s.x_used = usable->x;
   }
   const network::Transmission t = loop.ca.Send(e.index, e.time_ns);

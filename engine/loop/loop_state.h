@@ -51,23 +51,6 @@ struct LoopState {
   // the camera is still exposing their frame, or their control update is to come
   std::deque<SampleRecord> open;
   std::int64_t first_open_k = 0;
-  // the vectors of settled samples that are not kept, for the next samples to take
-  // (TakeSpare): made as each sample is and freed as it settled, up to three samples at
-  // once, a sample's vectors overfilled malloc's per-thread cache of their size, and
-  // each block past it took the heap's lock
-  struct Spares {
-    static constexpr size_t kHeld = 8;  // of each
-    std::vector<Eigen::VectorXd> x_true, x_measured, x_used, x_gain, u;
-  } spares;
-  // v takes a spare's storage (of its last size) until it is assigned
-  static void TakeSpare(std::vector<Eigen::VectorXd>& from, Eigen::VectorXd& v) {
-    if (from.empty()) return;
-    v.swap(from.back());
-    from.pop_back();
-  }
-  static void Spare(std::vector<Eigen::VectorXd>& to, Eigen::VectorXd& v) {
-    if (v.size() > 0 && to.size() < Spares::kHeld) to.push_back(std::move(v));
-  }
   MetricsAccumulator metrics;
   SampleRecord& Record(std::int64_t k) {
     assert(k >= first_open_k && "a settled sample is not changed again");

@@ -42,7 +42,6 @@ class GroundTruth : public Sensing {
   }
 
   void OnTrigger(LoopState& loop, SampleRecord& s, Tick t_ns) override {
-    LoopState::TakeSpare(loop.spares.x_measured, s.x_measured);
     s.x_measured = s.x_true;
     for (size_t i = 0; i < noise_std_.size(); ++i) {
       if (noise_std_[i] > 0) s.x_measured(static_cast<Eigen::Index>(i)) += noise_rng_.Normal(0.0, noise_std_[i]);

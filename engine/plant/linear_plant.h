@@ -61,7 +61,6 @@ class LinearPlant : public Plant {
               double divergence_norm = 1e6);
 
   Eigen::VectorXd State() const override { return xi_.head(n_); }
-  void StateInto(Eigen::VectorXd& x) const override { x = xi_.head(n_); }
   void SetInput(const Eigen::VectorXd& u) override { xi_.segment(n_, m_) = u; }
   void AdvanceTo(Tick t_ns) override;
   Tick now() const override { return now_; }

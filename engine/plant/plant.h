@@ -52,8 +52,6 @@ class Plant {
  public:
   virtual ~Plant() = default;
   virtual Eigen::VectorXd State() const = 0;
-  // x = State(), into x's storage where it has the size
-  virtual void StateInto(Eigen::VectorXd& x) const { x = State(); }
   virtual void SetInput(const Eigen::VectorXd& u) = 0;
   // advances from now() to t_ns (t_ns ≥ now()) with the current input held
   virtual void AdvanceTo(Tick t_ns) = 0;
