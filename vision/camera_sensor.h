@@ -26,7 +26,7 @@
 // reads about a fifth of the frame.
 //
 // Cost, not result: the optics' maps, the renderer (its GL context, compiled shaders
-// and static layers: some 0.12 s of each run's set-up) and the sensor's fixed pattern
+// and static layers, most of a run's set-up) and the sensor's fixed pattern
 // (PRNU and DSNU, drawn from the camera's pattern_seed) are the camera's rig, a
 // function of the camera, the light and the bodies alone. A sensor that ends gives its
 // rig to its thread's pool, and the next sensor made on that thread with the same
@@ -89,8 +89,8 @@ class CameraSensor {
   CameraSensor& operator=(const CameraSensor&) = delete;
   static RigCounts ThreadRigCounts();
   // the calling thread's idle rigs left to the process's end, which frees their memory
-  // anyway: destroying their GL contexts and LLVM's code would take some 20 ms of a
-  // command's exit (their second renderers are still ended and waited for). For a
+  // anyway, instead of destroying their GL contexts and LLVM's code (their second
+  // renderers are still ended and waited for). For a
   // command's last step on the main thread; builds with sanitizers still destroy them
   // (no leak to report).
   static void LeaveRigsToProcessEnd();

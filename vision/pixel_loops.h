@@ -8,14 +8,8 @@
 // x86-64-v3 (AVX2) and x86-64-v4 (AVX-512); Loops() gives the widest this CPU runs.
 // Each float operation is one IEEE-rounded operation on every level, none is fused with
 // another (the levels are built with -ffp-contract=off), so every level gives the same
-// bits; only the vectors' width differs. Converting a whole frame from the kept terms
-// (BM_DigitizeKept, the data in cache) took 0.27 ms at the baseline, 0.14 ms at v3 and
-// 0.073 ms at v4 on the machine the figures of README were measured on; read from
-// memory, as in an exposure, it is bound by the 13 bytes a pixel read.
-//
-// Undistorting all the camera's pixels (its optics, at start-up; BM_UndistortFrame) took
-// 30.5 ms at the baseline, 9.4 ms at v3 and 4.8 ms at v4 against cv::undistortPoints'
-// 66.5 ms, in the same bits.
+// bits; only the vectors' width differs (BM_DigitizeKept, BM_UndistortFrame and
+// BM_HoughVotes time each level; docs/performance.md).
 //
 // The lens's remap of the output pixels the moving bodies reach (camera_sensor.h) is
 // cv::remap's bilinear interpolation and the vignetting's product, in one pass.

@@ -223,7 +223,7 @@ OsMesaScene::OsMesaScene(const GlSceneSetup& setup) : setup_(setup) {
   const int w = setup_.view.width_px, h = setup_.view.height_px;
   // llvmpipe rasterizes in the calling thread unless the user sets LP_NUM_THREADS: the
   // boxes redrawn each frame are small, and worker threads would cost more in wake-ups
-  // than they save (15 % of a vision run's wall time on 2 cores); read when the first
+  // than they save; read when the first
   // context is made. Once for the process: setenv is not safe against another thread's
   // getenv or setenv, and two bench workers make their first contexts together
   static std::once_flag once;
@@ -433,8 +433,8 @@ const std::uint8_t* OsMesaScene::DrawStatic(double jitter_u_px, double jitter_v_
 }
 
 BoxPixels OsMesaScene::DrawMoving(const rig::Pose& pose, double jitter_u_px, double jitter_v_px, const PixelBox& box) {
-  // the box's colour is not cleared (a scissored colour clear was 0.06 ms of each
-  // sub-frame): its depth is, and a pixel this draw reached has a depth below the
+  // the box's colour is not cleared (a scissored colour clear cost more than the
+  // draw's own fill): its depth is, and a pixel this draw reached has a depth below the
   // cleared 1.0 (every draw here is depth-tested, with writes, and lies well inside the
   // far plane), so the depth says which pixels hold this draw's colour
   Begin(jitter_u_px, jitter_v_px, 0.0f, &box);

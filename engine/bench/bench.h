@@ -98,8 +98,8 @@ struct BenchPool {
 
 // Runs this shard's jobs on `workers` workers, each with its own renderer: forked
 // processes when there are two or more and this process has one thread (llvmpipe
-// rasterizes one process's contexts in turn, under its screen's lock: two worker
-// threads took 1.41 of two processes' wall time for the shipped bench), else threads.
+// rasterizes one process's contexts in turn, under its screen's lock, so that worker
+// threads would mostly wait for each other), else threads.
 // Calls progress(done, total) as runs finish and `samples_of` with the rows of the
 // nominal runs of the first seed (for the time-series plot), both in this thread.
 // Where `pool` is given, it is set to the workers the jobs ran on.

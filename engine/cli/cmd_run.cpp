@@ -34,9 +34,9 @@ std::vector<std::string> ControllerNameList() {
 
 struct RunFlags {
   bool force = false, keep_partial = false, profile = false;
-  // "auto", "1" or "2": a second renderer, in a process of its own, draws every other
-  // sub-frame; a 30 s bench_nipvss run on two CPUs took 0.84 of one renderer's wall
-  // time (10 pairs), but with a video 1.05, since libx264 takes the second CPU
+  // "auto", "1" or "2": a second renderer, in a process of its own, draws part of each
+  // exposure on the second CPU; auto leaves it out with a video, whose encoder takes
+  // that CPU
   std::string render_threads = "auto";
 };
 

@@ -145,7 +145,7 @@ struct RunOptions {
   // either way
   int render_threads = 1;
   // time each stage (RunResult::profile, `twin run --profile`); without it the loop reads
-  // no clock per event (two reads an event were 6 % of the Section VI scene's wall time)
+  // no clock per event
   bool profile = false;
 };
 

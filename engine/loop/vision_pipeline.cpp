@@ -8,7 +8,7 @@ namespace {
 // The noise table of `seed`'s "camera/noise" stream, and `rng` (that stream) past it.
 // The last one made on this thread is kept with the stream's state after it: a bench
 // worker takes the jobs of one seed one after another (RunBench), and each run would
-// draw the same 2^19 normals again (Box–Muller, some 8 ms). Cost, not result.
+// draw the same 2^19 normals again (Box–Muller). Cost, not result.
 struct Drawn {
   std::uint64_t seed = 0;
   vision::NormalDraws table;

@@ -10,8 +10,8 @@ namespace {
 // White text with a dark edge, legible on any part of the frame: the text's coverage,
 // spread by one pixel each way (a 3 × 3 maximum) and moved one pixel right and down,
 // darkens what lies under it, and the text is drawn over that. (A black copy of the
-// text drawn with OpenCV's anti-aliased 2-pixel strokes looks alike and costs ten
-// times as much: 0.25 ms a line, most of a video frame's drawing.)
+// text drawn with OpenCV's anti-aliased 2-pixel strokes looks alike and costs about
+// ten times as much.)
 void EdgedText(cv::Mat& bgr, const std::string& text, const cv::Point& org, double scale) {
   constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
   int baseline = 0;

@@ -5,7 +5,7 @@
 //
 // Why not cv::VideoWriter for H.264 as well: it gives libx264 its default preset
 // (medium) and has no way to choose another, and medium's trellis quantization on the
-// sensor's noisy frames took 46 % of a run's wall time with a video. CRF 23 is what
+// sensor's noisy frames took much of a run's wall time with a video. CRF 23 is what
 // OpenCV asks for; the preset changes how hard the encoder searches, not the quality
 // it aims at.
 //
