@@ -89,6 +89,12 @@ struct Shard {
   int index = 0, count = 1;
 };
 
+// One job's run(s): a nominal or sweep run, or a margin's bisection. `csv`, when not
+// null, receives the nominal run's samples.csv.
+BenchRun RunJob(const Scene& scene, const BenchJob& job, std::string* csv);
+// only the first seed's nominal runs give their samples (for the time-series plot)
+bool KeepsSamples(const Scene& scene, const BenchJob& job);
+
 // How a shard's jobs ran: on this many workers, processes or threads.
 struct BenchPool {
   int workers = 1;

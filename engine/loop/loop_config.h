@@ -30,7 +30,9 @@ namespace twin::engine {
 //   vision        the camera in the loop (camera and vision sections)
 // The ground-truth parameters stay in the scene while vision is on, so that
 // `--set sensing.source=ground_truth` switches a scene to them. Adding a source: its
-// name here and its strategy in a sensing_NAME.cpp (MakeSensing dispatches on it).
+// value here and its name in SensingConfig's Fields, its strategy (the Sensing
+// interface) and its case in MakeSensing (engine/loop/sensing.cpp), which has no
+// default: a source without a strategy does not compile.
 enum class SensingSource { kGroundTruth, kVision };
 
 // The velocities the controller gets (cart-pendulum, x = [α, θ, α', θ']):

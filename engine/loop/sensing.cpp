@@ -3,6 +3,7 @@
 #include <cassert>
 #include <cmath>
 #include <deque>
+#include <stdexcept>
 
 #include "engine/core/random.h"
 #include "engine/loop/compute_time.h"
@@ -205,9 +206,15 @@ class Vision : public Sensing {
 
 }  // namespace
 
+// one case per SensingSource and no default: a source without its strategy does not
+// compile (-Wswitch)
 std::unique_ptr<Sensing> MakeSensing(const LoopConfig& config, bool frames_wanted, int render_threads) {
-  if (config.vision_sensing()) return std::make_unique<Vision>(config, render_threads, frames_wanted);
-  return std::make_unique<GroundTruth>(config, config.sensing, frames_wanted, render_threads);
+  switch (config.sensing.source) {
+    case SensingSource::kGroundTruth:
+      return std::make_unique<GroundTruth>(config, config.sensing, frames_wanted, render_threads);
+    case SensingSource::kVision: return std::make_unique<Vision>(config, render_threads, frames_wanted);
+  }
+  throw std::logic_error("sensing: a source without a strategy");
 }
 
 }  // namespace twin::engine
