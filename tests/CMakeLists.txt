@@ -25,20 +25,23 @@ twin_test(control_tests
 )
 
 set(TWIN_TEST_LIBS twin_engine)
+# one folder per engine layer (engine/LAYER), one binary for them all
 twin_test(engine_tests
-  engine/scene_test.cpp
-  engine/scene_roundtrip_test.cpp
-  engine/cli_test.cpp
-  engine/bullet_plant_test.cpp
-  engine/rig_bodies_test.cpp
-  engine/closed_loop_test.cpp
-  engine/bench_test.cpp
-  engine/reliability_test.cpp
-  engine/scene_fuzz_test.cpp
-  engine/fault_scenes_test.cpp
-  engine/model_ingredients_test.cpp
-  engine/linear_plant_test.cpp
+  engine/rig/rig_bodies_test.cpp
+  engine/plant/bullet_plant_test.cpp
+  engine/plant/linear_plant_test.cpp
+  engine/plant/model_ingredients_test.cpp
+  engine/loop/closed_loop_test.cpp
+  engine/loop/fault_scenes_test.cpp
+  engine/scene/scene_test.cpp
+  engine/scene/scene_roundtrip_test.cpp
+  engine/scene/scene_fuzz_test.cpp
+  engine/scene/reliability_test.cpp
+  engine/outputs/video_test.cpp
+  engine/bench/bench_test.cpp
+  engine/cli/cli_test.cpp
 )
+target_include_directories(engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
 target_link_libraries(engine_tests PRIVATE twin_bullet opencv_imgcodecs opencv_videoio)
 target_compile_definitions(engine_tests PRIVATE TWIN_BINARY="$<TARGET_FILE:twin>")
 add_dependencies(engine_tests twin)
