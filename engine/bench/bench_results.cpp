@@ -222,9 +222,16 @@ nlohmann::json BenchResults(const Scene& scene, const std::vector<BenchRun>& run
   return out;
 }
 
-std::string BenchReport(const Scene& scene, const nlohmann::json& results, const std::vector<BenchRun>& runs) {
-  std::ostringstream o;
-  o.precision(4);
+namespace {
+
+const char* const kFig8[] = {"MCP_m", "SCP_m", "MPA_rad", "SPA_rad"};
+
+// a ratio as report.md prints it, "–" where it is null
+std::string Ratio(const nlohmann::json& v) {
+  return v.is_null() ? std::string("–") : std::to_string(v.get<double>()).substr(0, 6);
+}
+
+void ReportMetrics(std::ostringstream& o, const Scene& scene, const nlohmann::json& results) {
   o << "# twin bench: " << scene.file << "\n\n"
     << results["seeds"] << " seeds from " << results["first_seed"] << ", " << scene.simulation.duration_s
     << " s each; common random numbers (one seed fixes every delay, loss and noise draw for all controllers).\n\n"
@@ -239,86 +246,101 @@ std::string BenchReport(const Scene& scene, const nlohmann::json& results, const
       o << " " << c["metrics"][m]["mean"].get<double>() << " ± " << c["metrics"][m]["ci95"].get<double>() << " |";
     o << "\n";
   }
+}
+
+// Fig. 8's indices normalized to bench.normalize_to, and where each controller does
+// better than it (a ratio below 1)
+void ReportNormalized(std::ostringstream& o, const Scene& scene, const nlohmann::json& results) {
   const std::string& base = scene.bench.normalize_to;
+  if (!results["controllers"].contains(base)) return;
   const std::string key = NormalizedKey(base);
-  if (results["controllers"].contains(base)) {
-    o << "\n## Normalized to " << base << " (Fig. 8; smaller is better)\n\n| controller | MCP | SCP | MPA | SPA "
-         "|\n|---|---|---|---|---|\n";
-    for (const auto& [name, c] : results["controllers"].items()) {
-      o << "| " << name << " |";
-      for (const char* m : {"MCP_m", "SCP_m", "MPA_rad", "SPA_rad"}) {
-        const auto& v = c[key][m];
-        o << " " << (v.is_null() ? std::string("–") : std::to_string(v.get<double>()).substr(0, 6)) << " |";
-      }
-      o << "\n";
-    }
-    // where each controller does better than the one normalized to (a ratio below 1)
+  o << "\n## Normalized to " << base << " (Fig. 8; smaller is better)\n\n| controller | MCP | SCP | MPA | SPA "
+       "|\n|---|---|---|---|---|\n";
+  for (const auto& [name, c] : results["controllers"].items()) {
+    o << "| " << name << " |";
+    for (const char* m : kFig8) o << " " << Ratio(c[key][m]) << " |";
     o << "\n";
-    for (const auto& [name, c] : results["controllers"].items()) {
-      if (name == base) continue;
-      std::string better;
-      for (const char* m : {"MCP_m", "SCP_m", "MPA_rad", "SPA_rad"})
-        if (!c[key][m].is_null() && c[key][m].get<double>() < 1) better += (better.empty() ? "" : ", ") + std::string(m);
-      o << "- " << name << " does better than " << base << " on: " << (better.empty() ? "nothing" : better) << "\n";
-    }
   }
-  if (scene.bench.sweep) {
-    o << "\n## Sweep (" << (scene.bench.sweep->mode == SweepMode::kGrid ? "grid" : "one key at a time") << ", "
-      << scene.bench.sweep->duration_s
-      << " s runs; mean over seeds; normalized to " << base << " at the same point)\n\n| point | controller | "
-      << "survival | SCP_m | SPA_rad | MCP/" << base << " | SCP/" << base << " | MPA/" << base << " | SPA/" << base
-      << " | margin median (min) |\n|---|---|---|---|---|---|---|---|---|---|\n";
-    const auto& controllers = results["controllers"];
-    const size_t n_points = controllers.begin()->at("sweep").size();
-    for (size_t p = 0; p < n_points; ++p) {
-      for (const auto& [name, c] : controllers.items()) {
-        const auto& e = c["sweep"][p];
-        std::string label;
-        for (const auto& [k, v] : e["settings"].items())
-          label += (label.empty() ? "" : ", ") + k + " = " + v.get<std::string>();
-        o << "| " << label << " | " << name << " | " << e["survival"].get<double>() << " | "
-          << e["metrics"]["SCP_m"]["mean"].get<double>() << " | " << e["metrics"]["SPA_rad"]["mean"].get<double>()
-          << " |";
-        for (const char* m : {"MCP_m", "SCP_m", "MPA_rad", "SPA_rad"}) {
-          const nlohmann::json v = e.contains(key) ? e[key][m] : nlohmann::json();
-          o << " " << (v.is_null() ? std::string("–") : std::to_string(v.get<double>()).substr(0, 6)) << " |";
-        }
-        if (e.contains("margin")) {
-          const auto& g = e["margin"];
-          o << " " << (g["median_censored"].get<bool>() ? "≥ " : "") << g["median"].get<double>() << " ("
-            << g["min"].get<double>() << ") |";
-        } else {
-          o << " – |";
-        }
-        o << "\n";
-      }
-    }
-    if (controllers.begin()->contains("delay_margin_s")) {
-      o << "\n| controller | delay margin: τsc bound every seed survives (s) | delay scale |\n|---|---|---|\n";
-      for (const auto& [name, c] : controllers.items())
-        o << "| " << name << " | " << c["delay_margin_s"] << " | " << c["delay_margin_scale"] << " |\n";
-    }
+  o << "\n";
+  for (const auto& [name, c] : results["controllers"].items()) {
+    if (name == base) continue;
+    std::string better;
+    for (const char* m : kFig8)
+      if (!c[key][m].is_null() && c[key][m].get<double>() < 1) better += (better.empty() ? "" : ", ") + std::string(m);
+    o << "- " << name << " does better than " << base << " on: " << (better.empty() ? "nothing" : better) << "\n";
   }
-  if (const auto& m = scene.bench.margin) {
-    o << "\n## Margin of " << m->key << " (bisection in [" << m->lo << ", " << m->hi << "] to " << m->tolerance << ", "
-      << m->duration_s
-      << " s runs)\n\n| controller | median | min | censored at hi | below lo |\n|---|---|---|---|---|\n";
-    for (const auto& [name, c] : results["controllers"].items()) {
-      const auto& g = c["margin"];
-      o << "| " << name << " | " << (g["median_censored"].get<bool>() ? "≥ " : "") << g["median"].get<double>() << " | "
-        << g["min"].get<double>() << " | " << g["censored"] << " | " << g["below_lo"] << " |\n";
-    }
+}
+
+// one row of the sweep's table: a point's settings, a controller's indices there
+void ReportSweepRow(std::ostringstream& o, const std::string& name, const nlohmann::json& e, const std::string& key) {
+  std::string label;
+  for (const auto& [k, v] : e["settings"].items()) label += (label.empty() ? "" : ", ") + k + " = " + v.get<std::string>();
+  o << "| " << label << " | " << name << " | " << e["survival"].get<double>() << " | "
+    << e["metrics"]["SCP_m"]["mean"].get<double>() << " | " << e["metrics"]["SPA_rad"]["mean"].get<double>() << " |";
+  for (const char* m : kFig8) o << " " << Ratio(e.contains(key) ? e[key][m] : nlohmann::json()) << " |";
+  if (e.contains("margin")) {
+    const auto& g = e["margin"];
+    o << " " << (g["median_censored"].get<bool>() ? "≥ " : "") << g["median"].get<double>() << " ("
+      << g["min"].get<double>() << ") |";
+  } else {
+    o << " – |";
   }
+  o << "\n";
+}
+
+void ReportSweep(std::ostringstream& o, const Scene& scene, const nlohmann::json& results) {
+  if (!scene.bench.sweep) return;
+  const std::string& base = scene.bench.normalize_to;
+  o << "\n## Sweep (" << (scene.bench.sweep->mode == SweepMode::kGrid ? "grid" : "one key at a time") << ", "
+    << scene.bench.sweep->duration_s << " s runs; mean over seeds; normalized to " << base
+    << " at the same point)\n\n| point | controller | survival | SCP_m | SPA_rad | MCP/" << base << " | SCP/" << base
+    << " | MPA/" << base << " | SPA/" << base << " | margin median (min) |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  const auto& controllers = results["controllers"];
+  const size_t n_points = controllers.begin()->at("sweep").size();
+  for (size_t p = 0; p < n_points; ++p)
+    for (const auto& [name, c] : controllers.items()) ReportSweepRow(o, name, c["sweep"][p], NormalizedKey(base));
+  if (controllers.begin()->contains("delay_margin_s")) {
+    o << "\n| controller | delay margin: τsc bound every seed survives (s) | delay scale |\n|---|---|---|\n";
+    for (const auto& [name, c] : controllers.items())
+      o << "| " << name << " | " << c["delay_margin_s"] << " | " << c["delay_margin_scale"] << " |\n";
+  }
+}
+
+void ReportMargin(std::ostringstream& o, const Scene& scene, const nlohmann::json& results) {
+  const auto& m = scene.bench.margin;
+  if (!m) return;
+  o << "\n## Margin of " << m->key << " (bisection in [" << m->lo << ", " << m->hi << "] to " << m->tolerance << ", "
+    << m->duration_s << " s runs)\n\n| controller | median | min | censored at hi | below lo |\n|---|---|---|---|---|\n";
+  for (const auto& [name, c] : results["controllers"].items()) {
+    const auto& g = c["margin"];
+    o << "| " << name << " | " << (g["median_censored"].get<bool>() ? "≥ " : "") << g["median"].get<double>() << " | "
+      << g["min"].get<double>() << " | " << g["censored"] << " | " << g["below_lo"] << " |\n";
+  }
+}
+
+void ReportMachine(std::ostringstream& o, const Scene& scene, const std::vector<BenchRun>& runs) {
   double wall = 0;
   for (const BenchRun& r : runs) wall += r.wall_s;
   utsname u{};
   uname(&u);
   o << "\n## Machine and versions\n\n- " << std::thread::hardware_concurrency() << " hardware threads, " << u.sysname
-    << " " << u.release << " " << u.machine << "\n- twin " TWIN_VERSION ", Bullet " << BulletVersion() << " (double), OpenCV "
-    << CV_VERSION << ", Eigen " << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION << "." << EIGEN_MINOR_VERSION
-    << "\n- " << runs.size() << " runs, " << wall << " s of run wall time in all\n"
+    << " " << u.release << " " << u.machine << "\n- twin " TWIN_VERSION ", Bullet " << BulletVersion()
+    << " (double), OpenCV " << CV_VERSION << ", Eigen " << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION << "."
+    << EIGEN_MINOR_VERSION << "\n- " << runs.size() << " runs, " << wall << " s of run wall time in all\n"
     << "\n## Scene (resolved)\n\n```json\n"
     << SceneToJson(scene).dump(2) << "\n```\n";
+}
+
+}  // namespace
+
+std::string BenchReport(const Scene& scene, const nlohmann::json& results, const std::vector<BenchRun>& runs) {
+  std::ostringstream o;
+  o.precision(4);
+  ReportMetrics(o, scene, results);
+  ReportNormalized(o, scene, results);
+  ReportSweep(o, scene, results);
+  ReportMargin(o, scene, results);
+  ReportMachine(o, scene, runs);
   return o.str();
 }
 
