@@ -113,114 +113,139 @@ void Send(int fd, const nlohmann::json& message) {
 // screen (llvmpipe rasterizes a screen's scenes one at a time, under its lock, so
 // threads of one process take turns drawing); they take jobs from a counter in shared
 // memory, as the threads would, and send their runs back through pipes.
-void RunInProcesses(const Scene& scene, const std::vector<BenchJob>& jobs, int workers, bool want_csv,
-                    const std::function<void(size_t, BenchRun, const std::string*)>& finished) {
-  static_assert(std::atomic<size_t>::is_always_lock_free, "the job counter is shared between processes");
+using Finished = std::function<void(size_t, BenchRun, const std::string*)>;
+
+// The forked workers, their pipes and the job counter they share; whatever happens,
+// no worker outlives this and the shared page goes.
+struct Workers {
   struct Child {
     pid_t pid = -1;
     int fd = -1;  // the read end of its pipe, -1 once it is closed
     std::string buffer;
   };
-  // whatever happens here, no worker outlives this call and the shared page goes
-  struct Workers {
-    std::atomic<size_t>* next = nullptr;
-    std::vector<Child> children;
-    bool reaped = false;
-    ~Workers() {
-      if (!reaped)
-        for (const Child& c : children) ::kill(c.pid, SIGTERM);
-      for (const Child& c : children) {
-        if (c.fd >= 0) ::close(c.fd);
-        if (!reaped)
-          while (::waitpid(c.pid, nullptr, 0) < 0 && errno == EINTR) {
-          }
+  std::atomic<size_t>* next = nullptr;
+  std::vector<Child> children;
+  bool reaped = false;
+  std::string error;  // the first error a worker sent
+  bool user_error = false;
+
+  Workers(const Scene& scene, const std::vector<BenchJob>& jobs, int workers, bool want_csv) {
+    static_assert(std::atomic<size_t>::is_always_lock_free, "the job counter is shared between processes");
+    void* shared =
+        ::mmap(nullptr, sizeof(std::atomic<size_t>), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+    if (shared == MAP_FAILED) throw std::runtime_error(std::string("bench: mmap: ") + std::strerror(errno));
+    next = new (shared) std::atomic<size_t>(0);
+    for (int i = 0; i < workers; ++i) {
+      int fds[2];
+      if (::pipe(fds) != 0) throw std::runtime_error(std::string("bench: pipe: ") + std::strerror(errno));
+      std::cout.flush(), std::cerr.flush();
+      const pid_t pid = ::fork();
+      if (pid < 0) {
+        ::close(fds[0]), ::close(fds[1]);
+        throw std::runtime_error(std::string("bench: fork: ") + std::strerror(errno));
       }
-      if (next) ::munmap(next, sizeof(std::atomic<size_t>));
+      if (pid == 0) {
+        ::close(fds[0]);
+        for (const Child& c : children) ::close(c.fd);
+        WorkerProcess(scene, jobs, want_csv, next, fds[1]);
+      }
+      ::close(fds[1]);
+      children.push_back({pid, fds[0], {}});
     }
-  } w;
-  void* shared =
-      ::mmap(nullptr, sizeof(std::atomic<size_t>), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
-  if (shared == MAP_FAILED) throw std::runtime_error(std::string("bench: mmap: ") + std::strerror(errno));
-  w.next = new (shared) std::atomic<size_t>(0);
-  for (int i = 0; i < workers; ++i) {
-    int fds[2];
-    if (::pipe(fds) != 0) throw std::runtime_error(std::string("bench: pipe: ") + std::strerror(errno));
-    std::cout.flush(), std::cerr.flush();
-    const pid_t pid = ::fork();
-    if (pid < 0) {
-      ::close(fds[0]), ::close(fds[1]);
-      throw std::runtime_error(std::string("bench: fork: ") + std::strerror(errno));
-    }
-    if (pid == 0) {
-      ::close(fds[0]);
-      for (const Child& c : w.children) ::close(c.fd);
-      WorkerProcess(scene, jobs, want_csv, w.next, fds[1]);
-    }
-    ::close(fds[1]);
-    w.children.push_back({pid, fds[0], {}});
   }
-  std::string error;
-  bool user_error = false, forwarded = false;
-  for (;;) {
-    if (core::StopFlag().load() && !forwarded) {
-      // SIGTERM reaches this process alone; SIGINT from a terminal reaches them all
-      for (const Child& c : w.children) ::kill(c.pid, SIGTERM);
-      forwarded = true;
+  Workers(const Workers&) = delete;
+  Workers& operator=(const Workers&) = delete;
+  ~Workers() {
+    if (!reaped)
+      for (const Child& c : children) ::kill(c.pid, SIGTERM);
+    for (const Child& c : children) {
+      if (c.fd >= 0) ::close(c.fd);
+      if (!reaped)
+        while (::waitpid(c.pid, nullptr, 0) < 0 && errno == EINTR) {
+        }
     }
-    std::vector<pollfd> polls;
-    std::vector<Child*> polled;
-    for (Child& c : w.children) {
-      if (c.fd < 0) continue;
-      polls.push_back({c.fd, POLLIN, 0});
-      polled.push_back(&c);
-    }
-    if (polls.empty()) break;
-    if (::poll(polls.data(), polls.size(), 100) < 0 && errno != EINTR)
-      throw std::runtime_error(std::string("bench: poll: ") + std::strerror(errno));
-    for (size_t p = 0; p < polls.size(); ++p) {
-      if (!(polls[p].revents & (POLLIN | POLLHUP | POLLERR))) continue;
-      Child& c = *polled[p];
-      char chunk[1 << 16];
-      const ssize_t k = ::read(c.fd, chunk, sizeof chunk);
-      if (k < 0 && errno == EINTR) continue;
-      if (k <= 0) {
-        ::close(c.fd);
-        c.fd = -1;
+    if (next) ::munmap(next, sizeof(std::atomic<size_t>));
+  }
+
+  // the whole messages in c's buffer (a length, then that many bytes of JSON): a run to
+  // `finished`, or an error kept (the others then take no new job)
+  void Drain(Child& c, size_t job_count, const Finished& finished) {
+    std::uint64_t n = 0;
+    while (c.buffer.size() >= sizeof n && (std::memcpy(&n, c.buffer.data(), sizeof n), c.buffer.size() >= sizeof n + n)) {
+      const nlohmann::json m = nlohmann::json::parse(c.buffer.substr(sizeof n, n));
+      c.buffer.erase(0, sizeof n + n);
+      if (m.contains("error")) {
+        if (error.empty()) error = m["error"].get<std::string>(), user_error = m["user"].get<bool>();
+        next->store(job_count);
         continue;
       }
-      c.buffer.append(chunk, static_cast<size_t>(k));
-      // whole messages: a length, then that many bytes of JSON
-      std::uint64_t n = 0;
-      while (c.buffer.size() >= sizeof n &&
-             (std::memcpy(&n, c.buffer.data(), sizeof n), c.buffer.size() >= sizeof n + n)) {
-        const nlohmann::json m = nlohmann::json::parse(c.buffer.substr(sizeof n, n));
-        c.buffer.erase(0, sizeof n + n);
-        if (m.contains("error")) {
-          if (error.empty()) error = m["error"].get<std::string>(), user_error = m["user"].get<bool>();
-          w.next->store(jobs.size());  // the others take no new job
+      const std::string csv = m.contains("csv") ? m["csv"].get<std::string>() : std::string();
+      finished(m["i"].get<size_t>(), m["run"].get<BenchRun>(), m.contains("csv") ? &csv : nullptr);
+    }
+  }
+
+  // reads the pipes until every worker has closed its end; a stop request is passed on
+  void Pump(size_t job_count, const Finished& finished) {
+    bool forwarded = false;
+    for (;;) {
+      if (core::StopFlag().load() && !forwarded) {
+        // SIGTERM reaches this process alone; SIGINT from a terminal reaches them all
+        for (const Child& c : children) ::kill(c.pid, SIGTERM);
+        forwarded = true;
+      }
+      std::vector<pollfd> polls;
+      std::vector<Child*> polled;
+      for (Child& c : children) {
+        if (c.fd < 0) continue;
+        polls.push_back({c.fd, POLLIN, 0});
+        polled.push_back(&c);
+      }
+      if (polls.empty()) return;
+      if (::poll(polls.data(), polls.size(), 100) < 0 && errno != EINTR)
+        throw std::runtime_error(std::string("bench: poll: ") + std::strerror(errno));
+      for (size_t p = 0; p < polls.size(); ++p) {
+        if (!(polls[p].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+        Child& c = *polled[p];
+        char chunk[1 << 16];
+        const ssize_t k = ::read(c.fd, chunk, sizeof chunk);
+        if (k < 0 && errno == EINTR) continue;
+        if (k <= 0) {
+          ::close(c.fd);
+          c.fd = -1;
           continue;
         }
-        const std::string csv = m.contains("csv") ? m["csv"].get<std::string>() : std::string();
-        finished(m["i"].get<size_t>(), m["run"].get<BenchRun>(), m.contains("csv") ? &csv : nullptr);
+        c.buffer.append(chunk, static_cast<size_t>(k));
+        Drain(c, job_count, finished);
       }
     }
   }
-  std::string ended;
-  for (const Child& c : w.children) {
-    int status = 0;
-    while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    if (WIFSIGNALED(status) && ended.empty() && !core::StopFlag().load())
-      ended = "bench: a worker process ended by signal " + std::to_string(WTERMSIG(status));
-  }
-  w.reaped = true;
-  if (!error.empty()) {
-    if (user_error) throw core::UserError(error);
-    throw std::runtime_error(error);
-  }
-  if (!ended.empty()) throw std::runtime_error(ended);
-}
 
+  // waits for every worker; throws the first error a worker sent, or names a worker
+  // that a signal ended (the OOM killer's SIGKILL) unless this command was stopped
+  void Reap() {
+    std::string ended;
+    for (const Child& c : children) {
+      int status = 0;
+      while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      if (WIFSIGNALED(status) && ended.empty() && !core::StopFlag().load())
+        ended = "bench: a worker process ended by signal " + std::to_string(WTERMSIG(status));
+    }
+    reaped = true;
+    if (!error.empty()) {
+      if (user_error) throw core::UserError(error);
+      throw std::runtime_error(error);
+    }
+    if (!ended.empty()) throw std::runtime_error(ended);
+  }
+};
+
+void RunInProcesses(const Scene& scene, const std::vector<BenchJob>& jobs, int workers, bool want_csv,
+                    const Finished& finished) {
+  Workers w(scene, jobs, workers, want_csv);
+  w.Pump(jobs.size(), finished);
+  w.Reap();
+}
 
 }  // namespace
 
