@@ -99,7 +99,66 @@ void WriteRunFiles(const engine::Scene& scene, const engine::RunResult& r, const
   engine::WriteFileAtomically(out_dir + "/summary.json", engine::SummaryJson(scene, r, controller, stages));
 }
 
-void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine::VideoOptions video, RunFlags flags) {
+// what a command that writes into --out must remove again unless its files are all
+// written: the folder's files (OutputDir) and the video
+struct Abandoned {
+  const engine::OutputDir& out;
+  engine::VideoWriter* video = nullptr;
+  bool kept = false;
+  ~Abandoned() {
+    if (kept) return;
+    if (video) video->Abandon();
+    out.Abandon();
+  }
+};
+
+// the video's writer (null without --video), checked before anything is created; it
+// takes the run's frames
+std::unique_ptr<engine::VideoWriter> MakeVideo(const engine::Scene& scene, const std::string& out_dir,
+                                               engine::VideoOptions video, engine::RunOptions& options) {
+  if (video.path.empty()) return nullptr;
+  RequireCartPendulum(scene, "a video");
+  engine::CheckVideoPath(video.path, out_dir);
+  video.label = options.controller + "  seed " + std::to_string(scene.simulation.seed);
+  video.duration_s = scene.simulation.duration_s;
+  auto writer = std::make_unique<engine::VideoWriter>(video, scene.design.sampling.period_s);
+  options.frame_sink = [w = writer.get()](const engine::FrameView& f) { w->Add(f); };
+  return writer;
+}
+
+// the files twin run writes into out_dir: what --force clears and an interrupted run removes
+std::vector<std::string> OwnedFiles(const std::string& out_dir, const std::string& video_path) {
+  std::vector<std::string> owned = {"samples.csv", "summary.json", "compute_times.csv"};
+  if (video_path.empty()) return owned;
+  const std::filesystem::path v(video_path);
+  if (std::filesystem::absolute(v.parent_path()).lexically_normal() ==
+      std::filesystem::absolute(out_dir).lexically_normal()) {
+    owned.push_back(v.filename().string());
+    owned.push_back(std::filesystem::path(v).replace_extension(".avi").filename().string());
+  }
+  return owned;
+}
+
+// the video's last frame with the run's status, and the file's name; its wall time, s
+double FinishVideo(engine::VideoWriter& writer, const engine::RunResult& r) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::string written = writer.Finish(std::string("status: ") + engine::ToString(r.status));
+  std::cout << "wrote " << written << " (" << writer.codec() << ")\n";
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void PrintRun(const engine::Scene& scene, const engine::RunResult& r, const std::string& controller,
+              const std::string& out_dir, double video_finish_s) {
+  std::cout << "status " << engine::ToString(r.status) << " at t = " << r.end_time_s << " s (" << controller
+            << ", seed " << scene.simulation.seed << "); max |θ| = " << r.metrics.max_abs_theta_rad
+            << ", SCP = " << r.metrics.SCP_m << ", SPA = " << r.metrics.SPA_rad << "; "
+            << r.simulated_s / std::max(r.wall_s + video_finish_s, 1e-9) << "× real time\n"
+            << "wrote " << out_dir << "/samples.csv and " << out_dir << "/summary.json\n";
+  if (r.frames > 0) std::cout << r.frames << " frames, " << r.frames_without_detection << " without a detection\n";
+}
+
+void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, const engine::VideoOptions& video,
+                 RunFlags flags) {
   engine::RunOptions options;
   options.controller = scene.simulation.controller;
   options.stop = &core::StopFlag();
@@ -107,66 +166,29 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, engine:
   options.profile = flags.profile;
   if (StderrIsTerminal()) options.progress = ShowProgress;
   // everything is checked before anything is created
-  std::unique_ptr<engine::VideoWriter> writer;
-  std::vector<std::string> owned = {"samples.csv", "summary.json", "compute_times.csv"};
-  if (!video.path.empty()) {
-    RequireCartPendulum(scene, "a video");
-    engine::CheckVideoPath(video.path, out_dir);
-    video.label = options.controller + "  seed " + std::to_string(scene.simulation.seed);
-    video.duration_s = scene.simulation.duration_s;
-    writer = std::make_unique<engine::VideoWriter>(video, scene.design.sampling.period_s);
-    options.frame_sink = [&](const engine::FrameView& f) { writer->Add(f); };
-    const std::filesystem::path v(video.path);
-    if (std::filesystem::absolute(v.parent_path()).lexically_normal() ==
-        std::filesystem::absolute(out_dir).lexically_normal()) {
-      owned.push_back(v.filename().string());
-      owned.push_back(std::filesystem::path(v).replace_extension(".avi").filename().string());
-    }
-  }
-  const engine::OutputDir out(out_dir, owned, flags.force);
+  const std::unique_ptr<engine::VideoWriter> writer = MakeVideo(scene, out_dir, video, options);
+  const engine::OutputDir out(out_dir, OwnedFiles(out_dir, video.path), flags.force);
+  // a run that cannot start, fails inside (no renderer, say) or is stopped leaves nothing
+  Abandoned abandoned{out, writer.get()};
   StreamedSamples samples(scene, out_dir);
   samples.Connect(options);
-  engine::RunResult r;
-  try {
-    r = engine::RunClosedLoop(scene, options);
-  } catch (...) {
-    // a run that could not start or fails inside (no renderer, say) leaves nothing
-    if (writer) writer->Abandon();
-    out.Abandon();
-    throw;
-  }
+  const engine::RunResult r = engine::RunClosedLoop(scene, options);
   if (r.status == engine::RunStatus::kInterrupted) {
     if (writer) writer->Abandon();
+    abandoned.video = nullptr;
     if (flags.keep_partial) {
       WriteRunFiles(scene, r, options.controller, out_dir, samples);
+      abandoned.kept = true;
       std::cerr << "interrupted at t = " << r.end_time_s << " s; partial results in " << out_dir << "\n";
-    } else {
-      out.Abandon();
     }
     core::ThrowIfStopped();
   }
-  double video_finish_s = 0;
-  if (writer) {
-    const auto start = std::chrono::steady_clock::now();
-    std::string written;
-    try {
-      written = writer->Finish(std::string("status: ") + engine::ToString(r.status));
-    } catch (...) {
-      writer->Abandon();
-      out.Abandon();
-      throw;
-    }
-    video_finish_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::cout << "wrote " << written << " (" << writer->codec() << ")\n";
-  }
+  const double video_finish_s = writer ? FinishVideo(*writer, r) : 0.0;
+  abandoned.video = nullptr;  // the video is written
   for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
   WriteRunFiles(scene, r, options.controller, out_dir, samples, flags.profile, video_finish_s);
-  std::cout << "status " << engine::ToString(r.status) << " at t = " << r.end_time_s << " s (" << options.controller
-            << ", seed " << scene.simulation.seed << "); max |θ| = " << r.metrics.max_abs_theta_rad
-            << ", SCP = " << r.metrics.SCP_m << ", SPA = " << r.metrics.SPA_rad << "; "
-            << r.simulated_s / std::max(r.wall_s + video_finish_s, 1e-9) << "× real time\n"
-            << "wrote " << out_dir << "/samples.csv and " << out_dir << "/summary.json\n";
-  if (r.frames > 0) std::cout << r.frames << " frames, " << r.frames_without_detection << " without a detection\n";
+  abandoned.kept = true;
+  PrintRun(scene, r, options.controller, out_dir, video_finish_s);
 }
 
 }  // namespace
