@@ -40,6 +40,8 @@ twin_test(engine_tests
   engine/outputs/video_test.cpp
   engine/bench/bench_test.cpp
   engine/cli/cli_test.cpp
+  engine/cli/cli_run_test.cpp
+  engine/cli/cli_vision_test.cpp
 )
 target_include_directories(engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
 target_link_libraries(engine_tests PRIVATE twin_bullet opencv_imgcodecs opencv_videoio)
