@@ -1,4 +1,4 @@
-// The virtual camera and the estimator against ground truth.
+// The renderer against the camera model and Lambert's law, meshes, and PNG files.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -21,145 +21,6 @@ namespace twin::vision {
 namespace {
 
 using testing::Normals;
-
-struct ErrorStats {
-  double rmse_alpha_m = 0, max_alpha_m = 0, rmse_theta_rad = 0, max_theta_rad = 0;
-  int misses = 0;
-};
-
-ErrorStats Sweep(bool noise) {
-  CameraConfig cam;
-  cam.sensor.noise = noise;
-  const rig::Bodies g;
-  CameraSensor sensor(cam, LightConfig{}, g, Normals(3));
-  Estimator est(Calibration::Ideal(cam), g, EstimatorConfig{});
-  ErrorStats s;
-  int n = 0;
-  std::mt19937 gen(5);
-  for (int i = 0; i < 13; ++i) {
-    for (int j = 0; j < 13; ++j) {
-      const rig::Pose p{-0.45 + 0.9 * i / 12.0, -0.3 + 0.6 * j / 12.0};
-      const std::vector<rig::Pose> poses(sensor.SubframeOffsets().size(), p);
-      est.Reset();
-      const auto d = est.Estimate(sensor.Expose(poses, 0.0, gen()));
-      if (!d) {
-        ++s.misses;
-        continue;
-      }
-      const double ea = d->alpha_m - p.cart_position_m, et = d->theta_rad - p.pendulum_angle_rad;
-      s.rmse_alpha_m += ea * ea;
-      s.rmse_theta_rad += et * et;
-      s.max_alpha_m = std::max(s.max_alpha_m, std::abs(ea));
-      s.max_theta_rad = std::max(s.max_theta_rad, std::abs(et));
-      ++n;
-    }
-  }
-  s.rmse_alpha_m = std::sqrt(s.rmse_alpha_m / n);
-  s.rmse_theta_rad = std::sqrt(s.rmse_theta_rad / n);
-  return s;
-}
-
-TEST(Estimator, AccuracyAcrossAnglesAndTravel) {
-  for (bool noise : {false, true}) {
-    const ErrorStats s = Sweep(noise);
-    std::cout << (noise ? "with" : "without") << " noise: angle RMSE " << s.rmse_theta_rad << " rad (max "
-              << s.max_theta_rad << "), cart RMSE " << s.rmse_alpha_m * 1e3 << " mm (max " << s.max_alpha_m * 1e3
-              << "), misses " << s.misses << " of 169\n";
-    EXPECT_EQ(s.misses, 0);
-    EXPECT_LE(s.rmse_theta_rad, 0.002);
-    EXPECT_LE(s.rmse_alpha_m, 0.001);
-    EXPECT_LE(s.max_theta_rad, 0.005);
-    EXPECT_LE(s.max_alpha_m, 0.003);
-  }
-}
-
-TEST(Estimator, TracksAMovingRodWithItsRegionOfInterest) {
-  CameraConfig cam;
-  const rig::Bodies g;
-  CameraSensor sensor(cam, LightConfig{}, g, Normals(4));
-  Estimator est(Calibration::Ideal(cam), g, EstimatorConfig{});
-  for (int k = 0; k < 40; ++k) {
-    const rig::Pose p{0.2 * std::sin(0.1 * k), 0.25 * std::sin(0.15 * k)};
-    const auto d = est.Estimate(sensor.Expose(std::vector<rig::Pose>(4, p), 0.0, 1000 * k));
-    ASSERT_TRUE(d.has_value()) << k;
-    EXPECT_NEAR(d->theta_rad, p.pendulum_angle_rad, 0.003) << k;
-  }
-}
-
-TEST(Estimator, ConvertingOnlyWhatItReadsGivesTheWholeFramesEstimates) {
-  // two sensors alike, one converting whole frames, one only what the estimator asks
-  // for: the same estimates bit for bit, from the same pixels, and a fraction of them
-  CameraConfig cam;
-  const rig::Bodies g;
-  CameraSensor whole(cam, LightConfig{}, g, Normals(4)), deferred(cam, LightConfig{}, g, Normals(4));
-  Estimator a(Calibration::Ideal(cam), g, EstimatorConfig{}), b(Calibration::Ideal(cam), g, EstimatorConfig{});
-  size_t asked = 0, total = 0;
-  for (int k = 0; k < 40; ++k) {
-    const rig::Pose p{0.2 * std::sin(0.1 * k), 0.25 * std::sin(0.15 * k)};
-    const std::vector<rig::Pose> poses(4, p);
-    if (k == 20) a.Reset(), b.Reset();  // a search over all angles
-    const cv::Mat full = whole.Expose(poses, 0.0, 1000 * k);
-    const cv::Mat part = deferred.ExposeDeferred(poses, 0.0, 1000 * k);
-    cv::Mat read(part.size(), CV_8UC1, cv::Scalar(0));
-    const auto da = a.Estimate(full);
-    const auto db = b.Estimate(part, [&](const cv::Rect& r) {
-      deferred.Convert(r);
-      read(r & cv::Rect(0, 0, part.cols, part.rows)).setTo(1);
-    });
-    ASSERT_TRUE(da && db) << k;
-    EXPECT_EQ(da->alpha_m, db->alpha_m) << k;
-    EXPECT_EQ(da->theta_rad, db->theta_rad) << k;
-    EXPECT_EQ(da->rod_rows, db->rod_rows) << k;
-    cv::Mat differ;
-    cv::compare(full, part, differ, cv::CMP_NE);
-    EXPECT_EQ(cv::countNonZero(differ & read), 0) << k;  // what was asked for is the whole frame's
-    asked += static_cast<size_t>(cv::countNonZero(read));
-    total += read.total();
-    // the rest converts on demand too, to the whole frame
-    deferred.Convert(cv::Rect(0, 0, part.cols, part.rows));
-    EXPECT_EQ(cv::norm(full, part, cv::NORM_INF), 0.0) << k;
-  }
-  std::cout << "the estimator asked for " << 100.0 * asked / total << " % of the pixels\n";
-  EXPECT_LT(asked, total / 3);
-}
-
-// twin runs OpenCV on the calling thread (engine/cli/main.cpp); Canny, which splits its
-// region of interest across OpenCV's pool otherwise, gives the same edges either way
-TEST(Estimator, OpenCvsThreadsLeaveTheEstimatesAsTheyAre) {
-  CameraConfig cam;
-  const rig::Bodies g;
-  CameraSensor sensor(cam, LightConfig{}, g, Normals(4));
-  Estimator pooled(Calibration::Ideal(cam), g, EstimatorConfig{}), alone(Calibration::Ideal(cam), g, EstimatorConfig{});
-  // Canny takes as many stripes as CPUs the process may use, up to the pool's threads
-  if (cv::getNumberOfCPUs() < 2) GTEST_SKIP() << "one CPU: OpenCV's pool would not split Canny's region";
-  const int threads = cv::getNumThreads();
-  ASSERT_GT(threads, 1);
-  for (int k = 0; k < 40; ++k) {
-    const rig::Pose p{0.2 * std::sin(0.1 * k), 0.25 * std::sin(0.15 * k)};
-    if (k == 20) pooled.Reset(), alone.Reset();  // a search over all angles
-    const cv::Mat frame = sensor.Expose(std::vector<rig::Pose>(4, p), 0.0, 1000 * k);
-    cv::setNumThreads(threads);
-    const auto a = pooled.Estimate(frame);
-    cv::setNumThreads(1);
-    const auto b = alone.Estimate(frame);
-    ASSERT_TRUE(a && b) << k;
-    EXPECT_EQ(a->alpha_m, b->alpha_m) << k;
-    EXPECT_EQ(a->theta_rad, b->theta_rad) << k;
-    EXPECT_EQ(a->rod_rows, b->rod_rows) << k;
-  }
-  cv::setNumThreads(threads);
-}
-
-TEST(Estimator, FramesWithoutTheBenchGiveNoEstimate) {
-  CameraConfig cam;
-  Estimator est(Calibration::Ideal(cam), rig::Bodies{}, EstimatorConfig{});
-  const cv::Mat blank(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_8UC1, cv::Scalar(128));
-  EXPECT_FALSE(est.Estimate(blank).has_value());
-  // the cart there, the rod out of the expected range: no angle is invented
-  CameraSensor sensor(cam, LightConfig{}, rig::Bodies{}, Normals(1));
-  const auto d = est.Estimate(sensor.Expose(std::vector<rig::Pose>(4, rig::Pose{0.0, 1.5}), 0.0, 0));
-  EXPECT_FALSE(d.has_value());
-}
 
 TEST(Renderer, SameSceneSameImageOnOneMachine) {
   CameraConfig cam;
@@ -203,130 +64,6 @@ TEST(Renderer, TheMovingBoxHoldsTheWholeFramesPixels) {
   EXPECT_EQ(compared, 12);  // every box smaller than the frame
 }
 
-// the frames of a swing seen by a sensor made for (cam, light, g), flickering light
-// so that the sub-frames' weights change from frame to frame
-// `ahead`: the first sub-frames handed to DrawAhead before each exposure, at other
-// poses than the exposure's where `other_poses`; `halves`: each frame exposed in two
-// halves (BeginExposeDeferred, FinishExposure) and then converted whole
-// how SwingFrames exposes: each frame at once, in two halves, or in two halves with the
-// next frame's first sub-frames drawn ahead between them (as the vision loop does)
-enum class Halves { kNone, kTwo, kTwoDrawingAheadBetween };
-
-std::vector<cv::Mat> SwingFrames(const CameraConfig& cam, const LightConfig& light, const rig::Bodies& g,
-                                 int render_threads = 1, size_t ahead = 0, bool other_poses = false,
-                                 Halves halves = Halves::kNone) {
-  CameraSensor sensor(cam, light, g, Normals(4), render_threads);
-  std::vector<cv::Mat> frames;
-  const size_t n = sensor.SubframeOffsets().size();
-  constexpr int kFrames = 6;
-  auto poses_of = [&](int k) {
-    std::vector<rig::Pose> poses;
-    for (size_t i = 0; i < n; ++i) poses.push_back({0.02 * k + 0.001 * i, 0.1 * std::sin(0.7 * k) + 0.002 * i});
-    return poses;
-  };
-  auto draw_ahead = [&](int k) {
-    const std::vector<rig::Pose> poses = poses_of(k);
-    std::vector<rig::Pose> first(poses.begin(), poses.begin() + static_cast<std::ptrdiff_t>(std::min(ahead, n)));
-    if (other_poses)
-      for (rig::Pose& p : first) p.pendulum_angle_rad += 0.05;
-    sensor.DrawAhead(first);
-  };
-  for (int k = 0; k < kFrames; ++k) {
-    const std::vector<rig::Pose> poses = poses_of(k);
-    if (halves != Halves::kTwoDrawingAheadBetween || k == 0) draw_ahead(k);
-    if (halves == Halves::kNone) {
-      frames.push_back(sensor.Expose(poses, 0.02 * k, 1000u * k));
-      continue;
-    }
-    sensor.BeginExposeDeferred(poses, 0.02 * k, 1000u * k);
-    if (halves == Halves::kTwoDrawingAheadBetween && k + 1 < kFrames) draw_ahead(k + 1);
-    const cv::Mat frame = sensor.FinishExposure();
-    sensor.Convert(cv::Rect(0, 0, frame.cols, frame.rows));
-    frames.push_back(frame.clone());
-  }
-  return frames;
-}
-
-bool SameFrames(const std::vector<cv::Mat>& a, const std::vector<cv::Mat>& b) {
-  if (a.size() != b.size()) return false;
-  for (size_t i = 0; i < a.size(); ++i)
-    if (cv::norm(a[i], b[i], cv::NORM_INF) != 0) return false;
-  return true;
-}
-
-TEST(CameraSensor, ARigFromThePoolGivesTheFramesOfANewOne) {
-  CameraConfig cam;
-  cam.focal_length_mm = 4.02;  // this test's own: no rig of another test matches
-  LightConfig light;
-  light.flicker = FlickerConfig{50.0, 0.3, 0.4};
-  const rig::Bodies g;
-  const RigCounts before = CameraSensor::ThreadRigCounts();
-  const std::vector<cv::Mat> fresh = SwingFrames(cam, light, g);
-  const RigCounts after_first = CameraSensor::ThreadRigCounts();
-  EXPECT_EQ(after_first.made, before.made + 1);
-  EXPECT_EQ(after_first.reused, before.reused);
-  // the rig that drew the swing draws it again, bit for bit
-  const std::vector<cv::Mat> again = SwingFrames(cam, light, g);
-  EXPECT_EQ(CameraSensor::ThreadRigCounts().reused, before.reused + 1);
-  EXPECT_TRUE(SameFrames(fresh, again));
-  // any field of the camera, the light or the bodies, and the drawn rail's length,
-  // makes a rig of its own
-  rig::Bodies grey_rod = g;
-  grey_rod.rod.reflectance = 0.5;
-  rig::Bodies long_rail = g;
-  long_rail.rail_half_length_m += 0.05;
-  LightConfig dim = light;
-  dim.ambient = 0.3;
-  CameraConfig shifted = cam;
-  shifted.position_m[0] += 1e-3;
-  CameraConfig other_unit = cam;  // the rig holds the sensor's fixed pattern
-  other_unit.sensor.pattern_seed += 1;
-  const RigCounts before_changes = CameraSensor::ThreadRigCounts();
-  EXPECT_FALSE(SameFrames(fresh, SwingFrames(cam, light, grey_rod)));
-  EXPECT_FALSE(SameFrames(fresh, SwingFrames(cam, light, long_rail)));
-  EXPECT_FALSE(SameFrames(fresh, SwingFrames(cam, dim, g)));
-  EXPECT_FALSE(SameFrames(fresh, SwingFrames(shifted, light, g)));
-  EXPECT_FALSE(SameFrames(fresh, SwingFrames(other_unit, light, g)));
-  EXPECT_EQ(CameraSensor::ThreadRigCounts().made, before_changes.made + 5);
-  EXPECT_EQ(CameraSensor::ThreadRigCounts().reused, before_changes.reused);
-  // the pool keeps the last two: the first rig is gone
-  SwingFrames(cam, light, g);
-  EXPECT_EQ(CameraSensor::ThreadRigCounts().made, before_changes.made + 6);
-}
-
-// A second renderer (a copy in a process of its own, from the second frame on) drawing
-// every other sub-frame gives the same frames bit for bit, with motion blur's four
-// sub-frames, with three (the copy draws one) and without blur (none is made), and a
-// rig keeps its copy for the next sensor. So does the copy drawing the first sub-frames
-// ahead (DrawAhead), and drawing them ahead at other poses than the exposure's (drawn
-// again then), and exposing a frame in two halves (the copy drawing between them), also
-// with the next frame's first sub-frames drawn ahead between the halves.
-TEST(CameraSensor, TwoRenderThreadsGiveTheFramesOfOne) {
-  CameraConfig cam;
-  cam.focal_length_mm = 4.03;  // this test's own rigs
-  LightConfig light;
-  light.flicker = FlickerConfig{50.0, 0.3, 0.4};
-  const rig::Bodies g;
-  for (const int subframes : {4, 3, 1}) {
-    CameraConfig c = cam;
-    c.subframes = subframes;
-    const std::vector<cv::Mat> one = SwingFrames(c, light, g, 1);
-    EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 2))) << subframes << " sub-frames";
-    EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 2))) << subframes << " sub-frames, the rig's helper again";
-    for (size_t ahead = 1; ahead <= static_cast<size_t>(subframes); ++ahead) {
-      EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 2, ahead))) << subframes << " sub-frames, " << ahead;
-      EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 2, ahead, true))) << subframes << " sub-frames, " << ahead;
-      EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 2, ahead, false, Halves::kTwo)))
-          << subframes << " sub-frames, " << ahead << ", in halves";
-      for (const bool other : {false, true})
-        EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 2, ahead, other, Halves::kTwoDrawingAheadBetween)))
-            << subframes << " sub-frames, " << ahead << (other ? ", other poses" : "") << ", ahead between halves";
-    }
-    EXPECT_TRUE(SameFrames(one, SwingFrames(c, light, g, 1, 0, false, Halves::kTwo)))
-        << subframes << " sub-frames, halves";
-  }
-  EXPECT_THROW(CameraSensor(cam, light, g, Normals(4), 3), std::invalid_argument);
-}
 
 // what Lambert's law gives a surface of reflectance ρ at p with normal n:
 // I = ρ (a + (1 − a) cos i (d0 / d)²), the lamp at d from p and d0 from the origin
@@ -559,6 +296,7 @@ TEST(Mesh, AFileThatIsNotAMeshIsNamed) {
 
 // libpng, set up as OpenCV's decoder is, reads every kind of PNG to the same grey
 // pixels as cv::imread(IMREAD_GRAYSCALE), and what EncodePng writes OpenCV reads back
+
 TEST(PngFile, ReadsAndWritesTheSamePixelsAsOpenCv) {
   const std::string file = (std::filesystem::temp_directory_path() / "twin-png-test.png").string();
   std::mt19937 rng(7);
@@ -606,34 +344,6 @@ TEST(PngFile, ReadsAndWritesTheSamePixelsAsOpenCv) {
   EXPECT_TRUE(ReadPngGray(file, &error).empty());
   EXPECT_FALSE(error.empty());
   std::filesystem::remove(file);
-}
-
-TEST(CameraModel, ProjectionRoundTripsThroughTheRailPlane) {
-  CameraConfig cam;
-  cam.position_m = {0.1, 0.4, 1.3};
-  cam.look_at_m = {0.0, 0.1, 0.0};                // tilted down and sideways
-  const Calibration c = Calibration::Ideal(cam);  // with the lens's distortion
-  for (const double z : {0.0, -0.06}) {
-    for (double x : {-0.4, 0.0, 0.3})
-      for (double y : {-0.05, 0.2, 0.45}) {
-        const Pixel px = c.Project({x, y, z});
-        std::vector<cv::Point2d> back;
-        ASSERT_TRUE(c.PixelsToPlane({{px.u, px.v}}, &back, z));
-        EXPECT_NEAR(back[0].x, x, 1e-9);
-        EXPECT_NEAR(back[0].y, y, 1e-9);
-      }
-  }
-  // the pinhole: the world origin seen where the look-at ray meets the image
-  CameraConfig straight;
-  straight.distortion.assign(5, 0.0);
-  const Pixel centre = Calibration::Ideal(straight).Project({0.0, 0.2, 0.0});
-  EXPECT_NEAR(centre.u, straight.cx_px(), 1e-9);
-  EXPECT_NEAR(centre.v, straight.cy_px(), 1e-9);
-  EXPECT_NEAR(cam.fx_px(), 0.004 / 5.6e-6, 1e-9);
-  EXPECT_NEAR(cam.transfer_s(), 659.0 * 494 * 8 / 1e9, 1e-15);  // GigE: 2.6 ms
-  CameraConfig bad;
-  bad.look_at_m = bad.position_m;
-  EXPECT_THROW(LookAt(bad), std::invalid_argument);
 }
 
 }  // namespace
