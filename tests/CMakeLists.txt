@@ -32,11 +32,13 @@ twin_test(engine_tests
   engine/plant/linear_plant_test.cpp
   engine/plant/model_ingredients_test.cpp
   engine/loop/closed_loop_test.cpp
+  engine/loop/closed_loop_vision_test.cpp
   engine/loop/fault_scenes_test.cpp
   engine/scene/scene_test.cpp
   engine/scene/scene_roundtrip_test.cpp
   engine/scene/scene_fuzz_test.cpp
   engine/scene/reliability_test.cpp
+  engine/outputs/samples_csv_test.cpp
   engine/outputs/video_test.cpp
   engine/bench/bench_test.cpp
   engine/cli/cli_test.cpp
