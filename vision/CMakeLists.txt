@@ -18,7 +18,9 @@ add_library(twin_vision
   renderer.cpp
   render_process.cpp
   sensor_model.cpp
+  camera_rig.cpp
   camera_sensor.cpp
+  camera_image.cpp
   estimator.cpp
   hough_near.cpp
   mesh.cpp

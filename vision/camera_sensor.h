@@ -184,6 +184,14 @@ class CameraSensor {
   cv::Mat DigitizeKept(std::uint32_t noise_offset);
   cv::Mat ExposeFrame(const std::vector<rig::Pose>& poses, double trigger_s, std::uint32_t noise_offset, bool deferred);
   void BeginExposure(const std::vector<rig::Pose>& poses, double trigger_s, std::uint32_t noise_offset, bool deferred);
+  // BeginExposure's steps: the boxes and their union into pending_, the helper's share of
+  // the sub-frames, this thread's own sub-frames drawn
+  void PlanSubframes(const std::vector<rig::Pose>& poses);
+  void HandToHelper(const std::vector<rig::Pose>& poses);
+  void DrawOwnSubframes(const std::vector<rig::Pose>& poses);
+  // FinishExposure's steps: the sub-frames summed into wide_, the frame from the sum
+  void SumSubframes();
+  cv::Mat FrameFromSum();
   void KeepStatic(const std::vector<float>& weights);  // static_sum_, static_photons_ for these weights
   // wide_ and photons_ back to the kept static ones where the last frame changed them
   // and this frame's union of boxes (in wide_) and its output pixels will not write
