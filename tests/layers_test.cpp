@@ -107,7 +107,7 @@ TEST(Layers, EveryIncludePointsDownward) {
           EXPECT_TRUE(layer.external.count(family) || layer.external.count(family.substr(0, family.find('/'))))
               << rel << ": " << line;
           if (family == "GL") {
-            EXPECT_EQ(rel, "vision/renderer_gl.cpp") << "only the renderer's module includes GL: " << line;
+            EXPECT_EQ(rel, "vision/render/renderer_gl.cpp") << "only the renderer's module includes GL: " << line;
           }
           // the modules a command opens only when it renders or writes video (engine/core/module.h)
           if (line.find("opencv2/videoio") != std::string::npos || family.rfind("libav", 0) == 0) {
@@ -116,7 +116,7 @@ TEST(Layers, EveryIncludePointsDownward) {
           }
           EXPECT_EQ(line.find("opencv2/imgcodecs"), std::string::npos) << rel << ": PNG files go through libpng";
           if (family == "assimp") {
-            EXPECT_EQ(rel, "vision/mesh_assimp.cpp") << "only the mesh module includes Assimp: " << line;
+            EXPECT_EQ(rel, "vision/render/mesh_assimp.cpp") << "only the mesh module includes Assimp: " << line;
           }
           if (family == "bullet") {
             EXPECT_EQ(rel, "engine/plant/bullet_plant.cpp") << "only the Bullet plant includes Bullet: " << line;
@@ -128,6 +128,47 @@ TEST(Layers, EveryIncludePointsDownward) {
   EXPECT_GT(files, 60);
 }
 
+// vision's folders by job: each includes only its own and those below it
+const std::map<std::string, std::set<std::string>>& VisionFolders() {
+  static const std::map<std::string, std::set<std::string>> folders{
+      {"pixels", {"pixels"}},
+      {"optics", {"optics", "pixels"}},
+      {"render", {"render", "optics", "pixels"}},
+      {"camera", {"camera", "render", "optics", "pixels"}},
+      {"estimate", {"estimate", "optics", "pixels"}},
+      {"calibrate", {"calibrate", "camera", "render", "optics", "pixels"}},
+  };
+  return folders;
+}
+
+// "vision/render/renderer.h" -> "render"; "" outside vision's folders
+std::string VisionFolder(const std::string& path) {
+  if (path.rfind("vision/", 0) != 0) return "";
+  const size_t slash = path.find('/', 7);
+  return slash == std::string::npos ? "" : path.substr(7, slash - 7);
+}
+
+TEST(Layers, VisionsFoldersIncludeOnlyDownward) {
+  const fs::path root = TWIN_SOURCE_DIR;
+  int files = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(root / "vision")) {
+    const std::string ext = entry.path().extension().string();
+    if (ext != ".h" && ext != ".cpp") continue;
+    const std::string rel = fs::relative(entry.path(), root).string();
+    const std::string folder = VisionFolder(rel);
+    ASSERT_TRUE(VisionFolders().count(folder)) << rel << " is in no folder of vision's";
+    ++files;
+    std::ifstream in(entry.path());
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.rfind("#include \"vision/", 0) != 0) continue;
+      const std::string path = line.substr(10, line.find('"', 10) - 10);
+      EXPECT_TRUE(VisionFolders().at(folder).count(VisionFolder(path))) << rel << ": " << line;
+    }
+  }
+  EXPECT_GT(files, 25);
+}
+
 // the checker itself: a wrong direction is caught
 TEST(Layers, ClassifiesIncludes) {
   EXPECT_EQ(ProjectFolder("engine/scene/scene.h"), "engine/scene");
@@ -136,13 +177,16 @@ TEST(Layers, ClassifiesIncludes) {
   EXPECT_FALSE(Layers().at("engine/plant").project.count(ProjectFolder("engine/loop/closed_loop.h")));
   EXPECT_FALSE(Layers().at("network").project.count(ProjectFolder("control/types.h")));
   // the plant sees the rig's data, never the camera or the estimator
-  EXPECT_FALSE(Layers().at("engine/plant").project.count(ProjectFolder("vision/camera_sensor.h")));
+  EXPECT_FALSE(Layers().at("engine/plant").project.count(ProjectFolder("vision/camera/camera_sensor.h")));
   EXPECT_TRUE(Layers().at("engine/plant").project.count(ProjectFolder("engine/rig/pose.h")));
-  EXPECT_FALSE(Layers().at("engine/rig").project.count(ProjectFolder("vision/renderer.h")));
+  EXPECT_FALSE(Layers().at("engine/rig").project.count(ProjectFolder("vision/render/renderer.h")));
   EXPECT_EQ(ExternalFamily("vector"), "");
   EXPECT_EQ(ExternalFamily("btBulletDynamicsCommon.h"), "bullet");
   EXPECT_EQ(ExternalFamily("opencv2/core.hpp"), "opencv2");
   EXPECT_EQ(ExternalFamily("sys/utsname.h"), "sys");
+  EXPECT_EQ(VisionFolder("vision/render/renderer.h"), "render");
+  EXPECT_FALSE(VisionFolders().at("render").count(VisionFolder("vision/camera/camera_sensor.h")));
+  EXPECT_FALSE(VisionFolders().at("estimate").count(VisionFolder("vision/render/renderer.h")));
 }
 
 }  // namespace

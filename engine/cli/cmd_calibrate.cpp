@@ -1,5 +1,5 @@
 // `twin calibrate SCENE --out calib.yaml [--views N] [--seed S] [--json]`: the scene's
-// camera calibrated from rendered checkerboard views (vision/checkerboard_calibration.h).
+// camera calibrated from rendered checkerboard views (vision/calibrate/checkerboard_calibration.h).
 // `vision.calibration: {file: calib.yaml}` then makes the estimator use only that file.
 #include <filesystem>
 #include <iomanip>
@@ -11,7 +11,7 @@
 
 #include "engine/cli/cli.h"
 #include "engine/outputs/atomic_file.h"
-#include "vision/checkerboard_calibration.h"
+#include "vision/calibrate/checkerboard_calibration.h"
 
 namespace twin::cli {
 namespace {

@@ -7,7 +7,7 @@
 #include "engine/cli/cli.h"
 #include "engine/outputs/atomic_file.h"
 #include "engine/outputs/overlay.h"
-#include "vision/png_file.h"
+#include "vision/render/png_file.h"
 
 namespace twin::cli {
 namespace {

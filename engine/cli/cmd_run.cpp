@@ -21,7 +21,7 @@
 #include "engine/outputs/video_codec.h"
 #include "engine/outputs/video_writer.h"
 #include "network/trace_io.h"
-#include "vision/render_process.h"
+#include "vision/render/render_process.h"
 
 namespace twin::cli {
 namespace {
@@ -41,7 +41,7 @@ struct RunFlags {
 };
 
 // --render-threads auto: two renderers when this process may run on two CPUs or more,
-// writes no video and can copy its renderer (vision/render_process.h)
+// writes no video and can copy its renderer (vision/render/render_process.h)
 int RenderThreads(const std::string& flag, bool video) {
   if (flag != "auto") return std::stoi(flag);
   if (!vision::RenderProcess::Obstacle().empty()) return 1;

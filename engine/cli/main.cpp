@@ -9,7 +9,7 @@
 #include "engine/cli/cli.h"
 #include "engine/core/error.h"
 #include "engine/core/interrupt.h"
-#include "vision/camera_sensor.h"
+#include "vision/camera/camera_sensor.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"twin: digital twin of a networked visual-servo inverted pendulum"};

@@ -31,7 +31,7 @@
 #include "engine/loop/loop_config.h"
 #include "engine/plant/plant.h"
 #include "network/delay_model.h"
-#include "vision/estimator.h"
+#include "vision/estimate/estimator.h"
 
 namespace cv {
 class Mat;
@@ -81,7 +81,7 @@ struct MeasurementErrors {
 };
 
 // Where a run's wall time went, seconds (`twin run --profile`): the plant's stepping,
-// the camera's renders, the rest of its image formation (vision/camera_sensor.h:
+// the camera's renders, the rest of its image formation (vision/camera/camera_sensor.h:
 // ExposureTiming), the estimator, the control updates, the network's deliveries and
 // the measurements' sending, the frame sink (overlay and video), the sample sink
 // (samples.csv as the run goes) and the rest of the loop.
@@ -141,7 +141,7 @@ struct RunOptions {
   // when set and true, the run stops at its next event with status `interrupted`
   const std::atomic<bool>* stop = nullptr;
   // the renderers that draw the camera's sub-frames, 1 or 2, the second in a process of
-  // its own (vision/camera_sensor.h); the frames, and so the results, are the same
+  // its own (vision/camera/camera_sensor.h); the frames, and so the results, are the same
   // either way
   int render_threads = 1;
   // time each stage (RunResult::profile, `twin run --profile`); without it the loop reads

@@ -18,9 +18,9 @@
 #include "network/channel.h"
 #include "engine/rig/bodies.h"
 #include "engine/rig/pose.h"
-#include "vision/calibration.h"
-#include "vision/camera_model.h"
-#include "vision/estimator.h"
+#include "vision/optics/calibration.h"
+#include "vision/optics/camera_model.h"
+#include "vision/estimate/estimator.h"
 
 namespace twin::engine {
 
@@ -131,7 +131,7 @@ struct ReplayCompute {
 using ComputeTimeConfig = std::variant<MeasuredCompute, ModelCompute, ReplayCompute>;
 
 // The estimator's knowledge of its camera: a calibration file written by `twin
-// calibrate` (vision/calibration.h). Without one the estimator is handed the true
+// calibrate` (vision/optics/calibration.h). Without one the estimator is handed the true
 // camera: an idealized estimator.
 struct CalibrationFileConfig {
   std::string file;

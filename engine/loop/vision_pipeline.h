@@ -12,8 +12,8 @@
 
 #include "engine/core/random.h"
 #include "engine/loop/loop_config.h"
-#include "vision/camera_sensor.h"
-#include "vision/estimator.h"
+#include "vision/camera/camera_sensor.h"
+#include "vision/estimate/estimator.h"
 
 namespace twin::engine {
 

@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "engine/core/random.h"
-#include "vision/camera_sensor.h"
-#include "vision/estimator.h"
+#include "vision/camera/camera_sensor.h"
+#include "vision/estimate/estimator.h"
 
 namespace twin::engine {
 namespace {

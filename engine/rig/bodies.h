@@ -19,7 +19,7 @@
 // Reflectances are diffuse (Lambertian) albedos at the camera's 780 nm; a wall
 // texture is an image whose grey level g (0..255) is the reflectance g / 255.
 //
-// Shapes can come from triangle meshes (OBJ or STL, read by Assimp: vision/mesh.h):
+// Shapes can come from triangle meshes (OBJ or STL, read by Assimp: vision/render/mesh.h):
 // the cart's own shape in place of its box, and fixed objects on the bench (clutter).
 // A mesh is seen only by the camera: the physics keeps the masses and inertia above,
 // and the estimator's bench model the cart's box sizes, as a real estimator keeps its

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 
-#include "vision/mesh.h"
-#include "vision/renderer.h"
+#include "vision/render/mesh.h"
+#include "vision/render/renderer.h"
 
 #include <cmath>
 #include <cstdio>

@@ -14,10 +14,10 @@
 #include "engine/loop/closed_loop.h"
 #include "engine/outputs/overlay.h"
 #include "engine/scene/scene.h"
-#include "vision/calibration.h"
-#include "vision/camera_sensor.h"
-#include "vision/estimator.h"
-#include "vision/pixel_loops.h"
+#include "vision/optics/calibration.h"
+#include "vision/camera/camera_sensor.h"
+#include "vision/estimate/estimator.h"
+#include "vision/pixels/pixel_loops.h"
 
 namespace {
 

@@ -10,8 +10,8 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
-#include "vision/checkerboard_calibration.h"
-#include "vision/estimator.h"
+#include "vision/calibrate/checkerboard_calibration.h"
+#include "vision/estimate/estimator.h"
 
 #include "normals.h"
 

@@ -11,10 +11,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
-#include "vision/camera_sensor.h"
-#include "vision/estimator.h"
-#include "vision/mesh.h"
-#include "vision/png_file.h"
+#include "vision/camera/camera_sensor.h"
+#include "vision/estimate/estimator.h"
+#include "vision/render/mesh.h"
+#include "vision/render/png_file.h"
 
 #include "normals.h"
 

@@ -6,8 +6,8 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
-#include "vision/camera_sensor.h"
-#include "vision/hough_near.h"
+#include "vision/camera/camera_sensor.h"
+#include "vision/estimate/hough_near.h"
 
 #include "normals.h"
 

@@ -1,7 +1,7 @@
 // The per-pixel loops of every x86-64 level this CPU runs against the formulas of
 // pixel_loops.h, evaluated here one pixel at a time, and the undistortion and the lens's
 // remap against OpenCV's cv::undistortPoints and cv::remap: the same bits, pixel for pixel.
-#include "vision/pixel_loops.h"
+#include "vision/pixels/pixel_loops.h"
 
 #include <gtest/gtest.h>
 
@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "vision/calibration.h"
+#include "vision/optics/calibration.h"
 
 namespace twin::vision::pixels {
 namespace {

@@ -1,6 +1,6 @@
 // RenderProcess: a copy of a renderer in a process of its own draws the renderer's bits,
 // and a copy that ended is an error, not a hang.
-#include "vision/render_process.h"
+#include "vision/render/render_process.h"
 
 #include <gtest/gtest.h>
 #include <signal.h>

@@ -12,8 +12,8 @@
 #include <numeric>
 #include <random>
 
-#include "vision/camera_sensor.h"
-#include "vision/sensor_model.h"
+#include "vision/camera/camera_sensor.h"
+#include "vision/optics/sensor_model.h"
 
 #include "normals.h"
 

@@ -20,7 +20,7 @@
 #include "engine/outputs/video_codec.h"
 #include "engine/outputs/video_writer.h"
 #include "cli/cli_test_util.h"
-#include "vision/calibration.h"
+#include "vision/optics/calibration.h"
 
 namespace twin {
 namespace {

@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "engine/core/error.h"
-#include "vision/camera_model.h"
-#include "vision/pixel_loops.h"
+#include "vision/optics/camera_model.h"
+#include "vision/pixels/pixel_loops.h"
 
 namespace twin::vision {
 

@@ -1,4 +1,4 @@
-#include "vision/estimator.h"
+#include "vision/estimate/estimator.h"
 
 #include <algorithm>
 #include <cmath>

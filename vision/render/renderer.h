@@ -17,8 +17,8 @@
 
 #include "engine/rig/bodies.h"
 #include "engine/rig/pose.h"
-#include "vision/camera_model.h"
-#include "vision/gl_scene.h"
+#include "vision/optics/camera_model.h"
+#include "vision/render/gl_scene.h"
 
 namespace twin::vision {
 

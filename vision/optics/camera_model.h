@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "engine/core/fields.h"
-#include "vision/sensor_model.h"
+#include "vision/optics/sensor_model.h"
 
 namespace twin::vision {
 

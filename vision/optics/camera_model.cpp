@@ -1,4 +1,4 @@
-#include "vision/camera_model.h"
+#include "vision/optics/camera_model.h"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,6 +1,6 @@
-#include "vision/hough_near.h"
+#include "vision/estimate/hough_near.h"
 
-#include "vision/pixel_loops.h"
+#include "vision/pixels/pixel_loops.h"
 
 #include <algorithm>
 #include <array>

@@ -1,4 +1,4 @@
-#include "vision/calibration.h"
+#include "vision/optics/calibration.h"
 
 #include <cmath>
 

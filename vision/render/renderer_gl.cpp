@@ -5,7 +5,7 @@
 // it (its axis in the plane z = r) and the pivot's cap, lit by the scene's lamp and
 // ambient light with Lambertian (diffuse) reflection (sensor_model.h: LightConfig), per
 // vertex on finely divided surfaces.
-#include "vision/gl_scene.h"
+#include "vision/render/gl_scene.h"
 
 #define GL_GLEXT_PROTOTYPES
 #include <GL/gl.h>

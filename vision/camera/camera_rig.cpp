@@ -6,8 +6,8 @@
 #include <utility>
 
 #include "engine/core/field_text.h"
-#include "vision/camera_sensor.h"
-#include "vision/pixel_loops.h"
+#include "vision/camera/camera_sensor.h"
+#include "vision/pixels/pixel_loops.h"
 
 namespace twin::vision {
 

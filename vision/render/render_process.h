@@ -29,7 +29,7 @@
 #include <vector>
 
 #include "engine/rig/pose.h"
-#include "vision/renderer.h"
+#include "vision/render/renderer.h"
 
 namespace twin::vision {
 

@@ -4,7 +4,7 @@
 // code is included, so that no function built for a wider level can stand in for the
 // baseline's elsewhere. restrict: an output could otherwise alias an input, which keeps
 // the compiler from vectorizing.
-#include "vision/pixel_loops.h"
+#include "vision/pixels/pixel_loops.h"
 
 #include <immintrin.h>
 

@@ -1,4 +1,4 @@
-#include "vision/sensor_model.h"
+#include "vision/optics/sensor_model.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <utility>
 
 #include "engine/core/random.h"
-#include "vision/pixel_loops.h"
+#include "vision/pixels/pixel_loops.h"
 
 namespace twin::vision {
 

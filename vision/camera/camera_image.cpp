@@ -1,7 +1,7 @@
 // The camera sensor's image formation (camera_sensor.h): the sub-frames' weighted sum,
 // the lens (remap, vignetting, blur), the kept static sums and the EMVA 1288
 // conversion, whole or on demand (Convert).
-#include "vision/camera_sensor.h"
+#include "vision/camera/camera_sensor.h"
 
 #include <algorithm>
 #include <cassert>
@@ -14,8 +14,8 @@
 #include <utility>
 
 #include "engine/core/field_text.h"
-#include "vision/pixel_loops.h"
-#include "vision/subframe_jitter.h"
+#include "vision/pixels/pixel_loops.h"
+#include "vision/camera/subframe_jitter.h"
 
 namespace twin::vision {
 namespace {

@@ -2,7 +2,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "vision/pixel_loops.h"
+#include "vision/pixels/pixel_loops.h"
 
 namespace twin::vision::pixels {
 

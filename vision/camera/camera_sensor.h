@@ -52,10 +52,10 @@
 #include "engine/core/random.h"
 #include "engine/rig/bodies.h"
 #include "engine/rig/pose.h"
-#include "vision/calibration.h"
-#include "vision/camera_model.h"
-#include "vision/render_process.h"
-#include "vision/renderer.h"
+#include "vision/optics/calibration.h"
+#include "vision/optics/camera_model.h"
+#include "vision/render/render_process.h"
+#include "vision/render/renderer.h"
 
 namespace twin::vision {
 

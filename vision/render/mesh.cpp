@@ -1,10 +1,10 @@
-#include "vision/mesh.h"
+#include "vision/render/mesh.h"
 
 #include <cmath>
 #include <filesystem>
 
 #include "engine/core/module.h"
-#include "vision/renderer.h"
+#include "vision/render/renderer.h"
 
 namespace twin::vision {
 

@@ -1,4 +1,4 @@
-#include "vision/png_file.h"
+#include "vision/render/png_file.h"
 
 #include <png.h>
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "vision/mesh.h"
+#include "vision/render/mesh.h"
 
 namespace {
 

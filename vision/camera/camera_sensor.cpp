@@ -1,7 +1,7 @@
 // The camera sensor's sub-frames: their instants and weights, their boxes, which
 // renderer draws each, and the exposures begun and finished (camera_sensor.h); the
 // image they form is camera_image.cpp's.
-#include "vision/camera_sensor.h"
+#include "vision/camera/camera_sensor.h"
 
 #include <algorithm>
 #include <cassert>
@@ -14,8 +14,8 @@
 #include <utility>
 
 #include "engine/core/field_text.h"
-#include "vision/pixel_loops.h"
-#include "vision/subframe_jitter.h"
+#include "vision/pixels/pixel_loops.h"
+#include "vision/camera/subframe_jitter.h"
 
 namespace twin::vision {
 namespace {

@@ -11,8 +11,8 @@
 #include <string>
 
 #include "engine/rig/pose.h"
-#include "vision/camera_model.h"
-#include "vision/mesh.h"
+#include "vision/optics/camera_model.h"
+#include "vision/render/mesh.h"
 
 namespace twin::vision {
 

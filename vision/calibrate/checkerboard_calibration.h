@@ -10,8 +10,8 @@
 #include <cstdint>
 #include <string>
 
-#include "vision/calibration.h"
-#include "vision/camera_sensor.h"
+#include "vision/optics/calibration.h"
+#include "vision/camera/camera_sensor.h"
 
 namespace twin::vision {
 

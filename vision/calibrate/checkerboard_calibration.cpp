@@ -1,4 +1,4 @@
-#include "vision/checkerboard_calibration.h"
+#include "vision/calibrate/checkerboard_calibration.h"
 
 #include <algorithm>
 #include <cmath>

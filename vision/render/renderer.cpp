@@ -1,12 +1,12 @@
-#include "vision/renderer.h"
+#include "vision/render/renderer.h"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 
 #include "engine/core/module.h"
-#include "vision/pixel_loops.h"
-#include "vision/png_file.h"
+#include "vision/pixels/pixel_loops.h"
+#include "vision/render/png_file.h"
 
 namespace twin::vision {
 namespace {

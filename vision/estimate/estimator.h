@@ -36,9 +36,9 @@
 
 #include "engine/rig/bodies.h"
 #include "engine/rig/pose.h"
-#include "vision/calibration.h"
-#include "vision/camera_model.h"
-#include "vision/hough_near.h"
+#include "vision/optics/calibration.h"
+#include "vision/optics/camera_model.h"
+#include "vision/estimate/hough_near.h"
 
 namespace twin::vision {
 

@@ -1,4 +1,4 @@
-#include "vision/render_process.h"
+#include "vision/render/render_process.h"
 
 #include <sys/mman.h>
 #include <sys/prctl.h>
