@@ -107,7 +107,8 @@ TEST(Layers, EveryIncludePointsDownward) {
           EXPECT_TRUE(layer.external.count(family) || layer.external.count(family.substr(0, family.find('/'))))
               << rel << ": " << line;
           if (family == "GL") {
-            EXPECT_EQ(rel, "vision/render/renderer_gl.cpp") << "only the renderer's module includes GL: " << line;
+            EXPECT_TRUE(rel == "vision/render/renderer_gl.cpp" || rel == "vision/render/gl_bodies.cpp")
+                << "only the renderer's module includes GL: " << line;
           }
           // the modules a command opens only when it renders or writes video (engine/core/module.h)
           if (line.find("opencv2/videoio") != std::string::npos || family.rfind("libav", 0) == 0) {

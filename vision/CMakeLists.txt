@@ -1,7 +1,8 @@
 # vision: the renderer, the virtual acA640-120gm camera and the OpenCV estimator. Sees
 # the rig's bodies and a rig::Pose (engine/rig), never the physics engine. Three libraries:
 # - twin_vision, linked into the twin: OpenCV's core, imgproc and calib3d and libpng;
-# - twin_gl, the OSMesa drawing (render/renderer_gl.cpp, the only code that includes GL), a
+# - twin_gl, the OSMesa drawing (render/renderer_gl.cpp and gl_bodies.cpp, the only code that
+#   includes GL), a
 #   module opened on the first render (engine/core/module.h), so that commands which
 #   never render do not load OSMesa and LLVM;
 # - twin_mesh, OBJ and STL files through Assimp, a module opened on the first mesh.
@@ -45,7 +46,7 @@ twin_levels(twin_vision pixels/pixel_loops.cpp DEFINE TWIN_PIXEL_LEVEL WIDE_DEFI
 # the Hough votes as OpenCV's baseline build computes them: a product and a sum, never fused
 set_source_files_properties(estimate/hough_near.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
-add_library(twin_gl MODULE render/renderer_gl.cpp)
+add_library(twin_gl MODULE render/renderer_gl.cpp render/gl_bodies.cpp)
 target_include_directories(twin_gl PRIVATE ${PROJECT_SOURCE_DIR})
 target_include_directories(twin_gl SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${OSMESA_INCLUDE_DIR})
 target_link_libraries(twin_gl PRIVATE opencv_core ${OSMESA_LIBRARY} twin_warnings)
