@@ -46,19 +46,22 @@ std::vector<cv::Point2f> FindCorners(const cv::Mat& frame, const CheckerboardTar
   return corners;
 }
 
-CalibrationResult CalibrateWithCheckerboard(const CameraConfig& camera, const LightConfig& light,
-                                            const rig::Bodies& bench, const CalibrationOptions& o) {
-  core::Rng noise(o.seed, "calibrate/noise");
-  CameraSensor sensor(camera, light, bench, NormalTable(noise));
-  const Calibration truth = Calibration::Ideal(camera);  // only to keep the board in view
+namespace {
+
+// the views a user takes: boards across the image, tilted up to 35°, each kept where
+// its corners are found; views_rendered counts them all
+struct Views {
+  std::vector<std::vector<cv::Point3f>> object_points;
+  std::vector<std::vector<cv::Point2f>> image_points;
+  int rendered = 0;
+};
+
+Views TakeViews(CameraSensor& sensor, const Calibration& truth, const CalibrationOptions& o, core::Rng& noise) {
   const std::vector<cv::Point3f> object = BoardCorners(o.board);
   const cv::Vec3d centre((o.board.cols - 1) * o.board.square_m / 2, (o.board.rows - 1) * o.board.square_m / 2, 0);
   core::Rng poses(o.seed, "calibrate/poses");
-  CalibrationResult r;
-  std::vector<std::vector<cv::Point3f>> object_points;
-  std::vector<std::vector<cv::Point2f>> image_points;
-  for (int attempt = 0; r.views_rendered < o.views && attempt < 50 * o.views; ++attempt) {
-    // a pose that puts the board somewhere across the image, tilted up to 35°
+  Views views;
+  for (int attempt = 0; views.rendered < o.views && attempt < 50 * o.views; ++attempt) {
     const double depth = poses.Uniform(0.75, 1.4);
     const double u = poses.Uniform(0.15, 0.85) * CameraConfig::kWidthPx,
                  v = poses.Uniform(0.15, 0.85) * CameraConfig::kHeightPx;
@@ -75,28 +78,21 @@ CalibrationResult CalibrateWithCheckerboard(const CameraConfig& camera, const Li
                pv < CameraConfig::kHeightPx - 13;
     }
     if (!inside) continue;
-    ++r.views_rendered;
+    ++views.rendered;
     const cv::Mat frame =
-        sensor.ExposeBoard(o.board, R, t, 0.1 * r.views_rendered, static_cast<std::uint32_t>(noise.Next()));
+        sensor.ExposeBoard(o.board, R, t, 0.1 * views.rendered, static_cast<std::uint32_t>(noise.Next()));
     std::vector<cv::Point2f> corners = FindCorners(frame, o.board);
     if (corners.empty()) continue;
-    object_points.push_back(object);
-    image_points.push_back(std::move(corners));
+    views.object_points.push_back(object);
+    views.image_points.push_back(std::move(corners));
   }
-  r.views_used = static_cast<int>(image_points.size());
-  if (r.views_used < 10)
-    throw CalibrationError("the board was found in " + std::to_string(r.views_used) + " of " +
-                           std::to_string(r.views_rendered) + " views: too few to calibrate");
-  cv::Mat K, D;
-  std::vector<cv::Mat> rvecs, tvecs;
-  r.rms_px = cv::calibrateCamera(object_points, image_points, cv::Size(CameraConfig::kWidthPx, CameraConfig::kHeightPx),
-                                 K, D, rvecs, tvecs, 0,
-                                 cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 200, 1e-12));
-  Calibration& c = r.calibration;
-  c.K = cv::Matx33d(K);
-  for (int i = 0; i < 5; ++i) c.D[i] = D.at<double>(i);
+  return views;
+}
 
-  // the board in the rail plane: corner (i, j) at (x0 + i s, y0 − j s, 0) in W
+// the rail plane from a board lying in it: corner (i, j) at (x0 + i s, y0 − j s, 0) in
+// W, solved by IPPE and refined; into c.R, c.t, and its RMS reprojection error
+double LocateRailPlane(CameraSensor& sensor, const Calibration& truth, const CalibrationOptions& o, core::Rng& noise,
+                       const cv::Mat& K, const cv::Mat& D, Calibration& c) {
   const cv::Matx33d R_WB(1, 0, 0, 0, -1, 0, 0, 0, -1);
   const cv::Vec3d t_WB(o.plane_board_x_m, o.plane_board_y_m, 0.0);
   const cv::Matx33d R_CB = truth.R * R_WB;
@@ -105,7 +101,8 @@ CalibrationResult CalibrateWithCheckerboard(const CameraConfig& camera, const Li
   const std::vector<cv::Point2f> corners = FindCorners(frame, o.board);
   if (corners.empty()) throw CalibrationError("the board in the rail plane was not found");
   std::vector<cv::Point3f> world;
-  for (const cv::Point3f& p : object) world.emplace_back(o.plane_board_x_m + p.x, o.plane_board_y_m - p.y, 0.0f);
+  for (const cv::Point3f& p : BoardCorners(o.board))
+    world.emplace_back(o.plane_board_x_m + p.x, o.plane_board_y_m - p.y, 0.0f);
   cv::Vec3d rvec, tvec;
   cv::solvePnP(world, corners, K, D, rvec, tvec, false, cv::SOLVEPNP_IPPE);
   cv::solvePnPRefineLM(world, corners, K, D, rvec, tvec,
@@ -119,7 +116,32 @@ CalibrationResult CalibrateWithCheckerboard(const CameraConfig& camera, const Li
     const cv::Point2f e = corners[i] - reprojected[i];
     sum2 += e.dot(e);
   }
-  r.plane_rms_px = std::sqrt(sum2 / static_cast<double>(corners.size()));
+  return std::sqrt(sum2 / static_cast<double>(corners.size()));
+}
+
+}  // namespace
+
+CalibrationResult CalibrateWithCheckerboard(const CameraConfig& camera, const LightConfig& light,
+                                            const rig::Bodies& bench, const CalibrationOptions& o) {
+  core::Rng noise(o.seed, "calibrate/noise");
+  CameraSensor sensor(camera, light, bench, NormalTable(noise));
+  const Calibration truth = Calibration::Ideal(camera);  // only to keep the board in view
+  const Views views = TakeViews(sensor, truth, o, noise);
+  CalibrationResult r;
+  r.views_rendered = views.rendered;
+  r.views_used = static_cast<int>(views.image_points.size());
+  if (r.views_used < 10)
+    throw CalibrationError("the board was found in " + std::to_string(r.views_used) + " of " +
+                           std::to_string(r.views_rendered) + " views: too few to calibrate");
+  cv::Mat K, D;
+  std::vector<cv::Mat> rvecs, tvecs;
+  r.rms_px = cv::calibrateCamera(views.object_points, views.image_points,
+                                 cv::Size(CameraConfig::kWidthPx, CameraConfig::kHeightPx), K, D, rvecs, tvecs, 0,
+                                 cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 200, 1e-12));
+  Calibration& c = r.calibration;
+  c.K = cv::Matx33d(K);
+  for (int i = 0; i < 5; ++i) c.D[i] = D.at<double>(i);
+  r.plane_rms_px = LocateRailPlane(sensor, truth, o, noise, K, D, c);
   return r;
 }
 
