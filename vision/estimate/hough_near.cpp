@@ -84,73 +84,83 @@ bool HoughLinePasses(const cv::Vec3f& line, cv::Point2d p, double reach_px) {
   return std::abs(p.x * std::cos(phi) + p.y * std::sin(phi) - rho) <= reach_px;
 }
 
-std::vector<cv::Vec3f> HoughLinesNear(const cv::Mat& edges, int threshold, const std::vector<HoughRows>& bands,
-                                      cv::Point2d p, double reach_px) {
-  CV_Assert(edges.type() == CV_8UC1);
-  const int numrho = cvRound(((edges.cols + edges.rows) * 2 + 1) / 1.0f);
-  const int offset = (numrho - 1) / 2;
-  // the cells of each band row whose line can pass within reach_px of p, one more each
-  // side for rounding; the row's stored cells are its own and its neighbours' candidate
-  // cells, one more each side, which is all the local-maximum test reads
-  std::array<int, kHoughRows> cand_lo{}, cand_hi{};
+namespace {
+
+// the cells of each band row whose line can pass within reach_px of p, one more each
+// side for rounding
+struct Candidates {
+  std::array<int, kHoughRows> lo{}, hi{};
   std::array<bool, kHoughRows> in_band{};
-  cand_hi.fill(-1);
+};
+
+Candidates CandidateCells(const std::vector<HoughRows>& bands, cv::Point2d p, double reach_px, int numrho,
+                          int offset) {
+  Candidates c;
+  c.hi.fill(-1);
   for (const HoughRows& band : bands) {
     if (band.first < 0 || band.last >= kHoughRows || band.first > band.last)
       throw std::invalid_argument("HoughLinesNear: a band outside the table's rows");
     for (int n = band.first; n <= band.last; ++n) {
-      if (in_band[static_cast<size_t>(n)]) throw std::invalid_argument("HoughLinesNear: bands overlap");
-      in_band[static_cast<size_t>(n)] = true;
+      if (c.in_band[static_cast<size_t>(n)]) throw std::invalid_argument("HoughLinesNear: bands overlap");
+      c.in_band[static_cast<size_t>(n)] = true;
       const double phi = HoughRowAngle(n);
       const double rho_p = p.x * std::cos(phi) + p.y * std::sin(phi);
-      cand_lo[static_cast<size_t>(n)] = std::max(0, static_cast<int>(std::floor(rho_p - reach_px)) + offset - 1);
-      cand_hi[static_cast<size_t>(n)] =
-          std::min(numrho - 1, static_cast<int>(std::ceil(rho_p + reach_px)) + offset + 1);
+      c.lo[static_cast<size_t>(n)] = std::max(0, static_cast<int>(std::floor(rho_p - reach_px)) + offset - 1);
+      c.hi[static_cast<size_t>(n)] = std::min(numrho - 1, static_cast<int>(std::ceil(rho_p + reach_px)) + offset + 1);
     }
   }
-  std::array<Row, kHoughRows> rows;
-  std::vector<int> stored;  // rows with cells, in order
+  return c;
+}
+
+// a row's stored cells: its own and its neighbours' candidate cells, one more each
+// side, which is all the local-maximum test reads; the rows with cells, in order
+std::vector<int> StoreRows(const Candidates& c, int numrho, std::array<Row, kHoughRows>& rows) {
+  std::vector<int> stored;
   for (int m = 0; m < kHoughRows; ++m) {
     Row& row = rows[static_cast<size_t>(m)];
     row.lo = numrho, row.hi = -1;
     for (int k = std::max(0, m - 1); k <= std::min(kHoughRows - 1, m + 1); ++k) {
-      if (!in_band[static_cast<size_t>(k)] || cand_hi[static_cast<size_t>(k)] < cand_lo[static_cast<size_t>(k)])
-        continue;
-      row.lo = std::min(row.lo, cand_lo[static_cast<size_t>(k)] - 1);
-      row.hi = std::max(row.hi, cand_hi[static_cast<size_t>(k)] + 1);
+      if (!c.in_band[static_cast<size_t>(k)] || c.hi[static_cast<size_t>(k)] < c.lo[static_cast<size_t>(k)]) continue;
+      row.lo = std::min(row.lo, c.lo[static_cast<size_t>(k)] - 1);
+      row.hi = std::max(row.hi, c.hi[static_cast<size_t>(k)] + 1);
     }
     if (row.hi < row.lo) continue;
     row.votes.assign(static_cast<size_t>(row.hi - row.lo + 1), 0);
     stored.push_back(m);
   }
-  // the votes: r = cvRound(j cos + i sin) + (numrho − 1)/2, in float as OpenCV computes it
+  return stored;
+}
+
+// the votes: r = cvRound(j cos + i sin) + (numrho − 1)/2, in float as OpenCV computes
+// it; each point's cell, as many at a time as this CPU's vectors hold (pixel_loops.h)
+void Vote(const cv::Mat& edges, const std::vector<int>& stored, int offset, std::array<Row, kHoughRows>& rows) {
   std::vector<float> xs, ys;
   EdgePoints(edges, &xs, &ys);
-  const size_t n_points = xs.size();
   const TrigTable& table = Table();
   for (int m : stored) {
     Row& row = rows[static_cast<size_t>(m)];
     const float c = table.cos[static_cast<size_t>(m)], s = table.sin[static_cast<size_t>(m)];
     const int first = row.lo - offset, width = row.hi - row.lo + 1;  // the stored cells, without the offset
-    int* votes = row.votes.data();
-    // each point's cell, as many at a time as this CPU's vectors hold (pixel_loops.h)
-    pixels::Loops().hough_votes(n_points, xs.data(), ys.data(), c, s, first, width, votes);
+    pixels::Loops().hough_votes(xs.size(), xs.data(), ys.data(), c, s, first, width, row.votes.data());
   }
-  // findLocalMaximums on the candidate cells
+}
+
+// findLocalMaximums on the candidate cells, sorted as hough_cmp_gt sorts them: votes,
+// then the accumulator index (n + 1)(numrho + 2) + r + 1
+std::vector<cv::Vec3f> Peaks(const Candidates& c, const std::array<Row, kHoughRows>& rows, int threshold, int numrho) {
   auto at = [&](int n, int r) {
     if (n < 0 || n >= kHoughRows || r < 0 || r >= numrho) return 0;
     return rows[static_cast<size_t>(n)].At(r);
   };
   std::vector<Found> found;
   for (int n = 0; n < kHoughRows; ++n) {
-    if (!in_band[static_cast<size_t>(n)]) continue;
-    for (int r = cand_lo[static_cast<size_t>(n)]; r <= cand_hi[static_cast<size_t>(n)]; ++r) {
+    if (!c.in_band[static_cast<size_t>(n)]) continue;
+    for (int r = c.lo[static_cast<size_t>(n)]; r <= c.hi[static_cast<size_t>(n)]; ++r) {
       const int v = at(n, r);
       if (v > threshold && v > at(n, r - 1) && v >= at(n, r + 1) && v > at(n - 1, r) && v >= at(n + 1, r))
         found.push_back({v, n, r});
     }
   }
-  // hough_cmp_gt: votes, then the accumulator index (n + 1)(numrho + 2) + r + 1
   std::sort(found.begin(), found.end(), [](const Found& a, const Found& b) {
     if (a.votes != b.votes) return a.votes > b.votes;
     return a.row != b.row ? a.row < b.row : a.r < b.r;
@@ -162,6 +172,20 @@ std::vector<cv::Vec3f> HoughLinesNear(const cv::Mat& edges, int threshold, const
     lines.emplace_back(rho, static_cast<float>(HoughRowAngle(f.row)), static_cast<float>(f.votes));
   }
   return lines;
+}
+
+}  // namespace
+
+std::vector<cv::Vec3f> HoughLinesNear(const cv::Mat& edges, int threshold, const std::vector<HoughRows>& bands,
+                                      cv::Point2d p, double reach_px) {
+  CV_Assert(edges.type() == CV_8UC1);
+  const int numrho = cvRound(((edges.cols + edges.rows) * 2 + 1) / 1.0f);
+  const int offset = (numrho - 1) / 2;
+  const Candidates candidates = CandidateCells(bands, p, reach_px, numrho, offset);
+  std::array<Row, kHoughRows> rows;
+  const std::vector<int> stored = StoreRows(candidates, numrho, rows);
+  Vote(edges, stored, offset, rows);
+  return Peaks(candidates, rows, threshold, numrho);
 }
 
 }  // namespace twin::vision
