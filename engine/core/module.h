@@ -1,8 +1,9 @@
 // Parts of the twin built as shared objects of their own and opened when a command
-// first needs them: the OSMesa renderer (libtwin_gl.so, which brings LLVM) and the
-// FFmpeg video codec (libtwin_video.so, which brings OpenCV's video and image I/O with
-// some 240 libraries). A command that neither renders nor writes video (validate,
-// design, network, a ground-truth run) then starts without mapping and relocating them.
+// first needs them: the OSMesa renderer (libtwin_gl.so, which brings LLVM), the FFmpeg
+// video codec (libtwin_video.so, which brings OpenCV's video and image I/O with some
+// 240 libraries) and the mesh reader (libtwin_mesh.so, Assimp). A command that neither
+// renders, writes video nor reads a mesh (validate, design, network, a ground-truth
+// run) then starts without mapping and relocating them.
 //
 // A module is looked for in $TWIN_MODULE_DIR when it is set, else in lib/twin beside
 // the executable (the build tree: build/twin, build/lib/twin) and in ../lib/twin (an
