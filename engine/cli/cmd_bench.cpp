@@ -31,7 +31,7 @@ Command AddBench(CLI::App& app) {
     std::string out = "bench", shard = "0/1", video;
     int seeds = 0, jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     double video_speed = 1.0;
-    bool no_plots = false, force = false;
+    bool no_plots = false, force = false, no_sweep = false, no_margin = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("bench", "Compare controllers over seeds, sweeps of scene keys and margins");
@@ -47,6 +47,8 @@ Command AddBench(CLI::App& app) {
   cmd->add_option("--video", args->video, "Also write the scene's controllers side by side on the first seed");
   cmd->add_option("--video-speed", args->video_speed, "Playback speed of that video")->check(CLI::PositiveNumber);
   cmd->add_flag("--no-plots", args->no_plots, "Skip the PNG plots");
+  cmd->add_flag("--no-sweep", args->no_sweep, "Leave out the scene's sweep (as --set bench.sweep=null)");
+  cmd->add_flag("--no-margin", args->no_margin, "Leave out the scene's margin search (as --set bench.margin=null)");
   cmd->add_flag("--force", args->force, "Use a non-empty --out: clear what twin bench writes there first");
   return {
       cmd, [args] {
@@ -54,6 +56,9 @@ Command AddBench(CLI::App& app) {
         meta.scene_file = args->file;
         meta.overrides = args->overrides;
         if (args->seeds > 0) meta.overrides.push_back("bench.seeds=" + std::to_string(args->seeds));
+        // as overrides, so that a shard's merge reads the same scene
+        if (args->no_sweep) meta.overrides.push_back("bench.sweep=null");
+        if (args->no_margin) meta.overrides.push_back("bench.margin=null");
         meta.shard = ParseShard(args->shard);
         const engine::Scene scene = engine::LoadScene(meta.scene_file, meta.overrides);
         if (!args->video.empty()) {

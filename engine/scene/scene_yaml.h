@@ -39,6 +39,7 @@ class SceneNode {
   bool IsMap() const { return node_.IsMap(); }
   bool IsSequence() const { return node_.IsSequence(); }
   bool IsScalar() const { return node_.IsScalar(); }
+  bool IsNull() const { return node_.IsNull(); }
   size_t size() const { return node_.size(); }
 
   bool Has(const std::string& key) const;

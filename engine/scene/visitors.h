@@ -168,8 +168,14 @@ class YamlReader {
   static void Read(const SceneNode& n, Eigen::MatrixXd& v, core::Range);
   static void Read(const SceneNode& n, Poles& v, core::Range);
 
+  // an optional key given as null (`~`, `null`, or nothing after the colon) is absent,
+  // so that `--set bench.sweep=null` switches off what the file has
   template <class T>
   void Read(const SceneNode& n, std::optional<T>& v, core::Range r) {
+    if (n.IsNull()) {
+      v.reset();
+      return;
+    }
     v.emplace();
     Read(n, *v, r);
   }

@@ -110,6 +110,29 @@ TEST(Bench, IndicesNormalizeToTheControllerTheSceneNames) {
   EXPECT_NE(report.find("- lqr does better than predictor on: SPA_rad"), std::string::npos) << report;
 }
 
+// a scene's sweep and margin switched off from the command line: null for the section,
+// or the command's flags, which shards carry to their merge
+TEST(Bench, TheSweepAndTheMarginCanBeSwitchedOff) {
+  const std::string file = SourcePath("scenes/bench_nipvss_fast.yaml");
+  const Scene shipped = LoadScene(file);
+  ASSERT_TRUE(shipped.bench.sweep.has_value());
+  const std::string margin = "bench.margin={key: delay_scale, lo: 1, hi: 4, tolerance: 0.5}";
+  ASSERT_TRUE(LoadScene(file, {margin}).bench.margin.has_value());
+  const Scene off = LoadScene(file, {margin, "bench.sweep=null", "bench.margin=~"});
+  EXPECT_FALSE(off.bench.sweep.has_value());
+  EXPECT_FALSE(off.bench.margin.has_value());
+  for (const BenchJob& j : BenchJobs(off)) EXPECT_EQ(j.kind, "nominal");
+  twin::testing::TempDir dir;
+  const std::string out = (dir.path() / "nominal").string();
+  const auto r = RunCommand(kTwin + " bench " + file + " --seeds 1 --no-plots --no-sweep --no-margin " +
+                            "--set simulation.duration_s=1 --set 'bench.controllers=[predictor, lqr]' --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json res = nlohmann::json::parse(twin::testing::ReadFile(out + "/results.json"));
+  EXPECT_FALSE(res["controllers"]["lqr"].contains("sweep") && !res["controllers"]["lqr"]["sweep"].empty());
+  const nlohmann::json meta = nlohmann::json::parse(twin::testing::ReadFile(out + "/bench_meta.json"));
+  EXPECT_NE(meta.dump().find("bench.sweep=null"), std::string::npos) << meta.dump();
+}
+
 TEST(Bench, ResultsNormalizeToLqrAndFindTheDelayMargin) {
   Scene scene = LoadScene(SourcePath("scenes/bench_nipvss_fast.yaml"),
                           {"bench.seeds=2", "bench.controllers=[predictor, lqr]",
