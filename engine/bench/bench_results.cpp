@@ -226,6 +226,23 @@ namespace {
 
 const char* const kFig8[] = {"MCP_m", "SCP_m", "MPA_rad", "SPA_rad"};
 
+// the controllers in the scene's order (bench.controllers), each with its results
+std::vector<std::pair<std::string, const nlohmann::json*>> InSceneOrder(const Scene& scene,
+                                                                        const nlohmann::json& results) {
+  std::vector<std::pair<std::string, const nlohmann::json*>> out;
+  for (const std::string& name : scene.bench.controllers)
+    if (results["controllers"].contains(name)) out.emplace_back(name, &results["controllers"][name]);
+  return out;
+}
+
+// a number as report.md prints it: four significant digits
+std::string Rounded(double v) {
+  std::ostringstream o;
+  o.precision(4);
+  o << v;
+  return o.str();
+}
+
 // a ratio as report.md prints it, "–" where it is null
 std::string Ratio(const nlohmann::json& v) {
   return v.is_null() ? std::string("–") : std::to_string(v.get<double>()).substr(0, 6);
@@ -240,7 +257,8 @@ void ReportMetrics(std::ostringstream& o, const Scene& scene, const nlohmann::js
   o << "\n|---|---|";
   for (size_t i = 0; i < std::size(kMetricNames); ++i) o << "---|";
   o << "\n";
-  for (const auto& [name, c] : results["controllers"].items()) {
+  for (const auto& [name, cp] : InSceneOrder(scene, results)) {
+    const nlohmann::json& c = *cp;
     o << "| " << name << " | " << c["survival"]["mean"].get<double>() << " |";
     for (const char* m : kMetricNames)
       o << " " << c["metrics"][m]["mean"].get<double>() << " ± " << c["metrics"][m]["ci95"].get<double>() << " |";
@@ -256,13 +274,15 @@ void ReportNormalized(std::ostringstream& o, const Scene& scene, const nlohmann:
   const std::string key = NormalizedKey(base);
   o << "\n## Normalized to " << base << " (Fig. 8; smaller is better)\n\n| controller | MCP | SCP | MPA | SPA "
        "|\n|---|---|---|---|---|\n";
-  for (const auto& [name, c] : results["controllers"].items()) {
+  for (const auto& [name, cp] : InSceneOrder(scene, results)) {
+    const nlohmann::json& c = *cp;
     o << "| " << name << " |";
     for (const char* m : kFig8) o << " " << Ratio(c[key][m]) << " |";
     o << "\n";
   }
   o << "\n";
-  for (const auto& [name, c] : results["controllers"].items()) {
+  for (const auto& [name, cp] : InSceneOrder(scene, results)) {
+    const nlohmann::json& c = *cp;
     if (name == base) continue;
     std::string better;
     for (const char* m : kFig8)
@@ -298,11 +318,15 @@ void ReportSweep(std::ostringstream& o, const Scene& scene, const nlohmann::json
   const auto& controllers = results["controllers"];
   const size_t n_points = controllers.begin()->at("sweep").size();
   for (size_t p = 0; p < n_points; ++p)
-    for (const auto& [name, c] : controllers.items()) ReportSweepRow(o, name, c["sweep"][p], NormalizedKey(base));
+    for (const auto& [name, c] : InSceneOrder(scene, results)) ReportSweepRow(o, name, (*c)["sweep"][p], NormalizedKey(base));
   if (controllers.begin()->contains("delay_margin_s")) {
     o << "\n| controller | delay margin: τsc bound every seed survives (s) | delay scale |\n|---|---|---|\n";
-    for (const auto& [name, c] : controllers.items())
-      o << "| " << name << " | " << c["delay_margin_s"] << " | " << c["delay_margin_scale"] << " |\n";
+    for (const auto& [name, c] : InSceneOrder(scene, results)) {
+      const nlohmann::json& margin_s = (*c)["delay_margin_s"];
+      const nlohmann::json& f = (*c)["delay_margin_scale"];
+      o << "| " << name << " | " << (margin_s.is_number() ? Rounded(margin_s.get<double>()) : std::string("–")) << " | "
+        << (f.is_number() ? Rounded(f.get<double>()) : std::string("–")) << " |\n";
+    }
   }
 }
 
@@ -311,8 +335,8 @@ void ReportMargin(std::ostringstream& o, const Scene& scene, const nlohmann::jso
   if (!m) return;
   o << "\n## Margin of " << m->key << " (bisection in [" << m->lo << ", " << m->hi << "] to " << m->tolerance << ", "
     << m->duration_s << " s runs)\n\n| controller | median | min | censored at hi | below lo |\n|---|---|---|---|---|\n";
-  for (const auto& [name, c] : results["controllers"].items()) {
-    const auto& g = c["margin"];
+  for (const auto& [name, c] : InSceneOrder(scene, results)) {
+    const auto& g = (*c)["margin"];
     o << "| " << name << " | " << (g["median_censored"].get<bool>() ? "≥ " : "") << g["median"].get<double>() << " | "
       << g["min"].get<double>() << " | " << g["censored"] << " | " << g["below_lo"] << " |\n";
   }
