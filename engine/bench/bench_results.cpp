@@ -209,14 +209,20 @@ nlohmann::json BenchResults(const Scene& scene, const std::vector<BenchRun>& run
           jc["sweep"][p]["margin"] = MarginResults(scene, runs, name, static_cast<int>(p));
     }
   }
-  // Fig. 8: the four indices relative to bench.normalize_to's (absolute values of the means)
+  // Fig. 8: the four indices relative to bench.normalize_to's (absolute values of the
+  // means); none where a seed of the base fell, whose indices then measure its fall
   const std::string& base = scene.bench.normalize_to;
   if (means.count(base)) {
     const std::string key = NormalizedKey(base);
+    const nlohmann::json& b = out["controllers"][base];
+    const std::vector<double> none(4, 0.0);
+    const bool base_fell = b["survival"]["mean"].get<double>() < 1.0;
     for (auto& [name, m] : means) {
-      out["controllers"][name][key] = Normalized(m, means[base]);
-      for (size_t p = 0; p < point_means[name].size(); ++p)
-        out["controllers"][name]["sweep"][p][key] = Normalized(point_means[name][p], point_means[base][p]);
+      out["controllers"][name][key] = Normalized(m, base_fell ? none : means[base]);
+      for (size_t p = 0; p < point_means[name].size(); ++p) {
+        const bool fell = b["sweep"][p]["survival"].get<double>() < 1.0;
+        out["controllers"][name]["sweep"][p][key] = Normalized(point_means[name][p], fell ? none : point_means[base][p]);
+      }
     }
   }
   return out;

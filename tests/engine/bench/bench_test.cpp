@@ -161,6 +161,10 @@ TEST(Bench, ResultsNormalizeToLqrAndFindTheDelayMargin) {
   EXPECT_NEAR(p["delay_margin_s"].get<double>(), 0.069, 1e-12);
   EXPECT_NEAR(l["delay_margin_s"].get<double>(), 0.023, 1e-12);
   EXPECT_DOUBLE_EQ(l["sweep"][1]["survival"].get<double>(), 0.5);
+  // where a seed of LQR fell its indices measure the fall: no ratios to them
+  EXPECT_DOUBLE_EQ(p["sweep"][0]["normalized_to_lqr"]["SCP_m"].get<double>(), 0.5);
+  EXPECT_TRUE(p["sweep"][1]["normalized_to_lqr"]["SCP_m"].is_null());
+  EXPECT_TRUE(l["sweep"][2]["normalized_to_lqr"]["SPA_rad"].is_null());
   runs.pop_back();
   EXPECT_THROW(BenchResults(scene, runs), std::runtime_error);
 }
