@@ -138,6 +138,7 @@ nlohmann::ordered_json JsonWriter::Value(const Poles& v) {
 }
 
 std::string WrapItem(const std::string& text) {
+  constexpr size_t kDocColumns = 120;  // docs/ lines (tests/docs_line_length.py)
   auto columns = [](const std::string& s) {
     size_t n = 0;
     for (unsigned char c : s) n += (c & 0xC0) != 0x80;

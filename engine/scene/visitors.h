@@ -1,7 +1,6 @@
-// The three readers of a field list (core/fields.h): strict YAML reading with
-// file:line:col errors (YamlReader), JSON writing (JsonWriter), and the key
-// reference of README (DocWriter). Every scene section is read, written and
-// documented from its one Fields() list through these.
+// The three readers of a field list (core/fields.h): strict YAML reading with file:line:col
+// errors (YamlReader), JSON writing (JsonWriter) and the key reference of docs/scene-keys.md
+// (DocWriter). Every scene section is read, written and documented from its Fields() list.
 #pragma once
 
 #include <Eigen/Dense>
@@ -168,8 +167,7 @@ class YamlReader {
   static void Read(const SceneNode& n, Eigen::MatrixXd& v, core::Range);
   static void Read(const SceneNode& n, Poles& v, core::Range);
 
-  // an optional key given as null (`~`, `null`, or nothing after the colon) is absent,
-  // so that `--set bench.sweep=null` switches off what the file has
+  // an optional key given as null is absent (`--set bench.sweep=null`)
   template <class T>
   void Read(const SceneNode& n, std::optional<T>& v, core::Range r) {
     if (n.IsNull()) {
@@ -297,10 +295,7 @@ class JsonWriter {
   nlohmann::ordered_json out_ = nlohmann::ordered_json::object();
 };
 
-// Markdown text wrapped at kDocColumns characters (UTF-8 code points), later lines
-// indented by two spaces, as a list item's continuation; a word longer than a line
-// stands alone on its own
-inline constexpr size_t kDocColumns = 120;
+// Markdown wrapped at 120 code points, later lines indented as a list item's
 std::string WrapItem(const std::string& text);
 
 // ---------------------------------------------------------------- documentation

@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "loop/loop_test_util.h"
 #include "scene_test_util.h"
 
 namespace twin::engine {
@@ -22,15 +23,8 @@ namespace {
 
 using twin::testing::SourcePath;
 
-const char* kModelledCompute = "vision.compute_time={mode: model, delay: {model: uniform, min_s: 0.015, max_s: 0.016}}";
-
-RunResult RunScene(const std::string& scene_file, const std::vector<std::string>& overrides,
-                   const std::string& c = "predictor") {
-  const Scene scene = LoadScene(SourcePath(scene_file), overrides);
-  RunOptions o;
-  o.controller = c;
-  return RunClosedLoop(scene, o);
-}
+using loop_test::kModelledCompute;
+using loop_test::RunScene;
 
 TEST(ClosedLoopVision, BenchBalancesWithTheCameraInTheLoop) {
   // the realistic camera as shipped (lens, sensor, lab wall, the committed calibration)
