@@ -174,6 +174,13 @@ nlohmann::json MarginResults(const Scene& scene, const std::vector<BenchRun>& ru
 // results.json's key of the indices normalized to the controller `base`
 std::string NormalizedKey(const std::string& base) { return "normalized_to_" + base; }
 
+// the four indices without a ratio: each null
+nlohmann::json NoRatios() {
+  nlohmann::json norm;
+  for (size_t i = 0; i < 4; ++i) norm[kMetricNames[i]] = nullptr;
+  return norm;
+}
+
 nlohmann::json Normalized(const std::vector<double>& m, const std::vector<double>& to) {
   nlohmann::json norm;
   for (size_t i = 0; i < 4; ++i) {
@@ -215,13 +222,13 @@ nlohmann::json BenchResults(const Scene& scene, const std::vector<BenchRun>& run
   if (means.count(base)) {
     const std::string key = NormalizedKey(base);
     const nlohmann::json& b = out["controllers"][base];
-    const std::vector<double> none(4, 0.0);
     const bool base_fell = b["survival"]["mean"].get<double>() < 1.0;
     for (auto& [name, m] : means) {
-      out["controllers"][name][key] = Normalized(m, base_fell ? none : means[base]);
+      out["controllers"][name][key] = base_fell ? NoRatios() : Normalized(m, means[base]);
       for (size_t p = 0; p < point_means[name].size(); ++p) {
         const bool fell = b["sweep"][p]["survival"].get<double>() < 1.0;
-        out["controllers"][name]["sweep"][p][key] = Normalized(point_means[name][p], fell ? none : point_means[base][p]);
+        out["controllers"][name]["sweep"][p][key] =
+            fell ? NoRatios() : Normalized(point_means[name][p], point_means[base][p]);
       }
     }
   }

@@ -15,14 +15,11 @@
 
 #include "engine/core/field_text.h"
 #include "vision/pixels/pixel_loops.h"
-#include "vision/camera/subframe_jitter.h"
+#include "vision/camera/subframes.h"
 
 namespace twin::vision {
 namespace {
 
-cv::Rect BoxRect(const Renderer::PixelBox& box) {
-  return {box.col0, box.row0, box.col1 - box.col0 + 1, box.row1 - box.row0 + 1};
-}
 
 // src's pixels of `from` outside `keep` into dst: the bands above and below keep, and
 // left and right of it

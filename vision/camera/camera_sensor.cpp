@@ -14,17 +14,10 @@
 #include <utility>
 
 #include "engine/core/field_text.h"
+#include "vision/camera/subframes.h"
 #include "vision/pixels/pixel_loops.h"
-#include "vision/camera/subframe_jitter.h"
 
 namespace twin::vision {
-namespace {
-
-cv::Rect BoxRect(const Renderer::PixelBox& box) {
-  return {box.col0, box.row0, box.col1 - box.col0 + 1, box.row1 - box.row0 + 1};
-}
-
-}  // namespace
 
 CameraSensor::CameraSensor(const CameraConfig& camera, const LightConfig& light, const rig::Bodies& geometry,
                            std::vector<float> normal_table, int render_threads)

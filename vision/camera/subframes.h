@@ -1,8 +1,12 @@
-// The camera's sub-pixel jitter of its sub-frames (camera_sensor.h), which also
-// antialiases edges: shared by the sub-frames' scheduling and their sum.
+// What the sub-frames' scheduling (camera_sensor.cpp) and the image formation
+// (camera_image.cpp) share: each sub-frame's sub-pixel jitter, which also antialiases
+// edges, and a drawn box as an OpenCV rectangle.
 #pragma once
 
+#include <opencv2/core.hpp>
 #include <utility>
+
+#include "vision/render/renderer.h"
 
 namespace twin::vision {
 
@@ -26,6 +30,10 @@ inline std::pair<double, double> Jitter(int i, int n) {
   double mu = 0, mv = 0;
   for (int k = 1; k <= n; ++k) mu += Halton(k, 2), mv += Halton(k, 3);
   return {Halton(i + 1, 2) - mu / n, Halton(i + 1, 3) - mv / n};
+}
+
+inline cv::Rect BoxRect(const Renderer::PixelBox& box) {
+  return {box.col0, box.row0, box.col1 - box.col0 + 1, box.row1 - box.row0 + 1};
 }
 
 }  // namespace twin::vision
