@@ -62,7 +62,7 @@ ControlUpdate SampledController::Update(std::int64_t k, const Measurement* newes
   ControlUpdate out;
   if (!newest) {
     ++without_measurement_;
-    out.u = Vector::Zero(m_);
+    out.u = law_->WithoutMeasurement(k, m_);
     log_.Push(out.u);
     return out;
   }

@@ -78,6 +78,10 @@ class ControllerLaw {
  public:
   virtual ~ControllerLaw() = default;
   virtual LawOutput Compute(std::int64_t k, int d, const Vector& x_measured, const InputLog& log) const = 0;
+  // u_k at an update before any measurement has arrived: 0, as (2) sets u(t) = 0 for
+  // t < t_0, unless the law says otherwise (a law given from outside, which sees
+  // every update)
+  virtual Vector WithoutMeasurement(std::int64_t /*k*/, int m) const { return Vector::Zero(m); }
 };
 
 // What the registered laws share: the design's discretization and extended system
@@ -137,5 +141,7 @@ std::string ControllerNames();
 
 // Throws DesignError for an unknown name or a law whose gain the design lacks.
 SampledController MakeController(std::string_view name, const Design& design, int N1);
+// a law given from outside the registry (a Python controller, say)
+SampledController MakeController(std::unique_ptr<ControllerLaw> law, const Design& design, int N1);
 
 }  // namespace twin::control

@@ -48,7 +48,11 @@ SampledController MakeController(std::string_view name, const Design& design, in
     throw DesignError("the " + std::string(name) + " controller needs the LQR gain of a 'baseline' section",
                       DesignError::Part::kBaseline);
   }
-  return SampledController(info->make(design), static_cast<int>(design.ext.m), N1, Lookback(design.ext));
+  return MakeController(info->make(design), design, N1);
+}
+
+SampledController MakeController(std::unique_ptr<ControllerLaw> law, const Design& design, int N1) {
+  return SampledController(std::move(law), static_cast<int>(design.ext.m), N1, Lookback(design.ext));
 }
 
 }  // namespace twin::control

@@ -36,6 +36,12 @@ PlantRunOptions PlantOptions(const LoopConfig& c) {
   return o;
 }
 
+control::SampledController MakeLoopController(const LoopConfig& c, const RunOptions& o) {
+  const control::Design design = control::DesignController(c.design);
+  if (o.law) return control::MakeController(o.law(design), design, c.design.sampling.N1);
+  return control::MakeController(o.controller, design, c.design.sampling.N1);
+}
+
 }  // namespace
 
 LoopState::LoopState(const LoopConfig& s, const RunOptions& o)
@@ -45,12 +51,12 @@ LoopState::LoopState(const LoopConfig& s, const RunOptions& o)
       end_ns(SecondsToTicks(s.simulation.duration_s)),
       sc_scale(s.network.sensor_to_controller.channel.scale),
       plant(MakePlant(s.plant, s.actuator, s.disturbance, PlantOptions(s))),
-      controller(control::MakeController(o.controller, control::DesignController(s.design), s.design.sampling.N1)),
+      controller(MakeLoopController(s, o)),
       sc(s.network.sensor_to_controller.channel, s.simulation.seed, network::SensorLinkConfig::kName),
       ca(s.network.controller_to_actuator.channel, s.simulation.seed, network::ActuatorLinkConfig::kName),
       sc_rx(s.network.sensor_to_controller.receiver),
       ca_rx(s.network.controller_to_actuator.receiver()),
-      sensing(MakeSensing(s, o.frame_sink && plant->Bodies(), o.render_threads)) {}
+      sensing(MakeSensing(s, o.frame_sink && plant->Bodies(), o.render_threads, o.estimator)) {}
 
 LoopState::~LoopState() = default;
 
@@ -224,15 +230,17 @@ void ScheduleStart(LoopState& loop) {
   }
 }
 
-// pops events until the end, until the plant leaves its valid range, or until stopped
-// (returns false then)
-bool RunEvents(LoopState& loop) {
+enum class Ran { kEnded, kStopped, kPaused };
+
+// pops events until the end, until the plant leaves its valid range, until stopped or,
+// with `pause`, until a control update is due (which loop.paused then holds)
+Ran RunEvents(LoopState& loop, bool pause = false) {
   const std::atomic<bool>* stop = loop.options.stop;
   const bool timed = loop.options.profile;
   auto now = [timed] { return timed ? Clock::now() : Clock::time_point(); };
   for (;;) {
-    if (loop.queue.empty()) return true;
-    if (stop && stop->load(std::memory_order_relaxed)) return false;
+    if (loop.queue.empty()) return Ran::kEnded;
+    if (stop && stop->load(std::memory_order_relaxed)) return Ran::kStopped;
     const Event e = loop.queue.Pop();
     const Clock::time_point t0 = now();
     // a frame's sending reads nothing of the plant: its instant is no step boundary
@@ -241,7 +249,11 @@ bool RunEvents(LoopState& loop) {
     const Clock::time_point t1 = now();
     StageProfile& p = loop.result.profile;
     p.physics_s += Seconds(t1 - t0);
-    if (loop.plant->status() != RunStatus::kOk) return true;
+    if (loop.plant->status() != RunStatus::kOk) return Ran::kEnded;
+    if (pause && e.type == EventType::kControl) {
+      loop.paused = e;
+      return Ran::kPaused;
+    }
     double* stage = &p.loop_s;
     switch (e.type) {
       case EventType::kSample: OnSample(loop, e); break;
@@ -251,7 +263,7 @@ bool RunEvents(LoopState& loop) {
       case EventType::kMeasurementArrival: OnMeasurementArrival(loop, e), stage = &p.network_s; break;
       case EventType::kCommandArrival: OnCommandArrival(loop, e), stage = &p.network_s; break;
       case EventType::kImpulse: OnImpulse(loop, e), stage = &p.physics_s; break;
-      case EventType::kEnd: return true;
+      case EventType::kEnd: return Ran::kEnded;
     }
     *stage += Seconds(now() - t1);
     loop.Settle(false);
@@ -270,7 +282,7 @@ void SplitProfile(LoopState& loop) {
   p.loop_s = std::max(0.0, p.loop_s - p.render_s - p.sensor_s - p.estimator_s - p.video_s);
 }
 
-void Finish(LoopState& loop, bool completed) {
+void FinishRun(LoopState& loop, bool completed) {
   RunResult& r = loop.result;
   const Plant& plant = *loop.plant;
   r.status = completed ? plant.status() : RunStatus::kInterrupted;
@@ -295,11 +307,88 @@ RunResult RunClosedLoop(const LoopConfig& config, const RunOptions& options) {
   const double sender_max_s = loop.sensing->SenderDelayBound_s() * loop.sc_scale;
   loop.result.warnings = CheckDelayBounds(config.design.sampling, loop.sc.Bounds(), loop.ca.Bounds(), sender_max_s);
   ScheduleStart(loop);
-  const bool completed = RunEvents(loop);
+  const bool completed = RunEvents(loop) != Ran::kStopped;
   SplitProfile(loop);
-  Finish(loop, completed);
+  FinishRun(loop, completed);
   if (options.progress) options.progress(1.0);
   loop.result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return std::move(loop.result);
+}
+
+// the action the caller gives, as the law of the stepped loop's controller (which
+// gives no predicted state: samples.csv's gain_ columns stay empty)
+class HeldLaw : public control::ControllerLaw {
+ public:
+  explicit HeldLaw(const Eigen::VectorXd& u) : u_(u) {}
+  control::LawOutput Compute(std::int64_t, int, const control::Vector&, const control::InputLog&) const override {
+    return {u_, control::Vector()};
+  }
+  control::Vector WithoutMeasurement(std::int64_t, int) const override { return u_; }
+
+ private:
+  const Eigen::VectorXd& u_;
+};
+
+struct SteppedLoop::Impl {
+  Impl(const LoopConfig& config, RunOptions o) : options(std::move(o)) {
+    options.law = [this](const control::Design&) { return std::make_unique<HeldLaw>(action); };
+    loop = std::make_unique<LoopState>(config, options);
+  }
+  RunOptions options;
+  Eigen::VectorXd action;
+  std::chrono::steady_clock::time_point wall_start = std::chrono::steady_clock::now();
+  std::unique_ptr<LoopState> loop;
+  bool stopped = false, finished = false;
+};
+
+SteppedLoop::SteppedLoop(const LoopConfig& config, RunOptions options)
+    : impl_(std::make_unique<Impl>(config, std::move(options))) {
+  LoopState& loop = *impl_->loop;
+  const double sender_max_s = loop.sensing->SenderDelayBound_s() * loop.sc_scale;
+  loop.result.warnings = CheckDelayBounds(config.design.sampling, loop.sc.Bounds(), loop.ca.Bounds(), sender_max_s);
+  ScheduleStart(loop);
+}
+
+SteppedLoop::~SteppedLoop() = default;
+
+bool SteppedLoop::Advance() {
+  LoopState& loop = *impl_->loop;
+  if (impl_->finished || loop.paused) return !impl_->finished;
+  const Ran ran = RunEvents(loop, true);
+  impl_->stopped = ran == Ran::kStopped;
+  return ran == Ran::kPaused;
+}
+
+std::int64_t SteppedLoop::k() const { return impl_->loop->paused ? impl_->loop->paused->index : -1; }
+
+double SteppedLoop::t_s() const { return TicksToSeconds(impl_->loop->plant->now()); }
+
+const control::Measurement* SteppedLoop::measurement() const {
+  const LoopState& loop = *impl_->loop;
+  const std::optional<control::Measurement>& usable = loop.newest && loop.newest->k >= k() ? loop.previous : loop.newest;
+  return usable ? &*usable : nullptr;
+}
+
+Eigen::VectorXd SteppedLoop::true_state() const { return impl_->loop->plant->State(); }
+
+SampleRecord SteppedLoop::Step(const Eigen::VectorXd& u) {
+  LoopState& loop = *impl_->loop;
+  assert(loop.paused && "Step follows an Advance that paused");
+  impl_->action = u;
+  const Event e = *loop.paused;
+  loop.paused.reset();
+  OnControl(loop, e);
+  SampleRecord s = loop.Record(e.index);
+  loop.Settle(false);
+  return s;
+}
+
+RunResult SteppedLoop::Finish() {
+  LoopState& loop = *impl_->loop;
+  impl_->finished = true;
+  SplitProfile(loop);
+  FinishRun(loop, !impl_->stopped);
+  loop.result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - impl_->wall_start).count();
   return std::move(loop.result);
 }
 

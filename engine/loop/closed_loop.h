@@ -24,11 +24,13 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/loop/loop_config.h"
+#include "control/controller.h"
 #include "engine/plant/plant.h"
 #include "network/delay_model.h"
 #include "vision/estimate/estimator.h"
@@ -125,6 +127,11 @@ struct FrameView {
 
 struct RunOptions {
   std::string controller = "predictor";              // a name of control/controller.h
+  // when set, the controller's law instead of the named one's (a Python controller)
+  std::function<std::unique_ptr<control::ControllerLaw>(const control::Design&)> law;
+  // vision: when set, the estimator of every frame instead of the OpenCV one; its wall
+  // time is the compute time a `measured` mode reads, as the OpenCV one's is
+  vision::ExternalEstimator estimator;
   std::function<void(const FrameView&)> frame_sink;  // may be empty
   // Each sample once it is settled (every packet of it delivered or lost), in k order,
   // while the run goes on; may be empty. With keep_samples false the result keeps none
@@ -152,5 +159,33 @@ struct RunOptions {
 // Every problem of the simulation itself ends in a status; a replayed trace that
 // runs out throws network::NetworkError.
 RunResult RunClosedLoop(const LoopConfig& config, const RunOptions& options);
+
+// The same loop driven from outside, one control update at a time (twin.Env): the
+// events of RunClosedLoop, paused before each update s_k, whose u_k the caller gives;
+// the controller's bookkeeping (d, the (3) count, samples.csv's records) is the same
+// as a registered law's. options.law is not used.
+class SteppedLoop {
+ public:
+  SteppedLoop(const LoopConfig& config, RunOptions options);
+  ~SteppedLoop();
+  SteppedLoop(const SteppedLoop&) = delete;
+  SteppedLoop& operator=(const SteppedLoop&) = delete;
+  // runs the events up to the next control update and pauses there; false when the run
+  // has ended (its duration, a failure, a stop): Finish gives its result then
+  bool Advance();
+  // the paused update's k (-1 when none is), its time and the plant's state then
+  std::int64_t k() const;
+  double t_s() const;
+  Eigen::VectorXd true_state() const;
+  // the newest accepted measurement the update has (null before the first)
+  const control::Measurement* measurement() const;
+  // u_k at the paused update (it must have the input's size); its record so far
+  SampleRecord Step(const Eigen::VectorXd& u);
+  RunResult Finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace twin::engine

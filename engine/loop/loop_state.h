@@ -43,6 +43,8 @@ struct LoopState {
   // the newest accepted measurement, and the one before it: a measurement that
   // arrives at its own sampling instant (τsc = 0) is used from the next update on
   std::optional<control::Measurement> newest, previous;
+  // the control update a stepped loop (SteppedLoop) paused at
+  std::optional<Event> paused;
   RunResult result;
   std::unique_ptr<Sensing> sensing;
   mutable double video_s = 0;  // in the frame sink

@@ -81,11 +81,13 @@ class GroundTruth : public Sensing {
 class Vision : public Sensing {
  public:
   // without frames wanted, the sensor converts only the pixels the estimator reads
-  Vision(const LoopConfig& config, int render_threads, bool frames_wanted)
-      : camera_(config, config.simulation.seed, render_threads, frames_wanted),
+  Vision(const LoopConfig& config, int render_threads, bool frames_wanted, const vision::ExternalEstimator& estimator)
+      : camera_(config, config.simulation.seed, render_threads, frames_wanted || estimator),
         compute_(MakeComputeTime(config.vision.compute_time, config.simulation.seed)),
         subframes_(camera_.SubframeOffsets()),
-        velocity_(config.sensing.velocity, config.sensing.velocity_cutoff_hz) {}
+        velocity_(config.sensing.velocity, config.sensing.velocity_cutoff_hz) {
+    if (estimator) camera_.UseEstimator(estimator);
+  }
 
   void OnTrigger(LoopState& loop, SampleRecord& s, Tick t_ns) override {
     exposure_poses_.clear();
@@ -208,11 +210,12 @@ class Vision : public Sensing {
 
 // one case per SensingSource and no default: a source without its strategy does not
 // compile (-Wswitch)
-std::unique_ptr<Sensing> MakeSensing(const LoopConfig& config, bool frames_wanted, int render_threads) {
+std::unique_ptr<Sensing> MakeSensing(const LoopConfig& config, bool frames_wanted, int render_threads,
+                                     const vision::ExternalEstimator& estimator) {
   switch (config.sensing.source) {
     case SensingSource::kGroundTruth:
       return std::make_unique<GroundTruth>(config, config.sensing, frames_wanted, render_threads);
-    case SensingSource::kVision: return std::make_unique<Vision>(config, render_threads, frames_wanted);
+    case SensingSource::kVision: return std::make_unique<Vision>(config, render_threads, frames_wanted, estimator);
   }
   throw std::logic_error("sensing: a source without a strategy");
 }

@@ -46,8 +46,10 @@ class Sensing {
 
 // frames_wanted: the run's frames go to a RunOptions::frame_sink (ground truth then
 // renders them; a camera in the loop converts its frames whole only then);
-// render_threads: RunOptions::render_threads
-std::unique_ptr<Sensing> MakeSensing(const LoopConfig& config, bool frames_wanted, int render_threads);
+// render_threads: RunOptions::render_threads; estimator: RunOptions::estimator (a camera
+// in the loop then converts its frames whole)
+std::unique_ptr<Sensing> MakeSensing(const LoopConfig& config, bool frames_wanted, int render_threads,
+                                     const vision::ExternalEstimator& estimator = {});
 
 // sensing.velocity (loop_config.h) on the measurements of one run, in their order
 class VelocityEstimator {

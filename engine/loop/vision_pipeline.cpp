@@ -85,7 +85,8 @@ void VisionPipeline::Estimate(CapturedFrame& f, double t_s) {
   double converting_s = 0;
   const vision::Estimator::PixelDemand convert = [&](const cv::Rect& r) { converting_s += sensor_.Convert(r); };
   const auto start = std::chrono::steady_clock::now();
-  f.detection = estimator_.Estimate(f.image, whole_frames_ ? vision::Estimator::PixelDemand{} : convert);
+  f.detection = external_ ? external_(f.image, t_s)
+                          : estimator_.Estimate(f.image, whole_frames_ ? vision::Estimator::PixelDemand{} : convert);
   if (f.detection) f.state = velocity_.Update(t_s, f.detection->alpha_m, f.detection->theta_rad);
   f.compute_s =
       std::max(0.0, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - converting_s);

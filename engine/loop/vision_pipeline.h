@@ -47,6 +47,8 @@ class VisionPipeline {
   // the estimator on the frame Form gave last (the sensor converts its pixels on demand
   // until the next Form), with the trigger t_s
   void Estimate(CapturedFrame& f, double t_s);
+  // frames are estimated by `external` instead, timed the same way (with whole frames)
+  void UseEstimator(vision::ExternalEstimator external) { external_ = std::move(external); }
   // with a second renderer, it draws the next exposure's first sub-frames (these
   // poses) while the caller goes on (vision::CameraSensor::DrawAhead)
   void DrawAhead(const std::vector<rig::Pose>& first_poses) { sensor_.DrawAhead(first_poses); }
@@ -58,6 +60,7 @@ class VisionPipeline {
   vision::VelocityByDifference velocity_;
   bool whole_frames_;
   std::optional<CapturedFrame> formed_;  // BeginForm's, with whole frames
+  vision::ExternalEstimator external_;
 };
 
 }  // namespace twin::engine

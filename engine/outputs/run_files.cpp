@@ -63,6 +63,20 @@ void Fields(std::string& out, bool has, Eigen::Index n, const double*& value) {
 
 }  // namespace
 
+std::vector<std::string> SamplesCsvColumns(const Scene& scene) {
+  const std::vector<std::string> names = StateNames(scene);
+  std::vector<std::string> columns = {"k", "t_s"};
+  for (const char* prefix : {"", "meas_", "used_", "gain_"})
+    for (const auto& name : names) columns.push_back(prefix + name);
+  columns.emplace_back("used_k");
+  const Eigen::Index m = scene.design.plant.B.cols();
+  for (Eigen::Index i = 0; i < m; ++i) columns.push_back(m == 1 ? "u" : "u" + std::to_string(i + 1));
+  for (const char* c : {"d", "processing_s", "tau_sc_s", "tau_ca_s", "detected", "sc_lost", "sc_rejected", "ca_lost",
+                        "ca_rejected", "beyond_N1"})
+    columns.emplace_back(c);
+  return columns;
+}
+
 struct SamplesCsvWriter::Background {
   std::mutex mutex;
   std::condition_variable changed;
@@ -73,15 +87,10 @@ struct SamplesCsvWriter::Background {
 };
 
 SamplesCsvWriter::SamplesCsvWriter(const Scene& scene, std::ostream& out, bool background) : out_(out) {
-  const std::vector<std::string> names = StateNames(scene);
-  n_ = static_cast<Eigen::Index>(names.size());
+  n_ = scene.design.plant.A.rows();
   m_ = scene.design.plant.B.cols();
-  buffer_ = "k,t_s";
-  for (const char* prefix : {"", "meas_", "used_", "gain_"})
-    for (const auto& name : names) buffer_ += "," + std::string(prefix) + name;
-  buffer_ += ",used_k";
-  for (Eigen::Index i = 0; i < m_; ++i) buffer_ += m_ == 1 ? ",u" : ",u" + std::to_string(i + 1);
-  buffer_ += ",d,processing_s,tau_sc_s,tau_ca_s,detected,sc_lost,sc_rejected,ca_lost,ca_rejected,beyond_N1\n";
+  for (const std::string& column : SamplesCsvColumns(scene)) buffer_ += (buffer_.empty() ? "" : ",") + column;
+  buffer_ += '\n';
   if (background) {
     background_ = std::make_unique<Background>();
     background_->thread = std::thread([this] { Work(); });

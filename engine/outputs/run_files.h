@@ -16,6 +16,13 @@
 
 namespace twin::engine {
 
+// samples.csv's columns: k, t_s, the true, measured, used and gain states (prefixes
+// "", meas_, used_, gain_), used_k, u (u1, u2, ... for several inputs), d,
+// processing_s, tau_sc_s, tau_ca_s and the flags detected, sc_lost, sc_rejected,
+// ca_lost, ca_rejected, beyond_N1. A vector a row lacks, and a lost packet's delay,
+// are empty fields.
+std::vector<std::string> SamplesCsvColumns(const Scene& scene);
+
 // samples.csv row by row as a run settles its samples (RunOptions::sample_sink): the
 // header at once, each row buffered and written in blocks of about 1 MB. With
 // `background`, the run's thread only copies each sample's numbers into a block of

@@ -70,6 +70,11 @@ struct Detection {
   int rod_rows = 0;  // rows that located the rod's centre
 };
 
+// An estimator given from outside the twin (a Python one) in the OpenCV estimator's
+// place: a mono8 frame and its trigger time s_k to a detection (pivot, tip and rows
+// may stay 0), or none
+using ExternalEstimator = std::function<std::optional<Detection>(const cv::Mat& frame, double t_s)>;
+
 class Estimator {
  public:
   Estimator(const Calibration& calibration, const rig::Bodies& geometry, const EstimatorConfig& config);
