@@ -13,6 +13,12 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(TWIN_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(TWIN_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(TWIN_BUILD_PYTHON "Build the Python module (engine/python)" ON)
+
+# every library also goes into the Python module, a shared object: position-independent
+# code, whose calls within a library are still bound (and inlined) at build time
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fno-semantic-interposition)
 
 add_library(twin_warnings INTERFACE)
 target_compile_options(twin_warnings INTERFACE -Wall -Wextra -Wpedantic)
@@ -80,6 +86,9 @@ add_subdirectory(control)
 add_subdirectory(network)
 add_subdirectory(vision)
 add_subdirectory(engine)
+if(TWIN_BUILD_PYTHON)
+  add_subdirectory(engine/python)
+endif()
 
 # the helper scripts beside the executable, as installed: build/share/twin/scripts
 configure_file(scripts/plot_bench.py ${PROJECT_BINARY_DIR}/share/twin/scripts/plot_bench.py COPYONLY)

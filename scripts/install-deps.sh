@@ -10,6 +10,7 @@ packages=(
   libavcodec-dev libavformat-dev libavutil-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-matplotlib
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-distributed
 )
 
 missing=()

@@ -87,3 +87,15 @@ add_test(NAME Install.RelocatableCopyRunsFromAnotherFolder
 # SIGINT/SIGTERM leave nothing behind; --force after SIGKILL equals a clean run
 add_test(NAME Interrupt.SignalsLeaveNoPartialFiles
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh $<TARGET_FILE:twin> ${PROJECT_SOURCE_DIR}/scenes)
+
+# the Python module (tests/python): one test per file, so that CTest runs them side by
+# side; pytest's exit code 5 (no test collected) fails as any other
+if(TWIN_BUILD_PYTHON)
+  file(GLOB TWIN_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(test ${TWIN_PYTHON_TESTS})
+    get_filename_component(name ${test} NAME_WE)
+    add_test(NAME Python.${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test})
+    set_tests_properties(Python.${name} PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;TWIN_CLI=$<TARGET_FILE:twin>;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()

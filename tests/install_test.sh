@@ -20,4 +20,17 @@ for f in results.json report.md fig7_timeseries.png fig8_normalized.png delay_ma
 done
 if grep -q "plots were not drawn" "$work/stderr"; then cat "$work/stderr"; exit 1; fi
 [ ! -e "$work/injected" ] || { echo "the output path was run by a shell"; exit 1; }
-echo "installed copy: bench with plots from another folder, output path not interpreted"
+# the Python package in the prefix: it finds its renderer there and draws a frame
+PYTHONPATH="$work/prefix/lib/python3/dist-packages" "${PYTHON:-/usr/bin/python3}" - "$scenes/nipvss.yaml" "$work/prefix" <<'PY'
+import os
+import sys
+import twin
+env = twin.Env(twin.load_scene(sys.argv[1], set={"simulation.duration_s": 0.1}), observe="image")
+image, info = env.reset()
+for _ in range(3):
+    image, *_ = env.step(0.0)
+assert twin.__file__.startswith(sys.argv[2]), twin.__file__
+assert os.environ["TWIN_MODULE_DIR"] == os.path.join(sys.argv[2], "lib", "twin"), os.environ["TWIN_MODULE_DIR"]
+assert image.shape == (494, 659) and image.max() > image.min(), "no frame from the installed renderer"
+PY
+echo "installed copy: bench with plots from another folder, output path not interpreted, the Python package renders"

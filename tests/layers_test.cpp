@@ -56,6 +56,11 @@ const std::map<std::string, Layer>& Layers() {
        {{"engine/cli", "engine/bench", "engine/outputs", "engine/loop", "engine/plant", "engine/scene", "engine/rig",
          "engine/core", "control", "network", "vision"},
         with({"Eigen", "opencv2", "nlohmann", "CLI"}, posix)}},
+      // the Python module, beside the command line on top
+      {"engine/python",
+       {{"engine/python", "engine/bench", "engine/outputs", "engine/loop", "engine/plant", "engine/scene",
+         "engine/rig", "engine/core", "control", "network", "vision"},
+        with({"Eigen", "opencv2", "nlohmann", "pybind11"}, posix)}},
   };
   return layers;
 }

@@ -1,0 +1,44 @@
+// Bench jobs from Python (engine/bench/bench.h): the jobs of `twin bench` one at a
+// time, so that any executor can run them, and the aggregates of their runs, as
+// results.json's text.
+#include <pybind11/stl.h>
+
+#include "engine/bench/bench.h"
+#include "engine/python/bindings.h"
+
+namespace twin::python {
+
+void BindBench(py::module_& m) {
+  m.def(
+      "bench_jobs",
+      [](const ScenePtr& scene) {
+        std::vector<py::tuple> out;
+        for (const engine::BenchJob& j : engine::BenchJobs(*scene))
+          out.push_back(py::make_tuple(j.index, j.kind, j.controller, j.seed));
+        return out;
+      },
+      py::arg("scene"), "The jobs of `twin bench` for the scene: (index, kind, controller, seed) each.");
+  m.def(
+      "run_bench_job",
+      [](const ScenePtr& scene, std::int64_t index) {
+        const std::vector<engine::BenchJob> jobs = engine::BenchJobs(*scene);
+        if (index < 0 || index >= static_cast<std::int64_t>(jobs.size()))
+          throw py::index_error("the bench has jobs 0 to " + std::to_string(jobs.size() - 1));
+        py::gil_scoped_release free;
+        const engine::BenchRun run = engine::RunJob(*scene, jobs[static_cast<size_t>(index)], nullptr);
+        return engine::RunsToJson({run})[0].dump();
+      },
+      py::arg("scene"), py::arg("index"), "Job `index`'s run(s), as one entry of runs.json (JSON text).");
+  m.def(
+      "bench_results",
+      [](const ScenePtr& scene, const std::vector<std::string>& runs) {
+        nlohmann::json all = nlohmann::json::array();
+        for (const std::string& r : runs) all.push_back(nlohmann::json::parse(r));
+        py::gil_scoped_release free;
+        return engine::BenchResults(*scene, engine::RunsFromJson(all)).dump(2) + "\n";
+      },
+      py::arg("scene"), py::arg("runs"),
+      "results.json's text from every job's run (run_bench_job's texts, in any order).");
+}
+
+}  // namespace twin::python

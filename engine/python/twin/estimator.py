@@ -1,0 +1,23 @@
+"""The twin's own OpenCV estimator, for Python to call on frames."""
+
+from . import _twin
+from .runs import _scene
+
+
+class Estimator:
+    """Estimator(scene): the edge/Hough estimator configured as the scene's (its
+    calibration, geometry and thresholds). estimate(image) -> (alpha_m, theta_rad) or
+    None; it tracks the angle from frame to frame (reset() forgets it). Called as
+    estimator(image, info) it is an estimator twin.run takes."""
+
+    def __init__(self, scene):
+        self._native = _twin.Estimator(_scene(scene)._native)
+
+    def estimate(self, image):
+        return self._native.estimate(image)
+
+    def reset(self):
+        self._native.reset()
+
+    def __call__(self, image, info=None):
+        return self._native.estimate(image)

@@ -1,0 +1,124 @@
+"""Runs from Python against the command line's files."""
+
+import csv
+import json
+import math
+
+import numpy as np
+import pytest
+
+import twin
+from conftest import MODEL_COMPUTE, SCENES, cli
+
+
+def deterministic(path, duration_s):
+    settings = {"simulation.duration_s": duration_s}
+    scene = twin.load_scene(path)
+    if scene.vision and scene.to_dict()["vision"]["compute_time"]["mode"] == "measured":
+        settings["vision.compute_time"] = MODEL_COMPUTE
+    return settings
+
+
+def cli_run(path, settings, out, controller=None):
+    args = ["run", path, "--out", str(out), "--force"]
+    for key, value in settings.items():
+        args += ["--set", f"{key}={json.dumps(value)}"]
+    if controller:
+        args += ["--controller", controller]
+    cli(*args)
+    with open(out / "samples.csv") as f:
+        rows = list(csv.reader(f))
+    return rows, json.load(open(out / "summary.json"))
+
+
+def as_csv_text(value):
+    if isinstance(value, (bool, np.bool_)):
+        return "1" if value else "0"
+    if isinstance(value, (int, np.integer)):
+        return str(value)
+    return "" if math.isnan(value) else "%.9g" % value
+
+
+def assert_samples_equal_csv(samples, rows):
+    header, body = rows[0], rows[1:]
+    assert list(samples) == header
+    assert len(samples["k"]) == len(body)
+    for c, name in enumerate(header):
+        column = samples[name].tolist()
+        texts = [as_csv_text(v) for v in column]
+        assert texts == [r[c] for r in body], name
+
+
+@pytest.mark.parametrize("path", SCENES)
+def test_samples_and_summary_equal_the_command_lines(path, tmp_path):
+    settings = deterministic(path, 1.0)
+    rows, summary = cli_run(path, settings, tmp_path)
+    result = twin.run(twin.load_scene(path, set=settings))
+    assert_samples_equal_csv(result.samples, rows)
+    summary, clock = twin.runs.split_wall_clock(summary)
+    assert "wall_s" in clock and set(clock) == set(result.wall_clock)
+    assert result.summary == summary
+    assert result.status == summary["status"]
+
+
+def test_a_seed_repeats_its_run_and_another_differs():
+    scene = twin.load_scene("scenes/bench_nipvss.yaml", set={"simulation.duration_s": 2.0})
+    r = twin.run(scene, seed=3)
+    assert r.samples["k"].dtype == np.int64 and r.samples["sc_lost"].dtype == np.bool_
+    assert r.samples["t_s"].dtype == np.float64
+    assert r.summary["seed"] == 3
+    again = twin.run(scene, seed=3)
+    for name in r.samples:
+        np.testing.assert_array_equal(r.samples[name], again.samples[name])
+    other = twin.run(scene, seed=4)
+    assert not np.array_equal(other.samples["tau_sc_s"], r.samples["tau_sc_s"], equal_nan=True)
+
+
+def test_on_sample_streams_every_settled_sample_in_order():
+    seen = []
+    r = twin.run("scenes/paper_section6.yaml", on_sample=seen.append)
+    assert [s["k"] for s in seen] == r.samples["k"].tolist()
+    assert seen[5]["u"] == r.samples["u"][5]
+
+
+def test_a_video_is_written(tmp_path):
+    video = tmp_path / "run.mp4"
+    scene = twin.load_scene("scenes/nipvss.yaml", set={"simulation.duration_s": 0.5})
+    r = twin.run(scene, video=str(video))
+    assert r.video and video.exists() and video.stat().st_size > 1000
+
+
+def test_an_unknown_controller_name_raises():
+    with pytest.raises(ValueError, match="known: predictor"):
+        twin.run("scenes/paper_section6.yaml", controller="pid")
+
+
+def test_ctrl_c_stops_a_run_at_its_next_event_with_keyboard_interrupt(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    script = tmp_path / "long_run.py"
+    script.write_text(
+        "import time, twin\n"
+        "scene = twin.load_scene('scenes/paper_section6.yaml', set={'simulation.duration_s': 1e9})\n"
+        "print('running', flush=True)\n"
+        "start = time.monotonic()\n"
+        "try:\n"
+        "    twin.run(scene)\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted after %.1f s' % (time.monotonic() - start), flush=True)\n"
+        "print('the interpreter goes on:', twin.run('scenes/paper_section6.yaml').status)\n")
+    p = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True, env=os.environ)
+    try:
+        assert p.stdout.readline().strip() == "running"
+        time.sleep(1.0)
+        p.send_signal(signal.SIGINT)
+        out, _ = p.communicate(timeout=60)
+    finally:
+        if p.poll() is None:
+            p.kill()
+    assert p.returncode == 0
+    assert "interrupted after" in out and "the interpreter goes on: ok" in out
