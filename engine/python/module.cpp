@@ -25,9 +25,11 @@ void BindErrors(py::module_& m) {
   };
   e.scene = kind("SceneError", "A scene that does not load: the message names file:line:col and the key path.");
   e.controller = kind("ControllerError",
-                      "A Python controller that raised, or returned an input of the wrong shape or not a number: "
-                      "the message names k and t, the cause is the Python exception.");
-  e.estimator = kind("EstimatorError", "A Python estimator that raised or returned something unusable.");
+                      "A Python controller raised, or returned an input of the wrong shape or not a number.\n"
+                      "The message names k and t; the cause is the Python exception.");
+  e.estimator = kind("EstimatorError",
+                     "A Python estimator raised, or returned neither (alpha_m, theta_rad) nor None.\n"
+                     "The message names k and t; the cause is the Python exception.");
   m.attr("TwinError") = e.twin;
   m.attr("SceneError") = e.scene;
   m.attr("ControllerError") = e.controller;

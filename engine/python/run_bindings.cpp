@@ -182,11 +182,14 @@ void BindRun(py::module_& m) {
       py::arg("video") = "",
       py::arg("video_panel") = false, py::arg("video_speed") = 1.0,
       "One closed-loop run: {samples: {column: array}, summary: summary.json's text, warnings, status[, video]}.");
-  m.def("controller_names", [] {
-    std::vector<std::string> names;
-    for (const control::ControllerInfo& c : control::Controllers()) names.emplace_back(c.name);
-    return names;
-  });
+  m.def(
+      "controller_names",
+      [] {
+        std::vector<std::string> names;
+        for (const control::ControllerInfo& c : control::Controllers()) names.emplace_back(c.name);
+        return names;
+      },
+      "The registered controllers' names, in the order of listings and reports.");
 }
 
 }  // namespace twin::python

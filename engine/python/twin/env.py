@@ -86,6 +86,8 @@ class Env(_Base):
         self._result = RunResult(self._loop.finish("env"))
 
     def step(self, action):
+        """u_k = action (a number or m of them) at the paused update; the loop runs to the
+        next one: (obs, reward, terminated, truncated, info)."""
         if self._loop is None:
             raise RuntimeError("reset() before step()")
         d, _, tau_sc_s, tau_ca_s = self._loop.step(action)
@@ -107,4 +109,5 @@ class Env(_Base):
         return self._result
 
     def close(self):
+        """Ends the run and frees its renderer."""
         self._loop = None

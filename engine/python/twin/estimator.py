@@ -14,10 +14,13 @@ class Estimator:
         self._native = _twin.Estimator(_scene(scene)._native)
 
     def estimate(self, image):
+        """(alpha_m, theta_rad) from a mono8 frame (494 × 659), or None."""
         return self._native.estimate(image)
 
     def reset(self):
+        """Forget the last angle (twin.run calls it before a run)."""
         self._native.reset()
 
     def __call__(self, image, info=None):
+        """estimate(image): the form twin.run's estimator= takes."""
         return self._native.estimate(image)

@@ -49,7 +49,7 @@ class Scene:
 
     def design(self):
         """The control design (`twin design --json`) with its matrices as numpy arrays:
-        Abar, B1, B2 (Ā, B̄1, B̄2 of (8)), K of (42), K_d (the d-step gains (88)/(94),
+        Abar, B1, B2 (Ā, B̄1, B̄2 of (9)), K of (42), K_d (the d-step gains (88)/(94),
         d = 0..N1), K_lqr (96) where the scene has a baseline, Theta and mu_star of
         Theorem 1, and period_s, N1, N2, input_history (H)."""
         d = json.loads(self._native.design_json())

@@ -23,6 +23,7 @@ except ImportError:
             self._rng = np.random.default_rng(seed)
 
         def seed(self, seed=None):
+            """Seeds sample()'s generator."""
             self._rng = np.random.default_rng(seed)
             return [seed]
 
