@@ -60,6 +60,15 @@ class Stepper {
     }
     return RunResultDict(*scene_, r, controller);
   }
+  // u_k at the paused update, then on to the next one: (alive, k, t_s, j, x(s_j) or
+  // None, x_true, d, τsc(k), τca(k)) in one call, as Env.step needs them
+  py::tuple StepAndAdvance(const py::handle& action) {
+    const py::tuple made = Step(action);
+    const bool alive = Advance();
+    const control::Measurement* m = loop_->measurement();
+    return py::make_tuple(alive, loop_->k(), loop_->t_s(), m ? m->k : -1, m ? py::object(Array(m->x)) : py::none(),
+                          Array(loop_->true_state()), made[0], made[2], made[3]);
+  }
   const engine::SteppedLoop& loop() const { return *loop_; }
 
  private:
@@ -83,6 +92,8 @@ void BindEnv(py::module_& m) {
       .def("measurement", &Stepper::Measurement, "(j, x(s_j)), the newest accepted measurement, or None")
       .def("frame", &Stepper::Frame, "the last frame the camera formed (uint8, 494 × 659), or None")
       .def("step", &Stepper::Step, py::arg("u"), "apply u_k: (d, j, tau_sc_s, tau_ca_s) of the update")
+      .def("step_and_advance", &Stepper::StepAndAdvance, py::arg("u"),
+           "step(u) and advance(): (alive, k, t_s, j, x(s_j) or None, x_true, d, tau_sc_s, tau_ca_s)")
       .def("finish", &Stepper::Finish, py::arg("controller") = "env",
            "the run's result, as twin.run's: {samples, summary, warnings, status}");
 }

@@ -55,11 +55,10 @@ class Env(_Base):
         self._result = None
         self._nan = np.full(n, np.nan)
 
-    def _observation(self):
+    def _observation(self, x=None):
         obs = []
         if self.observe != "image":
-            newest = self._loop.measurement()
-            obs.append(self._nan.copy() if newest is None else newest[1])
+            obs.append(self._nan.copy() if x is None else x)
         if self.observe != "measurement":
             frame = self._loop.frame()
             obs.append(np.zeros(FRAME_SHAPE, np.uint8) if frame is None else frame)
@@ -75,12 +74,10 @@ class Env(_Base):
         self._result = None
         if not self._loop.advance():
             self._end()
-        return self._observation(), self._info()
-
-    def _info(self):
         newest = self._loop.measurement()
-        return {"k": self._loop.k, "t_s": self._loop.t_s, "j": -1 if newest is None else newest[0],
+        info = {"k": self._loop.k, "t_s": self._loop.t_s, "j": -1 if newest is None else newest[0],
                 "x_true": self._loop.true_state()}
+        return self._observation(None if newest is None else newest[1]), info
 
     def _end(self):
         self._result = RunResult(self._loop.finish("env"))
@@ -90,11 +87,9 @@ class Env(_Base):
         next one: (obs, reward, terminated, truncated, info)."""
         if self._loop is None:
             raise RuntimeError("reset() before step()")
-        d, _, tau_sc_s, tau_ca_s = self._loop.step(action)
-        alive = self._loop.advance()
-        info = self._info()
-        info.update(d=d, tau_sc_s=tau_sc_s, tau_ca_s=tau_ca_s)
-        obs = self._observation()
+        alive, k, t_s, j, x, x_true, d, tau_sc_s, tau_ca_s = self._loop.step_and_advance(action)
+        info = {"k": k, "t_s": t_s, "j": j, "x_true": x_true, "d": d, "tau_sc_s": tau_sc_s, "tau_ca_s": tau_ca_s}
+        obs = self._observation(x)
         terminated = truncated = False
         if not alive:
             self._end()
