@@ -1,6 +1,7 @@
-// `twin run SCENE --out DIR [--controller NAME] [--video F.mp4 ...]`: one closed-loop
-// rollout; samples.csv, summary.json and, with the camera in the loop,
-// compute_times.csv (replayable), and optionally a video.
+// `twin run SCENE --out DIR [--controller NAME] [--video F.mp4 ...] [--frames DIR]`: one
+// closed-loop rollout; samples.csv, summary.json and, with the camera in the loop,
+// compute_times.csv (replayable), and optionally a video and the raw frames with
+// their truth (frames_dir.h).
 
 #include <algorithm>
 #include <chrono>
@@ -16,6 +17,7 @@
 #include "engine/core/interrupt.h"
 #include "engine/loop/vision_pipeline.h"
 #include "engine/outputs/atomic_file.h"
+#include "engine/outputs/frames_dir.h"
 #include "engine/outputs/output_dir.h"
 #include "engine/outputs/run_files.h"
 #include "engine/outputs/video_codec.h"
@@ -104,12 +106,30 @@ void WriteRunFiles(const engine::Scene& scene, const engine::RunResult& r, const
 struct Abandoned {
   const engine::OutputDir& out;
   engine::VideoWriter* video = nullptr;
+  const engine::OutputDir* frames = nullptr;
   bool kept = false;
   ~Abandoned() {
     if (kept) return;
     if (video) video->Abandon();
+    if (frames) frames->Abandon();
     out.Abandon();
   }
+};
+
+// --frames DIR: its folder and writer, which takes the run's frames beside the video
+struct FramesOut {
+  FramesOut(const engine::Scene& scene, const std::string& dir, bool force, engine::RunOptions& options) {
+    if (dir.empty()) return;
+    RequireCartPendulum(scene, "--frames");
+    out = std::make_unique<engine::OutputDir>(dir, std::vector<std::string>{"frames", "frames.csv"}, force);
+    writer = std::make_unique<engine::FramesWriter>(dir);
+    options.frame_sink = [video = options.frame_sink, w = writer.get()](const engine::FrameView& f) {
+      if (video) video(f);
+      w->Add(f);
+    };
+  }
+  std::unique_ptr<engine::OutputDir> out;
+  std::unique_ptr<engine::FramesWriter> writer;
 };
 
 // the video's writer (null without --video), checked before anything is created; it
@@ -158,7 +178,7 @@ void PrintRun(const engine::Scene& scene, const engine::RunResult& r, const std:
 }
 
 void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, const engine::VideoOptions& video,
-                 RunFlags flags) {
+                 RunFlags flags, const std::string& frames_dir) {
   engine::RunOptions options;
   options.controller = scene.simulation.controller;
   options.stop = &core::StopFlag();
@@ -170,6 +190,8 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, const e
   const engine::OutputDir out(out_dir, OwnedFiles(out_dir, video.path), flags.force);
   // a run that cannot start, fails inside (no renderer, say) or is stopped leaves nothing
   Abandoned abandoned{out, writer.get()};
+  const FramesOut frames(scene, frames_dir, flags.force, options);
+  abandoned.frames = frames.out.get();
   StreamedSamples samples(scene, out_dir);
   samples.Connect(options);
   const engine::RunResult r = engine::RunClosedLoop(scene, options);
@@ -178,6 +200,7 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, const e
     abandoned.video = nullptr;
     if (flags.keep_partial) {
       WriteRunFiles(scene, r, options.controller, out_dir, samples);
+      if (frames.writer) frames.writer->Commit();
       abandoned.kept = true;
       std::cerr << "interrupted at t = " << r.end_time_s << " s; partial results in " << out_dir << "\n";
     }
@@ -187,6 +210,10 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, const e
   abandoned.video = nullptr;  // the video is written
   for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
   WriteRunFiles(scene, r, options.controller, out_dir, samples, flags.profile, video_finish_s);
+  if (frames.writer) {
+    frames.writer->Commit();
+    std::cout << "wrote " << frames.writer->count() << " frames and frames.csv into " << frames_dir << "\n";
+  }
   abandoned.kept = true;
   PrintRun(scene, r, options.controller, out_dir, video_finish_s);
 }
@@ -197,6 +224,7 @@ Command AddRun(CLI::App& app) {
   struct Args : SceneArgs {
     std::string out = "out";
     std::string controller;
+    std::string frames;
     engine::VideoOptions video;
     RunFlags flags;
   };
@@ -218,6 +246,9 @@ Command AddRun(CLI::App& app) {
                   "libx264's preset: faster ones write the same CRF 23 quality sooner, in a larger file")
       ->check(CLI::IsMember(std::vector<std::string>(std::begin(engine::kH264Presets), std::end(engine::kH264Presets))))
       ->capture_default_str();
+  cmd->add_option("--frames", args->frames,
+                  "Write every camera frame as the sensor gave it (PNG, no overlay) into DIR/frames and their truth "
+                  "(the pose at the trigger and at mid-exposure, the detection) into DIR/frames.csv");
   cmd->add_flag("--force", args->flags.force, "Use a non-empty --out: clear what twin run writes there first");
   cmd->add_flag("--profile", args->flags.profile,
                 "Print the wall time per stage and add it to summary.json (profile: stages_s, realtime_factor)");
@@ -232,7 +263,7 @@ Command AddRun(CLI::App& app) {
             std::vector<std::string> overrides = args->overrides;
             if (!args->controller.empty()) overrides.push_back("simulation.controller=" + args->controller);
             const engine::Scene scene = engine::LoadScene(args->file, overrides);
-            RunAndWrite(scene, args->out, args->video, args->flags);
+            RunAndWrite(scene, args->out, args->video, args->flags, args->frames);
           }};
 }
 

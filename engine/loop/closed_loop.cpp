@@ -109,7 +109,8 @@ void LoopState::RecordCompute(std::int64_t k, const network::TraceEntry& e) {
   if (options.keep_samples) result.compute_trace[k] = e;
 }
 
-void LoopState::EmitFrame(const SampleRecord& s, const CapturedFrame& frame, const rig::Pose& true_pose) const {
+void LoopState::EmitFrame(const SampleRecord& s, const CapturedFrame& frame, const rig::Pose& true_pose,
+                          const rig::Pose& mid_exposure_pose) const {
   if (!options.frame_sink || s.u.size() == 0 || SecondsToTicks(s.t_s) >= end_ns) return;
   FrameView v;
   v.k = s.k;
@@ -117,6 +118,7 @@ void LoopState::EmitFrame(const SampleRecord& s, const CapturedFrame& frame, con
   v.image = &frame.image;
   v.detection = &frame.detection;
   v.true_pose = true_pose;
+  v.mid_exposure_pose = mid_exposure_pose;
   v.u = s.u;
   v.tau_sc_s = s.tau_sc_s;
   v.tau_ca_s = s.tau_ca_s;

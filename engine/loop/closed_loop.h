@@ -120,6 +120,9 @@ struct FrameView {
   const cv::Mat* image = nullptr;
   const std::optional<vision::Detection>* detection = nullptr;
   rig::Pose true_pose;  // at s_k
+  // the mean of the poses at the exposure's sub-frame instants: the pose at
+  // mid-exposure to first order in the motion (what a blurred frame shows)
+  rig::Pose mid_exposure_pose;
   Eigen::VectorXd u;            // u_k
   double tau_sc_s = -1, tau_ca_s = -1;
   int d = -1;

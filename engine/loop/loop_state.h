@@ -67,7 +67,8 @@ struct LoopState {
   void SendMeasurement(SampleRecord& s, Tick sent_ns, Tick sender_delay_ns, bool lost_before);
   // hands a frame to the frame sink, one per sampling period of the run (none at
   // the end instant itself, none before the sample's control update)
-  void EmitFrame(const SampleRecord& s, const CapturedFrame& frame, const rig::Pose& true_pose) const;
+  void EmitFrame(const SampleRecord& s, const CapturedFrame& frame, const rig::Pose& true_pose,
+                 const rig::Pose& mid_exposure_pose) const;
 };
 
 }  // namespace twin::engine

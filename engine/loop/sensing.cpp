@@ -56,12 +56,13 @@ class GroundTruth : public Sensing {
       std::vector<rig::Pose> poses;
       for (double dt : camera_->SubframeOffsets()) poses.push_back(bodies.ExtrapolatedPose(dt));
       pending_pose_ = bodies.Pose();
+      pending_mid_pose_ = MeanPose(poses);
       pending_frame_ = camera_->Capture(poses, s.t_s);
     }
   }
   void OnExposure(LoopState&, std::int64_t) override { assert(false && "ground truth schedules no exposure"); }
   void AfterControl(LoopState& loop, const SampleRecord& s) override {
-    if (camera_) loop.EmitFrame(s, pending_frame_, pending_pose_);
+    if (camera_) loop.EmitFrame(s, pending_frame_, pending_pose_, pending_mid_pose_);
   }
   double SenderDelayBound_s() const override { return processing_->Bounds().max_s; }
   vision::ExposureTiming CameraTiming() const override {
@@ -75,7 +76,7 @@ class GroundTruth : public Sensing {
   VelocityEstimator velocity_;
   std::unique_ptr<VisionPipeline> camera_;  // frames for people only
   CapturedFrame pending_frame_;             // rendered at s_k, shown after the update
-  rig::Pose pending_pose_;
+  rig::Pose pending_pose_, pending_mid_pose_;
 };
 
 class Vision : public Sensing {
@@ -107,6 +108,7 @@ class Vision : public Sensing {
     Waiting w;
     w.k = k;
     w.trigger_pose = trigger_pose_;
+    w.mid_exposure_pose = MeanPose(exposure_poses_);
     // formed once the frame is needed (Finish): the simulation goes on meanwhile, while
     // the second renderer draws the sub-frames it took
     camera_.BeginForm(exposure_poses_, s.t_s);
@@ -157,7 +159,7 @@ class Vision : public Sensing {
     std::int64_t k = 0;
     CapturedFrame frame;
     bool formed = false, estimated = false;
-    rig::Pose trigger_pose;
+    rig::Pose trigger_pose, mid_exposure_pose;
     Tick sent_ns = 0, sender_delay_ns = 0;
   };
   // frame k's compute time (from the estimator's `measured_s` where the mode reads
@@ -194,7 +196,7 @@ class Vision : public Sensing {
     } else {
       ++loop.result.frames_without_detection;
     }
-    loop.EmitFrame(s, w.frame, w.trigger_pose);
+    loop.EmitFrame(s, w.frame, w.trigger_pose, w.mid_exposure_pose);
   }
   std::deque<Waiting> waiting_;  // in k's order
   std::optional<std::int64_t> exposing_;
@@ -207,6 +209,18 @@ class Vision : public Sensing {
 };
 
 }  // namespace
+
+rig::Pose MeanPose(const std::vector<rig::Pose>& poses) {
+  rig::Pose mean;
+  for (const rig::Pose& p : poses) {
+    mean.cart_position_m += p.cart_position_m;
+    mean.pendulum_angle_rad += p.pendulum_angle_rad;
+  }
+  if (poses.empty()) return mean;
+  mean.cart_position_m /= static_cast<double>(poses.size());
+  mean.pendulum_angle_rad /= static_cast<double>(poses.size());
+  return mean;
+}
 
 // one case per SensingSource and no default: a source without its strategy does not
 // compile (-Wswitch)

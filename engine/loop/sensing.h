@@ -51,6 +51,9 @@ class Sensing {
 std::unique_ptr<Sensing> MakeSensing(const LoopConfig& config, bool frames_wanted, int render_threads,
                                      const vision::ExternalEstimator& estimator = {});
 
+// the mean of the poses (FrameView::mid_exposure_pose)
+rig::Pose MeanPose(const std::vector<rig::Pose>& poses);
+
 // sensing.velocity (loop_config.h) on the measurements of one run, in their order
 class VelocityEstimator {
  public:

@@ -17,12 +17,6 @@
 namespace twin::python {
 namespace {
 
-py::array_t<std::uint8_t> Image(const cv::Mat& frame) {
-  py::array_t<std::uint8_t> a({frame.rows, frame.cols});
-  for (int r = 0; r < frame.rows; ++r) std::copy_n(frame.ptr<std::uint8_t>(r), frame.cols, a.mutable_data(r, 0));
-  return a;
-}
-
 // (α, θ) from a Python value, or the reason it is not
 std::optional<vision::Detection> DetectionFrom(const py::handle& value, std::string& why) {
   if (value.is_none()) return std::nullopt;
@@ -68,6 +62,25 @@ class Estimator {
 };
 
 }  // namespace
+
+py::array_t<std::uint8_t> Image(const cv::Mat& frame) {
+  py::array_t<std::uint8_t> a({frame.rows, frame.cols});
+  for (int r = 0; r < frame.rows; ++r) std::copy_n(frame.ptr<std::uint8_t>(r), frame.cols, a.mutable_data(r, 0));
+  return a;
+}
+
+py::dict FrameInfo(const engine::FrameView& f) {
+  py::dict info;
+  info["k"] = f.k;
+  info["t_s"] = f.t_s;
+  info["alpha_m"] = f.true_pose.cart_position_m;
+  info["theta_rad"] = f.true_pose.pendulum_angle_rad;
+  info["mid_alpha_m"] = f.mid_exposure_pose.cart_position_m;
+  info["mid_theta_rad"] = f.mid_exposure_pose.pendulum_angle_rad;
+  const std::optional<vision::Detection>& d = *f.detection;
+  info["detection"] = d ? py::object(py::make_tuple(d->alpha_m, d->theta_rad)) : py::object(py::none());
+  return info;
+}
 
 vision::ExternalEstimator PythonEstimator(py::handle estimator, double period_s) {
   return [estimator, period_s](const cv::Mat& frame, double t_s) {

@@ -122,3 +122,36 @@ def test_ctrl_c_stops_a_run_at_its_next_event_with_keyboard_interrupt(tmp_path):
             p.kill()
     assert p.returncode == 0
     assert "interrupted after" in out and "the interpreter goes on: ok" in out
+
+
+def test_frames_are_the_command_lines_labelled_image_set(tmp_path):
+    import matplotlib.image
+
+    scene_settings = {"simulation.duration_s": 0.3}
+    out = tmp_path / "run"
+    cli("run", "scenes/bench_nipvss.yaml", "--out", str(out), "--frames", str(tmp_path / "set"),
+        "--set", "simulation.duration_s=0.3")
+    with open(tmp_path / "set" / "frames.csv") as f:
+        rows = list(csv.DictReader(f))
+    seen = []
+    result = twin.run(twin.load_scene("scenes/bench_nipvss.yaml", set=scene_settings),
+                      frames=lambda image, info: seen.append((image, info)))
+    assert len(seen) == len(rows) == len(result.samples["k"]) - 1
+    for (image, info), row in zip(seen, rows):
+        png = np.round(matplotlib.image.imread(tmp_path / "set" / row["file"]) * 255).astype(np.uint8)
+        np.testing.assert_array_equal(image, png)
+        k = int(row["k"])
+        assert info["k"] == k and info["t_s"] == float(row["t_s"])
+        for key in ("alpha_m", "theta_rad", "mid_alpha_m", "mid_theta_rad"):
+            assert info[key] == float(row[key]), key
+        assert info["detection"] == (float(row["est_alpha_m"]), float(row["est_theta_rad"]))
+        # the truth at the trigger is the sample's state
+        assert info["theta_rad"] == result.samples["theta_rad"][k]
+        assert abs(info["mid_theta_rad"] - info["theta_rad"]) < 0.01
+
+
+def test_frame_gives_the_frame_nearest_a_time():
+    image, info = twin.frame("scenes/nipvss.yaml", 0.41)
+    assert image.shape == (494, 659) and info["k"] == 20 and info["t_s"] == 0.4
+    with pytest.raises(twin.TwinError, match="cart-pendulum"):
+        twin.run("scenes/paper_section6.yaml", frames=lambda image, info: None)

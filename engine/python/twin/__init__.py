@@ -30,12 +30,12 @@ _find_modules()
 from . import _twin  # noqa: E402
 from ._twin import ControllerError, EstimatorError, SceneError, TwinError, controller_names  # noqa: E402,F401
 from .scene import Scene, load_scene  # noqa: E402,F401
-from .runs import RunResult, run  # noqa: E402,F401
+from .runs import RunResult, frame, run  # noqa: E402,F401
 from .estimator import Estimator  # noqa: E402,F401
 from .env import Env  # noqa: E402,F401
 from .bench import bench  # noqa: E402,F401
 from . import spaces  # noqa: E402,F401
 
 __version__ = _twin.__version__
-__all__ = ["load_scene", "Scene", "run", "RunResult", "Estimator", "Env", "bench", "spaces", "controller_names",
+__all__ = ["load_scene", "Scene", "run", "RunResult", "frame", "Estimator", "Env", "bench", "spaces", "controller_names",
            "TwinError", "SceneError", "ControllerError", "EstimatorError"]
