@@ -153,7 +153,10 @@ void OnSample(LoopState& loop, const Event& e) {
 void OnControl(LoopState& loop, const Event& e) {
   const std::optional<control::Measurement>& usable =
       loop.newest && loop.newest->k >= e.index ? loop.previous : loop.newest;
+  const bool timed = loop.config.simulation.controller_compute_time == ControllerComputeTime::kMeasured;
+  const Clock::time_point start = timed ? Clock::now() : Clock::time_point();
   control::ControlUpdate upd = loop.controller.Update(e.index, usable ? &*usable : nullptr);
+  const Tick compute_ns = timed ? SecondsToTicks(Seconds(Clock::now() - start)) : 0;
   SampleRecord& s = loop.Record(e.index);
   s.u = upd.u;
   s.d = upd.d;
@@ -163,7 +166,7 @@ void OnControl(LoopState& loop, const Event& e) {
     s.used_k = usable->k;
     s.x_used = usable->x;
   }
-  const network::Transmission t = loop.ca.Send(e.index, e.time_ns);
+  const network::Transmission t = loop.ca.Send(e.index, e.time_ns, compute_ns);
   LinkCounters& link = loop.result.controller_to_actuator;
   ++link.sent;
   if (t.lost) {

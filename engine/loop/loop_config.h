@@ -169,6 +169,12 @@ struct VisionConfig {
   }
 };
 
+// The controller's own computing time as a delay on its command, u_k leaving at
+// s_k + that time: none (the paper's model: the update takes no time), or measured
+// (the steady clock around each update, the law's and its bookkeeping's; such runs do
+// not repeat byte for byte, as vision's measured compute times do not).
+enum class ControllerComputeTime { kNone, kMeasured };
+
 struct SimulationConfig {
   double duration_s = 30.0;
   std::uint64_t seed = 1;
@@ -177,6 +183,7 @@ struct SimulationConfig {
   std::string controller = "predictor";  // a name of control/controller.h
   double fall_angle_rad = 0.8;           // cart-pendulum: |θ| beyond this ends the run as `fell`
   double divergence_norm = 1e6;          // LTI: ‖x‖ beyond this ends the run as `diverged`
+  ControllerComputeTime controller_compute_time = ControllerComputeTime::kNone;
 
   template <class V>
   void Fields(V& v) {
@@ -187,6 +194,10 @@ struct SimulationConfig {
     v.Field("controller", controller, "the controller of `twin run` (a registered name)");
     v.Field("fall_angle_rad", fall_angle_rad, core::Between(0.01, 3.2), "|θ| beyond this ends the run as fell, rad");
     v.Field("divergence_norm", divergence_norm, core::Positive(), "LTI: ‖x‖ beyond this ends the run as diverged");
+    v.Enum("controller_compute_time", controller_compute_time,
+           {{ControllerComputeTime::kNone, "none"}, {ControllerComputeTime::kMeasured, "measured"}},
+           "none: an update takes no time; measured: its wall time delays its command (τca), as a Python "
+           "controller's would");
   }
   std::optional<core::Problem> Validate() const {
     if (duration_s > 1e9) return core::Problem{"duration_s", "must be at most 1e9 s (times are whole nanoseconds)"};

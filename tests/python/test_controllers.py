@@ -80,3 +80,27 @@ def test_a_bad_controller_raises_a_controller_error_naming_k_and_t(value, match)
 def test_an_object_without_update_is_refused():
     with pytest.raises(TypeError, match="update"):
         twin.run("scenes/paper_section6.yaml", controller=object())
+
+
+class Slow:
+    """The built-in lqr's law, taking 3 ms of wall time an update."""
+
+    def reset(self, design):
+        self.K = design["K_lqr"]
+
+    def update(self, k, t_s, x, j):
+        import time
+        time.sleep(0.003)
+        return 0.0 if x is None else self.K @ x
+
+
+def test_a_measured_controller_time_delays_its_commands():
+    scene = twin.load_scene("scenes/bench_nipvss_fast.yaml", set={"simulation.duration_s": 2.0})
+    untimed = twin.run(scene, controller=Slow())
+    lqr = twin.run(scene, controller="lqr")
+    np.testing.assert_array_equal(untimed.samples["tau_ca_s"], lqr.samples["tau_ca_s"])
+    timed = twin.run(scene.with_settings({"simulation.controller_compute_time": "measured"}), controller=Slow())
+    extra = timed.samples["tau_ca_s"] - lqr.samples["tau_ca_s"]
+    arrived = ~np.isnan(extra)
+    assert arrived.sum() > 0.9 * len(extra)
+    assert (extra[arrived] >= 0.003).all() and np.median(extra[arrived]) < 0.05
