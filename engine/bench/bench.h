@@ -90,8 +90,9 @@ struct Shard {
 };
 
 // One job's run(s): a nominal or sweep run, or a margin's bisection. `csv`, when not
-// null, receives the nominal run's samples.csv.
-BenchRun RunJob(const Scene& scene, const BenchJob& job, std::string* csv);
+// null, receives the nominal run's samples.csv. `law`, when set, is the job's
+// controller (one from outside the registry: RunOptions::law).
+BenchRun RunJob(const Scene& scene, const BenchJob& job, std::string* csv, const RunOptions::LawFactory& law = {});
 // only the first seed's nominal runs give their samples (for the time-series plot)
 bool KeepsSamples(const Scene& scene, const BenchJob& job);
 

@@ -187,11 +187,12 @@ void SearchMargin(const MarginConfig& m, const std::function<bool(double)>& surv
 }
 
 // One job's run(s). `csv`, when not null, receives the nominal run's samples.csv.
-BenchRun RunJob(const Scene& scene, const BenchJob& job, std::string* csv) {
+BenchRun RunJob(const Scene& scene, const BenchJob& job, std::string* csv, const RunOptions::LawFactory& law) {
   BenchRun out;
   out.job = job;
   RunOptions o;
   o.controller = job.controller;
+  o.law = law;
   o.stop = &core::StopFlag();
   o.keep_samples = csv != nullptr;
   if (job.kind == "margin") {

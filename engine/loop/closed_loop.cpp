@@ -38,7 +38,7 @@ PlantRunOptions PlantOptions(const LoopConfig& c) {
 
 control::SampledController MakeLoopController(const LoopConfig& c, const RunOptions& o) {
   const control::Design design = control::DesignController(c.design);
-  if (o.law) return control::MakeController(o.law(design), design, c.design.sampling.N1);
+  if (o.law) return control::MakeController(o.law(c, design), design, c.design.sampling.N1);
   return control::MakeController(o.controller, design, c.design.sampling.N1);
 }
 
@@ -336,7 +336,7 @@ class HeldLaw : public control::ControllerLaw {
 
 struct SteppedLoop::Impl {
   Impl(const LoopConfig& config, RunOptions o) : options(std::move(o)) {
-    options.law = [this](const control::Design&) { return std::make_unique<HeldLaw>(action); };
+    options.law = [this](const LoopConfig&, const control::Design&) { return std::make_unique<HeldLaw>(action); };
     loop = std::make_unique<LoopState>(config, options);
   }
   RunOptions options;

@@ -130,8 +130,10 @@ struct FrameView {
 
 struct RunOptions {
   std::string controller = "predictor";              // a name of control/controller.h
-  // when set, the controller's law instead of the named one's (a Python controller)
-  std::function<std::unique_ptr<control::ControllerLaw>(const control::Design&)> law;
+  // when set, the controller's law instead of the named one's (a Python controller),
+  // made from the run's configuration and its design
+  using LawFactory = std::function<std::unique_ptr<control::ControllerLaw>(const LoopConfig&, const control::Design&)>;
+  LawFactory law;
   // vision: when set, the estimator of every frame instead of the OpenCV one; its wall
   // time is the compute time a `measured` mode reads, as the OpenCV one's is
   vision::ExternalEstimator estimator;

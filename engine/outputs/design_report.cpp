@@ -31,18 +31,18 @@ std::string Row(const Eigen::MatrixXd& M) {
 
 }  // namespace
 
-nlohmann::json DesignToJson(const Scene& scene, const control::Design& d) {
-  const control::SamplingSpec& s = scene.design.sampling;
+nlohmann::json DesignToJson(const control::DesignSpec& spec, const control::Design& d, const std::string& file) {
+  const control::SamplingSpec& s = spec.sampling;
   nlohmann::json j;
-  j["scene"] = scene.file;
+  j["scene"] = file;
   j["period_s"] = s.period_s;
   j["N1"] = s.N1;
   j["N2"] = s.N2;
   j["tau_ca_nominal_s"] = s.tau_ca_nominal_s;
   j["extended_state_dim"] = d.ext.dim();
   j["input_history"] = d.ext.history;
-  j["A"] = MatrixToJson(scene.design.plant.A);
-  j["B"] = MatrixToJson(scene.design.plant.B);
+  j["A"] = MatrixToJson(spec.plant.A);
+  j["B"] = MatrixToJson(spec.plant.B);
   j["Abar"] = MatrixToJson(d.disc.Abar);
   j["B1"] = MatrixToJson(d.disc.B1);
   j["B2"] = MatrixToJson(d.disc.B2);
@@ -54,13 +54,13 @@ nlohmann::json DesignToJson(const Scene& scene, const control::Design& d) {
   if (d.Kz.size() > 0) j["K_z"] = MatrixToJson(d.Kz);
   j["closed_loop_eigenvalues"] = Moduli(d.closed_loop_eigenvalues);
   j["closed_loop_eigenvalues_complex"] = ComplexList(d.closed_loop_eigenvalues);
-  if (scene.design.baseline.enabled) {
+  if (spec.baseline.enabled) {
     j["K_lqr"] = MatrixToJson(d.K_lqr);
     j["lqr_closed_loop_eigenvalues_s"] = ComplexList(d.lqr_closed_loop_eigenvalues);
   }
   if (d.bounds) {
-    j["epsilon"] = scene.design.analysis.epsilon;
-    j["gamma"] = scene.design.analysis.gamma;
+    j["epsilon"] = spec.analysis.epsilon;
+    j["gamma"] = spec.analysis.gamma;
     j["Theta"] = d.bounds->Theta;
     j["Theta_eq57"] = d.bounds->Theta_eq57;
     j["alpha"] = d.bounds->alpha;

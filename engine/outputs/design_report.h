@@ -10,7 +10,11 @@
 
 namespace twin::engine {
 
-nlohmann::json DesignToJson(const Scene& scene, const control::Design& design);
+// `file`: the scene's, as the object's "scene"
+nlohmann::json DesignToJson(const control::DesignSpec& spec, const control::Design& design, const std::string& file);
+inline nlohmann::json DesignToJson(const Scene& scene, const control::Design& design) {
+  return DesignToJson(scene.design, design, scene.file);
+}
 
 std::string DesignToText(const Scene& scene, const control::Design& design);
 

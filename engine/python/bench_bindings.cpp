@@ -3,8 +3,10 @@
 // results.json's text.
 #include <pybind11/stl.h>
 
+#include <algorithm>
+
 #include "engine/bench/bench.h"
-#include "engine/python/bindings.h"
+#include "engine/python/python_law.h"
 
 namespace twin::python {
 
@@ -19,16 +21,38 @@ void BindBench(py::module_& m) {
       },
       py::arg("scene"), "The jobs of `twin bench` for the scene: (index, kind, controller, seed) each.");
   m.def(
+      "with_bench_controllers",
+      [](const ScenePtr& scene, const std::vector<std::string>& names) {
+        auto out = std::make_shared<engine::Scene>(*scene);
+        out->bench.controllers = names;
+        std::string& base = out->bench.normalize_to;
+        if (std::find(names.begin(), names.end(), base) == names.end()) base.clear();
+        return out;
+      },
+      py::arg("scene"), py::arg("names"),
+      "The scene with bench.controllers `names`, registered or not (a Python controller's jobs run with a factory); "
+      "bench.normalize_to is kept where it is among them");
+  m.def(
       "run_bench_job",
-      [](const ScenePtr& scene, std::int64_t index) {
+      [](const ScenePtr& scene, std::int64_t index, const py::object& factory) {
         const std::vector<engine::BenchJob> jobs = engine::BenchJobs(*scene);
         if (index < 0 || index >= static_cast<std::int64_t>(jobs.size()))
           throw py::index_error("the bench has jobs 0 to " + std::to_string(jobs.size() - 1));
-        py::gil_scoped_release free;
-        const engine::BenchRun run = engine::RunJob(*scene, jobs[static_cast<size_t>(index)], nullptr);
+        const engine::BenchJob& job = jobs[static_cast<size_t>(index)];
+        if (factory.is_none()) RequireController(job.controller);
+        const engine::RunOptions::LawFactory law =
+            factory.is_none() ? engine::RunOptions::LawFactory() : PythonLawFactory(factory, true, scene->file);
+        engine::BenchRun run;
+        try {
+          py::gil_scoped_release free;
+          run = engine::RunJob(*scene, job, nullptr, law);
+        } catch (const CallFailure& f) {
+          RaiseFailure(f);
+        }
         return engine::RunsToJson({run})[0].dump();
       },
-      py::arg("scene"), py::arg("index"), "Job `index`'s run(s), as one entry of runs.json (JSON text).");
+      py::arg("scene"), py::arg("index"), py::arg("factory") = py::none(),
+      "Job `index`'s run(s), as one entry of runs.json (JSON text); `factory()` makes the job's Python controller");
   m.def(
       "bench_results",
       [](const ScenePtr& scene, const std::vector<std::string>& runs) {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "engine/outputs/design_report.h"
+
 namespace twin::python {
 
 void RaiseFailure(const CallFailure& f) {
@@ -47,10 +49,37 @@ control::Vector InputFrom(const py::handle& value, int m, std::string& why) {
   return u;
 }
 
-PythonLaw::PythonLaw(py::handle controller, double period_s, int n, int m)
-    : period_s_(period_s), n_(n), m_(m) {
+PythonLaw::PythonLaw(py::handle controller, const engine::LoopConfig& config, const control::Design& design,
+                     const std::string& file)
+    : period_s_(config.design.sampling.period_s),
+      n_(static_cast<int>(config.design.plant.A.rows())),
+      m_(static_cast<int>(design.ext.m)) {
   py::gil_scoped_acquire gil;
   update_ = controller.attr("update");
+  if (!py::hasattr(controller, "reset")) return;
+  try {
+    const std::string text = engine::DesignToJson(config.design, design, file).dump();
+    controller.attr("reset")(py::module_::import("twin.scene").attr("design_arrays")(text));
+  } catch (py::error_already_set& e) {
+    throw Raised(CallFailure::Of::kController, "the controller's reset", e);
+  }
+}
+
+engine::RunOptions::LawFactory PythonLawFactory(py::handle controller, bool factory, const std::string& file) {
+  return [controller, factory, file](const engine::LoopConfig& config, const control::Design& design) {
+    py::gil_scoped_acquire gil;
+    if (!factory) return std::make_unique<PythonLaw>(controller, config, design, file);
+    py::object made;
+    try {
+      made = controller();
+    } catch (py::error_already_set& e) {
+      throw Raised(CallFailure::Of::kController, "the controller's factory", e);
+    }
+    if (!py::hasattr(made, "update"))
+      throw CallFailure(CallFailure::Of::kController, "the controller's factory made an object without update()",
+                        nullptr);
+    return std::make_unique<PythonLaw>(made, config, design, file);
+  };
 }
 
 PythonLaw::~PythonLaw() {

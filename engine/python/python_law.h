@@ -4,7 +4,10 @@
 // (measurement None, j = -1), where a registered law gives 0 by (2).
 //
 //   controller.update(k, t_s, measurement, j) -> u     (measurement: x(s_j), n values)
+//   controller.reset(design)                           (optional, before the run)
 //
+// reset gets the run's own design as twin.Scene.design() gives it (a bench's sweep
+// point redesigns it).
 // u is a number (m = 1) or m numbers. The law gives no predicted state: samples.csv's
 // gain_ columns stay empty for it.
 #pragma once
@@ -14,6 +17,8 @@
 #include <string>
 
 #include "control/controller.h"
+#include "engine/loop/closed_loop.h"
+#include "engine/loop/loop_config.h"
 #include "engine/python/bindings.h"
 
 namespace twin::python {
@@ -41,9 +46,15 @@ CallFailure Raised(CallFailure::Of of, const std::string& where, py::error_alrea
 // in `why` (empty when it is good)
 control::Vector InputFrom(const py::handle& value, int m, std::string& why);
 
+// the law factory of RunOptions::law for `controller`, an object (factory false) or a
+// callable that makes one for each run (factory true, a bench's)
+engine::RunOptions::LawFactory PythonLawFactory(py::handle controller, bool factory, const std::string& file);
+
 class PythonLaw : public control::ControllerLaw {
  public:
-  PythonLaw(py::handle controller, double period_s, int n, int m);  // takes the GIL itself
+  // takes the GIL itself; `file`: the scene's, for the design's "scene"
+  PythonLaw(py::handle controller, const engine::LoopConfig& config, const control::Design& design,
+            const std::string& file);
   ~PythonLaw() override;
   control::LawOutput Compute(std::int64_t k, int d, const control::Vector& x,
                              const control::InputLog& log) const override;

@@ -130,12 +130,8 @@ py::dict Run(const ScenePtr& scene, const py::object& controller, const py::obje
       throw py::type_error("a controller is a registered name or an object with update(k, t_s, measurement, j)");
     name = py::hasattr(controller, "name") ? py::str(controller.attr("name")).cast<std::string>()
                                            : py::str(py::type::handle_of(controller).attr("__name__")).cast<std::string>();
-    const double period_s = scene->design.sampling.period_s;
-    const int n = static_cast<int>(scene->design.plant.A.rows());
     // the object outlives the run: a handle, which takes no reference
-    options.law = [object = py::handle(controller), period_s, n](const control::Design& d) {
-      return std::make_unique<PythonLaw>(object, period_s, n, d.ext.m);
-    };
+    options.law = PythonLawFactory(controller, false, scene->file);
   }
   if (!on_sample.is_none()) {
     options.sample_sink = [&scene, &on_sample](const engine::SampleRecord& s) {

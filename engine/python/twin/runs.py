@@ -61,7 +61,8 @@ def run(scene, controller=None, seed=None, estimator=None, frames=None, video=No
         object with update(k, t_s, measurement, j) -> u, called at every update
         s_k = kΔ with the newest accepted x(s_j) (a numpy array), or None and j = -1
         before the first has arrived; u is a number or m of them. Its optional
-        reset(design) is called first with scene.design(). It runs where a
+        reset(design) is called first with the run's design, as scene.design()
+        gives it. It runs where a
         registered controller runs: the same instants, delays, rejection and loss.
     seed: the run's seed instead of the scene's.
     estimator: with the camera in the loop, a callable (image, info) -> (alpha_m,
@@ -85,8 +86,6 @@ def run(scene, controller=None, seed=None, estimator=None, frames=None, video=No
     scene = _scene(scene, seed)
     if controller is None:
         controller = scene.controller
-    if not isinstance(controller, str) and hasattr(controller, "reset"):
-        controller.reset(scene.design())
     if hasattr(estimator, "reset"):
         estimator.reset()
     raw = _twin.run(scene._native, controller, estimator, on_sample, frames, video or "", video_panel, video_speed)

@@ -52,15 +52,20 @@ class Scene:
         Abar, B1, B2 (Ā, B̄1, B̄2 of (9)), K of (42), K_d (the d-step gains (88)/(94),
         d = 0..N1), K_lqr (96) where the scene has a baseline, Theta and mu_star of
         Theorem 1, and period_s, N1, N2, input_history (H)."""
-        d = json.loads(self._native.design_json())
-        for key, value in list(d.items()):
-            if key == "K_d":
-                d[key] = [np.array(k, dtype=float) for k in value]
-            elif key.endswith("_complex") or key == "lqr_closed_loop_eigenvalues_s":
-                d[key] = np.array([complex(re, im) for re, im in value])
-            elif isinstance(value, list):
-                d[key] = np.array(value, dtype=float)
-        return d
+        return design_arrays(self._native.design_json())
+
+
+def design_arrays(text):
+    """`twin design --json`'s text as a dict with numpy matrices (Scene.design)."""
+    d = json.loads(text)
+    for key, value in list(d.items()):
+        if key == "K_d":
+            d[key] = [np.array(k, dtype=float) for k in value]
+        elif key.endswith("_complex") or key == "lqr_closed_loop_eigenvalues_s":
+            d[key] = np.array([complex(re, im) for re, im in value])
+        elif isinstance(value, list):
+            d[key] = np.array(value, dtype=float)
+    return d
 
 
 def load_scene(path, set=None):
