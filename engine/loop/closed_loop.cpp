@@ -149,7 +149,8 @@ void OnSample(LoopState& loop, const Event& e) {
   }
 }
 
-// s_k: u_k from the newest accepted measurement, sent to the actuator
+}  // namespace
+
 void OnControl(LoopState& loop, const Event& e) {
   const std::optional<control::Measurement>& usable =
       loop.newest && loop.newest->k >= e.index ? loop.previous : loop.newest;
@@ -181,6 +182,8 @@ void OnControl(LoopState& loop, const Event& e) {
   }
   loop.sensing->AfterControl(loop, s);
 }
+
+namespace {
 
 // packet k is off its channel
 void Arrived(std::vector<std::int64_t>& in_flight, std::int64_t k) {
@@ -225,7 +228,12 @@ void OnImpulse(LoopState& loop, const Event& e) {
   bodies->ApplyPendulumImpulse(loop.config.disturbance.impulses[static_cast<size_t>(e.index)].angular_impulse_Nms);
 }
 
-void ScheduleStart(LoopState& loop) {
+}  // namespace
+
+void Start(LoopState& loop) {
+  const double sender_max_s = loop.sensing->SenderDelayBound_s() * loop.sc_scale;
+  loop.result.warnings =
+      CheckDelayBounds(loop.config.design.sampling, loop.sc.Bounds(), loop.ca.Bounds(), sender_max_s);
   loop.queue.Push(0, EventType::kSample, 0);
   loop.queue.Push(0, EventType::kControl, 0);
   loop.queue.Push(loop.end_ns, EventType::kEnd, 0);
@@ -235,11 +243,7 @@ void ScheduleStart(LoopState& loop) {
   }
 }
 
-enum class Ran { kEnded, kStopped, kPaused };
-
-// pops events until the end, until the plant leaves its valid range, until stopped or,
-// with `pause`, until a control update is due (which loop.paused then holds)
-Ran RunEvents(LoopState& loop, bool pause = false) {
+Ran RunEvents(LoopState& loop, bool pause) {
   const std::atomic<bool>* stop = loop.options.stop;
   const bool timed = loop.options.profile;
   auto now = [timed] { return timed ? Clock::now() : Clock::time_point(); };
@@ -275,6 +279,8 @@ Ran RunEvents(LoopState& loop, bool pause = false) {
   }
 }
 
+namespace {
+
 // the loop's share is what the sensing handlers spent beyond the camera, the
 // estimator and the frame sink, which they account for themselves
 void SplitProfile(LoopState& loop) {
@@ -287,7 +293,10 @@ void SplitProfile(LoopState& loop) {
   p.loop_s = std::max(0.0, p.loop_s - p.render_s - p.sensor_s - p.estimator_s - p.video_s);
 }
 
-void FinishRun(LoopState& loop, bool completed) {
+}  // namespace
+
+void End(LoopState& loop, bool completed) {
+  SplitProfile(loop);
   RunResult& r = loop.result;
   const Plant& plant = *loop.plant;
   r.status = completed ? plant.status() : RunStatus::kInterrupted;
@@ -304,96 +313,13 @@ void FinishRun(LoopState& loop, bool completed) {
   r.measurement_errors = loop.metrics.errors();
 }
 
-}  // namespace
-
 RunResult RunClosedLoop(const LoopConfig& config, const RunOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   LoopState loop(config, options);
-  const double sender_max_s = loop.sensing->SenderDelayBound_s() * loop.sc_scale;
-  loop.result.warnings = CheckDelayBounds(config.design.sampling, loop.sc.Bounds(), loop.ca.Bounds(), sender_max_s);
-  ScheduleStart(loop);
-  const bool completed = RunEvents(loop) != Ran::kStopped;
-  SplitProfile(loop);
-  FinishRun(loop, completed);
+  Start(loop);
+  End(loop, RunEvents(loop, false) != Ran::kStopped);
   if (options.progress) options.progress(1.0);
   loop.result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  return std::move(loop.result);
-}
-
-// the action the caller gives, as the law of the stepped loop's controller (which
-// gives no predicted state: samples.csv's gain_ columns stay empty)
-class HeldLaw : public control::ControllerLaw {
- public:
-  explicit HeldLaw(const Eigen::VectorXd& u) : u_(u) {}
-  control::LawOutput Compute(std::int64_t, int, const control::Vector&, const control::InputLog&) const override {
-    return {u_, control::Vector()};
-  }
-  control::Vector WithoutMeasurement(std::int64_t, int) const override { return u_; }
-
- private:
-  const Eigen::VectorXd& u_;
-};
-
-struct SteppedLoop::Impl {
-  Impl(const LoopConfig& config, RunOptions o) : options(std::move(o)) {
-    options.law = [this](const LoopConfig&, const control::Design&) { return std::make_unique<HeldLaw>(action); };
-    loop = std::make_unique<LoopState>(config, options);
-  }
-  RunOptions options;
-  Eigen::VectorXd action;
-  std::chrono::steady_clock::time_point wall_start = std::chrono::steady_clock::now();
-  std::unique_ptr<LoopState> loop;
-  bool stopped = false, finished = false;
-};
-
-SteppedLoop::SteppedLoop(const LoopConfig& config, RunOptions options)
-    : impl_(std::make_unique<Impl>(config, std::move(options))) {
-  LoopState& loop = *impl_->loop;
-  const double sender_max_s = loop.sensing->SenderDelayBound_s() * loop.sc_scale;
-  loop.result.warnings = CheckDelayBounds(config.design.sampling, loop.sc.Bounds(), loop.ca.Bounds(), sender_max_s);
-  ScheduleStart(loop);
-}
-
-SteppedLoop::~SteppedLoop() = default;
-
-bool SteppedLoop::Advance() {
-  LoopState& loop = *impl_->loop;
-  if (impl_->finished || loop.paused) return !impl_->finished;
-  const Ran ran = RunEvents(loop, true);
-  impl_->stopped = ran == Ran::kStopped;
-  return ran == Ran::kPaused;
-}
-
-std::int64_t SteppedLoop::k() const { return impl_->loop->paused ? impl_->loop->paused->index : -1; }
-
-double SteppedLoop::t_s() const { return TicksToSeconds(impl_->loop->plant->now()); }
-
-const control::Measurement* SteppedLoop::measurement() const {
-  const LoopState& loop = *impl_->loop;
-  const std::optional<control::Measurement>& usable = loop.newest && loop.newest->k >= k() ? loop.previous : loop.newest;
-  return usable ? &*usable : nullptr;
-}
-
-Eigen::VectorXd SteppedLoop::true_state() const { return impl_->loop->plant->State(); }
-
-SampleRecord SteppedLoop::Step(const Eigen::VectorXd& u) {
-  LoopState& loop = *impl_->loop;
-  assert(loop.paused && "Step follows an Advance that paused");
-  impl_->action = u;
-  const Event e = *loop.paused;
-  loop.paused.reset();
-  OnControl(loop, e);
-  SampleRecord s = loop.Record(e.index);
-  loop.Settle(false);
-  return s;
-}
-
-RunResult SteppedLoop::Finish() {
-  LoopState& loop = *impl_->loop;
-  impl_->finished = true;
-  SplitProfile(loop);
-  FinishRun(loop, !impl_->stopped);
-  loop.result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - impl_->wall_start).count();
   return std::move(loop.result);
 }
 

@@ -14,7 +14,8 @@ set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 2.10 REQUIRED CONFIG)
 
 set(TWIN_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/twin)
-pybind11_add_module(twin_python module.cpp scene_bindings.cpp run_bindings.cpp python_law.cpp env_bindings.cpp estimator_bindings.cpp
+# NO_EXTRAS: no link-time optimization (the engine it binds is built as for the command line)
+pybind11_add_module(twin_python NO_EXTRAS module.cpp scene_bindings.cpp run_bindings.cpp python_law.cpp env_bindings.cpp estimator_bindings.cpp
                     bench_bindings.cpp)
 target_include_directories(twin_python PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(twin_python PRIVATE twin_bench twin_warnings)

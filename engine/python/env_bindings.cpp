@@ -6,6 +6,7 @@
 #include <limits>
 #include <opencv2/core/mat.hpp>
 
+#include "engine/loop/stepped_loop.h"
 #include "engine/python/columns.h"
 #include "engine/python/python_law.h"
 
