@@ -118,11 +118,12 @@ struct Abandoned {
 
 // --frames DIR: its folder and writer, which takes the run's frames beside the video
 struct FramesOut {
-  FramesOut(const engine::Scene& scene, const std::string& dir, bool force, engine::RunOptions& options) {
+  FramesOut(const engine::Scene& scene, const std::string& dir, bool y12, bool force, engine::RunOptions& options) {
     if (dir.empty()) return;
     RequireCartPendulum(scene, "--frames");
     out = std::make_unique<engine::OutputDir>(dir, std::vector<std::string>{"frames", "frames.csv"}, force);
-    writer = std::make_unique<engine::FramesWriter>(dir);
+    writer = std::make_unique<engine::FramesWriter>(dir, y12);
+    options.frames_y12 = y12;
     options.frame_sink = [video = options.frame_sink, w = writer.get()](const engine::FrameView& f) {
       if (video) video(f);
       w->Add(f);
@@ -178,7 +179,7 @@ void PrintRun(const engine::Scene& scene, const engine::RunResult& r, const std:
 }
 
 void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, const engine::VideoOptions& video,
-                 RunFlags flags, const std::string& frames_dir) {
+                 RunFlags flags, const std::string& frames_dir, bool frames_y12) {
   engine::RunOptions options;
   options.controller = scene.simulation.controller;
   options.stop = &core::StopFlag();
@@ -190,7 +191,7 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, const e
   const engine::OutputDir out(out_dir, OwnedFiles(out_dir, video.path), flags.force);
   // a run that cannot start, fails inside (no renderer, say) or is stopped leaves nothing
   Abandoned abandoned{out, writer.get()};
-  const FramesOut frames(scene, frames_dir, flags.force, options);
+  const FramesOut frames(scene, frames_dir, frames_y12, flags.force, options);
   abandoned.frames = frames.out.get();
   StreamedSamples samples(scene, out_dir);
   samples.Connect(options);
@@ -225,6 +226,7 @@ Command AddRun(CLI::App& app) {
     std::string out = "out";
     std::string controller;
     std::string frames;
+    bool frames_y12 = false;
     engine::VideoOptions video;
     RunFlags flags;
   };
@@ -246,9 +248,12 @@ Command AddRun(CLI::App& app) {
                   "libx264's preset: faster ones write the same CRF 23 quality sooner, in a larger file")
       ->check(CLI::IsMember(std::vector<std::string>(std::begin(engine::kH264Presets), std::end(engine::kH264Presets))))
       ->capture_default_str();
-  cmd->add_option("--frames", args->frames,
+  CLI::Option* frames = cmd->add_option("--frames", args->frames,
                   "Write every camera frame as the sensor gave it (PNG, no overlay) into DIR/frames and their truth "
                   "(the pose at the trigger and at mid-exposure, the detection) into DIR/frames.csv");
+  cmd->add_flag("--frames-y12", args->frames_y12,
+                "With --frames, also each frame's 12-bit sensor codes as a 16-bit PNG (frames/K_y12.png)")
+      ->needs(frames);
   cmd->add_flag("--force", args->flags.force, "Use a non-empty --out: clear what twin run writes there first");
   cmd->add_flag("--profile", args->flags.profile,
                 "Print the wall time per stage and add it to summary.json (profile: stages_s, realtime_factor)");
@@ -263,7 +268,7 @@ Command AddRun(CLI::App& app) {
             std::vector<std::string> overrides = args->overrides;
             if (!args->controller.empty()) overrides.push_back("simulation.controller=" + args->controller);
             const engine::Scene scene = engine::LoadScene(args->file, overrides);
-            RunAndWrite(scene, args->out, args->video, args->flags, args->frames);
+            RunAndWrite(scene, args->out, args->video, args->flags, args->frames, args->frames_y12);
           }};
 }
 

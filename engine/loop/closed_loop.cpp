@@ -56,7 +56,8 @@ LoopState::LoopState(const LoopConfig& s, const RunOptions& o)
       ca(s.network.controller_to_actuator.channel, s.simulation.seed, network::ActuatorLinkConfig::kName),
       sc_rx(s.network.sensor_to_controller.receiver),
       ca_rx(s.network.controller_to_actuator.receiver()),
-      sensing(MakeSensing(s, o.frame_sink && plant->Bodies(), o.render_threads, o.estimator)) {}
+      sensing(MakeSensing(s, o.frame_sink && plant->Bodies(), o.render_threads, o.estimator,
+                          o.frame_sink && o.frames_y12)) {}
 
 LoopState::~LoopState() = default;
 
@@ -116,6 +117,7 @@ void LoopState::EmitFrame(const SampleRecord& s, const CapturedFrame& frame, con
   v.k = s.k;
   v.t_s = s.t_s;
   v.image = &frame.image;
+  if (!frame.y12.empty()) v.y12 = &frame.y12;
   v.detection = &frame.detection;
   v.true_pose = true_pose;
   v.mid_exposure_pose = mid_exposure_pose;

@@ -118,6 +118,7 @@ struct FrameView {
   std::int64_t k = 0;
   double t_s = 0;
   const cv::Mat* image = nullptr;
+  const cv::Mat* y12 = nullptr;  // the sensor's 12-bit codes (RunOptions::frames_y12), else null
   const std::optional<vision::Detection>* detection = nullptr;
   rig::Pose true_pose;  // at s_k
   // the mean of the poses at the exposure's sub-frame instants: the pose at
@@ -138,6 +139,8 @@ struct RunOptions {
   // time is the compute time a `measured` mode reads, as the OpenCV one's is
   vision::ExternalEstimator estimator;
   std::function<void(const FrameView&)> frame_sink;  // may be empty
+  // the frame sink also gets each frame's 12-bit codes (FrameView::y12)
+  bool frames_y12 = false;
   // Each sample once it is settled (every packet of it delivered or lost), in k order,
   // while the run goes on; may be empty. With keep_samples false the result keeps none
   // (RunResult::samples stays empty) and a run's memory does not grow with its length

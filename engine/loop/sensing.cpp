@@ -33,13 +33,14 @@ using core::SecondsToTicks;
 
 class GroundTruth : public Sensing {
  public:
-  GroundTruth(const LoopConfig& config, const SensingConfig& sensing, bool frames_wanted, int render_threads)
+  GroundTruth(const LoopConfig& config, const SensingConfig& sensing, bool frames_wanted, int render_threads, bool y12)
       : noise_std_(sensing.noise_std),
         processing_(network::MakeDelayModel(sensing.processing_delay)),
         processing_rng_(config.simulation.seed, "sensing/processing"),
         noise_rng_(config.simulation.seed, "sensing/noise"),
         velocity_(sensing.velocity, sensing.velocity_cutoff_hz) {
     if (frames_wanted) camera_ = std::make_unique<VisionPipeline>(config, config.simulation.seed, render_threads);
+    if (camera_ && y12) camera_->KeepY12();
   }
 
   void OnTrigger(LoopState& loop, SampleRecord& s, Tick t_ns) override {
@@ -82,12 +83,14 @@ class GroundTruth : public Sensing {
 class Vision : public Sensing {
  public:
   // without frames wanted, the sensor converts only the pixels the estimator reads
-  Vision(const LoopConfig& config, int render_threads, bool frames_wanted, const vision::ExternalEstimator& estimator)
+  Vision(const LoopConfig& config, int render_threads, bool frames_wanted, const vision::ExternalEstimator& estimator,
+         bool y12)
       : camera_(config, config.simulation.seed, render_threads, frames_wanted || estimator),
         compute_(MakeComputeTime(config.vision.compute_time, config.simulation.seed)),
         subframes_(camera_.SubframeOffsets()),
         velocity_(config.sensing.velocity, config.sensing.velocity_cutoff_hz) {
     if (estimator) camera_.UseEstimator(estimator);
+    if (y12) camera_.KeepY12();
   }
 
   void OnTrigger(LoopState& loop, SampleRecord& s, Tick t_ns) override {
@@ -225,11 +228,11 @@ rig::Pose MeanPose(const std::vector<rig::Pose>& poses) {
 // one case per SensingSource and no default: a source without its strategy does not
 // compile (-Wswitch)
 std::unique_ptr<Sensing> MakeSensing(const LoopConfig& config, bool frames_wanted, int render_threads,
-                                     const vision::ExternalEstimator& estimator) {
+                                     const vision::ExternalEstimator& estimator, bool y12) {
   switch (config.sensing.source) {
     case SensingSource::kGroundTruth:
-      return std::make_unique<GroundTruth>(config, config.sensing, frames_wanted, render_threads);
-    case SensingSource::kVision: return std::make_unique<Vision>(config, render_threads, frames_wanted, estimator);
+      return std::make_unique<GroundTruth>(config, config.sensing, frames_wanted, render_threads, y12);
+    case SensingSource::kVision: return std::make_unique<Vision>(config, render_threads, frames_wanted, estimator, y12);
   }
   throw std::logic_error("sensing: a source without a strategy");
 }

@@ -47,9 +47,9 @@ class Sensing {
 // frames_wanted: the run's frames go to a RunOptions::frame_sink (ground truth then
 // renders them; a camera in the loop converts its frames whole only then);
 // render_threads: RunOptions::render_threads; estimator: RunOptions::estimator (a camera
-// in the loop then converts its frames whole)
+// in the loop then converts its frames whole); y12: the frames keep their 12-bit codes
 std::unique_ptr<Sensing> MakeSensing(const LoopConfig& config, bool frames_wanted, int render_threads,
-                                     const vision::ExternalEstimator& estimator = {});
+                                     const vision::ExternalEstimator& estimator = {}, bool y12 = false);
 
 // the mean of the poses (FrameView::mid_exposure_pose)
 rig::Pose MeanPose(const std::vector<rig::Pose>& poses);

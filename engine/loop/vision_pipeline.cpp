@@ -59,6 +59,7 @@ CapturedFrame VisionPipeline::Form(const std::vector<rig::Pose>& poses, double t
   CapturedFrame f;
   const std::uint32_t noise_offset = static_cast<std::uint32_t>(rng_.Next());
   f.image = whole_frames_ ? sensor_.Expose(poses, t_s, noise_offset) : sensor_.ExposeDeferred(poses, t_s, noise_offset);
+  if (keep_y12_) f.y12 = sensor_.LastFrame12();
   return f;
 }
 

@@ -19,6 +19,7 @@ namespace twin::engine {
 
 struct CapturedFrame {
   cv::Mat image;                               // mono8, 659×494 (see VisionPipeline's whole_frames)
+  cv::Mat y12;                                 // the sensor's 12-bit codes, where kept (KeepY12)
   std::optional<vision::Detection> detection;  // empty: nothing usable in the frame
   std::optional<vision::StateEstimate> state;  // with velocities by difference
   double compute_s = 0.0;                      // measured estimator time
@@ -49,6 +50,8 @@ class VisionPipeline {
   void Estimate(CapturedFrame& f, double t_s);
   // frames are estimated by `external` instead, timed the same way (with whole frames)
   void UseEstimator(vision::ExternalEstimator external) { external_ = std::move(external); }
+  // each frame also keeps the sensor's 12-bit codes (CapturedFrame::y12; whole frames only)
+  void KeepY12() { keep_y12_ = whole_frames_; }
   // with a second renderer, it draws the next exposure's first sub-frames (these
   // poses) while the caller goes on (vision::CameraSensor::DrawAhead)
   void DrawAhead(const std::vector<rig::Pose>& first_poses) { sensor_.DrawAhead(first_poses); }
@@ -61,6 +64,7 @@ class VisionPipeline {
   bool whole_frames_;
   std::optional<CapturedFrame> formed_;  // BeginForm's, with whole frames
   vision::ExternalEstimator external_;
+  bool keep_y12_ = false;
 };
 
 }  // namespace twin::engine

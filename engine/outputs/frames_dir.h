@@ -5,6 +5,8 @@
 //   k, t_s, file, alpha_m, theta_rad        the pose at the trigger s_k
 //   mid_alpha_m, mid_theta_rad              the pose at mid-exposure (FrameView)
 //   detected, est_alpha_m, est_theta_rad    the estimator's detection (empty without)
+//   file_y12                                 with the 12-bit codes: their 16-bit PNG
+//                                            (frames/K_y12.png, values 0..4095)
 //
 // Numbers are written in their shortest form that reads back exactly.
 #pragma once
@@ -19,8 +21,9 @@ namespace twin::engine {
 
 class FramesWriter {
  public:
-  // `dir` exists (an OutputDir owning "frames" and "frames.csv"); makes DIR/frames
-  explicit FramesWriter(const std::string& dir);
+  // `dir` exists (an OutputDir owning "frames" and "frames.csv"); makes DIR/frames;
+  // `y12`: the frames come with their 12-bit codes (RunOptions::frames_y12)
+  FramesWriter(const std::string& dir, bool y12);
   void Add(const FrameView& f);
   void Commit();  // frames.csv appears; the PNGs are written as they come
   std::int64_t count() const { return count_; }
@@ -28,6 +31,7 @@ class FramesWriter {
  private:
   std::string dir_;
   std::unique_ptr<AtomicFile> csv_;
+  bool y12_;
   std::int64_t count_ = 0;
 };
 

@@ -79,6 +79,12 @@ py::dict FrameInfo(const engine::FrameView& f) {
   info["mid_theta_rad"] = f.mid_exposure_pose.pendulum_angle_rad;
   const std::optional<vision::Detection>& d = *f.detection;
   info["detection"] = d ? py::object(py::make_tuple(d->alpha_m, d->theta_rad)) : py::object(py::none());
+  if (f.y12) {
+    py::array_t<std::uint16_t> y12({f.y12->rows, f.y12->cols});
+    for (int r = 0; r < f.y12->rows; ++r)
+      std::copy_n(f.y12->ptr<std::uint16_t>(r), f.y12->cols, y12.mutable_data(r, 0));
+    info["y12"] = y12;
+  }
   return info;
 }
 

@@ -113,7 +113,7 @@ std::unique_ptr<engine::VideoWriter> MakeVideo(const engine::Scene& scene, const
 }
 
 py::dict Run(const ScenePtr& scene, const py::object& controller, const py::object& estimator,
-             const py::object& on_sample, const py::object& frames, const VideoArgs& video) {
+             const py::object& on_sample, const py::object& frames, bool frames_y12, const VideoArgs& video) {
   engine::RunOptions options;
   if (!estimator.is_none()) {
     if (!scene->vision_sensing()) throw py::value_error("an estimator needs the camera in the loop (sensing.source: vision)");
@@ -142,6 +142,7 @@ py::dict Run(const ScenePtr& scene, const py::object& controller, const py::obje
   std::unique_ptr<engine::VideoWriter> writer = MakeVideo(*scene, video, name, options);
   if (!frames.is_none()) {
     if (!scene->cart_pendulum()) throw core::UserError("frames need the cart-pendulum plant (the camera's bench)");
+    options.frames_y12 = frames_y12;
     options.frame_sink = [video_sink = options.frame_sink, frames = py::handle(frames)](const engine::FrameView& f) {
       if (video_sink) video_sink(f);
       py::gil_scoped_acquire gil;
@@ -179,11 +180,12 @@ void BindRun(py::module_& m) {
   m.def(
       "run",
       [](const ScenePtr& scene, const py::object& controller, const py::object& estimator, const py::object& on_sample,
-         const py::object& frames, const std::string& video, bool video_panel, double video_speed) {
-        return Run(scene, controller, estimator, on_sample, frames, VideoArgs{video, video_panel, video_speed});
+         const py::object& frames, bool frames_y12, const std::string& video, bool video_panel, double video_speed) {
+        return Run(scene, controller, estimator, on_sample, frames, frames_y12,
+                   VideoArgs{video, video_panel, video_speed});
       },
       py::arg("scene"), py::arg("controller"), py::arg("estimator") = py::none(), py::arg("on_sample") = py::none(),
-      py::arg("frames") = py::none(), py::arg("video") = "",
+      py::arg("frames") = py::none(), py::arg("frames_y12") = false, py::arg("video") = "",
       py::arg("video_panel") = false, py::arg("video_speed") = 1.0,
       "One closed-loop run: {samples: {column: array}, summary: summary.json's text, warnings, status[, video]}.");
   m.def(

@@ -155,3 +155,28 @@ def test_frame_gives_the_frame_nearest_a_time():
     assert image.shape == (494, 659) and info["k"] == 20 and info["t_s"] == 0.4
     with pytest.raises(twin.TwinError, match="cart-pendulum"):
         twin.run("scenes/paper_section6.yaml", frames=lambda image, info: None)
+
+
+@pytest.mark.parametrize("path", ["scenes/bench_nipvss.yaml", "scenes/bench_nipvss_fast.yaml"])
+def test_frames_y12_are_the_sensors_codes_of_the_mono8_frames(path, tmp_path):
+    import matplotlib.image
+
+    cli("run", path, "--out", str(tmp_path / "run"), "--frames", str(tmp_path / "set"), "--frames-y12",
+        "--set", "simulation.duration_s=0.2")
+    with open(tmp_path / "set" / "frames.csv") as f:
+        rows = list(csv.DictReader(f))
+    seen = []
+    twin.run(twin.load_scene(path, set={"simulation.duration_s": 0.2}), frames=lambda image, info: seen.append(
+        (image, info)), frames_y12=True)
+    assert len(seen) == len(rows) > 5
+    for (image, info), row in zip(seen, rows):
+        y12 = info["y12"]
+        assert y12.dtype == np.uint16 and y12.shape == image.shape and y12.max() <= 4095
+        np.testing.assert_array_equal(y12 >> 4, image)
+        assert (y12 % 16 != 0).mean() > 0.5  # the four bits Mono8 drops are there
+        png = np.round(matplotlib.image.imread(tmp_path / "set" / row["file_y12"]) * 65535).astype(np.uint16)
+        np.testing.assert_array_equal(png, y12)
+    _, info = twin.frame(path, 0.1, y12=True)
+    assert "y12" in info
+    _, info = twin.frame(path, 0.1)
+    assert "y12" not in info

@@ -86,7 +86,7 @@ TEST(PixelLoops, EveryLevelGivesThePerPixelFormulasBits) {
         for (const bool noise : {true, false}) {
           const float* z = noise ? d.z.data() + s : nullptr;
           std::vector<std::uint8_t> mono8(n), kept8(n), want8(n);
-          std::vector<std::uint16_t> y12(n), want12(n);
+          std::vector<std::uint16_t> y12(n), kept12(n), want12(n);
           for (std::size_t p = 0; p < n; ++p) {
             const std::size_t i = p + s;
             float e = Mean(d.photons[i], d.gain[i], d.offset[i]);
@@ -98,7 +98,9 @@ TEST(PixelLoops, EveryLevelGivesThePerPixelFormulasBits) {
                                  mono8.data());
           loops.photons_to_y12(n, d.photons.data() + s, d.gain.data() + s, d.offset.data() + s, z, kTerms, y12.data());
           loops.kept_to_mono8(n, d.mean.data() + s, d.sigma.data() + s, z, kTerms, kept8.data());
+          loops.kept_to_y12(n, d.mean.data() + s, d.sigma.data() + s, z, kTerms, kept12.data());
           EXPECT_TRUE(SameBits(mono8, want8)) << "photons to Mono8, noise " << noise;
+          EXPECT_TRUE(SameBits(kept12, want12)) << "kept terms to 12 bits, noise " << noise;
           EXPECT_TRUE(SameBits(y12, want12)) << "photons to 12 bits, noise " << noise;
           EXPECT_TRUE(SameBits(kept8, want8)) << "kept terms to Mono8, noise " << noise;
         }

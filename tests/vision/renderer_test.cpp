@@ -326,14 +326,14 @@ TEST(PngFile, ReadsAndWritesTheSamePixelsAsOpenCv) {
   const std::string wall = std::string(TWIN_SOURCE_DIR) + "/assets/textures/lab_wall.png";
   std::string error;
   EXPECT_EQ(cv::norm(ReadPngGray(wall, &error), cv::imread(wall, cv::IMREAD_GRAYSCALE), cv::NORM_INF), 0.0);
-  for (int type : {CV_8UC1, CV_8UC3}) {
+  for (int type : {CV_8UC1, CV_8UC3, CV_16UC1}) {
     const cv::Mat image = random_image(type);
     const std::vector<unsigned char> png = EncodePng(image);
     const cv::Mat back = cv::imdecode(png, cv::IMREAD_UNCHANGED);
     ASSERT_EQ(back.type(), image.type());
     EXPECT_EQ(cv::norm(back, image, cv::NORM_INF), 0.0) << "type " << type;
   }
-  EXPECT_THROW(EncodePng(random_image(CV_16UC1)), std::invalid_argument);
+  EXPECT_THROW(EncodePng(random_image(CV_16UC3)), std::invalid_argument);
   // not a PNG, and a PNG cut short
   { std::ofstream(file) << "P5 2 2 255\n...."; }
   EXPECT_TRUE(ReadPngGray(file, &error).empty());

@@ -75,6 +75,8 @@ const float* CameraSensor::Normals(std::uint32_t noise_offset) const {
 }
 
 cv::Mat CameraSensor::Digitize(std::uint32_t noise_offset) {
+  last_digitized_ = Digitized::kWhole;
+  last_noise_offset_ = noise_offset;
   cv::Mat frame(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_8UC1);
   sensor_.Digitize(photons_.ptr<float>(), Normals(noise_offset), camera_.exposure_s, frame.ptr<std::uint8_t>());
   return frame;
@@ -106,12 +108,29 @@ SensorModel::PixelRect CameraSensor::LastChanged() const {
 cv::Mat CameraSensor::DigitizeKept(std::uint32_t noise_offset) {
   // the output pixels the moving boxes reached come from their photons, the others
   // from the kept static image's conversion terms
+  last_digitized_ = Digitized::kKept;
+  last_noise_offset_ = noise_offset;
   cv::Mat frame(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_8UC1);
   const SensorModel::PixelRect changed = LastChanged();
   sensor_.DigitizeKept(photons_.ptr<float>(), static_mean_e_, static_sigma_e_, changed, Normals(noise_offset),
                        camera_.exposure_s, frame.ptr<std::uint8_t>(),
                        SensorModel::PixelRect{0, 0, CameraConfig::kWidthPx, CameraConfig::kHeightPx});
   return frame;
+}
+
+cv::Mat CameraSensor::LastFrame12() const {
+  cv::Mat y12(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_16UC1);
+  switch (last_digitized_) {
+    case Digitized::kWhole:
+      sensor_.Digitize12(photons_.ptr<float>(), Normals(last_noise_offset_), camera_.exposure_s, y12.ptr<std::uint16_t>());
+      return y12;
+    case Digitized::kKept:
+      sensor_.DigitizeKept12(photons_.ptr<float>(), static_mean_e_, static_sigma_e_, LastChanged(),
+                             Normals(last_noise_offset_), camera_.exposure_s, y12.ptr<std::uint16_t>());
+      return y12;
+    case Digitized::kNone: break;
+  }
+  throw std::logic_error("CameraSensor::LastFrame12: no whole frame formed since the last exposure");
 }
 
 void CameraSensor::KeepStatic(const std::vector<float>& weights) {
@@ -228,6 +247,7 @@ cv::Mat CameraSensor::FrameFromSum() {
   }
   // the lens too on demand (Convert), pixel by pixel as here: the pixels no one reads
   // keep older photons, which the next frame's UndoLastBoxes or Lens replaces
+  last_digitized_ = Digitized::kNone;
   cv::Mat frame = cv::Mat::zeros(CameraConfig::kHeightPx, CameraConfig::kWidthPx, CV_8UC1);
   deferred_.frame = frame;
   deferred_.noise_offset = p.noise_offset;

@@ -104,6 +104,10 @@ class CameraSensor {
   // `poses` at SubframeOffsets() after the trigger at `trigger_s` (the light's clock);
   // returns the Mono8 frame.
   cv::Mat Expose(const std::vector<rig::Pose>& poses, double trigger_s, std::uint32_t noise_offset);
+  // the sensor's 12-bit codes of the frame Expose gave last (CV_16UC1; its Mono8 pixels
+  // are these ⌊/ 16⌋): the same photons and noise draws digitized without the cut.
+  // Throws std::logic_error when no whole frame has been formed since the last exposure.
+  cv::Mat LastFrame12() const;
   // Expose, but the frame's pixels go through the lens and are converted (EMVA 1288)
   // only when Convert asks for them, so that what no consumer reads is never converted:
   // the lens maps each output pixel alone, and the noise of pixel i is the table's draw
@@ -182,6 +186,11 @@ class CameraSensor {
   // the frame from photons_ where the last frame's boxes reached, from the kept static
   // terms elsewhere
   cv::Mat DigitizeKept(std::uint32_t noise_offset);
+  // how the last frame was digitized, for LastFrame12: not (or only on demand), from
+  // photons_ whole, or from the kept terms outside last_output_
+  enum class Digitized { kNone, kWhole, kKept };
+  Digitized last_digitized_ = Digitized::kNone;
+  std::uint32_t last_noise_offset_ = 0;
   cv::Mat ExposeFrame(const std::vector<rig::Pose>& poses, double trigger_s, std::uint32_t noise_offset, bool deferred);
   void BeginExposure(const std::vector<rig::Pose>& poses, double trigger_s, std::uint32_t noise_offset, bool deferred);
   // BeginExposure's steps: the boxes and their union into pending_, the helper's share of

@@ -49,9 +49,12 @@ void SensorModel::Keep(const float* photons, double exposure_s, std::vector<floa
                        sigma_e->data());
 }
 
-void SensorModel::DigitizeKept(const float* photons, const std::vector<float>& mean_e,
-                               const std::vector<float>& sigma_e, const PixelRect& changed, const float* normals,
-                               double exposure_s, std::uint8_t* mono8, const std::optional<PixelRect>& part) const {
+// DigitizeKept into `out` through the loops `kept_to` and `photons_to` (Mono8 or 12 bits)
+template <class Out, class KeptTo, class PhotonsTo>
+void SensorModel::DigitizeKeptInto(const float* photons, const std::vector<float>& mean_e,
+                                   const std::vector<float>& sigma_e, const PixelRect& changed, const float* normals,
+                                   double exposure_s, Out* out, const std::optional<PixelRect>& part, KeptTo kept_to,
+                                   PhotonsTo photons_to) const {
   if (mean_e.size() != pixels_ || sigma_e.size() != pixels_)
     throw std::invalid_argument("SensorModel::DigitizeKept: no kept terms of this sensor's size");
   const int w = width_, h = static_cast<int>(pixels_ / static_cast<std::size_t>(width_));
@@ -60,12 +63,11 @@ void SensorModel::DigitizeKept(const float* photons, const std::vector<float>& m
     throw std::invalid_argument("SensorModel::DigitizeKept: a part outside the frame");
   if (p.empty()) return;
   const pixels::Terms t = MakeTerms(config_, exposure_s);
-  const pixels::Table& loops = pixels::Loops();
   const float* z = config_.noise ? normals : nullptr;
   auto at = [&](int row, int col) { return static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + col; };
   auto kept = [&](std::size_t from, std::size_t to) {
     if (from < to)
-      loops.kept_to_mono8(to - from, mean_e.data() + from, sigma_e.data() + from, z ? z + from : z, t, mono8 + from);
+      kept_to(to - from, mean_e.data() + from, sigma_e.data() + from, z ? z + from : z, t, out + from);
   };
   // rows [r0, r1) of the part with no changed pixel: one run when the part is as wide as the frame
   auto kept_rows = [&](int r0, int r1) {
@@ -86,12 +88,28 @@ void SensorModel::DigitizeKept(const float* photons, const std::vector<float>& m
     kept(at(r, p.x0), at(r, c0));
     if (c0 < c1) {
       const std::size_t from = at(r, c0);
-      loops.photons_to_mono8(at(r, c1) - from, photons + from, gain_.data() + from, offset_.data() + from,
-                             z ? z + from : z, t, mono8 + from);
+      photons_to(at(r, c1) - from, photons + from, gain_.data() + from, offset_.data() + from,
+                             z ? z + from : z, t, out + from);
     }
     kept(at(r, c1), at(r, p.x1));
   }
   kept_rows(std::max(p.y0, changed.y1), p.y1);
+}
+
+void SensorModel::DigitizeKept(const float* photons, const std::vector<float>& mean_e,
+                               const std::vector<float>& sigma_e, const PixelRect& changed, const float* normals,
+                               double exposure_s, std::uint8_t* mono8, const std::optional<PixelRect>& part) const {
+  const pixels::Table& loops = pixels::Loops();
+  DigitizeKeptInto(photons, mean_e, sigma_e, changed, normals, exposure_s, mono8, part, loops.kept_to_mono8,
+                   loops.photons_to_mono8);
+}
+
+void SensorModel::DigitizeKept12(const float* photons, const std::vector<float>& mean_e,
+                                 const std::vector<float>& sigma_e, const PixelRect& changed, const float* normals,
+                                 double exposure_s, std::uint16_t* y12) const {
+  const pixels::Table& loops = pixels::Loops();
+  DigitizeKeptInto(photons, mean_e, sigma_e, changed, normals, exposure_s, y12, std::nullopt, loops.kept_to_y12,
+                   loops.photons_to_y12);
 }
 
 void SensorModel::Digitize(const float* photons, const float* normals, double exposure_s, std::uint8_t* mono8) const {

@@ -135,9 +135,16 @@ class SensorModel {
   void DigitizeKept(const float* photons, const std::vector<float>& mean_e, const std::vector<float>& sigma_e,
                     const PixelRect& changed, const float* normals, double exposure_s, std::uint8_t* mono8,
                     const std::optional<PixelRect>& part = std::nullopt) const;
+  // the same without the Mono8 cut: the frame's 12-bit codes (all of it)
+  void DigitizeKept12(const float* photons, const std::vector<float>& mean_e, const std::vector<float>& sigma_e,
+                      const PixelRect& changed, const float* normals, double exposure_s, std::uint16_t* y12) const;
   const Emva1288Config& config() const { return config_; }
 
  private:
+  template <class Out, class KeptTo, class PhotonsTo>
+  void DigitizeKeptInto(const float* photons, const std::vector<float>& mean_e, const std::vector<float>& sigma_e,
+                        const PixelRect& changed, const float* normals, double exposure_s, Out* out,
+                        const std::optional<PixelRect>& part, KeptTo kept_to, PhotonsTo photons_to) const;
   Emva1288Config config_;
   int width_;
   std::size_t pixels_;

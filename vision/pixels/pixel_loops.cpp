@@ -42,13 +42,13 @@ inline void FromPhotons(std::size_t n, const float* __restrict ph, const float* 
   }
 }
 
-template <bool kNoise>
+template <bool kNoise, class Out, class Store>
 inline void FromKept(std::size_t n, const float* __restrict mean_e, const float* __restrict sigma_e,
-                     const float* __restrict z, Terms t, std::uint8_t* __restrict o) {
+                     const float* __restrict z, Terms t, Out* __restrict o, Store store) {
   for (std::size_t p = 0; p < n; ++p) {
     float e = mean_e[p];
     if constexpr (kNoise) e += sigma_e[p] * z[p];
-    o[p] = Mono8(Code(e, t));
+    o[p] = store(Code(e, t));
   }
 }
 
@@ -83,9 +83,18 @@ void Keep(std::size_t n, const float* __restrict photons, const float* __restric
 void KeptToMono8(std::size_t n, const float* mean_e, const float* sigma_e, const float* z, Terms t,
                  std::uint8_t* mono8) {
   if (z) {
-    FromKept<true>(n, mean_e, sigma_e, z, t, mono8);
+    FromKept<true>(n, mean_e, sigma_e, z, t, mono8, Mono8);
   } else {
-    FromKept<false>(n, mean_e, sigma_e, z, t, mono8);
+    FromKept<false>(n, mean_e, sigma_e, z, t, mono8, Mono8);
+  }
+}
+
+void KeptToY12(std::size_t n, const float* mean_e, const float* sigma_e, const float* z, Terms t, std::uint16_t* y12) {
+  auto store = [](int y) { return static_cast<std::uint16_t>(y); };
+  if (z) {
+    FromKept<true>(n, mean_e, sigma_e, z, t, y12, store);
+  } else {
+    FromKept<false>(n, mean_e, sigma_e, z, t, y12, store);
   }
 }
 
@@ -260,7 +269,7 @@ static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "LayDrawn reads RGBA pi
 }  // namespace
 
 extern const Table kTable;
-const Table kTable = {PhotonsToMono8, PhotonsToY12, Keep,          KeptToMono8, AddWeighted,
-                      LayDrawn,       Undistort,    RemapBilinear, HoughVotes};
+const Table kTable = {PhotonsToMono8, PhotonsToY12,  Keep,          KeptToMono8, KeptToY12,
+                      AddWeighted,    LayDrawn,      Undistort,     RemapBilinear, HoughVotes};
 
 }  // namespace twin::vision::pixels::TWIN_PIXEL_LEVEL

@@ -55,6 +55,9 @@ struct Table {
   // the same Mono8 codes from the kept mean and σ: e_p = mean_p + σ_p z_p
   void (*kept_to_mono8)(std::size_t n, const float* mean_e, const float* sigma_e, const float* z, Terms t,
                         std::uint8_t* mono8);
+  // the same 12-bit codes y (of which Mono8 is ⌊y / 16⌋)
+  void (*kept_to_y12)(std::size_t n, const float* mean_e, const float* sigma_e, const float* z, Terms t,
+                      std::uint16_t* y12);
   // acc_p += w src_p
   void (*add_weighted)(std::size_t n, const float* src, float w, float* acc);
   // out_p = the red byte of the RGBA pixel rgba_p / 255 where depth_p is below the

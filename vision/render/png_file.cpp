@@ -75,9 +75,12 @@ cv::Mat ReadPngGray(const std::string& file, std::string* error) {
   return image;
 }
 
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "EncodePng swaps 16-bit samples from little-endian");
+
 std::vector<unsigned char> EncodePng(const cv::Mat& image) {
-  if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
-    throw std::invalid_argument("EncodePng: an 8-bit grey or BGR image is needed");
+  if (!(image.depth() == CV_16U && image.channels() == 1) &&
+      (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3)))
+    throw std::invalid_argument("EncodePng: an 8-bit grey or BGR image, or a 16-bit grey one, is needed");
   std::vector<unsigned char> bytes;
   std::string error;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, OnError, OnWarning);
@@ -99,11 +102,13 @@ std::vector<unsigned char> EncodePng(const cv::Mat& image) {
         out->insert(out->end(), data, data + n);
       },
       nullptr);
-  png_set_IHDR(png, info, static_cast<png_uint_32>(image.cols), static_cast<png_uint_32>(image.rows), 8,
+  png_set_IHDR(png, info, static_cast<png_uint_32>(image.cols), static_cast<png_uint_32>(image.rows),
+               image.depth() == CV_16U ? 16 : 8,
                image.channels() == 1 ? PNG_COLOR_TYPE_GRAY : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
   if (image.channels() == 3) png_set_bgr(png);
+  if (image.depth() == CV_16U) png_set_swap(png);  // PNG's 16-bit samples are big-endian
   png_write_image(png, rows.data());
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);

@@ -14,8 +14,8 @@ namespace twin::vision {
 // the file is not a PNG that libpng can read.
 cv::Mat ReadPngGray(const std::string& file, std::string* error);
 
-// `image` (8-bit grey, or 8-bit BGR as OpenCV keeps colour) encoded as a PNG file's
-// bytes. Throws std::invalid_argument for another type.
+// `image` (8-bit grey, 8-bit BGR as OpenCV keeps colour, or 16-bit grey) encoded as a
+// PNG file's bytes. Throws std::invalid_argument for another type.
 std::vector<unsigned char> EncodePng(const cv::Mat& image);
 
 }  // namespace twin::vision

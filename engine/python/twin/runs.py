@@ -53,8 +53,8 @@ def _scene(scene, seed=None):
     return scene
 
 
-def run(scene, controller=None, seed=None, estimator=None, frames=None, video=None, on_sample=None,
-        video_panel=False, video_speed=1.0):
+def run(scene, controller=None, seed=None, estimator=None, frames=None, frames_y12=False, video=None,
+        on_sample=None, video_panel=False, video_speed=1.0):
     """One closed-loop run of `scene` (a Scene or a path).
 
     controller: a registered name ("predictor", "lqr", ...; default: the scene's) or an
@@ -76,6 +76,8 @@ def run(scene, controller=None, seed=None, estimator=None, frames=None, video=No
         (mid_alpha_m, mid_theta_rad: the mean of the sub-frames' poses) and the
         estimator's detection (alpha_m, theta_rad) or None. With ground-truth sensing
         the frames are rendered for it, which changes nothing of the run.
+    frames_y12: info also holds y12, the sensor's 12-bit codes (uint16, 0..4095; the
+        image's pixels are these // 16).
     video: a file to write the rollout's video to (H.264/MP4, MJPG/AVI without H.264).
     on_sample: called with each sample as {column: value} once it is settled.
 
@@ -88,18 +90,21 @@ def run(scene, controller=None, seed=None, estimator=None, frames=None, video=No
         controller = scene.controller
     if hasattr(estimator, "reset"):
         estimator.reset()
-    raw = _twin.run(scene._native, controller, estimator, on_sample, frames, video or "", video_panel, video_speed)
+    raw = _twin.run(scene._native, controller, estimator, on_sample, frames, frames_y12, video or "", video_panel,
+                    video_speed)
     return RunResult(raw)
 
 
-def frame(scene, t_s, controller=None, seed=None):
+def frame(scene, t_s, controller=None, seed=None, y12=False):
     """The camera frame of the update nearest t_s (a run to it): (image, info) as run's
-    `frames` gives them. Raises twin.TwinError when the run ends before it."""
+    `frames` gives them (with y12, info["y12"] too). Raises twin.TwinError when the run
+    ends before it."""
     scene = _scene(scene, seed)
     k = round(t_s / scene.period_s)
     scene = scene.with_settings({"simulation.duration_s": (k + 1) * scene.period_s})
     got = []
-    result = run(scene, controller, frames=lambda image, info: got.append((image, info)) if info["k"] == k else None)
+    result = run(scene, controller, frames=lambda image, info: got.append((image, info)) if info["k"] == k else None,
+                 frames_y12=y12)
     if not got:
         raise _twin.TwinError(f"the run ended ({result.status} at t = {result.summary['end_time_s']} s) before the "
                               f"frame at t = {k * scene.period_s} s")
