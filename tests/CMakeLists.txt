@@ -82,7 +82,7 @@ add_test(NAME Docs.NoLineOver120Characters COMMAND python3 ${CMAKE_CURRENT_SOURC
 
 # an installed copy runs from another folder with its scripts and scenes
 add_test(NAME Install.RelocatableCopyRunsFromAnotherFolder
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} $<IF:$<BOOL:${TWIN_BUILD_PYTHON}>,python,>)
 
 # SIGINT/SIGTERM leave nothing behind; --force after SIGKILL equals a clean run
 add_test(NAME Interrupt.SignalsLeaveNoPartialFiles

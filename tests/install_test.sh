@@ -4,6 +4,7 @@
 # metacharacters is only a path: nothing it spells is run.
 set -euo pipefail
 build=$1
+python=${2:-}  # "python": the build has the Python package, which the copy must hold
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
@@ -20,6 +21,10 @@ for f in results.json report.md fig7_timeseries.png fig8_normalized.png delay_ma
 done
 if grep -q "plots were not drawn" "$work/stderr"; then cat "$work/stderr"; exit 1; fi
 [ ! -e "$work/injected" ] || { echo "the output path was run by a shell"; exit 1; }
+if [ "$python" != python ]; then
+  echo "installed copy: bench with plots from another folder, output path not interpreted"
+  exit 0
+fi
 # the Python package in the prefix: it finds its renderer there and draws a frame
 PYTHONPATH="$work/prefix/lib/python3/dist-packages" "${PYTHON:-/usr/bin/python3}" - "$scenes/nipvss.yaml" "$work/prefix" <<'PY'
 import os
