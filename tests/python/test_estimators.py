@@ -67,3 +67,23 @@ def test_an_estimator_needs_the_camera():
         twin.run("scenes/paper_section6.yaml", estimator=lambda image, info: None)
     with pytest.raises(ValueError, match="494"):
         twin.Estimator(SCENE).estimate(np.zeros((10, 10), np.uint8))
+
+
+def test_a_python_estimators_wall_time_is_the_measured_compute_time():
+    import time
+
+    own = twin.Estimator(SCENE)
+
+    def slow(image, info):
+        time.sleep(0.004)
+        return own(image, info)
+
+    measured = {"vision.compute_time": {"mode": "measured", "scale": 1, "offset_s": 0.0}}
+    scene = twin.load_scene(SCENE, set=dict(SETTINGS, **measured))
+    fast = twin.run(scene)
+    slowed = twin.run(scene, estimator=slow)
+    sent = slowed.samples["detected"]
+    # the compute time that entered τsc is the call's wall time: the sleep and the estimate
+    assert (slowed.samples["processing_s"][sent] >= 0.004).all()
+    assert np.median(fast.samples["processing_s"][fast.samples["detected"]]) < 0.004
+    assert slowed.summary["vision"]["compute_time_mode"] == "measured"
