@@ -148,11 +148,21 @@ std::string At(const std::string& where, const YAML::Mark& mark) {
   return where + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1);
 }
 
-// keys are plain names, each once per map; nesting is bounded
-void CheckStructure(const YAML::Node& node, const std::string& where, int depth) {
+// A document's values, counted as a reader walks them (an alias counts its anchor's
+// values again): a thousand times the largest shipped file's (208), so that nine
+// levels of ten aliases (10^9 values from a few hundred bytes) are refused at once
+// instead of read for minutes
+constexpr std::size_t kMaxValues = 200'000;
+
+// keys are plain names, each once per map; nesting and the values walked are bounded
+void CheckStructure(const YAML::Node& node, const std::string& where, int depth, std::size_t& values) {
   if (depth > 64) throw SceneError(At(where, node.Mark()) + ": the document nests deeper than 64 levels");
+  if (++values > kMaxValues) {
+    throw SceneError(At(where, node.Mark()) + ": the document holds more than " + std::to_string(kMaxValues) +
+                     " values (with its YAML aliases expanded); no scene or rig needs as many");
+  }
   if (node.IsSequence()) {
-    for (const YAML::Node& e : node) CheckStructure(e, where, depth + 1);
+    for (const YAML::Node& e : node) CheckStructure(e, where, depth + 1, values);
     return;
   }
   if (!node.IsMap()) return;
@@ -165,7 +175,7 @@ void CheckStructure(const YAML::Node& node, const std::string& where, int depth)
       throw SceneError(At(where, it->first.Mark()) + ": duplicate key '" + ShortText(key) + "' (first at line " +
                        std::to_string(first->second.line + 1) + ")");
     }
-    CheckStructure(it->second, where, depth + 1);
+    CheckStructure(it->second, where, depth + 1, values);
   }
 }
 
@@ -180,7 +190,8 @@ YAML::Node LoadDocument(std::istream& in, const std::string& where) {
   if (docs.size() > 1)
     throw SceneError(At(where, docs[1].Mark()) + ": a scene is one YAML document; a second one starts here");
   if (docs.empty()) return YAML::Node();
-  CheckStructure(docs[0], where, 0);
+  std::size_t values = 0;
+  CheckStructure(docs[0], where, 0, values);
   return docs[0];
 }
 

@@ -50,6 +50,31 @@ TEST(Reliability, PeriodsBeyondWholeNanosecondsAreRejected) {
   ExpectRejected(Shipped("paper_section6.yaml"), "simulation.duration_s: must be at most 1e9 s", " --set simulation.duration_s=1e12");
 }
 
+TEST(Reliability, AliasBombsAreRefusedAtOnce) {
+  // was: validate walked the expanded tree, 10x per level (35 s at 8 levels, minutes at
+  // 9), deaf to SIGTERM until done
+  std::string bomb = "x0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+  for (int level = 1; level <= 9; ++level) {
+    const std::string prev = "*a" + std::to_string(level - 1);
+    bomb += "x" + std::to_string(level) + ": &a" + std::to_string(level) + " [";
+    for (int i = 0; i < 10; ++i) bomb += (i ? ", " : "") + prev;
+    bomb += "]\n";
+  }
+  ExpectRejected(Shipped("paper_section6.yaml") + bomb, "more than 200000 values (with its YAML aliases expanded)");
+  // a rig asset too
+  TempDir dir;
+  const std::string rig = dir.Write("rig.yaml", bomb);
+  const auto bombed = RunCommand(kTwin + " validate " + SourcePath("scenes/nipvss.yaml") + " --set 'plant.bodies={file: " +
+                                 rig + "}'");
+  EXPECT_EQ(bombed.exit_code, 2) << bombed.output;
+  EXPECT_NE(bombed.output.find(rig + ":"), std::string::npos) << bombed.output;
+  EXPECT_NE(bombed.output.find("more than 200000 values"), std::string::npos) << bombed.output;
+  // an alias that a scene can use stays allowed
+  const std::string aliased = Replace(Shipped("paper_section6.yaml"), "  N1: 3\n", "  N1: &n 3\n");
+  const auto r = RunCommand(kTwin + " validate " + dir.Write("aliased.yaml", aliased));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
 TEST(Reliability, ComplexKeysDuplicateKeysAndSecondDocumentsAreErrors) {
   const std::string scene = Shipped("paper_section6.yaml");
   ExpectRejected(scene + "? [a, b]\n: 1\n", "a key must be a plain name");
