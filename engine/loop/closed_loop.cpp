@@ -304,7 +304,10 @@ void End(LoopState& loop, bool completed) {
   r.status = completed ? plant.status() : RunStatus::kInterrupted;
   loop.sensing->Flush(loop);
   const bool at_now = r.status == RunStatus::kOk || r.status == RunStatus::kInterrupted;
-  r.end_time_s = TicksToSeconds(at_now ? std::min(plant.now(), loop.end_ns) : plant.status_time());
+  // a reported time is the double nearest its whole nanoseconds: 30 s reads 30, not the
+  // 30.000000000000004 of ticks × 1e-9
+  const Tick end_ns = at_now ? std::min(plant.now(), loop.end_ns) : plant.status_time();
+  r.end_time_s = static_cast<double>(end_ns) / static_cast<double>(core::kTicksPerSecond);
   r.simulated_s = r.end_time_s;
   // a sample taken at the failure instant has no control update; drop incomplete rows
   while (!loop.open.empty() && loop.open.back().u.size() == 0) loop.open.pop_back();

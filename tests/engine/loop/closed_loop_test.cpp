@@ -120,7 +120,8 @@ TEST(ClosedLoop, BenchBalancesWithGroundTruthForPredictorAndLqr) {
   for (const std::string c : {"predictor", "lqr"}) {
     const RunResult r = RunScene("scenes/nipvss.yaml", {"sensing.source=ground_truth"}, c);
     EXPECT_EQ(r.status, RunStatus::kOk) << c << " at " << r.end_time_s;
-    EXPECT_NEAR(r.end_time_s, 30.0, 1e-9);
+    // the duration as written, not ticks × 1e-9 (30.000000000000004)
+    EXPECT_EQ(r.end_time_s, 30.0);
     EXPECT_LT(r.metrics.max_abs_theta_rad, 0.06);
     // the bench's delays: τsc in (0.015, 0.023], τca in [0, 0.007]
     for (const SampleRecord& s : r.samples) {
