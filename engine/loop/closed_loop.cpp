@@ -233,9 +233,7 @@ void OnImpulse(LoopState& loop, const Event& e) {
 }  // namespace
 
 void Start(LoopState& loop) {
-  const double sender_max_s = loop.sensing->SenderDelayBound_s() * loop.sc_scale;
-  loop.result.warnings =
-      CheckDelayBounds(loop.config.design.sampling, loop.sc.Bounds(), loop.ca.Bounds(), sender_max_s);
+  loop.result.warnings = DelayBoundWarnings(loop.config);
   loop.queue.Push(0, EventType::kSample, 0);
   loop.queue.Push(0, EventType::kControl, 0);
   loop.queue.Push(loop.end_ns, EventType::kEnd, 0);

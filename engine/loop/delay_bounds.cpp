@@ -2,6 +2,9 @@
 
 #include <sstream>
 
+#include "engine/loop/compute_time.h"
+#include "network/channel.h"
+
 namespace twin::engine {
 
 std::vector<std::string> CheckDelayBounds(const control::SamplingSpec& s, const network::DelayBounds& sc,
@@ -21,6 +24,19 @@ std::vector<std::string> CheckDelayBounds(const control::SamplingSpec& s, const 
     out.push_back(w.str());
   }
   return out;
+}
+
+std::vector<std::string> DelayBoundWarnings(const LoopConfig& c) {
+  const network::NetworkConfig& net = c.network;
+  const network::DelayBounds sc =
+      network::Channel(net.sensor_to_controller.channel, c.simulation.seed, network::SensorLinkConfig::kName).Bounds();
+  const network::DelayBounds ca =
+      network::Channel(net.controller_to_actuator.channel, c.simulation.seed, network::ActuatorLinkConfig::kName)
+          .Bounds();
+  const double sender_s = c.vision_sensing()
+                              ? c.camera.latency_s() + MakeComputeTime(c.vision.compute_time, c.simulation.seed)->Bound_s()
+                              : network::MakeDelayModel(c.sensing.processing_delay)->Bounds().max_s;
+  return CheckDelayBounds(c.design.sampling, sc, ca, sender_s * net.sensor_to_controller.channel.scale);
 }
 
 }  // namespace twin::engine

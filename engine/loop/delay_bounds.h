@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "control/design.h"
+#include "engine/loop/loop_config.h"
 #include "network/delay_model.h"
 
 namespace twin::engine {
@@ -15,5 +16,10 @@ namespace twin::engine {
 // camera latency, compute time).
 std::vector<std::string> CheckDelayBounds(const control::SamplingSpec& sampling, const network::DelayBounds& sc,
                                           const network::DelayBounds& ca, double sender_sc_max_s);
+
+// The same for a scene's own channels and sender, as its runs warn (and `twin
+// validate`): the sender adds the processing delay's bound with ground truth, the
+// camera's latency and the compute time's bound with vision, all scaled as τsc is.
+std::vector<std::string> DelayBoundWarnings(const LoopConfig& config);
 
 }  // namespace twin::engine

@@ -65,7 +65,6 @@ class GroundTruth : public Sensing {
   void AfterControl(LoopState& loop, const SampleRecord& s) override {
     if (camera_) loop.EmitFrame(s, pending_frame_, pending_pose_, pending_mid_pose_);
   }
-  double SenderDelayBound_s() const override { return processing_->Bounds().max_s; }
   vision::ExposureTiming CameraTiming() const override {
     return camera_ ? camera_->timing() : vision::ExposureTiming{};
   }
@@ -150,7 +149,6 @@ class Vision : public Sensing {
     if (!waiting_.empty()) OnFrameSent(loop, waiting_.back().k);
   }
   void AfterControl(LoopState&, const SampleRecord&) override {}
-  double SenderDelayBound_s() const override { return camera_.camera_latency_s() + compute_->Bound_s(); }
   vision::ExposureTiming CameraTiming() const override { return camera_.timing(); }
   std::optional<std::int64_t> Exposing() const override {
     return waiting_.empty() ? exposing_ : std::optional<std::int64_t>(waiting_.front().k);

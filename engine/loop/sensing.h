@@ -35,8 +35,6 @@ class Sensing {
   virtual void Flush(LoopState&) {}
   // after the controller's update at s_k
   virtual void AfterControl(LoopState& loop, const SampleRecord& s) = 0;
-  // the largest delay the sender adds before the network at scale 1, s
-  virtual double SenderDelayBound_s() const = 0;
   // the camera's render and image-formation time so far (none without a camera)
   virtual vision::ExposureTiming CameraTiming() const { return {}; }
   // the first sample whose frame is still being exposed or estimated, which it will

@@ -103,6 +103,33 @@ TEST(Cli, ValidatePrintsResolvedScene) {
   EXPECT_EQ(j["plant"]["type"].get<std::string>(), "cart_pendulum");
 }
 
+TEST(Cli, ValidateWarnsOfDelaysBeyondTheBoundsAsRunDoes) {
+  // was: validate said "valid" without the beyond-N1Δ warning that network and run print
+  auto warnings = [](const std::string& output) {
+    std::vector<std::string> lines;
+    std::istringstream in(output);
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("warning: ", 0) == 0) lines.push_back(line);
+    return lines;
+  };
+  const std::string scene = SourcePath("scenes/faults/beyond_N1.yaml");
+  // stderr alone (the JSON goes to /dev/null)
+  auto validate_stderr = [](const std::string& file) {
+    return RunCommand("{ " + kTwin + " validate " + file + " 2>&1 >/dev/null; }", false);
+  };
+  const auto validate = validate_stderr(scene);
+  ASSERT_EQ(validate.exit_code, 0) << validate.output;
+  testing::TempDir dir;
+  const auto run = RunCommand(kTwin + " run " + scene + " --out " + (dir.path() / "out").string() +
+                              " --set simulation.duration_s=0.2");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  ASSERT_EQ(warnings(validate.output).size(), 1u) << validate.output;
+  EXPECT_NE(validate.output.find("> N1Δ = 0.04 s, beyond (3)"), std::string::npos) << validate.output;
+  EXPECT_EQ(warnings(validate.output), warnings(run.output));
+  const auto quiet = validate_stderr(SourcePath("scenes/nipvss.yaml"));
+  EXPECT_TRUE(warnings(quiet.output).empty()) << quiet.output;
+}
+
 TEST(Cli, UnknownOptionAndMissingFileExitTwo) {
   EXPECT_EQ(RunCommand(kTwin + " design --bogus x").exit_code, 2);
   const auto r = RunCommand(kTwin + " design /nonexistent/scene.yaml");
