@@ -84,6 +84,10 @@ add_test(NAME Docs.NoLineOver120Characters COMMAND python3 ${CMAKE_CURRENT_SOURC
 add_test(NAME Install.RelocatableCopyRunsFromAnotherFolder
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} $<IF:$<BOOL:${TWIN_BUILD_PYTHON}>,python,>)
 
+# a full disk leaves nothing in --out and names ENOSPC
+add_test(NAME Outputs.AFullDiskLeavesNothingAndSaysWhy
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.sh $<TARGET_FILE:twin> ${PROJECT_SOURCE_DIR}/scenes)
+
 # SIGINT/SIGTERM leave nothing behind; --force after SIGKILL equals a clean run
 add_test(NAME Interrupt.SignalsLeaveNoPartialFiles
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh $<TARGET_FILE:twin> ${PROJECT_SOURCE_DIR}/scenes)

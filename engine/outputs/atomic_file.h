@@ -25,11 +25,29 @@ class AtomicFile {
   AtomicFile& operator=(const AtomicFile&) = delete;
   ~AtomicFile();
   std::ostream& stream() { return out_; }
-  void Commit();  // throws OutputError naming the path
+  // throws OutputError naming the path and the system's reason of the first write that
+  // failed ("No space left on device")
+  void Commit();
 
  private:
+  // the file's buffer, which keeps the errno of the first write that failed, on
+  // whichever thread wrote
+  class Buffer : public std::filebuf {
+   public:
+    int error() const { return error_; }
+
+   protected:
+    int_type overflow(int_type c) override;
+    std::streamsize xsputn(const char_type* s, std::streamsize n) override;
+    int sync() override;
+
+   private:
+    void Keep();
+    int error_ = 0;
+  };
   std::string path_, tmp_;
-  std::ofstream out_;
+  Buffer buffer_;
+  std::ostream out_;
   bool committed_ = false;
 };
 
