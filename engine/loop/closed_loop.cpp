@@ -314,6 +314,8 @@ void End(LoopState& loop, bool completed) {
   r.updates_without_measurement = loop.controller.updates_without_measurement();
   r.metrics = loop.metrics.Metrics();
   r.measurement_errors = loop.metrics.errors();
+  r.tau_sc = loop.metrics.TauSc();
+  r.tau_ca = loop.metrics.TauCa();
 }
 
 RunResult RunClosedLoop(const LoopConfig& config, const RunOptions& options) {

@@ -77,6 +77,13 @@ struct ErrorStat {
   double sum = 0, sum2 = 0, max_abs = 0;
   void Add(double e) { sum += e, sum2 += e * e, max_abs = std::max(max_abs, std::abs(e)); }
 };
+// The realized delays of one direction over the samples whose packet was not lost
+// (accepted or rejected), s: quantiles of the sorted values (index ⌊q (n-1)⌋).
+struct DelayStats {
+  std::int64_t packets = 0;  // not lost (a delay is drawn at sending: one due after the end counts)
+  double min_s = 0, median_s = 0, p90_s = 0, p99_s = 0, max_s = 0;
+};
+
 struct MeasurementErrors {
   std::int64_t frames = 0;
   ErrorStat theta_rad, alpha_m;
@@ -101,6 +108,7 @@ struct RunResult {
   std::vector<SampleRecord> samples;
   std::int64_t sample_count = 0;
   LinkCounters sensor_to_controller, controller_to_actuator;
+  DelayStats tau_sc, tau_ca;  // ξ_k - s_k and t_k - s_k as realized
   std::int64_t updates_beyond_N1 = 0, updates_without_measurement = 0;
   std::int64_t frames = 0, frames_without_detection = 0;
   std::vector<double> measured_compute_s;  // vision: the estimator's steady-clock times

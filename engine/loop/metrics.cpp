@@ -15,6 +15,8 @@ void MetricsAccumulator::Add(const SampleRecord& s) {
   su2_ += s.u.squaredNorm();
   max_abs_theta_ = std::max(max_abs_theta_, std::abs(th));
   final_norm_ = s.x_true.norm();
+  if (s.tau_sc_s >= 0) tau_sc_.push_back(s.tau_sc_s);
+  if (s.tau_ca_s >= 0) tau_ca_.push_back(s.tau_ca_s);
   if (s.detected && s.x_measured.size() >= 2) {
     ++errors_.frames;
     errors_.alpha_m.Add(s.x_measured(0) - s.x_true(0));
@@ -36,6 +38,20 @@ RunMetrics MetricsAccumulator::Metrics() const {
   m.control_effort_rms = std::sqrt(su2_ / n);
   m.final_state_norm = final_norm_;
   return m;
+}
+
+DelayStats MetricsAccumulator::Stats(std::vector<double> v) {
+  DelayStats d;
+  d.packets = static_cast<std::int64_t>(v.size());
+  if (v.empty()) return d;
+  std::sort(v.begin(), v.end());
+  auto q = [&](double f) { return v[static_cast<size_t>(f * static_cast<double>(v.size() - 1))]; };
+  d.min_s = v.front();
+  d.median_s = q(0.5);
+  d.p90_s = q(0.9);
+  d.p99_s = q(0.99);
+  d.max_s = v.back();
+  return d;
 }
 
 RunMetrics ComputeMetrics(const std::vector<SampleRecord>& samples) {

@@ -180,3 +180,17 @@ def test_frames_y12_are_the_sensors_codes_of_the_mono8_frames(path, tmp_path):
     assert "y12" in info
     _, info = twin.frame(path, 0.1)
     assert "y12" not in info
+
+
+@pytest.mark.parametrize("path", ["scenes/bench_nipvss_fast.yaml", "scenes/faults/loss_20.yaml"])
+def test_the_summarys_delay_statistics_are_those_of_the_samples(path):
+    result = twin.run(twin.load_scene(path, set={"simulation.duration_s": 5.0}))
+    for name, column in (("tau_sc", "tau_sc_s"), ("tau_ca", "tau_ca_s")):
+        values = np.sort(result.samples[column][~np.isnan(result.samples[column])])
+        stats = result.summary["network"][name]
+        assert stats["packets"] == len(values) > 100
+        q = lambda f: values[int(f * (len(values) - 1))]  # noqa: E731
+        assert [stats["min_s"], stats["median_s"], stats["p90_s"], stats["p99_s"], stats["max_s"]] == \
+            [values[0], q(0.5), q(0.9), q(0.99), values[-1]]
+    link = result.summary["network"]["sensor_to_controller"]
+    assert result.summary["network"]["tau_sc"]["packets"] == link["sent"] - link["lost"]
