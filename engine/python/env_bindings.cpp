@@ -40,18 +40,25 @@ class Stepper {
     if (frame_.empty()) return py::none();
     return py::array_t<std::uint8_t>({frame_.rows, frame_.cols}, frame_.data);
   }
-  // u_k at the paused update; (d, j, τsc(k), τca(k)) with NaN for a delay not known yet or lost
-  py::tuple Step(const py::handle& action) {
+  // u_k at the paused update, then on to the next one: (alive, k, t_s, j, x(s_j) or
+  // None, x_true, d, τsc(k), τca(k)) in one call, as Env.step needs them; NaN for a
+  // delay not known yet or lost
+  py::tuple StepAndAdvance(const py::handle& action) {
     if (loop_->k() < 0) throw py::value_error("the run has ended: reset() starts another");
     std::string why;
     const control::Vector u = InputFrom(action, static_cast<int>(scene_->design.plant.B.cols()), why);
     if (!why.empty()) throw py::value_error("the action " + why);
-    engine::SampleRecord s;
+    engine::SampleRecord made;
+    bool alive = false;
     {
       py::gil_scoped_release free;
-      s = loop_->Step(u);
+      made = loop_->Step(u);
+      alive = loop_->Advance();
     }
-    return py::make_tuple(s.d, s.used_k, s.tau_sc_s >= 0 ? s.tau_sc_s : kNaN, s.tau_ca_s >= 0 ? s.tau_ca_s : kNaN);
+    const control::Measurement* m = loop_->measurement();
+    return py::make_tuple(alive, loop_->k(), loop_->t_s(), m ? m->k : -1, m ? py::object(Array(m->x)) : py::none(),
+                          Array(loop_->true_state()), made.d, made.tau_sc_s >= 0 ? made.tau_sc_s : kNaN,
+                          made.tau_ca_s >= 0 ? made.tau_ca_s : kNaN);
   }
   py::dict Finish(const std::string& controller) {
     engine::RunResult r;
@@ -60,15 +67,6 @@ class Stepper {
       r = loop_->Finish();
     }
     return RunResultDict(*scene_, r, controller);
-  }
-  // u_k at the paused update, then on to the next one: (alive, k, t_s, j, x(s_j) or
-  // None, x_true, d, τsc(k), τca(k)) in one call, as Env.step needs them
-  py::tuple StepAndAdvance(const py::handle& action) {
-    const py::tuple made = Step(action);
-    const bool alive = Advance();
-    const control::Measurement* m = loop_->measurement();
-    return py::make_tuple(alive, loop_->k(), loop_->t_s(), m ? m->k : -1, m ? py::object(Array(m->x)) : py::none(),
-                          Array(loop_->true_state()), made[0], made[2], made[3]);
   }
   const engine::SteppedLoop& loop() const { return *loop_; }
 
@@ -92,9 +90,8 @@ void BindEnv(py::module_& m) {
           "true_state", [](const Stepper& s) { return Array(s.loop().true_state()); }, "the plant's state now")
       .def("measurement", &Stepper::Measurement, "(j, x(s_j)), the newest accepted measurement, or None")
       .def("frame", &Stepper::Frame, "the last frame the camera formed (uint8, 494 × 659), or None")
-      .def("step", &Stepper::Step, py::arg("u"), "apply u_k: (d, j, tau_sc_s, tau_ca_s) of the update")
       .def("step_and_advance", &Stepper::StepAndAdvance, py::arg("u"),
-           "step(u) and advance(): (alive, k, t_s, j, x(s_j) or None, x_true, d, tau_sc_s, tau_ca_s)")
+           "apply u_k and advance(): (alive, k, t_s, j, x(s_j) or None, x_true, d, tau_sc_s, tau_ca_s)")
       .def("finish", &Stepper::Finish, py::arg("controller") = "env",
            "the run's result, as twin.run's: {samples, summary, warnings, status}");
 }
