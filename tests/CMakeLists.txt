@@ -41,6 +41,7 @@ twin_test(engine_tests
   engine/outputs/samples_csv_test.cpp
   engine/outputs/video_test.cpp
   engine/bench/bench_test.cpp
+  engine/serve/serve_test.cpp
   engine/cli/cli_test.cpp
   engine/cli/cli_run_test.cpp
   engine/cli/cli_vision_test.cpp

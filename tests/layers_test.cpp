@@ -31,7 +31,8 @@ const std::map<std::string, Layer>& Layers() {
       {"engine/core", {{"engine/core"}, {"dlfcn.h", "sched.h"}}},
       // the physical lab bench as data, below the plant and vision alike
       {"engine/rig", {{"engine/rig", "engine/core"}, {}}},
-      {"network", {{"network", "engine/core"}, {}}},
+      // (POSIX sockets for the twin's UDP protocol, udp_socket.h)
+      {"network", {{"network", "engine/core"}, with({"netinet", "arpa"}, posix)}},
       {"control", {{"control", "engine/core"}, {"Eigen"}}},
       // (POSIX for the renderer's copy in a process of its own, render_process.h)
       {"vision",
@@ -52,8 +53,12 @@ const std::map<std::string, Layer>& Layers() {
        {{"engine/bench", "engine/outputs", "engine/loop", "engine/plant", "engine/scene", "engine/rig", "engine/core",
          "control", "network", "vision"},
         with({"Eigen", "opencv2", "nlohmann", "boost"}, posix)}},
+      // the UDP plant and its peer (`twin serve`, `twin control`), on the loop
+      {"engine/serve",
+       {{"engine/serve", "engine/loop", "engine/plant", "engine/rig", "engine/core", "control", "network", "vision"},
+        with({"Eigen", "nlohmann", "netinet"}, posix)}},
       {"engine/cli",
-       {{"engine/cli", "engine/bench", "engine/outputs", "engine/loop", "engine/plant", "engine/scene", "engine/rig",
+       {{"engine/cli", "engine/serve", "engine/bench", "engine/outputs", "engine/loop", "engine/plant", "engine/scene", "engine/rig",
          "engine/core", "control", "network", "vision"},
         with({"Eigen", "opencv2", "nlohmann", "CLI"}, posix)}},
       // the Python module, beside the command line on top
