@@ -55,6 +55,7 @@ set(TWIN_TEST_LIBS twin_network)
 twin_test(network_tests
   network/delay_model_test.cpp
   network/channel_test.cpp
+  network/wire_test.cpp
 )
 
 set(TWIN_TEST_LIBS twin_vision)

@@ -41,5 +41,7 @@ Command AddMerge(CLI::App& app);
 Command AddKeys(CLI::App& app);
 Command AddCalibrate(CLI::App& app);
 Command AddVisionCheck(CLI::App& app);
+Command AddServe(CLI::App& app);
+Command AddControl(CLI::App& app);
 
 }  // namespace twin::cli

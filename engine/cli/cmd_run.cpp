@@ -13,6 +13,7 @@
 
 #include "control/controller.h"
 #include "engine/cli/cli.h"
+#include "engine/cli/run_outputs.h"
 #include "engine/core/cpus.h"
 #include "engine/core/interrupt.h"
 #include "engine/loop/vision_pipeline.h"
@@ -33,14 +34,6 @@ std::vector<std::string> ControllerNameList() {
   for (const control::ControllerInfo& c : control::Controllers()) names.emplace_back(c.name);
   return names;
 }
-
-struct RunFlags {
-  bool force = false, keep_partial = false, profile = false;
-  // "auto", "1" or "2": a second renderer, in a process of its own, draws part of each
-  // exposure on the second CPU; auto leaves it out with a video, whose encoder takes
-  // that CPU
-  std::string render_threads = "auto";
-};
 
 // --render-threads auto: two renderers when this process may run on two CPUs or more,
 // writes no video and can copy its renderer (vision/render/render_process.h)
@@ -88,7 +81,7 @@ struct StreamedSamples {
 // with --profile the summary also gets the stages' wall times (the files' own writing
 // timed up to the summary) and the table is printed
 void WriteRunFiles(const engine::Scene& scene, const engine::RunResult& r, const std::string& controller,
-                   const std::string& out_dir, StreamedSamples& samples, bool profile = false,
+                   const std::string& out_dir, StreamedSamples& samples, const RunHooks& hooks, bool profile = false,
                    double video_finish_s = 0) {
   const auto start = std::chrono::steady_clock::now();
   samples.Commit();
@@ -98,7 +91,13 @@ void WriteRunFiles(const engine::Scene& scene, const engine::RunResult& r, const
     stages = engine::ProfileJson(r, outputs_s, video_finish_s);
     std::cout << engine::ProfileTable(stages);
   }
-  engine::WriteFileAtomically(out_dir + "/summary.json", engine::SummaryJson(scene, r, controller, stages));
+  std::string summary = engine::SummaryJson(scene, r, controller, stages);
+  if (hooks.finish) {
+    nlohmann::json j = nlohmann::json::parse(summary);
+    hooks.finish(r, j);
+    summary = j.dump(2) + "\n";
+  }
+  engine::WriteFileAtomically(out_dir + "/summary.json", summary);
 }
 
 // what a command that writes into --out must remove again unless its files are all
@@ -178,20 +177,25 @@ void PrintRun(const engine::Scene& scene, const engine::RunResult& r, const std:
   if (r.frames > 0) std::cout << r.frames << " frames, " << r.frames_without_detection << " without a detection\n";
 }
 
-void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, const engine::VideoOptions& video,
-                 RunFlags flags, const std::string& frames_dir, bool frames_y12) {
+}  // namespace
+
+void RunAndWrite(const engine::Scene& scene, const RunOutputArgs& args, const RunHooks& hooks) {
+  const std::string& out_dir = args.out;
+  const engine::VideoOptions& video = args.video;
+  const RunFlags& flags = args.flags;
   engine::RunOptions options;
   options.controller = scene.simulation.controller;
   options.stop = &core::StopFlag();
   options.render_threads = RenderThreads(flags.render_threads, !video.path.empty());
   options.profile = flags.profile;
   if (StderrIsTerminal()) options.progress = ShowProgress;
+  if (hooks.connect) hooks.connect(options);
   // everything is checked before anything is created
   const std::unique_ptr<engine::VideoWriter> writer = MakeVideo(scene, out_dir, video, options);
   const engine::OutputDir out(out_dir, OwnedFiles(out_dir, video.path), flags.force);
   // a run that cannot start, fails inside (no renderer, say) or is stopped leaves nothing
   Abandoned abandoned{out, writer.get()};
-  const FramesOut frames(scene, frames_dir, frames_y12, flags.force, options);
+  const FramesOut frames(scene, args.frames, args.frames_y12, flags.force, options);
   abandoned.frames = frames.out.get();
   StreamedSamples samples(scene, out_dir);
   samples.Connect(options);
@@ -200,7 +204,7 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, const e
     if (writer) writer->Abandon();
     abandoned.video = nullptr;
     if (flags.keep_partial) {
-      WriteRunFiles(scene, r, options.controller, out_dir, samples);
+      WriteRunFiles(scene, r, options.controller, out_dir, samples, hooks);
       if (frames.writer) frames.writer->Commit();
       abandoned.kept = true;
       std::cerr << "interrupted at t = " << r.end_time_s << " s; partial results in " << out_dir << "\n";
@@ -210,33 +214,19 @@ void RunAndWrite(const engine::Scene& scene, const std::string& out_dir, const e
   const double video_finish_s = writer ? FinishVideo(*writer, r) : 0.0;
   abandoned.video = nullptr;  // the video is written
   for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
-  WriteRunFiles(scene, r, options.controller, out_dir, samples, flags.profile, video_finish_s);
+  WriteRunFiles(scene, r, options.controller, out_dir, samples, hooks, flags.profile, video_finish_s);
   if (frames.writer) {
     frames.writer->Commit();
-    std::cout << "wrote " << frames.writer->count() << " frames and frames.csv into " << frames_dir << "\n";
+    std::cout << "wrote " << frames.writer->count() << " frames and frames.csv into " << args.frames << "\n";
   }
   abandoned.kept = true;
   PrintRun(scene, r, options.controller, out_dir, video_finish_s);
 }
 
-}  // namespace
-
-Command AddRun(CLI::App& app) {
-  struct Args : SceneArgs {
-    std::string out = "out";
-    std::string controller;
-    std::string frames;
-    bool frames_y12 = false;
-    engine::VideoOptions video;
-    RunFlags flags;
-  };
-  auto args = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand("run", "Simulate the closed loop and write samples.csv and summary.json");
-  AddSceneArgs(cmd, args.get());
+void AddRunOutputArgs(CLI::App* cmd, RunOutputArgs* args) {
+  AddSceneArgs(cmd, args);
   cmd->add_option("--out", args->out, "Output directory (created if missing; a non-empty one needs --force)")
       ->capture_default_str();
-  cmd->add_option("--controller", args->controller, "Controller (default: the scene's): " + control::ControllerNames())
-      ->check(CLI::IsMember(ControllerNameList()));
   engine::VideoOptions& video = args->video;
   cmd->add_option("--video", video.path, "Write a video of the rollout (H.264/MP4; MJPG/AVI if H.264 is missing)");
   cmd->add_option("--video-speed", video.speed, "Playback speed of the video (1 = real time, 0.25 = slow motion)")
@@ -264,11 +254,22 @@ Command AddRun(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--keep-partial", args->flags.keep_partial,
                 "On SIGINT/SIGTERM keep samples.csv and a summary.json with status interrupted");
+}
+
+Command AddRun(CLI::App& app) {
+  struct Args : RunOutputArgs {
+    std::string controller;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("run", "Simulate the closed loop and write samples.csv and summary.json");
+  AddRunOutputArgs(cmd, args.get());
+  cmd->add_option("--controller", args->controller, "Controller (default: the scene's): " + control::ControllerNames())
+      ->check(CLI::IsMember(ControllerNameList()));
   return {cmd, [args] {
             std::vector<std::string> overrides = args->overrides;
             if (!args->controller.empty()) overrides.push_back("simulation.controller=" + args->controller);
             const engine::Scene scene = engine::LoadScene(args->file, overrides);
-            RunAndWrite(scene, args->out, args->video, args->flags, args->frames, args->frames_y12);
+            RunAndWrite(scene, *args);
           }};
 }
 

@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
   const std::vector<twin::cli::Command> commands = {
       twin::cli::AddValidate(app),  twin::cli::AddDesign(app),     twin::cli::AddNetwork(app), twin::cli::AddRun(app),
       twin::cli::AddFrame(app),     twin::cli::AddBench(app),      twin::cli::AddMerge(app),   twin::cli::AddKeys(app),
-      twin::cli::AddCalibrate(app), twin::cli::AddVisionCheck(app)};
+      twin::cli::AddCalibrate(app), twin::cli::AddVisionCheck(app), twin::cli::AddServe(app),
+      twin::cli::AddControl(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -199,6 +199,7 @@ void OnMeasurementArrival(LoopState& loop, const Event& e) {
   SampleRecord& s = loop.Record(e.index);
   if (loop.sc_rx.OnArrival(e.index) == network::Verdict::kAccepted) {
     ++loop.result.sensor_to_controller.accepted;
+    if (loop.options.measurement_sink) loop.options.measurement_sink(s, e.time_ns);
     // the newest becomes the previous, and the previous's storage takes the arrival
     std::swap(loop.previous, loop.newest);
     if (!loop.newest) loop.newest.emplace();
@@ -295,13 +296,16 @@ void SplitProfile(LoopState& loop) {
 
 }  // namespace
 
-void End(LoopState& loop, bool completed) {
+void End(LoopState& loop, Ran ran) {
   SplitProfile(loop);
   RunResult& r = loop.result;
   const Plant& plant = *loop.plant;
-  r.status = completed ? plant.status() : RunStatus::kInterrupted;
+  r.status = ran == Ran::kStopped          ? RunStatus::kInterrupted
+             : ran == Ran::kControllerLost ? RunStatus::kControllerLost
+                                           : plant.status();
   loop.sensing->Flush(loop);
-  const bool at_now = r.status == RunStatus::kOk || r.status == RunStatus::kInterrupted;
+  const bool at_now = r.status == RunStatus::kOk || r.status == RunStatus::kInterrupted ||
+                      r.status == RunStatus::kControllerLost;
   // a reported time is the double nearest its whole nanoseconds: 30 s reads 30, not the
   // 30.000000000000004 of ticks × 1e-9
   const Tick end_ns = at_now ? std::min(plant.now(), loop.end_ns) : plant.status_time();
@@ -322,7 +326,13 @@ RunResult RunClosedLoop(const LoopConfig& config, const RunOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   LoopState loop(config, options);
   Start(loop);
-  End(loop, RunEvents(loop, false) != Ran::kStopped);
+  Ran ran;
+  try {
+    ran = RunEvents(loop, false);
+  } catch (const NoCommand& lost) {
+    ran = lost.stopped ? Ran::kStopped : Ran::kControllerLost;
+  }
+  End(loop, ran);
   if (options.progress) options.progress(1.0);
   loop.result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return std::move(loop.result);

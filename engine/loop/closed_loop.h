@@ -154,6 +154,9 @@ struct RunOptions {
   // (RunResult::samples stays empty) and a run's memory does not grow with its length
   // (but for the measured compute times, 8 bytes a frame, kept for their quantiles).
   std::function<void(const SampleRecord&)> sample_sink;
+  // each measurement the controller's receiver accepts, at its arrival ξ_k (the sample's
+  // x_measured is what arrived), for a controller outside the twin (`twin serve`)
+  std::function<void(const SampleRecord&, Tick arrival_ns)> measurement_sink;
   // vision: each frame's compute time as it is drawn, in k order (compute_times.csv)
   std::function<void(std::int64_t k, const network::TraceEntry&)> compute_sink;
   // false: the result keeps neither the samples nor the compute trace, only the sinks
@@ -170,6 +173,14 @@ struct RunOptions {
   // time each stage (RunResult::profile, `twin run --profile`); without it the loop reads
   // no clock per event
   bool profile = false;
+};
+
+// What a law throws when it has no u_k to give at s_k (a remote controller that fell
+// silent or left, or a stop asked for while waiting for it): the run ends at s_k with
+// status controller_lost (interrupted when `stopped`), its samples before k complete.
+struct NoCommand {
+  std::int64_t k = 0;
+  bool stopped = false;
 };
 
 // Every problem of the simulation itself ends in a status; a replayed trace that

@@ -75,13 +75,14 @@ struct LoopState {
 // (stepped_loop.h) share:
 // the delay-bound warnings, and the first sample's events, the end's and the impulses'
 void Start(LoopState& loop);
-enum class Ran { kEnded, kStopped, kPaused };
+enum class Ran { kEnded, kStopped, kPaused, kControllerLost };
 // pops events until the end, until the plant leaves its valid range, until stopped or,
 // with `pause`, until a control update is due (which loop.paused then holds)
 Ran RunEvents(LoopState& loop, bool pause);
 // s_k: u_k from the newest accepted measurement, sent to the actuator
 void OnControl(LoopState& loop, const Event& e);
-// the profile's split, the status, the last samples settled, the metrics
-void End(LoopState& loop, bool completed);
+// the profile's split, the status (the plant's, unless the run was stopped or lost its
+// controller), the last samples settled, the metrics
+void End(LoopState& loop, Ran ran);
 
 }  // namespace twin::engine

@@ -80,7 +80,7 @@ SampleRecord SteppedLoop::Step(const Eigen::VectorXd& u) {
 RunResult SteppedLoop::Finish() {
   LoopState& loop = *impl_->loop;
   impl_->finished = true;
-  End(loop, !impl_->stopped);
+  End(loop, impl_->stopped ? Ran::kStopped : Ran::kEnded);
   loop.result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - impl_->wall_start).count();
   return std::move(loop.result);
 }

@@ -10,6 +10,7 @@ const char* ToString(RunStatus s) {
     case RunStatus::kRailLimit: return "rail_limit";
     case RunStatus::kDiverged: return "diverged";
     case RunStatus::kInterrupted: return "interrupted";
+    case RunStatus::kControllerLost: return "controller_lost";
   }
   return "unknown";
 }

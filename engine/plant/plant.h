@@ -23,8 +23,9 @@ namespace twin::engine {
 
 using core::Tick;
 
-// kInterrupted: the run was stopped by a signal (SIGINT, SIGTERM) before its end
-enum class RunStatus { kOk, kFell, kRailLimit, kDiverged, kInterrupted };
+// kInterrupted: the run was stopped by a signal (SIGINT, SIGTERM) before its end;
+// kControllerLost: a remote controller (`twin serve`) fell silent or left
+enum class RunStatus { kOk, kFell, kRailLimit, kDiverged, kInterrupted, kControllerLost };
 const char* ToString(RunStatus s);
 
 // what a run asks of any plant, beside its own configuration

@@ -1,0 +1,124 @@
+// `twin serve SCENE --listen HOST:PORT [--out DIR ...]`: the twin as the plant behind a
+// UDP socket, its controller a peer process (engine/serve/serve_session.h); and
+// `twin control SCENE --connect HOST:PORT`: a built-in controller as that peer
+// (engine/serve/control_peer.h). The protocol: network/wire.h and docs/udp.md.
+
+#include <iostream>
+#include <memory>
+
+#include "control/controller.h"
+#include "engine/cli/cli.h"
+#include "engine/cli/run_outputs.h"
+#include "engine/core/error.h"
+#include "engine/core/interrupt.h"
+#include "engine/serve/control_peer.h"
+#include "engine/serve/serve_session.h"
+
+namespace twin::cli {
+namespace {
+
+// a bad address is the user's mistake (exit 2)
+network::Endpoint Address(const std::string& option, const std::string& text) {
+  try {
+    return network::ParseEndpoint(text);
+  } catch (const network::UdpError& e) {
+    throw core::UserError(option + ": " + e.what());
+  }
+}
+
+void Serve(const engine::Scene& scene, const RunOutputArgs& args, engine::ServeOptions options) {
+  std::unique_ptr<engine::ServeSession> session;
+  try {
+    session = std::make_unique<engine::ServeSession>(scene, options);
+  } catch (const network::UdpError& e) {
+    throw core::UserError(std::string("--listen: ") + e.what());
+  }
+  std::cout << "twin serve: listening on " << session->local().ToString()
+            << " (lockstep); waiting for a controller (twin control, or docs/udp.md)" << std::endl;
+  session->AwaitPeer(&core::StopFlag());
+  std::cout << "twin serve: controller " << session->peer().ToString() << " connected" << std::endl;
+  RunHooks hooks;
+  hooks.connect = [&session](engine::RunOptions& o) {
+    o.controller = "peer";
+    session->Connect(o);
+  };
+  hooks.finish = [&session](const engine::RunResult&, nlohmann::json& summary) { summary["serve"] = session->Summary(); };
+  try {
+    RunAndWrite(scene, args, hooks);
+  } catch (...) {
+    session->Bye(engine::RunStatus::kInterrupted);
+    throw;
+  }
+  session->Bye(engine::RunStatus::kOk);
+  const nlohmann::json s = session->Summary();
+  std::cout << "twin serve: " << s["commands"] << " commands from " << s["peer"].get<std::string>() << ", "
+            << s["dropped"]["total"] << " datagrams dropped";
+  if (!s["lost"].is_null()) {
+    std::cout << "; the controller " << s["lost"].get<std::string>() << ", last heard at k = " << s["last_command_k"];
+  }
+  std::cout << "\n";
+}
+
+}  // namespace
+
+Command AddServe(CLI::App& app) {
+  struct Args : RunOutputArgs {
+    std::string listen = "127.0.0.1:5555";
+    engine::ServeOptions serve;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "serve", "Serve the twin as a plant over UDP to a controller in another process (docs/udp.md), lockstep");
+  AddRunOutputArgs(cmd, args.get());
+  cmd->add_option("--listen", args->listen, "Address and port to listen on (port 0: any free one, printed)")
+      ->capture_default_str();
+  cmd->add_flag("--allow-remote", args->serve.allow_remote, "Allow --listen on an address other than loopback");
+  cmd->add_option("--connect-timeout-s", args->serve.connect_timeout_s, "How long to wait for the controller's hello")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--timeout-s", args->serve.silence_timeout_s,
+                  "A controller silent this long ends the run with status controller_lost")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  return {cmd, [args] {
+            const engine::Scene scene = engine::LoadScene(args->file, args->overrides);
+            args->serve.listen = Address("--listen", args->listen);
+            Serve(scene, *args, args->serve);
+          }};
+}
+
+Command AddControl(CLI::App& app) {
+  struct Args : SceneArgs {
+    std::string connect = "127.0.0.1:5555";
+    std::string controller;
+    double timeout_s = 10;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("control", "Run a built-in controller as the peer of a twin serve");
+  AddSceneArgs(cmd, args.get());
+  cmd->add_option("--connect", args->connect, "The serving twin's address and port")->capture_default_str();
+  std::vector<std::string> names;
+  for (const control::ControllerInfo& c : control::Controllers()) names.emplace_back(c.name);
+  cmd->add_option("--controller", args->controller, "Controller (default: the scene's): " + control::ControllerNames())
+      ->check(CLI::IsMember(names));
+  cmd->add_option("--timeout-s", args->timeout_s, "Give up when the twin is silent this long")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  return {cmd, [args] {
+            const engine::Scene scene = engine::LoadScene(args->file, args->overrides);
+            engine::PeerOptions o;
+            o.twin = Address("--connect", args->connect);
+            o.controller = args->controller.empty() ? scene.simulation.controller : args->controller;
+            o.timeout_s = args->timeout_s;
+            try {
+              const engine::PeerResult r = engine::RunControlPeer(scene, o, &core::StopFlag());
+              std::cout << "twin control: " << r.commands << " commands (" << o.controller << "), "
+                        << r.measurements << " measurements; the twin's run ended at k = " << r.last_k << " ("
+                        << engine::ToString(static_cast<engine::RunStatus>(r.status)) << ")\n";
+            } catch (const engine::PeerError& e) {
+              throw std::runtime_error(std::string("twin control: ") + e.what());
+            }
+          }};
+}
+
+}  // namespace twin::cli

@@ -1,0 +1,95 @@
+// `twin serve`: the twin as the plant behind a UDP socket, the controller a peer process
+// speaking the protocol of network/wire.h (docs/udp.md).
+//
+// Lockstep: the run is the closed loop of closed_loop.h with the peer as its law. Each
+// measurement the emulated sensor→controller channel delivers (at ξ_k, the receiver's
+// rule applied) leaves as a datagram; at each update s_k the twin sends the tick k and
+// waits for the command k, which then crosses the emulated controller→actuator channel
+// as a built-in controller's would. The peer's wall time never enters the simulation:
+// with the built-in controller as the peer (`twin control`), samples.csv is twin run's.
+//
+// Safety: the handshake pins the peer's address and port; every other datagram is
+// dropped and counted by its reason (wire::Reject, another address, a command for
+// another k, a type this side does not take). A peer silent for silence_timeout_s
+// (no valid datagram) ends the run with status controller_lost.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "engine/loop/closed_loop.h"
+#include "network/udp_socket.h"
+#include "network/wire.h"
+
+namespace twin::engine {
+
+struct ServeOptions {
+  network::Endpoint listen;
+  bool allow_remote = false;        // without it, only a loopback address may be listened on
+  double connect_timeout_s = 60;    // the wait for the peer's hello
+  double silence_timeout_s = 10;    // a peer silent this long is lost
+  double tick_resend_s = 0.5;       // a tick unanswered this long is sent again
+};
+
+// what the session dropped, by reason
+struct DroppedDatagrams {
+  std::array<std::int64_t, static_cast<size_t>(network::wire::Reject::kCount)> malformed{};
+  std::int64_t other_peer = 0;      // not from the pinned address and port
+  std::int64_t stale = 0;           // a command for a k already answered
+  std::int64_t outside_window = 0;  // a command for a k not yet asked
+  std::int64_t unexpected = 0;      // a type the twin does not take from a peer
+  std::int64_t total() const;
+};
+
+class ServeSession {
+ public:
+  // binds the socket; throws network::UdpError (a remote address without allow_remote too)
+  ServeSession(const LoopConfig& config, const ServeOptions& options);
+  network::Endpoint local() const { return socket_.local(); }
+  // waits for a hello, pins its sender, answers with the welcome; throws UdpError when
+  // none comes within connect_timeout_s, core::Interrupted on a stop
+  void AwaitPeer(const std::atomic<bool>* stop);
+  network::Endpoint peer() const { return peer_; }
+  // the run's law and measurement sink through this session
+  void Connect(RunOptions& options);
+  // tells the peer the run is over (its status and the last k)
+  void Bye(RunStatus status);
+  const DroppedDatagrams& dropped() const { return dropped_; }
+  std::int64_t last_command_k() const { return last_command_k_; }
+  // summary.json's `serve` section
+  nlohmann::json Summary() const;
+
+  // the command for update k (u_k and, when the peer sends it, the state the gain acted
+  // on); throws NoCommand when the peer falls silent or leaves, or a stop is asked for
+  const network::wire::Command& Exchange(std::int64_t k);
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  // the next datagram from anyone within timeout_ms: its decoded message, or false
+  bool Receive(int timeout_ms, network::wire::Message& msg);
+  void Send(const network::wire::Datagram& d) const { socket_.SendTo(peer_, d.data(), d.size()); }
+  void SendMeasurement(const SampleRecord& s, Tick arrival_ns);
+
+  const LoopConfig& config_;
+  ServeOptions options_;
+  network::UdpSocket socket_;
+  network::Endpoint peer_;
+  network::wire::Expect expect_;
+  network::wire::Datagram welcome_;
+  const std::atomic<bool>* stop_ = nullptr;
+  std::array<std::uint8_t, network::wire::kMaxDatagramBytes> buffer_{};
+  network::wire::Message msg_;
+  network::wire::MeasurementMsg out_;
+  Clock::time_point last_heard_;
+  std::int64_t last_command_k_ = -1;
+  std::string lost_reason_;
+  std::vector<double> response_s_;  // wall time from each tick's first sending to its command
+  DroppedDatagrams dropped_;
+};
+
+}  // namespace twin::engine
