@@ -94,6 +94,10 @@ add_test(NAME Outputs.AFullDiskLeavesNothingAndSaysWhy
 add_test(NAME Interrupt.SignalsLeaveNoPartialFiles
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh $<TARGET_FILE:twin> ${PROJECT_SOURCE_DIR}/scenes)
 
+# twin serve and twin control on loopback: lockstep equals twin run, a killed peer, refusals
+add_test(NAME Serve.LockstepCommandLineOnLoopback
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/serve_cli_test.sh $<TARGET_FILE:twin> ${PROJECT_SOURCE_DIR}/scenes)
+
 # the Python module (tests/python): one test per file, so that CTest runs them side by
 # side; pytest's exit code 5 (no test collected) fails as any other
 if(TWIN_BUILD_PYTHON)
