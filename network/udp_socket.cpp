@@ -5,6 +5,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -71,9 +72,11 @@ void UdpSocket::SendTo(const Endpoint& to, const void* data, std::size_t size) c
   }
 }
 
-long UdpSocket::Receive(void* data, std::size_t capacity, int timeout_ms, Endpoint& from) const {
+long UdpSocket::Receive(void* data, std::size_t capacity, std::chrono::nanoseconds timeout, Endpoint& from) const {
   pollfd p{fd_, POLLIN, 0};
-  const int ready = poll(&p, 1, timeout_ms);
+  const std::int64_t ns = std::max<std::int64_t>(0, timeout.count());
+  const timespec wait{static_cast<time_t>(ns / 1'000'000'000), static_cast<long>(ns % 1'000'000'000)};
+  const int ready = ppoll(&p, 1, &wait, nullptr);
   if (ready < 0 && errno != EINTR) Fail("poll");
   if (ready <= 0) return -1;
   socklen_t len = sizeof from.addr;

@@ -5,6 +5,7 @@
 
 #include <netinet/in.h>
 
+#include <chrono>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -40,9 +41,9 @@ class UdpSocket {
 
   Endpoint local() const;
   void SendTo(const Endpoint& to, const void* data, std::size_t size) const;
-  // waits at most timeout_ms for a datagram: its full size, of which at most `capacity`
+  // waits at most `timeout` for a datagram: its full size, of which at most `capacity`
   // bytes are stored (a longer one is cut, and its size tells), or -1 when none came
-  long Receive(void* data, std::size_t capacity, int timeout_ms, Endpoint& from) const;
+  long Receive(void* data, std::size_t capacity, std::chrono::nanoseconds timeout, Endpoint& from) const;
 
  private:
   int fd_ = -1;

@@ -3,6 +3,7 @@
 // `twin control SCENE --connect HOST:PORT`: a built-in controller as that peer
 // (engine/serve/control_peer.h). The protocol: network/wire.h and docs/udp.md.
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -26,6 +27,15 @@ network::Endpoint Address(const std::string& option, const std::string& text) {
   }
 }
 
+// real time on one host: the measurements' real path from the twin to here
+void PrintPath(std::vector<double> path_s) {
+  if (path_s.empty()) return;
+  std::sort(path_s.begin(), path_s.end());
+  auto at = [&path_s](double q) { return 1e6 * path_s[static_cast<size_t>(q * static_cast<double>(path_s.size() - 1))]; };
+  std::cout << "twin control: the measurements' path from the twin, µs: median " << at(0.5) << ", p99 " << at(0.99)
+            << ", max " << at(1.0) << " (" << path_s.size() << " measurements)\n";
+}
+
 void Serve(const engine::Scene& scene, const RunOutputArgs& args, engine::ServeOptions options) {
   std::unique_ptr<engine::ServeSession> session;
   try {
@@ -33,8 +43,9 @@ void Serve(const engine::Scene& scene, const RunOutputArgs& args, engine::ServeO
   } catch (const network::UdpError& e) {
     throw core::UserError(std::string("--listen: ") + e.what());
   }
-  std::cout << "twin serve: listening on " << session->local().ToString()
-            << " (lockstep); waiting for a controller (twin control, or docs/udp.md)" << std::endl;
+  const bool realtime = options.pace == network::wire::Pace::kRealtime;
+  std::cout << "twin serve: listening on " << session->local().ToString() << " (" << (realtime ? "real time" : "lockstep")
+            << "); waiting for a controller (twin control, or docs/udp.md)" << std::endl;
   session->AwaitPeer(&core::StopFlag());
   std::cout << "twin serve: controller " << session->peer().ToString() << " connected" << std::endl;
   RunHooks hooks;
@@ -53,6 +64,11 @@ void Serve(const engine::Scene& scene, const RunOutputArgs& args, engine::ServeO
   const nlohmann::json s = session->Summary();
   std::cout << "twin serve: " << s["commands"] << " commands from " << s["peer"].get<std::string>() << ", "
             << s["dropped"]["total"] << " datagrams dropped";
+  if (realtime && !s["lateness_s"].is_null()) {
+    std::cout << "; lateness p50 " << s["lateness_s"]["median"].get<double>() * 1e6 << " µs, p99 "
+              << s["lateness_s"]["p99"].get<double>() * 1e6 << " µs, max " << s["lateness_s"]["max"].get<double>() * 1e6
+              << " µs, " << s["overruns"] << " overruns";
+  }
   if (!s["lost"].is_null()) {
     std::cout << "; the controller " << s["lost"].get<std::string>() << ", last heard at k = " << s["last_command_k"];
   }
@@ -64,13 +80,22 @@ void Serve(const engine::Scene& scene, const RunOutputArgs& args, engine::ServeO
 Command AddServe(CLI::App& app) {
   struct Args : RunOutputArgs {
     std::string listen = "127.0.0.1:5555";
+    std::string pace = "lockstep";
     engine::ServeOptions serve;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
-      "serve", "Serve the twin as a plant over UDP to a controller in another process (docs/udp.md), lockstep");
+      "serve", "Serve the twin as a plant over UDP to a controller in another process (docs/udp.md)");
   AddRunOutputArgs(cmd, args.get());
   cmd->add_option("--listen", args->listen, "Address and port to listen on (port 0: any free one, printed)")
+      ->capture_default_str();
+  cmd->add_option("--pace", args->pace,
+                  "lockstep: the twin waits for each command (deterministic); realtime: wall-clock pace, commands "
+                  "applied when they come")
+      ->check(CLI::IsMember({"lockstep", "realtime"}))
+      ->capture_default_str();
+  cmd->add_option("--overrun-s", args->serve.overrun_s, "Real time: an event later than this counts as an overrun")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_flag("--allow-remote", args->serve.allow_remote, "Allow --listen on an address other than loopback");
   cmd->add_option("--connect-timeout-s", args->serve.connect_timeout_s, "How long to wait for the controller's hello")
@@ -83,6 +108,10 @@ Command AddServe(CLI::App& app) {
   return {cmd, [args] {
             const engine::Scene scene = engine::LoadScene(args->file, args->overrides);
             args->serve.listen = Address("--listen", args->listen);
+            args->serve.pace = args->pace == "realtime" ? network::wire::Pace::kRealtime : network::wire::Pace::kLockstep;
+            // in real time one renderer: the peer needs a CPU, and a second renderer's
+            // hand-off adds to the events' lateness
+            if (args->pace == "realtime" && args->flags.render_threads == "auto") args->flags.render_threads = "1";
             Serve(scene, *args, args->serve);
           }};
 }
@@ -115,6 +144,7 @@ Command AddControl(CLI::App& app) {
               std::cout << "twin control: " << r.commands << " commands (" << o.controller << "), "
                         << r.measurements << " measurements; the twin's run ended at k = " << r.last_k << " ("
                         << engine::ToString(static_cast<engine::RunStatus>(r.status)) << ")\n";
+              PrintPath(r.measurement_path_s);
             } catch (const engine::PeerError& e) {
               throw std::runtime_error(std::string("twin control: ") + e.what());
             }

@@ -18,12 +18,12 @@ using vision::ExposureTiming;
 
 namespace {
 
-double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
-
 // packet k is on its channel: kept in k order (where packets leave in k order, at the end)
 void SentOn(std::vector<std::int64_t>& in_flight, std::int64_t k) {
   in_flight.insert(std::upper_bound(in_flight.begin(), in_flight.end(), k), k);
 }
+
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 PlantRunOptions PlantOptions(const LoopConfig& c) {
   PlantRunOptions o;
@@ -76,11 +76,36 @@ void LoopState::SendMeasurement(SampleRecord& s, Tick sent_ns, Tick sender_delay
   queue.Push(t.arrival_ns(), EventType::kMeasurementArrival, s.k);
 }
 
+void LoopState::SendCommand(SampleRecord& s, Tick s_ns, Tick sent_ns, Tick sender_delay_ns) {
+  const network::Transmission t = ca.Send(s.k, sent_ns, sender_delay_ns);
+  LinkCounters& link = result.controller_to_actuator;
+  ++link.sent;
+  if (t.lost) {
+    s.ca_lost = true;
+    ++link.lost;
+    return;
+  }
+  s.tau_ca_s = TicksToSeconds(t.arrival_ns() - s_ns);
+  link.overtaking += t.overtook;
+  link.held += t.held;
+  SentOn(commands_in_flight, s.k);
+  queue.Push(t.arrival_ns(), EventType::kCommandArrival, s.k);
+}
+
 void LoopState::Settle(bool all) {
   // below the frontier nothing is pending: a settled sample is final
   std::int64_t frontier = first_open_k + static_cast<std::int64_t>(open.size());
   if (!all) {
     if (!open.empty() && open.back().u.size() == 0) frontier = open.back().k;
+    // paced, a command may still come for any sample whose update has passed
+    if (options.pacer) {
+      for (const SampleRecord& s : open) {
+        if (s.u.size() == 0 && !s.ca_lost) {
+          frontier = std::min(frontier, s.k);
+          break;
+        }
+      }
+    }
     if (!measurements_in_flight.empty()) frontier = std::min(frontier, measurements_in_flight.front());
     if (!commands_in_flight.empty()) frontier = std::min(frontier, commands_in_flight.front());
     if (const std::optional<std::int64_t> k = sensing->Exposing()) frontier = std::min(frontier, *k);
@@ -156,6 +181,7 @@ void OnSample(LoopState& loop, const Event& e) {
 void OnControl(LoopState& loop, const Event& e) {
   const std::optional<control::Measurement>& usable =
       loop.newest && loop.newest->k >= e.index ? loop.previous : loop.newest;
+  if (loop.options.pacer) return OnPacedControl(loop, e, usable);
   const bool timed = loop.config.simulation.controller_compute_time == ControllerComputeTime::kMeasured;
   const Clock::time_point start = timed ? Clock::now() : Clock::time_point();
   control::ControlUpdate upd = loop.controller.Update(e.index, usable ? &*usable : nullptr);
@@ -169,19 +195,7 @@ void OnControl(LoopState& loop, const Event& e) {
     s.used_k = usable->k;
     s.x_used = usable->x;
   }
-  const network::Transmission t = loop.ca.Send(e.index, e.time_ns, compute_ns);
-  LinkCounters& link = loop.result.controller_to_actuator;
-  ++link.sent;
-  if (t.lost) {
-    s.ca_lost = true;
-    ++link.lost;
-  } else {
-    s.tau_ca_s = TicksToSeconds(t.arrival_ns() - e.time_ns);
-    link.overtaking += t.overtook;
-    link.held += t.held;
-    SentOn(loop.commands_in_flight, e.index);
-    loop.queue.Push(t.arrival_ns(), EventType::kCommandArrival, e.index);
-  }
+  loop.SendCommand(s, e.time_ns, e.time_ns, compute_ns);
   loop.sensing->AfterControl(loop, s);
 }
 
@@ -248,9 +262,18 @@ Ran RunEvents(LoopState& loop, bool pause) {
   const std::atomic<bool>* stop = loop.options.stop;
   const bool timed = loop.options.profile;
   auto now = [timed] { return timed ? Clock::now() : Clock::time_point(); };
+  Pacer::Command received;
   for (;;) {
     if (loop.queue.empty()) return Ran::kEnded;
     if (stop && stop->load(std::memory_order_relaxed)) return Ran::kStopped;
+    if (loop.options.pacer && loop.options.pacer->WaitUntil(loop.queue.next_time_ns(), received)) {
+      received.at_ns = std::max(received.at_ns, loop.plant->now());
+      loop.plant->AdvanceTo(received.at_ns);
+      if (loop.plant->status() != RunStatus::kOk) return Ran::kEnded;
+      if (!OnCommandReceived(loop, received)) loop.options.pacer->Refused(received.k);
+      loop.Settle(false);
+      continue;
+    }
     const Event e = loop.queue.Pop();
     const Clock::time_point t0 = now();
     // a frame's sending reads nothing of the plant: its instant is no step boundary

@@ -137,6 +137,35 @@ struct FrameView {
   int d = -1;
 };
 
+// What a law throws when it has no u_k to give at s_k (a remote controller that fell
+// silent or left, or a stop asked for while waiting for it): the run ends at s_k with
+// status controller_lost (interrupted when `stopped`), its samples before k complete.
+struct NoCommand {
+  std::int64_t k = 0;
+  bool stopped = false;
+};
+
+// A run at wall-clock pace with its controller outside (`twin serve --pace realtime`):
+// each event waits for its instant, the controller hears of each update s_k, and its
+// commands come in whenever they arrive (then cross the emulated controller→actuator
+// channel). Instants are nanoseconds of the run's own clock, 0 at its start.
+class Pacer {
+ public:
+  virtual ~Pacer() = default;
+  struct Command {
+    std::int64_t k = 0;
+    Tick at_ns = 0;  // when it came
+    Eigen::VectorXd u, x_gain;
+  };
+  // waits until the run's clock reads t_ns: false then; true with `c` when a command
+  // comes first. Throws NoCommand when the controller is lost or a stop is asked for.
+  virtual bool WaitUntil(Tick t_ns, Command& c) = 0;
+  // s_k: the update is due (the controller is told)
+  virtual void OnUpdate(std::int64_t k, Tick s_ns) = 0;
+  // a command the loop did not take: its sample is settled, or had its command
+  virtual void Refused(std::int64_t k) = 0;
+};
+
 struct RunOptions {
   std::string controller = "predictor";              // a name of control/controller.h
   // when set, the controller's law instead of the named one's (a Python controller),
@@ -157,6 +186,9 @@ struct RunOptions {
   // each measurement the controller's receiver accepts, at its arrival ξ_k (the sample's
   // x_measured is what arrived), for a controller outside the twin (`twin serve`)
   std::function<void(const SampleRecord&, Tick arrival_ns)> measurement_sink;
+  // when set, the run goes at its pace with the controller it speaks for (the named
+  // controller, or law, then only keeps the updates' bookkeeping: d, the (3) count)
+  Pacer* pacer = nullptr;
   // vision: each frame's compute time as it is drawn, in k order (compute_times.csv)
   std::function<void(std::int64_t k, const network::TraceEntry&)> compute_sink;
   // false: the result keeps neither the samples nor the compute trace, only the sinks
@@ -173,14 +205,6 @@ struct RunOptions {
   // time each stage (RunResult::profile, `twin run --profile`); without it the loop reads
   // no clock per event
   bool profile = false;
-};
-
-// What a law throws when it has no u_k to give at s_k (a remote controller that fell
-// silent or left, or a stop asked for while waiting for it): the run ends at s_k with
-// status controller_lost (interrupted when `stopped`), its samples before k complete.
-struct NoCommand {
-  std::int64_t k = 0;
-  bool stopped = false;
 };
 
 // Every problem of the simulation itself ends in a status; a replayed trace that

@@ -36,6 +36,7 @@ class EventQueue {
  public:
   void Push(Tick time_ns, EventType type, std::int64_t index) { heap_.push(Event{time_ns, type, index, next_seq_++}); }
   bool empty() const { return heap_.empty(); }
+  Tick next_time_ns() const { return heap_.top().time_ns; }
   Event Pop() {
     Event e = heap_.top();
     heap_.pop();

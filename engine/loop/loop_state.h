@@ -65,6 +65,8 @@ struct LoopState {
   void RecordCompute(std::int64_t k, const network::TraceEntry& e);
   // the sensor's packet for sample s: on the channel at sent_ns with the sender's delay
   void SendMeasurement(SampleRecord& s, Tick sent_ns, Tick sender_delay_ns, bool lost_before);
+  // u_k on the controller→actuator channel at sent_ns (≥ s_k = s_ns) with the sender's delay
+  void SendCommand(SampleRecord& s, Tick s_ns, Tick sent_ns, Tick sender_delay_ns);
   // hands a frame to the frame sink, one per sampling period of the run (none at
   // the end instant itself, none before the sample's control update)
   void EmitFrame(const SampleRecord& s, const CapturedFrame& frame, const rig::Pose& true_pose,
@@ -81,6 +83,10 @@ enum class Ran { kEnded, kStopped, kPaused, kControllerLost };
 Ran RunEvents(LoopState& loop, bool pause);
 // s_k: u_k from the newest accepted measurement, sent to the actuator
 void OnControl(LoopState& loop, const Event& e);
+// paced (closed_loop.h: Pacer, paced.cpp): the update, which only tells the controller;
+// a command as it comes (false when its sample has one or was given up)
+void OnPacedControl(LoopState& loop, const Event& e, const std::optional<control::Measurement>& usable);
+bool OnCommandReceived(LoopState& loop, const Pacer::Command& c);
 // the profile's split, the status (the plant's, unless the run was stopped or lost its
 // controller), the last samples settled, the metrics
 void End(LoopState& loop, Ran ran);

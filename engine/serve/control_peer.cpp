@@ -74,6 +74,7 @@ class Peer {
       expect_.session = msg_.session;
       expect_.n = msg_.welcome.n;
       expect_.m = msg_.welcome.m;
+      result_.realtime = msg_.welcome.pace == wire::Pace::kRealtime;
       heard_ = Clock::now();
       return;
     }
@@ -92,7 +93,7 @@ class Peer {
   bool ReceiveAny(int timeout_ms) {
     if (stop_ && stop_->load()) throw core::Interrupted(core::StopSignal().load());
     network::Endpoint from;
-    const long size = socket_.Receive(buffer_.data(), buffer_.size(), timeout_ms, from);
+    const long size = socket_.Receive(buffer_.data(), buffer_.size(), std::chrono::milliseconds(timeout_ms), from);
     if (size < 0) return false;
     if (from != options_.twin ||
         wire::Decode(buffer_.data(), static_cast<std::size_t>(size), expect_, msg_) != wire::Reject::kNone) {
@@ -104,6 +105,11 @@ class Peer {
 
   void Keep(bool reject_stale) {
     ++result_.measurements;
+    if (result_.realtime && options_.twin.IsLoopback()) {
+      const std::int64_t now_ns =
+          std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
+      result_.measurement_path_s.push_back(1e-9 * static_cast<double>(now_ns - msg_.measurement.sent_ns));
+    }
     if (reject_stale && newest_ && msg_.measurement.k <= newest_->k) {
       ++result_.stale_measurements;
       return;

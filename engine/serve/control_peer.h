@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "engine/loop/loop_config.h"
 #include "network/udp_socket.h"
@@ -33,6 +34,10 @@ struct PeerResult {
   std::int64_t measurements = 0, stale_measurements = 0, dropped = 0;
   std::uint32_t status = 0;  // the twin's RunStatus from its bye
   std::int64_t last_k = -1;
+  bool realtime = false;
+  // real time, a twin on this host: each measurement's path, its sending to its arrival
+  // here (both on CLOCK_MONOTONIC), s
+  std::vector<double> measurement_path_s;
 };
 
 // Throws PeerError when the twin does not answer, serves a scene of other dimensions,

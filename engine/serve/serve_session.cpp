@@ -1,5 +1,7 @@
 #include "engine/serve/serve_session.h"
 
+#include <sys/prctl.h>
+
 #include <algorithm>
 #include <random>
 
@@ -9,6 +11,7 @@ namespace twin::engine {
 
 namespace wire = network::wire;
 using network::UdpError;
+using Clock = std::chrono::steady_clock;
 
 namespace {
 
@@ -31,6 +34,26 @@ class PeerLaw : public control::ControllerLaw {
   }
   ServeSession& session_;
 };
+
+// real time: the updates' bookkeeping only; u_k is the peer's, whenever it comes
+class PacedLaw : public control::ControllerLaw {
+ public:
+  explicit PacedLaw(int m) : zero_(control::Vector::Zero(m)) {}
+  control::LawOutput Compute(std::int64_t, int, const control::Vector&, const control::InputLog&) const override {
+    return {zero_, control::Vector()};
+  }
+
+ private:
+  control::Vector zero_;
+};
+
+Clock::duration Seconds(double s) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
+
+std::int64_t MonotonicNs(Clock::time_point t) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
+}
 
 std::uint64_t RandomSession() {
   std::random_device device;
@@ -71,15 +94,17 @@ ServeSession::ServeSession(const LoopConfig& config, const ServeOptions& options
   w.period_ns = core::SecondsToTicks(d.sampling.period_s);
   w.N1 = d.sampling.N1;
   w.N2 = d.sampling.N2;
-  w.pace = wire::Pace::kLockstep;
+  w.pace = options.pace;
   w.duration_ns = core::SecondsToTicks(config.simulation.duration_s);
   expect_.session = RandomSession();
   welcome_ = wire::EncodeWelcome(expect_.session, w);
+  tick_sent_.resize(static_cast<size_t>(d.sampling.N2 + 2));
+  taken_.assign(tick_sent_.size(), -1);
 }
 
-bool ServeSession::Receive(int timeout_ms, wire::Message& msg) {
+bool ServeSession::Receive(Clock::duration timeout, wire::Message& msg) {
   network::Endpoint from;
-  const long size = socket_.Receive(buffer_.data(), buffer_.size(), timeout_ms, from);
+  const long size = socket_.Receive(buffer_.data(), buffer_.size(), timeout, from);
   if (size < 0) return false;
   if (from != peer_) {
     ++dropped_.other_peer;
@@ -109,7 +134,7 @@ void ServeSession::AwaitPeer(const std::atomic<bool>* stop) {
                      std::to_string(options_.connect_timeout_s) + " s");
     }
     network::Endpoint from;
-    const long size = socket_.Receive(buffer_.data(), buffer_.size(), 100, from);
+    const long size = socket_.Receive(buffer_.data(), buffer_.size(), std::chrono::milliseconds(100), from);
     if (size < 0) continue;
     wire::Message msg;
     if (wire::Decode(buffer_.data(), static_cast<std::size_t>(size), expect_, msg) != wire::Reject::kNone ||
@@ -124,27 +149,31 @@ void ServeSession::AwaitPeer(const std::atomic<bool>* stop) {
   }
 }
 
+void ServeSession::CheckPeer(std::int64_t k, Clock::time_point now) {
+  if (stop_ && stop_->load()) throw NoCommand{k, true};
+  if (now - last_heard_ >= Seconds(options_.silence_timeout_s)) {
+    lost_reason_ = "silent for " + std::to_string(options_.silence_timeout_s) + " s";
+    throw NoCommand{k, false};
+  }
+}
+
 const wire::Command& ServeSession::Exchange(std::int64_t k) {
   const wire::Datagram tick = wire::EncodeTick(expect_.session, {k, k * core::SecondsToTicks(config_.design.sampling.period_s)});
   const Clock::time_point sent = Clock::now();
   Clock::time_point resend = sent;
-  const auto seconds = [](double s) { return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s)); };
   for (;;) {
     const Clock::time_point now = Clock::now();
-    if (stop_ && stop_->load()) throw NoCommand{k, true};
-    if (now - last_heard_ >= seconds(options_.silence_timeout_s)) {
-      lost_reason_ = "silent for " + std::to_string(options_.silence_timeout_s) + " s";
-      throw NoCommand{k, false};
-    }
+    CheckPeer(k, now);
     if (now >= resend) {
       Send(tick);
       // well before the peer counts as silent
-      resend = now + seconds(std::min(options_.tick_resend_s, options_.silence_timeout_s / 4));
+      resend = now + Seconds(std::min(options_.tick_resend_s, options_.silence_timeout_s / 4));
     }
-    const auto wait = std::min(resend, last_heard_ + seconds(options_.silence_timeout_s)) - now;
-    const int wait_ms = static_cast<int>(std::clamp<std::int64_t>(
-        std::chrono::duration_cast<std::chrono::milliseconds>(wait).count() + 1, 1, 100));
-    if (!Receive(wait_ms, msg_)) continue;
+    // at most 100 ms, so that a stop is prompt
+    const Clock::duration wait = std::min({resend, last_heard_ + Seconds(options_.silence_timeout_s)}) - now;
+    if (!Receive(std::clamp<Clock::duration>(wait, std::chrono::microseconds(100), std::chrono::milliseconds(100)), msg_)) {
+      continue;
+    }
     switch (msg_.type) {
       case wire::MessageType::kCommand:
         if (msg_.command.k == k) {
@@ -162,19 +191,95 @@ const wire::Command& ServeSession::Exchange(std::int64_t k) {
   }
 }
 
+bool ServeSession::WaitUntil(Tick t_ns, Pacer::Command& c) {
+  if (!started_) {
+    // the kernel's default 50 µs of slack on every wait would be lateness of its own
+    prctl(PR_SET_TIMERSLACK, 1000UL);
+    start_ = Clock::now(), started_ = true;
+  }
+  const Clock::time_point due = start_ + std::chrono::nanoseconds(t_ns);
+  const std::int64_t window = static_cast<std::int64_t>(tick_sent_.size()) - 1;
+  for (;;) {
+    const Clock::time_point now = Clock::now();
+    CheckPeer(last_update_k_ + 1, now);
+    // a late event still takes what has come before it
+    const Clock::duration wait = std::max(Clock::duration::zero(),
+        std::min({due, last_heard_ + Seconds(options_.silence_timeout_s), now + std::chrono::milliseconds(100)}) - now);
+    if (!Receive(wait, msg_)) {
+      const Clock::time_point woke = Clock::now();
+      if (woke < due) continue;
+      const double late_s = std::chrono::duration<double>(woke - due).count();
+      lateness_s_.push_back(late_s);
+      overruns_ += late_s > options_.overrun_s;
+      return false;
+    }
+    const Clock::time_point came = Clock::now();
+    if (msg_.type == wire::MessageType::kBye) {
+      lost_reason_ = "said bye";
+      throw NoCommand{last_update_k_ + 1, false};
+    }
+    if (msg_.type != wire::MessageType::kCommand) {
+      ++dropped_.unexpected;
+      continue;
+    }
+    const wire::Command& m = msg_.command;
+    if (m.k > last_update_k_) {
+      ++dropped_.outside_window;
+      continue;
+    }
+    if (m.k < std::max<std::int64_t>(0, last_update_k_ - window + 1) || taken_[static_cast<size_t>(m.k % (window + 1))] == m.k) {
+      ++dropped_.stale;
+      continue;
+    }
+    taken_[static_cast<size_t>(m.k % (window + 1))] = m.k;
+    last_command_k_ = std::max(last_command_k_, m.k);
+    const Clock::time_point ticked = tick_sent_[static_cast<size_t>(m.k % (window + 1))];
+    const double response_s = std::chrono::duration<double>(came - ticked).count();
+    response_s_.push_back(response_s);
+    // the peer's send time on this host's CLOCK_MONOTONIC, if it is a peer on this host
+    const double path_s = 1e-9 * static_cast<double>(MonotonicNs(came) - m.peer_sent_ns);
+    command_path_taken_ = peer_.IsLoopback() && path_s >= 0 && path_s <= response_s;
+    if (command_path_taken_) command_path_s_.push_back(path_s);
+    c.k = m.k;
+    c.at_ns = std::min<Tick>(t_ns, std::chrono::duration_cast<std::chrono::nanoseconds>(came - start_).count());
+    c.u = Eigen::Map<const Eigen::VectorXd>(m.u.data(), static_cast<Eigen::Index>(m.u.size()));
+    c.x_gain = Eigen::Map<const Eigen::VectorXd>(m.x_gain.data(), static_cast<Eigen::Index>(m.x_gain.size()));
+    return true;
+  }
+}
+
+void ServeSession::Refused(std::int64_t) {
+  // the command just passed on was for a sample given up: not one of the run's commands
+  ++dropped_.stale;
+  response_s_.pop_back();
+  if (command_path_taken_) command_path_s_.pop_back();
+}
+
+void ServeSession::OnUpdate(std::int64_t k, Tick s_ns) {
+  last_update_k_ = k;
+  tick_sent_[static_cast<size_t>(k) % tick_sent_.size()] = Clock::now();
+  Send(wire::EncodeTick(expect_.session, {k, s_ns}));
+}
+
 void ServeSession::SendMeasurement(const SampleRecord& s, Tick arrival_ns) {
   out_.k = s.k;
   out_.s_ns = s.k * core::SecondsToTicks(config_.design.sampling.period_s);
-  out_.sent_ns = arrival_ns;
+  // lockstep: the run's own (simulated) instant; real time: this host's CLOCK_MONOTONIC
+  out_.sent_ns = options_.pace == wire::Pace::kLockstep ? arrival_ns : MonotonicNs(Clock::now());
   out_.detected = s.detected;
   out_.x.assign(s.x_measured.data(), s.x_measured.data() + s.x_measured.size());
   Send(wire::EncodeMeasurement(expect_.session, out_));
 }
 
 void ServeSession::Connect(RunOptions& options) {
-  options.law = [this](const LoopConfig&, const control::Design&) {
-    return std::make_unique<PeerLaw>(*this);
-  };
+  if (options_.pace == wire::Pace::kRealtime) {
+    options.pacer = this;
+    options.law = [m = static_cast<int>(expect_.m)](const LoopConfig&, const control::Design&) {
+      return std::make_unique<PacedLaw>(m);
+    };
+  } else {
+    options.law = [this](const LoopConfig&, const control::Design&) { return std::make_unique<PeerLaw>(*this); };
+  }
   options.measurement_sink = [this](const SampleRecord& s, Tick arrival_ns) { SendMeasurement(s, arrival_ns); };
 }
 
@@ -194,7 +299,7 @@ nlohmann::json ServeSession::Summary() const {
     dropped[wire::ToString(static_cast<wire::Reject>(r))] = dropped_.malformed[r];
   }
   dropped["total"] = dropped_.total();
-  return {{"pace", "lockstep"},
+  nlohmann::json j = {{"pace", options_.pace == wire::Pace::kLockstep ? "lockstep" : "realtime"},
           {"listen", local().ToString()},
           {"peer", peer_.ToString()},
           {"protocol_version", wire::kVersion},
@@ -203,6 +308,13 @@ nlohmann::json ServeSession::Summary() const {
           {"lost", lost_reason_.empty() ? nlohmann::json(nullptr) : nlohmann::json(lost_reason_)},
           {"peer_response_s", Quantiles(response_s_)},
           {"dropped", dropped}};
+  if (options_.pace == wire::Pace::kRealtime) {
+    j["lateness_s"] = Quantiles(lateness_s_);
+    j["overruns"] = overruns_;
+    j["overrun_bound_s"] = options_.overrun_s;
+    j["command_path_s"] = Quantiles(command_path_s_);
+  }
+  return j;
 }
 
 }  // namespace twin::engine

@@ -8,6 +8,14 @@
 // as a built-in controller's would. The peer's wall time never enters the simulation:
 // with the built-in controller as the peer (`twin control`), samples.csv is twin run's.
 //
+// Real time: the run goes at wall-clock pace (closed_loop.h: Pacer), each event at its
+// instant of CLOCK_MONOTONIC since the run's start (absolute waits in ppoll). The tick k
+// leaves at s_k; the command k, whenever it comes, enters the emulated
+// controller→actuator channel then, so the real path (tick, the peer's computation,
+// command) adds to τca. A command later than s_{k+N2+1} is given up. Measurements
+// carry their sending instant on the host's CLOCK_MONOTONIC, so that a peer on the same
+// host measures the real sensor→controller path.
+//
 // Safety: the handshake pins the peer's address and port; every other datagram is
 // dropped and counted by its reason (wire::Reject, another address, a command for
 // another k, a type this side does not take). A peer silent for silence_timeout_s
@@ -30,6 +38,8 @@ namespace twin::engine {
 
 struct ServeOptions {
   network::Endpoint listen;
+  network::wire::Pace pace = network::wire::Pace::kLockstep;
+  double overrun_s = 1e-3;          // real time: an event later than this is an overrun
   bool allow_remote = false;        // without it, only a loopback address may be listened on
   double connect_timeout_s = 60;    // the wait for the peer's hello
   double silence_timeout_s = 10;    // a peer silent this long is lost
@@ -46,7 +56,7 @@ struct DroppedDatagrams {
   std::int64_t total() const;
 };
 
-class ServeSession {
+class ServeSession : public Pacer {
  public:
   // binds the socket; throws network::UdpError (a remote address without allow_remote too)
   ServeSession(const LoopConfig& config, const ServeOptions& options);
@@ -64,14 +74,21 @@ class ServeSession {
   // summary.json's `serve` section
   nlohmann::json Summary() const;
 
-  // the command for update k (u_k and, when the peer sends it, the state the gain acted
-  // on); throws NoCommand when the peer falls silent or leaves, or a stop is asked for
+  // lockstep: the command for update k (u_k and, when the peer sends it, the state the
+  // gain acted on); throws NoCommand when the peer falls silent or leaves, or a stop is
+  // asked for
   const network::wire::Command& Exchange(std::int64_t k);
+  // real time (Pacer)
+  bool WaitUntil(Tick t_ns, Pacer::Command& c) override;
+  void OnUpdate(std::int64_t k, Tick s_ns) override;
+  void Refused(std::int64_t k) override;
 
  private:
   using Clock = std::chrono::steady_clock;
-  // the next datagram from anyone within timeout_ms: its decoded message, or false
-  bool Receive(int timeout_ms, network::wire::Message& msg);
+  // the next valid datagram from the peer within `timeout`: its decoded message, or false
+  bool Receive(Clock::duration timeout, network::wire::Message& msg);
+  // throws NoCommand (at k) on a stop or a silent peer
+  void CheckPeer(std::int64_t k, Clock::time_point now);
   void Send(const network::wire::Datagram& d) const { socket_.SendTo(peer_, d.data(), d.size()); }
   void SendMeasurement(const SampleRecord& s, Tick arrival_ns);
 
@@ -90,6 +107,16 @@ class ServeSession {
   std::string lost_reason_;
   std::vector<double> response_s_;  // wall time from each tick's first sending to its command
   DroppedDatagrams dropped_;
+  // real time: the run's start, the updates' ticks (a ring over the commands' window),
+  // each event's lateness, and each command's path when the peer's clock is this host's
+  Clock::time_point start_;
+  bool started_ = false;
+  std::int64_t last_update_k_ = -1;
+  std::vector<Clock::time_point> tick_sent_;
+  std::vector<std::int64_t> taken_;  // the k whose command came, by k mod the window
+  bool command_path_taken_ = false;
+  std::vector<double> lateness_s_, command_path_s_;
+  std::int64_t overruns_ = 0;
 };
 
 }  // namespace twin::engine

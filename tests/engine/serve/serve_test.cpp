@@ -107,7 +107,7 @@ TEST(Serve, LockstepWithTheBuiltInPeerIsTheRunItself) {
 class FuzzingPeer {
  public:
   FuzzingPeer(const Scene& scene, network::Endpoint twin, int burst)
-      : twin_(twin), burst_(burst), flood_(burst > 0), socket_(network::ParseEndpoint("127.0.0.1:0")),
+      : twin_(twin), burst_(burst), socket_(network::ParseEndpoint("127.0.0.1:0")),
         controller_(control::MakeController("lqr", control::DesignController(scene.design), scene.design.sampling.N1)) {}
 
   // the run's end: its bye
@@ -130,12 +130,16 @@ class FuzzingPeer {
     }
   }
   std::int64_t bad_sent = 0, flood_sent = 0;
+  // no bad datagrams before this update's command (in real time the last update's
+  // command, and what comes before it, may arrive after the run's end)
+  std::int64_t quiet_from_k = std::numeric_limits<std::int64_t>::max();
+  bool flood = true;  // 500 datagrams from another port at k = 10
 
  private:
   using Message = wire::Message;
   const Message* Next() {
     network::Endpoint from;
-    const long n = socket_.Receive(buffer_.data(), buffer_.size(), 1000, from);
+    const long n = socket_.Receive(buffer_.data(), buffer_.size(), std::chrono::seconds(1), from);
     if (n < 0) return nullptr;
     return wire::Decode(buffer_.data(), static_cast<size_t>(n), expect_, msg_) == wire::Reject::kNone ? &msg_ : nullptr;
   }
@@ -148,8 +152,8 @@ class FuzzingPeer {
     wire::Command c{k, 0, {upd.u[0]}, {}};
     if (upd.x_used.size()) c.x_gain.assign(upd.x_used.data(), upd.x_used.data() + 4);
     const wire::Datagram valid = wire::EncodeCommand(expect_.session, c);
-    for (int i = 0; i < burst_; ++i, ++bad_sent) Send(Mutated(valid, c));
-    if (k == 10 && flood_) Flood();
+    for (int i = 0; i < burst_ && k < quiet_from_k; ++i, ++bad_sent) Send(Mutated(valid, c));
+    if (k == 10 && flood && burst_ > 0) Flood();
     Send(valid);
     answered_k_ = k;
     answer_ = valid;
@@ -206,7 +210,6 @@ class FuzzingPeer {
 
   network::Endpoint twin_;
   int burst_;
-  bool flood_;
   network::UdpSocket socket_;
   control::SampledController controller_;
   wire::Expect expect_;
@@ -283,6 +286,85 @@ TEST(Serve, OnlyLoopbackIsServedUnlessRemoteIsAllowed) {
   EXPECT_THROW(ServeSession(scene, o), network::UdpError);
   o.allow_remote = true;
   EXPECT_NO_THROW(ServeSession(scene, o));
+}
+
+}  // namespace
+}  // namespace twin::engine
+
+namespace twin::engine {
+namespace {
+
+ServeOptions RealTime(double silence_s = 5) {
+  ServeOptions o = Loopback(silence_s);
+  o.pace = wire::Pace::kRealtime;
+  return o;
+}
+
+TEST(Serve, RealTimeKeepsPaceAndTakesEachCommandAsItComes) {
+  const Scene scene = Reordering("lqr", 2);
+  Twin twin(scene, RealTime());
+  PeerOptions p;
+  p.twin = twin.session.local();
+  p.controller = "lqr";
+  const auto start = std::chrono::steady_clock::now();
+  const PeerResult peer = RunControlPeer(scene, p, nullptr);
+  twin.Join();
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_GE(wall_s, 2.0) << "a real-time run of 2 s cannot end sooner";
+  EXPECT_TRUE(peer.realtime);
+  EXPECT_EQ(peer.measurement_path_s.size(), static_cast<size_t>(peer.measurements));
+  ASSERT_EQ(twin.result.status, RunStatus::kOk);
+  // the update at the end instant has no command: none can come before the end
+  ASSERT_EQ(twin.result.samples.size(), 100u);
+  const nlohmann::json s = twin.session.Summary();
+  EXPECT_EQ(s["pace"], "realtime");
+  EXPECT_GT(s["lateness_s"]["count"].get<int>(), 300) << "every event waited for its instant";
+  EXPECT_EQ(s["command_path_s"]["count"].get<int>(), 100) << "twin control's clock is this host's";
+  for (const SampleRecord& r : twin.result.samples) {
+    ASSERT_EQ(r.u.size(), 1) << "k = " << r.k << ": its command came on loopback";
+    // the LQR's gain acts on the measurement it used, which the twin recorded as its own
+    if (r.used_k >= 0) {
+      EXPECT_EQ(r.x_gain, r.x_used) << "k = " << r.k;
+    }
+  }
+}
+
+TEST(Serve, RealTimeCountsEveryMalformedDatagramToo) {
+  const Scene scene = Reordering("lqr", 2);
+  Twin twin(scene, RealTime());
+  FuzzingPeer peer(scene, twin.session.local(), 50);
+  peer.quiet_from_k = 100;
+  peer.flood = false;
+  peer.Run();
+  twin.Join();
+  EXPECT_EQ(twin.result.status, RunStatus::kOk);
+  const DroppedDatagrams& d = twin.session.dropped();
+  EXPECT_EQ(d.total() - d.other_peer, peer.bad_sent) << twin.session.Summary().dump();
+  EXPECT_GT(d.stale, 0);
+  EXPECT_GT(d.outside_window, 0);
+  EXPECT_EQ(twin.session.Summary()["commands"], 100) << "the commands taken, one an update before the end";
+  for (const SampleRecord& r : twin.result.samples) ASSERT_EQ(r.u.size(), 1) << "k = " << r.k;
+}
+
+TEST(Serve, RealTimeEndsAsControllerLostWhenThePeerFallsSilent) {
+  const Scene scene = Reordering("lqr", 20);
+  Twin twin(scene, RealTime(0.3));
+  FuzzingPeer peer(scene, twin.session.local(), 0);
+  std::thread answering([&peer] { peer.Run(20); });
+  twin.Join();
+  answering.join();
+  EXPECT_EQ(twin.result.status, RunStatus::kControllerLost);
+  EXPECT_EQ(twin.session.last_command_k(), 20);
+  // the run went on while the timeout ran: the samples after the last command have none
+  ASSERT_GT(twin.result.samples.size(), 21u);
+  for (const SampleRecord& r : twin.result.samples) {
+    EXPECT_EQ(r.u.size() == 1, r.k <= 20) << "k = " << r.k;
+    if (r.k > 20) {
+      EXPECT_TRUE(r.ca_lost) << "k = " << r.k;
+    }
+  }
+  EXPECT_GT(twin.result.end_time_s, 21 * 0.02 + 0.25);
+  EXPECT_LT(twin.result.end_time_s, 21 * 0.02 + 2.0);
 }
 
 }  // namespace
