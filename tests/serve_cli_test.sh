@@ -67,6 +67,18 @@ for source in ground_truth vision; do
   done
 done
 
+# real time with the camera: the run keeps pace and reports its lateness
+serve realtime --pace realtime --set simulation.duration_s=2 --out "$work/realtime"
+port=$(port_of realtime)
+"$twin" control "$scene" --connect "127.0.0.1:$port" >"$work/control.log" 2>&1 || fail "twin control (real time) failed"
+wait_for "$served" 30
+[ "$code" = 0 ] || { cat "$work/realtime.log"; fail "twin serve --pace realtime exited $code"; }
+grep -q '"pace": "realtime"' "$work/realtime/summary.json" || fail "no real-time serve section"
+grep -q '"lateness_s"' "$work/realtime/summary.json" || fail "no lateness in the summary"
+grep -q "measurements' path from the twin" "$work/control.log" || fail "twin control does not report the path"
+rows=$(($(wc -l <"$work/realtime/samples.csv") - 1))
+[ "$rows" = 100 ] || { cat "$work/realtime.log"; fail "a real-time run of 2 s has $rows samples, not 100"; }
+
 # a peer killed mid-run: controller_lost within the timeout, the samples up to its last command
 serve lost --set simulation.duration_s=600 --set sensing.source=ground_truth --timeout-s 1 --out "$work/lost"
 port=$(port_of lost)

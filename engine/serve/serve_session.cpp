@@ -198,54 +198,74 @@ bool ServeSession::WaitUntil(Tick t_ns, Pacer::Command& c) {
     start_ = Clock::now(), started_ = true;
   }
   const Clock::time_point due = start_ + std::chrono::nanoseconds(t_ns);
-  const std::int64_t window = static_cast<std::int64_t>(tick_sent_.size()) - 1;
   for (;;) {
+    if (holding_) {
+      // a command read after this event's instant comes after the event
+      if (held_came_ > due) return Due(due);
+      holding_ = false;
+      c = held_;
+      Taken(held_.k, held_came_, held_peer_sent_ns_);
+      return true;
+    }
     const Clock::time_point now = Clock::now();
     CheckPeer(last_update_k_ + 1, now);
     // a late event still takes what has come before it
     const Clock::duration wait = std::max(Clock::duration::zero(),
         std::min({due, last_heard_ + Seconds(options_.silence_timeout_s), now + std::chrono::milliseconds(100)}) - now);
     if (!Receive(wait, msg_)) {
-      const Clock::time_point woke = Clock::now();
-      if (woke < due) continue;
-      const double late_s = std::chrono::duration<double>(woke - due).count();
-      lateness_s_.push_back(late_s);
-      overruns_ += late_s > options_.overrun_s;
-      return false;
+      if (Clock::now() < due) continue;
+      return Due(due);
     }
-    const Clock::time_point came = Clock::now();
-    if (msg_.type == wire::MessageType::kBye) {
-      lost_reason_ = "said bye";
-      throw NoCommand{last_update_k_ + 1, false};
-    }
-    if (msg_.type != wire::MessageType::kCommand) {
-      ++dropped_.unexpected;
-      continue;
-    }
-    const wire::Command& m = msg_.command;
-    if (m.k > last_update_k_) {
-      ++dropped_.outside_window;
-      continue;
-    }
-    if (m.k < std::max<std::int64_t>(0, last_update_k_ - window + 1) || taken_[static_cast<size_t>(m.k % (window + 1))] == m.k) {
-      ++dropped_.stale;
-      continue;
-    }
-    taken_[static_cast<size_t>(m.k % (window + 1))] = m.k;
-    last_command_k_ = std::max(last_command_k_, m.k);
-    const Clock::time_point ticked = tick_sent_[static_cast<size_t>(m.k % (window + 1))];
-    const double response_s = std::chrono::duration<double>(came - ticked).count();
-    response_s_.push_back(response_s);
-    // the peer's send time on this host's CLOCK_MONOTONIC, if it is a peer on this host
-    const double path_s = 1e-9 * static_cast<double>(MonotonicNs(came) - m.peer_sent_ns);
-    command_path_taken_ = peer_.IsLoopback() && path_s >= 0 && path_s <= response_s;
-    if (command_path_taken_) command_path_s_.push_back(path_s);
-    c.k = m.k;
-    c.at_ns = std::min<Tick>(t_ns, std::chrono::duration_cast<std::chrono::nanoseconds>(came - start_).count());
-    c.u = Eigen::Map<const Eigen::VectorXd>(m.u.data(), static_cast<Eigen::Index>(m.u.size()));
-    c.x_gain = Eigen::Map<const Eigen::VectorXd>(m.x_gain.data(), static_cast<Eigen::Index>(m.x_gain.size()));
-    return true;
+    Hold(Clock::now());
   }
+}
+
+bool ServeSession::Due(Clock::time_point due) {
+  const double late_s = std::chrono::duration<double>(Clock::now() - due).count();
+  lateness_s_.push_back(late_s);
+  overruns_ += late_s > options_.overrun_s;
+  return false;
+}
+
+void ServeSession::Hold(Clock::time_point came) {
+  if (msg_.type == wire::MessageType::kBye) {
+    lost_reason_ = "said bye";
+    throw NoCommand{last_update_k_ + 1, false};
+  }
+  if (msg_.type != wire::MessageType::kCommand) {
+    ++dropped_.unexpected;
+    return;
+  }
+  const wire::Command& m = msg_.command;
+  const std::int64_t window = static_cast<std::int64_t>(tick_sent_.size()) - 1;
+  const size_t slot = static_cast<size_t>(m.k % (window + 1));
+  if (m.k > last_update_k_) {
+    ++dropped_.outside_window;
+    return;
+  }
+  if (m.k < std::max<std::int64_t>(0, last_update_k_ - window + 1) || taken_[slot] == m.k) {
+    ++dropped_.stale;
+    return;
+  }
+  taken_[slot] = m.k;
+  holding_ = true;
+  held_came_ = came;
+  held_peer_sent_ns_ = m.peer_sent_ns;
+  held_.k = m.k;
+  held_.at_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(came - start_).count();
+  held_.u = Eigen::Map<const Eigen::VectorXd>(m.u.data(), static_cast<Eigen::Index>(m.u.size()));
+  held_.x_gain = Eigen::Map<const Eigen::VectorXd>(m.x_gain.data(), static_cast<Eigen::Index>(m.x_gain.size()));
+}
+
+void ServeSession::Taken(std::int64_t k, Clock::time_point came, std::int64_t peer_sent_ns) {
+  last_command_k_ = std::max(last_command_k_, k);
+  const Clock::time_point ticked = tick_sent_[static_cast<size_t>(k) % tick_sent_.size()];
+  const double response_s = std::chrono::duration<double>(came - ticked).count();
+  response_s_.push_back(response_s);
+  // the peer's send time on this host's CLOCK_MONOTONIC, if it is a peer on this host
+  const double path_s = 1e-9 * static_cast<double>(MonotonicNs(came) - peer_sent_ns);
+  command_path_taken_ = peer_.IsLoopback() && path_s >= 0 && path_s <= response_s;
+  if (command_path_taken_) command_path_s_.push_back(path_s);
 }
 
 void ServeSession::Refused(std::int64_t) {

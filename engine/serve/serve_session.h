@@ -89,6 +89,13 @@ class ServeSession : public Pacer {
   bool Receive(Clock::duration timeout, network::wire::Message& msg);
   // throws NoCommand (at k) on a stop or a silent peer
   void CheckPeer(std::int64_t k, Clock::time_point now);
+  // real time: the event at `due` is due (its lateness recorded): false
+  bool Due(Clock::time_point due);
+  // real time: the datagram just read, a command for a k in the window, held until the
+  // event it came before; anything else counted (a bye throws NoCommand)
+  void Hold(Clock::time_point came);
+  // real time: a held command handed to the loop: its response time and path
+  void Taken(std::int64_t k, Clock::time_point came, std::int64_t peer_sent_ns);
   void Send(const network::wire::Datagram& d) const { socket_.SendTo(peer_, d.data(), d.size()); }
   void SendMeasurement(const SampleRecord& s, Tick arrival_ns);
 
@@ -115,6 +122,10 @@ class ServeSession : public Pacer {
   std::vector<Clock::time_point> tick_sent_;
   std::vector<std::int64_t> taken_;  // the k whose command came, by k mod the window
   bool command_path_taken_ = false;
+  Pacer::Command held_;
+  bool holding_ = false;
+  Clock::time_point held_came_;
+  std::int64_t held_peer_sent_ns_ = 0;
   std::vector<double> lateness_s_, command_path_s_;
   std::int64_t overruns_ = 0;
 };

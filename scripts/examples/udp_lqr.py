@@ -59,5 +59,6 @@ while True:
         answered = (k, command)
     elif kind == BYE and session is not None:
         status, _, last_k = struct.unpack("<IIq", body)
-        print(f"udp_lqr: the twin's run ended at k = {last_k} (status {status})", file=sys.stderr)
+        name = ["ok", "fell", "rail_limit", "diverged", "interrupted", "controller_lost"][min(status, 5)]
+        print(f"udp_lqr: the twin's run ended at k = {last_k} ({name})", file=sys.stderr)
         break
