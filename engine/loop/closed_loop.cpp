@@ -57,7 +57,7 @@ LoopState::LoopState(const LoopConfig& s, const RunOptions& o)
       sc_rx(s.network.sensor_to_controller.receiver),
       ca_rx(s.network.controller_to_actuator.receiver()),
       sensing(MakeSensing(s, o.frame_sink && plant->Bodies(), o.render_threads, o.estimator,
-                          o.frame_sink && o.frames_y12)) {}
+                          o.frame_sink && o.frames_y12, o.pacer != nullptr)) {}
 
 LoopState::~LoopState() = default;
 

@@ -3,6 +3,7 @@
 #include <cassert>
 #include <cmath>
 #include <deque>
+#include <future>
 #include <stdexcept>
 
 #include "engine/core/random.h"
@@ -83,8 +84,9 @@ class Vision : public Sensing {
  public:
   // without frames wanted, the sensor converts only the pixels the estimator reads
   Vision(const LoopConfig& config, int render_threads, bool frames_wanted, const vision::ExternalEstimator& estimator,
-         bool y12)
-      : camera_(config, config.simulation.seed, render_threads, frames_wanted || estimator),
+         bool y12, bool concurrent)
+      : concurrent_(concurrent),
+        camera_(config, config.simulation.seed, render_threads, frames_wanted || estimator),
         compute_(MakeComputeTime(config.vision.compute_time, config.simulation.seed)),
         subframes_(camera_.SubframeOffsets()),
         velocity_(config.sensing.velocity, config.sensing.velocity_cutoff_hz) {
@@ -111,11 +113,12 @@ class Vision : public Sensing {
     w.k = k;
     w.trigger_pose = trigger_pose_;
     w.mid_exposure_pose = MeanPose(exposure_poses_);
+    ++loop.result.frames;
+    w.sent_ns = SecondsToTicks(s.t_s + camera_.camera_latency_s() * loop.sc_scale);
+    if (concurrent_) return FormAside(loop, std::move(w), s.t_s);
     // formed once the frame is needed (Finish): the simulation goes on meanwhile, while
     // the second renderer draws the sub-frames it took
     camera_.BeginForm(exposure_poses_, s.t_s);
-    ++loop.result.frames;
-    w.sent_ns = SecondsToTicks(s.t_s + camera_.camera_latency_s() * loop.sc_scale);
     if (compute_->ReadsMeasured()) {
       Estimate(loop, w);
       Send(loop, w);
@@ -138,7 +141,7 @@ class Vision : public Sensing {
       if (!w.estimated) {
         // the second renderer draws the next exposure's sub-frames known so far once done
         // with this frame's, while this thread forms and estimates it
-        if (exposing_) camera_.DrawAhead(exposure_poses_);
+        if (exposing_ && !concurrent_) camera_.DrawAhead(exposure_poses_);
         Estimate(loop, w);
       }
       Send(loop, w);
@@ -149,20 +152,45 @@ class Vision : public Sensing {
     if (!waiting_.empty()) OnFrameSent(loop, waiting_.back().k);
   }
   void AfterControl(LoopState&, const SampleRecord&) override {}
-  vision::ExposureTiming CameraTiming() const override { return camera_.timing(); }
+  vision::ExposureTiming CameraTiming() const override {
+    for (const Waiting& w : waiting_)
+      if (w.work.valid()) w.work.wait();
+    return camera_.timing();
+  }
   std::optional<std::int64_t> Exposing() const override {
     return waiting_.empty() ? exposing_ : std::optional<std::int64_t>(waiting_.front().k);
+  }
+  ~Vision() override {
+    for (Waiting& w : waiting_)
+      if (w.work.valid()) w.work.wait();
   }
 
  private:
   // a formed frame whose packet has not left yet
   struct Waiting {
     std::int64_t k = 0;
+    std::future<void> work;  // concurrent: its forming and estimation on the camera's thread
     CapturedFrame frame;
     bool formed = false, estimated = false;
     rig::Pose trigger_pose, mid_exposure_pose;
     Tick sent_ns = 0, sender_delay_ns = 0;
   };
+  // concurrent: frame w.k formed and estimated on a thread of its own while the loop goes
+  // on; its packet waits for sent_ns (and, where the compute time is measured, leaves
+  // once that is known, with it as the sender's delay: the instant is the same)
+  void FormAside(LoopState& loop, Waiting w, double t_s) {
+    SampleRecord& s = loop.Record(w.k);
+    if (!compute_->ReadsMeasured()) w.sender_delay_ns = SenderDelay(loop, s, 0.0);
+    const Tick due_ns = w.sent_ns + w.sender_delay_ns;
+    waiting_.push_back(std::move(w));
+    Waiting& q = waiting_.back();  // a deque's elements stay where they are
+    q.work = std::async(std::launch::async, [this, &q, poses = exposure_poses_, t_s] {
+      camera_.BeginForm(poses, t_s);
+      q.frame = camera_.FinishForm();
+      camera_.Estimate(q.frame, t_s);
+    });
+    loop.queue.Push(std::max(due_ns, loop.plant->now()), EventType::kFrameSent, q.k);
+  }
   // frame k's compute time (from the estimator's `measured_s` where the mode reads
   // it) as the sender's delay, recorded on s
   Tick SenderDelay(LoopState& loop, SampleRecord& s, double measured_s) {
@@ -179,8 +207,13 @@ class Vision : public Sensing {
     w.formed = true;
   }
   void Estimate(LoopState& loop, Waiting& w) {
-    Finish(w);
-    camera_.Estimate(w.frame, loop.Record(w.k).t_s);
+    if (w.work.valid()) {  // concurrent: the camera's thread has done it
+      w.work.get();
+      w.formed = true;
+    } else {
+      Finish(w);
+      camera_.Estimate(w.frame, loop.Record(w.k).t_s);
+    }
     loop.result.measured_compute_s.push_back(w.frame.compute_s);
     w.estimated = true;
   }
@@ -199,6 +232,7 @@ class Vision : public Sensing {
     }
     loop.EmitFrame(s, w.frame, w.trigger_pose, w.mid_exposure_pose);
   }
+  bool concurrent_;
   std::deque<Waiting> waiting_;  // in k's order
   std::optional<std::int64_t> exposing_;
   VisionPipeline camera_;
@@ -226,11 +260,12 @@ rig::Pose MeanPose(const std::vector<rig::Pose>& poses) {
 // one case per SensingSource and no default: a source without its strategy does not
 // compile (-Wswitch)
 std::unique_ptr<Sensing> MakeSensing(const LoopConfig& config, bool frames_wanted, int render_threads,
-                                     const vision::ExternalEstimator& estimator, bool y12) {
+                                     const vision::ExternalEstimator& estimator, bool y12, bool concurrent) {
   switch (config.sensing.source) {
     case SensingSource::kGroundTruth:
       return std::make_unique<GroundTruth>(config, config.sensing, frames_wanted, render_threads, y12);
-    case SensingSource::kVision: return std::make_unique<Vision>(config, render_threads, frames_wanted, estimator, y12);
+    case SensingSource::kVision:
+      return std::make_unique<Vision>(config, render_threads, frames_wanted, estimator, y12, concurrent);
   }
   throw std::logic_error("sensing: a source without a strategy");
 }

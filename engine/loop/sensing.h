@@ -45,9 +45,12 @@ class Sensing {
 // frames_wanted: the run's frames go to a RunOptions::frame_sink (ground truth then
 // renders them; a camera in the loop converts its frames whole only then);
 // render_threads: RunOptions::render_threads; estimator: RunOptions::estimator (a camera
-// in the loop then converts its frames whole); y12: the frames keep their 12-bit codes
+// in the loop then converts its frames whole); y12: the frames keep their 12-bit codes;
+// concurrent (a paced run): the camera forms and estimates each frame on a thread of its
+// own while the loop goes on, and its packet is sent from the loop at its instant
 std::unique_ptr<Sensing> MakeSensing(const LoopConfig& config, bool frames_wanted, int render_threads,
-                                     const vision::ExternalEstimator& estimator = {}, bool y12 = false);
+                                     const vision::ExternalEstimator& estimator = {}, bool y12 = false,
+                                     bool concurrent = false);
 
 // the mean of the poses (FrameView::mid_exposure_pose)
 rig::Pose MeanPose(const std::vector<rig::Pose>& poses);
