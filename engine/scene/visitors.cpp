@@ -53,6 +53,13 @@ void YamlReader::Path(const char* key, std::string& value, const char*) {
   if (p.empty()) n.Fail("expected a file path");
   if (p.is_relative() && !ctx_.scene_dir.empty()) p = std::filesystem::path(ctx_.scene_dir) / p;
   value = std::filesystem::absolute(p).lexically_normal().string();
+  // every input file a scene or an asset names is checked here, at its key: a missing
+  // file, a directory, a symlink loop or an unreadable path gets its located error
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(value, ec);
+  if (ec) n.Fail(value + ": cannot open the file: " + ec.message());
+  if (st.type() == std::filesystem::file_type::not_found) n.Fail(value + ": cannot open the file: it does not exist");
+  if (st.type() != std::filesystem::file_type::regular) n.Fail(value + ": cannot open the file: not a regular file");
 }
 
 void YamlReader::Read(const SceneNode& n, double& v, core::Range r) {

@@ -10,7 +10,8 @@ namespace twin::vision {
 
 Mesh ReadMesh(const rig::MeshPlacement& placement) {
   const std::string& file = placement.file;
-  if (!std::filesystem::is_regular_file(file)) throw RenderError(file + ": cannot open the file");
+  std::error_code ec;  // a symlink loop, say: the message, not a filesystem_error
+  if (!std::filesystem::is_regular_file(file, ec)) throw RenderError(file + ": cannot open the file");
   static ReadMeshFn* const read = core::ModuleFunction<ReadMeshFn>(kMeshModule, "twin_read_mesh");
   Mesh m;
   std::string error;

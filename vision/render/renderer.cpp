@@ -22,7 +22,8 @@ std::unique_ptr<GlScene> MakeGlScene(const GlSceneSetup& setup) {
 }  // namespace
 
 cv::Mat ReadReflectanceImage(const std::string& file) {
-  if (!std::filesystem::is_regular_file(file)) throw RenderError(file + ": cannot open the file");
+  std::error_code ec;  // a symlink loop, say: the message, not a filesystem_error
+  if (!std::filesystem::is_regular_file(file, ec)) throw RenderError(file + ": cannot open the file");
   std::string error;
   const cv::Mat image = ReadPngGray(file, &error);
   if (image.empty()) throw RenderError(file + ": not a PNG image (" + error + ")");

@@ -122,6 +122,8 @@ TEST(RigBodies, MistakesInTheAssetNameItsFileLineAndKey) {
   std::filesystem::create_directories(dir.path() / "assets");
   dir.Write("assets/bad.stl", "solid nothing\nthis is not an stl\n");
   dir.Write("assets/box.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  std::filesystem::create_symlink("loop.obj", dir.path() / "assets" / "loop.obj");
+  std::filesystem::create_directories(dir.path() / "assets" / "folder.png");
   for (const Case& c :
        {Case{"rod:\n  mass_kg: -1\n", asset + ":2:12: rod.mass_kg: must lie in"},
         Case{"rod:\n  colour: 3\n", asset + ":2:3: rod.colour: unknown key 'colour'"},
@@ -132,7 +134,11 @@ TEST(RigBodies, MistakesInTheAssetNameItsFileLineAndKey) {
         Case{"cart:\n  mesh: {file: none.obj}\n", "none.obj: cannot open the file"},
         Case{"clutter:\n  - {mesh: {file: bad.stl}}\n", asset + ":2:19: clutter[0].mesh.file: "},
         Case{"clutter:\n  - {mesh: {file: bad.stl}}\n", "bad.stl: not a mesh Assimp can read"},
-        Case{"clutter:\n  - {mesh: {file: box.obj, scale: 0}}\n", "clutter[0].mesh.scale: must lie in"}}) {
+        Case{"clutter:\n  - {mesh: {file: box.obj, scale: 0}}\n", "clutter[0].mesh.scale: must lie in"},
+        // a symlink loop or a folder where a file should be: located, not a bare filesystem error
+        Case{"cart:\n  mesh: {file: loop.obj}\n", asset + ":2:16: cart.mesh.file: "},
+        Case{"cart:\n  mesh: {file: loop.obj}\n", "loop.obj: cannot open the file: Too many levels of symbolic links"},
+        Case{"wall:\n  texture: {file: folder.png}\n", "folder.png: cannot open the file: not a regular file"}}) {
     const std::string scene = SceneWithBodies(dir, c.text);
     const std::string what = LoadError(scene);
     EXPECT_NE(what.find(scene + ":3:"), std::string::npos) << what;  // the scene's key
