@@ -41,6 +41,11 @@ using core::Positive;
 using core::Probability;
 using core::Problem;
 
+// The bounds of a physical bench: it fits in a room, so a body's size is above 0 and at
+// most 10 m, and a wall's or a table's extent (or a picture on the wall) at most 100 m
+inline core::Range BenchSize() { return {0.0, 10.0, true, false}; }
+inline core::Range RoomSize() { return {0.0, 100.0, true, false}; }
+
 // A triangle mesh file placed in a frame: p = scale · p_file + offset_m. Its triangles'
 // winding or normals in the file need not be consistent: they are lit on both sides.
 struct MeshPlacement {
@@ -74,11 +79,11 @@ struct CartBody {
   std::optional<MeshPlacement> mesh;  // drawn instead of the box
   template <class V>
   void Fields(V& v) {
-    v.Field("width_m", width_m, Positive(), "along the rail, m");
-    v.Field("height_m", height_m, Positive(), "m");
-    v.Field("depth_m", depth_m, Positive(), "toward the wall; its front face is the plane z = 0, m");
+    v.Field("width_m", width_m, BenchSize(), "along the rail, m");
+    v.Field("height_m", height_m, BenchSize(), "m");
+    v.Field("depth_m", depth_m, BenchSize(), "toward the wall; its front face is the plane z = 0, m");
     v.Field("top_above_pivot_m", top_above_pivot_m, Between(0, 1), "its top edge above the pivot, m");
-    v.Field("mass_kg", mass_kg, Positive(), "kg (not in Table I; the servo drive hides it)");
+    v.Field("mass_kg", mass_kg, Between(1e-3, 1000), "kg (not in Table I; the servo drive hides it)");
     v.Field("reflectance", reflectance, Probability(), "diffuse reflectance");
     v.Field("mesh", mesh,
             "the cart's shape as the camera sees it, in its frame (origin at the pivot, x along the rail, "
@@ -121,9 +126,9 @@ struct RailBody {
   template <class V>
   void Fields(V& v) {
     v.Field("overhang_m", overhang_m, Between(0, 10), "the rail's ends beyond the cart's travel, m");
-    v.Field("height_m", height_m, Positive(), "m");
+    v.Field("height_m", height_m, BenchSize(), "m");
     v.Field("front_z_m", front_z_m, Between(-10, 0), "its front face's z (behind the cart), m");
-    v.Field("depth_m", depth_m, Positive(), "m");
+    v.Field("depth_m", depth_m, BenchSize(), "m");
     v.Field("top_above_cart_bottom_m", top_above_cart_bottom_m, Between(-1, 1), "m");
     v.Field("reflectance", reflectance, Probability(), "diffuse reflectance");
   }
@@ -134,10 +139,10 @@ struct EndStops {
   double reflectance = 0.30;
   template <class V>
   void Fields(V& v) {
-    v.Field("width_m", width_m, Positive(), "along the rail, centred on its ends, m");
-    v.Field("beyond_rail_m", beyond_rail_m, NonNegative(), "above and below the rail, m");
+    v.Field("width_m", width_m, BenchSize(), "along the rail, centred on its ends, m");
+    v.Field("beyond_rail_m", beyond_rail_m, Between(0, 10), "above and below the rail, m");
     v.Field("front_z_m", front_z_m, Between(-10, 0), "m");
-    v.Field("depth_m", depth_m, Positive(), "m");
+    v.Field("depth_m", depth_m, BenchSize(), "m");
     v.Field("reflectance", reflectance, Probability(), "diffuse reflectance");
   }
 };
@@ -150,8 +155,8 @@ struct WallTexture {
   template <class V>
   void Fields(V& v) {
     v.Path("file", file, "a PNG image, grey level / 255 = reflectance, relative to this file's folder");
-    v.Field("width_m", width_m, Positive(), "the image's width on the wall, m");
-    v.Field("height_m", height_m, Positive(), "the image's height on the wall, m");
+    v.Field("width_m", width_m, RoomSize(), "the image's width on the wall, m");
+    v.Field("height_m", height_m, RoomSize(), "the image's height on the wall, m");
     v.Field("offset_m", offset_m, Between(-100, 100), "its left edge at x = offset_m, m");
   }
 };
@@ -164,7 +169,7 @@ struct WallBody {
   void Fields(V& v) {
     v.Field("z_m", z_m, Between(-100, 0), "the wall's plane behind the bench, m");
     v.Field("bottom_m", bottom_m, Between(-100, 100), "m");
-    v.Field("half_width_m", half_width_m, Positive(), "m");
+    v.Field("half_width_m", half_width_m, RoomSize(), "m");
     v.Field("top_m", top_m, Between(-100, 100), "m");
     v.Field("reflectance", reflectance, Probability(), "diffuse reflectance without a texture");
     v.Field("texture", texture, "clutter on the wall (posters, cables): an image");
@@ -179,7 +184,7 @@ struct TableBody {
     v.Field("front_z_m", front_z_m, Between(-100, 0), "the table's front face, m");
     v.Field("top_m", top_m, Between(-100, 100), "m");
     v.Field("bottom_m", bottom_m, Between(-100, 100), "m");
-    v.Field("half_width_m", half_width_m, Positive(), "m");
+    v.Field("half_width_m", half_width_m, RoomSize(), "m");
     v.Field("reflectance", reflectance, Probability(), "diffuse reflectance");
   }
 };

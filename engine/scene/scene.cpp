@@ -364,7 +364,9 @@ nlohmann::ordered_json SceneToJson(const Scene& scene) { return JsonWriter::Writ
 
 std::string SceneKeyReference() {
   return "### Scene\n\n" + DocWriter::Document("", Scene{}) +
-         "\n### A rig description (`plant.bodies.file`, e.g. `assets/rig/nipvss.yaml`)\n\n" +
+         "\n### A rig description (`plant.bodies.file`, e.g. `assets/rig/nipvss.yaml`)\n\n"
+         "Its sizes are bounded as a bench in a room is: a body at most 10 m, a wall, a table or a picture on\n"
+         "the wall at most 100 m, a cart at most 1000 kg.\n\n" +
          DocWriter::Document("", rig::Bodies{});
 }
 

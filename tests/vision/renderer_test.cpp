@@ -64,6 +64,25 @@ TEST(Renderer, TheMovingBoxHoldsTheWholeFramesPixels) {
   EXPECT_EQ(compared, 12);  // every box smaller than the frame
 }
 
+// A body far larger than the view (the renderer bounds what it is given, whatever the
+// scene reader let through) boxes the whole frame, and the frame is drawn
+TEST(Renderer, ABodyFarLargerThanTheViewBoxesTheFrame) {
+  CameraConfig cam;
+  for (const double width_m : {10.0, 1e9, 1e300}) {
+    rig::Bodies g;
+    g.cart.width_m = width_m;
+    Renderer r(cam, g);
+    const int w = r.view().width_px, h = r.view().height_px;
+    const Renderer::PixelBox box = r.MovingBox({0.0, 0.0}, 0.125, 0.375);
+    EXPECT_EQ(box.col0, 0) << width_m;
+    EXPECT_TRUE(box.row0 >= 0 && box.row0 < box.row1 && box.row1 <= h - 1) << width_m;
+    EXPECT_EQ(box.col1, w - 1) << width_m;
+    const std::vector<float> image = r.Render({0.0, 0.0});
+    ASSERT_EQ(image.size(), static_cast<size_t>(w) * static_cast<size_t>(h));
+    for (const float i : image) ASSERT_TRUE(std::isfinite(i)) << width_m;
+  }
+}
+
 
 // what Lambert's law gives a surface of reflectance ρ at p with normal n:
 // I = ρ (a + (1 − a) cos i (d0 / d)²), the lamp at d from p and d0 from the origin

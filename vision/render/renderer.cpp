@@ -93,6 +93,10 @@ Renderer::PixelBox Renderer::MovingBox(const rig::Pose& pose, double jitter_u_px
     }
   }
   const int margin = 3;
+  // a body far larger than the view projects far outside it: the box is the image's at
+  // most (and the conversion to int stays defined)
+  auto within = [](double x, int n) { return std::isnan(x) ? 0.0 : std::clamp(x, -8.0, n + 8.0); };
+  u0 = within(u0, w), u1 = within(u1, w), v0 = within(v0, h), v1 = within(v1, h);
   PixelBox box{static_cast<int>(std::floor(u0)) - margin, static_cast<int>(std::floor(v0)) - margin,
                static_cast<int>(std::ceil(u1)) + margin, static_cast<int>(std::ceil(v1)) + margin};
   box.col0 = std::clamp(box.col0, 0, w - 1), box.col1 = std::clamp(box.col1, 0, w - 1);

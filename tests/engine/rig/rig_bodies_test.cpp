@@ -126,6 +126,9 @@ TEST(RigBodies, MistakesInTheAssetNameItsFileLineAndKey) {
   std::filesystem::create_directories(dir.path() / "assets" / "folder.png");
   for (const Case& c :
        {Case{"rod:\n  mass_kg: -1\n", asset + ":2:12: rod.mass_kg: must lie in"},
+        // a size no bench in a room has
+        Case{"cart:\n  width_m: 1e9\n", asset + ":2:12: cart.width_m: must lie in (0, 10]"},
+        Case{"wall:\n  half_width_m: 1e6\n", asset + ":2:17: wall.half_width_m: must lie in (0, 100]"},
         Case{"rod:\n  colour: 3\n", asset + ":2:3: rod.colour: unknown key 'colour'"},
         Case{"cart: {width_m: 0.01}\n", "rod.diameter_m: the rod must be narrower than the cart"},
         Case{"wall:\n  texture: {file: none.png}\n", "none.png: cannot open the file"},
