@@ -72,7 +72,8 @@ struct CartPendulumParams {
   void Fields(V& v) {
     v.Field("bodies", bodies, "the rig's bodies: masses, sizes, reflectances (default: the NIPVSS rig's)");
     v.Field("gravity_mps2", gravity_mps2, core::Positive(), "g, m/s²");
-    v.Field("rail_half_length_m", rail_half_length_m, core::Positive(), "the cart travels in [-half, +half], m");
+    v.Field("rail_half_length_m", rail_half_length_m, core::Range{0.0, 100.0, true, false},
+            "the cart travels in [-half, +half], m (a rail in a room: at most 100 m)");
     v.Field("pivot_friction_Nms_per_rad", pivot_friction_Nms_per_rad, core::NonNegative(),
             "viscous friction at the pivot, N m s/rad");
     v.Field("pivot_coulomb_Nm", pivot_coulomb_Nm, core::NonNegative(), "Coulomb friction torque at the pivot, N m");

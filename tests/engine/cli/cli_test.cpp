@@ -93,6 +93,11 @@ TEST(Cli, BadScenesExitTwoWithLocation) {
                       {"tau_ca_nominal_s: 1.56", "tau_ca_nominal_s: 0.5", "sampling.tau_ca_nominal_s:"},
                       {"B: [[0], [0.02]]", "B: [[0], [0]]", "plant: Assumption 1 fails"},
                   });
+  // a rail no room holds
+  const auto r = RunCommand(kTwin + " validate " + SourcePath("scenes/nipvss.yaml") +
+                            " --set plant.rail_half_length_m=1e9");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("plant.rail_half_length_m: must lie in (0, 100]"), std::string::npos) << r.output;
 }
 
 TEST(Cli, ValidatePrintsResolvedScene) {
