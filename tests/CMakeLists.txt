@@ -61,7 +61,8 @@ twin_test(network_tests
 set(TWIN_TEST_LIBS twin_vision)
 twin_test(vision_tests vision/estimator_test.cpp vision/renderer_test.cpp vision/camera_sensor_test.cpp
           vision/sensor_model_test.cpp vision/calibration_test.cpp
-          vision/hough_near_test.cpp vision/pixel_loops_test.cpp vision/render_process_test.cpp)
+          vision/hough_near_test.cpp vision/pixel_loops_test.cpp vision/render_process_test.cpp
+          vision/rig_meshes_test.cpp)
 # the formulas one pixel at a time, each product and sum rounded alone as in the loops
 set_source_files_properties(vision/pixel_loops_test.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(vision_tests PRIVATE opencv_imgcodecs)

@@ -27,6 +27,7 @@ add_library(twin_vision
   render/renderer.cpp
   render/render_process.cpp
   render/mesh.cpp
+  render/rig_meshes.cpp
   camera/camera_rig.cpp
   camera/camera_sensor.cpp
   camera/camera_image.cpp

@@ -227,9 +227,14 @@ struct Bodies {
     v.Field("wall", wall, "the wall behind the bench");
     v.Field("table", table, "the table's front");
     v.Field("checkerboard", checkerboard, "the calibration target");
-    v.Field("clutter", clutter, "fixed objects on the bench, each a mesh");
+    v.Field("clutter", clutter, "fixed objects on the bench, each a mesh (at most 64)");
   }
+  // objects on a bench, not a warehouse: each is drawn in every render
+  static constexpr size_t kMaxClutter = 64;
   std::optional<Problem> Validate() const {
+    if (clutter.size() > kMaxClutter)
+      return Problem{"clutter", "at most " + std::to_string(kMaxClutter) + " objects (got " +
+                                    std::to_string(clutter.size()) + "); each is drawn in every render"};
     if (rod.diameter_m >= cart.width_m) return Problem{"rod.diameter_m", "the rod must be narrower than the cart"};
     if (wall.top_m <= wall.bottom_m) return Problem{"wall.top_m", "must be above wall.bottom_m"};
     if (table.top_m <= table.bottom_m) return Problem{"table.top_m", "must be above table.bottom_m"};

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "vision/render/mesh.h"
+#include "vision/render/rig_meshes.h"
 #include "vision/render/renderer.h"
 
 #include <cmath>
@@ -129,17 +129,13 @@ void ResolveBodies(Scene& s, const SceneNode& root) {
       p->rig_bodies = rig::Bodies{};
       YamlReader::ReadStruct(asset, p->rig_bodies, ReadContext{std::filesystem::path(file).parent_path().string()});
       if (p->rig_bodies.wall.texture) vision::ReadReflectanceImage(p->rig_bodies.wall.texture->file);
-      // a mesh is read whole, its errors located at its key in the asset
-      auto check_mesh = [](const rig::MeshPlacement& m, const SceneNode& at, const std::string& key) {
-        try {
-          vision::ReadMesh(m);
-        } catch (const vision::RenderError& e) {
-          Fail(at, key, e.what());
-        }
-      };
-      if (p->rig_bodies.cart.mesh) check_mesh(*p->rig_bodies.cart.mesh, asset, "cart.mesh.file");
-      for (size_t i = 0; i < p->rig_bodies.clutter.size(); ++i)
-        check_mesh(p->rig_bodies.clutter[i].mesh, asset.Child("clutter").At(i), "mesh.file");
+      // the meshes are read whole, an error located at its mesh's key in the asset
+      try {
+        vision::ReadRigMeshes(p->rig_bodies, vision::RenderView::Native(s.camera), vision::LookAt(s.camera));
+      } catch (const vision::MeshError& e) {
+        if (e.clutter_index < 0) Fail(asset, "cart.mesh.file", e.what());
+        Fail(asset.Child("clutter").At(static_cast<size_t>(e.clutter_index)), "mesh.file", e.what());
+      }
     } catch (const SceneError& e) {
       Fail(root, "plant.bodies.file", e.what());
     } catch (const vision::RenderError& e) {

@@ -303,7 +303,7 @@ TEST(Mesh, AFileThatIsNotAMeshIsNamed) {
                                      {garbage, "not a mesh Assimp can read"},
                                      {empty, "the mesh has no triangle"}}) {
     try {
-      ReadMesh({file, 1.0, {0, 0, 0}});
+      MeshReader().Read({file, 1.0, {0, 0, 0}});
       ADD_FAILURE() << file << " was read";
     } catch (const RenderError& e) {
       EXPECT_NE(std::string(e.what()).find(file + ": " + expect), std::string::npos) << e.what();

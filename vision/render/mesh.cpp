@@ -8,17 +8,23 @@
 
 namespace twin::vision {
 
-Mesh ReadMesh(const rig::MeshPlacement& placement) {
+Mesh MeshReader::Read(const rig::MeshPlacement& placement) {
   const std::string& file = placement.file;
-  std::error_code ec;  // a symlink loop, say: the message, not a filesystem_error
-  if (!std::filesystem::is_regular_file(file, ec)) throw RenderError(file + ": cannot open the file");
-  static ReadMeshFn* const read = core::ModuleFunction<ReadMeshFn>(kMeshModule, "twin_read_mesh");
+  auto known = files_.find(file);
+  if (known == files_.end()) {
+    std::error_code ec;  // a symlink loop, say: the message, not a filesystem_error
+    if (!std::filesystem::is_regular_file(file, ec)) throw RenderError(file + ": cannot open the file");
+    static ReadMeshFn* const read = core::ModuleFunction<ReadMeshFn>(kMeshModule, "twin_read_mesh");
+    std::vector<float> xyz;
+    std::string error;
+    if (!read(file, &xyz, &error)) throw RenderError(file + ": not a mesh Assimp can read (" + error + ")");
+    if (xyz.empty()) throw RenderError(file + ": the mesh has no triangle");
+    if (xyz.size() / 9 > kMaxMeshTriangles)
+      throw RenderError(file + ": more than " + std::to_string(kMaxMeshTriangles) + " triangles");
+    known = files_.emplace(file, std::move(xyz)).first;
+  }
   Mesh m;
-  std::string error;
-  if (!read(file, &m.xyz, &error)) throw RenderError(file + ": not a mesh Assimp can read (" + error + ")");
-  if (m.xyz.empty()) throw RenderError(file + ": the mesh has no triangle");
-  if (m.triangles() > kMaxMeshTriangles)
-    throw RenderError(file + ": more than " + std::to_string(kMaxMeshTriangles) + " triangles");
+  m.xyz = known->second;
   const double s = placement.scale;
   const auto& o = placement.offset_m;
   m.lo_m = cv::Vec3d::all(HUGE_VAL), m.hi_m = cv::Vec3d::all(-HUGE_VAL);

@@ -4,6 +4,7 @@
 // node transforms applied, then scaled and offset into the body's frame.
 #pragma once
 
+#include <map>
 #include <opencv2/core/matx.hpp>
 #include <string>
 #include <vector>
@@ -19,10 +20,17 @@ struct Mesh {
   size_t triangles() const { return xyz.size() / 9; }
 };
 
-// Throws RenderError naming the file when it cannot be read, holds no triangle or
-// more than kMaxMeshTriangles, and core::ModuleError when the module is not installed.
+// Reads each distinct file once: placements of one file share its read. Read throws
+// RenderError naming the file when it cannot be read, holds no triangle or more than
+// kMaxMeshTriangles, and core::ModuleError when the module is not installed.
 inline constexpr size_t kMaxMeshTriangles = 2'000'000;
-Mesh ReadMesh(const rig::MeshPlacement& placement);
+class MeshReader {
+ public:
+  Mesh Read(const rig::MeshPlacement& placement);
+
+ private:
+  std::map<std::string, std::vector<float>> files_;  // the raw triangles by file
+};
 
 // the module's entry point: the raw triangles in the file's units, or false with `error`
 using ReadMeshFn = bool(const std::string& file, std::vector<float>* xyz, std::string* error);

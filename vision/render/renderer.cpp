@@ -7,6 +7,7 @@
 #include "engine/core/module.h"
 #include "vision/pixels/pixel_loops.h"
 #include "vision/render/png_file.h"
+#include "vision/render/rig_meshes.h"
 
 namespace twin::vision {
 namespace {
@@ -40,11 +41,10 @@ Renderer::Renderer(const CameraConfig& camera, const rig::Bodies& geometry, cons
     : view_(view), geometry_(geometry), pose_(LookAt(camera)) {
   GlSceneSetup setup{view, light, pose_, geometry, {}, {}, {}};
   if (geometry.wall.texture) setup.wall_texture = ReadReflectanceImage(geometry.wall.texture->file);
-  if (geometry.cart.mesh) {
-    setup.cart_mesh = ReadMesh(*geometry.cart.mesh);
-    cart_mesh_bounds_ = std::pair{setup.cart_mesh->lo_m, setup.cart_mesh->hi_m};
-  }
-  for (const rig::ClutterBody& c : geometry.clutter) setup.clutter.push_back(ReadMesh(c.mesh));
+  RigMeshes meshes = ReadRigMeshes(geometry, view, pose_);
+  setup.cart_mesh = std::move(meshes.cart);
+  setup.clutter = std::move(meshes.clutter);
+  if (setup.cart_mesh) cart_mesh_bounds_ = std::pair{setup.cart_mesh->lo_m, setup.cart_mesh->hi_m};
   gl_ = MakeGlScene(setup);
   gray_.resize(static_cast<size_t>(view_.width_px) * static_cast<size_t>(view_.height_px));
 }

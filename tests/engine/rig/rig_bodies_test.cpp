@@ -124,6 +124,10 @@ TEST(RigBodies, MistakesInTheAssetNameItsFileLineAndKey) {
   dir.Write("assets/box.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   std::filesystem::create_symlink("loop.obj", dir.path() / "assets" / "loop.obj");
   std::filesystem::create_directories(dir.path() / "assets" / "folder.png");
+  std::string cover = "v -50 -50 -0.15\nv 50 -50 -0.15\nv 0 50 -0.15\n", clutter = "clutter:\n";
+  for (int i = 0; i < 17; ++i) cover += "f 1 2 3\n";  // the view covered 17 times over
+  dir.Write("assets/cover.obj", cover);
+  for (int i = 0; i < 65; ++i) clutter += "  - {mesh: {file: box.obj}}\n";
   for (const Case& c :
        {Case{"rod:\n  mass_kg: -1\n", asset + ":2:12: rod.mass_kg: must lie in"},
         // a size no bench in a room has
@@ -141,7 +145,11 @@ TEST(RigBodies, MistakesInTheAssetNameItsFileLineAndKey) {
         // a symlink loop or a folder where a file should be: located, not a bare filesystem error
         Case{"cart:\n  mesh: {file: loop.obj}\n", asset + ":2:16: cart.mesh.file: "},
         Case{"cart:\n  mesh: {file: loop.obj}\n", "loop.obj: cannot open the file: Too many levels of symbolic links"},
-        Case{"wall:\n  texture: {file: folder.png}\n", "folder.png: cannot open the file: not a regular file"}}) {
+        Case{"wall:\n  texture: {file: folder.png}\n", "folder.png: cannot open the file: not a regular file"},
+        // what a render would draw is bounded, at the key of the mesh that costs most
+        Case{"clutter:\n  - {mesh: {file: box.obj}}\n  - {mesh: {file: cover.obj}}\n",
+             asset + ":3:19: clutter[1].mesh.file: the rig's meshes fill 17"},
+        Case{clutter, asset + ":2:3: clutter: at most 64 objects (got 65)"}}) {
     const std::string scene = SceneWithBodies(dir, c.text);
     const std::string what = LoadError(scene);
     EXPECT_NE(what.find(scene + ":3:"), std::string::npos) << what;  // the scene's key
