@@ -1,6 +1,7 @@
 #include "engine/scene/scene_yaml.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -153,6 +154,9 @@ std::string At(const std::string& where, const YAML::Mark& mark) {
 // levels of ten aliases (10^9 values from a few hundred bytes) are refused at once
 // instead of read for minutes
 constexpr std::size_t kMaxValues = 200'000;
+// and its bytes, checked before it is parsed: the values at about 10 bytes each
+// (docs/resources.md gives the time and memory a file this size takes)
+constexpr std::uintmax_t kMaxFileBytes = 2'000'000;
 
 // keys are plain names, each once per map; nesting and the values walked are bounded
 void CheckStructure(const YAML::Node& node, const std::string& where, int depth, std::size_t& values) {
@@ -202,6 +206,12 @@ SceneNode LoadSceneYaml(const std::string& file, const std::vector<std::string>&
   source->file = file;
   std::ifstream in(file);
   if (!in) throw SceneError(file + ": cannot open the file");
+  std::error_code ec;
+  const std::uintmax_t bytes = std::filesystem::file_size(file, ec);
+  if (!ec && bytes > kMaxFileBytes) {
+    throw SceneError(file + ":1:1: the file holds " + std::to_string(bytes) + " bytes; a scene or rig file is at most " +
+                     std::to_string(kMaxFileBytes) + " bytes (long lists belong in a trace file)");
+  }
   YAML::Node root = LoadDocument(in, file);
   if (!root.IsMap()) {
     throw SceneError(At(file, root.Mark()) + ": a scene must be a map of sections, got " + Describe(root));

@@ -36,7 +36,13 @@ void ExpectRejected(const std::string& scene_text, const std::string& expect, co
   }
 }
 
-std::string Shipped(const std::string& name) { return testing::ReadFile(SourcePath("scenes/" + name)); }
+// a shipped scene's text, its asset paths made absolute (it is written elsewhere)
+std::string Shipped(const std::string& name) {
+  std::string text = testing::ReadFile(SourcePath("scenes/" + name));
+  for (size_t at = text.find("../assets/"); at != std::string::npos; at = text.find("../assets/", at))
+    text.replace(at, 3, SourcePath(""));
+  return text;
+}
 
 std::string Replace(std::string text, const std::string& from, const std::string& to) {
   const size_t at = text.find(from);
@@ -73,6 +79,18 @@ TEST(Reliability, AliasBombsAreRefusedAtOnce) {
   const std::string aliased = Replace(Shipped("paper_section6.yaml"), "  N1: 3\n", "  N1: &n 3\n");
   const auto r = RunCommand(kTwin + " validate " + dir.Write("aliased.yaml", aliased));
   EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+TEST(Reliability, FilesBeyondTheirBoundAreRefusedBeforeTheyAreParsed) {
+  // was: a 59 MB rig file took 28 s and 3.3 GB to parse before its size was refused
+  const std::string padding = "# " + std::string(2'000'000, '.') + "\n";
+  ExpectRejected(Shipped("paper_section6.yaml") + padding, "a scene or rig file is at most 2000000 bytes");
+  TempDir dir;
+  const std::string rig = dir.Write("rig.yaml", padding);
+  const auto r = RunCommand(kTwin + " validate " + SourcePath("scenes/nipvss.yaml") + " --set 'plant.bodies={file: " +
+                            rig + "}'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(rig + ":1:1: the file holds 2000003 bytes"), std::string::npos) << r.output;
 }
 
 TEST(Reliability, ComplexKeysDuplicateKeysAndSecondDocumentsAreErrors) {
