@@ -64,16 +64,14 @@ struct ChannelConfig {
     v.Field("loss_probability", loss_probability, core::Probability(), "Bernoulli loss per packet");
     v.Field("burst", burst, "Gilbert–Elliott congestion bursts");
   }
-  // reads replayed traces (default channel `name`); a replay holds jitter and loss itself
+  // names replayed traces' channel (default `name`); a replay holds jitter and loss itself
   std::optional<core::Problem> Load(const std::string& name) {
     if (std::holds_alternative<ReplayDelay>(delay) && (jitter || loss_probability > 0 || burst)) {
       return core::Problem{
           "", "a replayed delay already holds jitter and loss: leave out jitter, loss_probability and burst"};
     }
-    if (auto p = LoadReplay(delay, name)) return core::Problem{"delay." + p->key, p->message};
-    if (jitter) {
-      if (auto p = LoadReplay(*jitter, name)) return core::Problem{"jitter." + p->key, p->message};
-    }
+    NameReplay(delay, name);
+    if (jitter) NameReplay(*jitter, name);
     return std::nullopt;
   }
 };

@@ -27,10 +27,10 @@ inline std::unique_ptr<DelayModel> MakeDelayModel(const DelayModelConfig& config
   return std::visit([](const auto& c) { return c.Make(); }, config);
 }
 
-// Reads the trace of a replayed delay (no-op for the other models).
-inline std::optional<core::Problem> LoadReplay(DelayModelConfig& config, const std::string& default_channel) {
-  if (auto* replay = std::get_if<ReplayDelay>(&config)) return replay->Load(default_channel);
-  return std::nullopt;
+// Names the channel of a replayed delay when it gives none (no-op for the other models).
+inline void NameReplay(DelayModelConfig& config, const std::string& default_channel) {
+  if (auto* replay = std::get_if<ReplayDelay>(&config); replay && replay->channel.empty())
+    replay->channel = default_channel;
 }
 
 }  // namespace twin::network

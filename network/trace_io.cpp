@@ -59,7 +59,7 @@ void WriteTraceCsv(std::ostream& out, const std::vector<NamedTrace>& traces) {
   }
 }
 
-Trace ReadTraceCsv(const std::string& path, const std::string& channel) {
+Trace ReadTraceCsv(const std::string& path, const std::string& channel, std::int64_t last_k) {
   std::ifstream in(path);
   if (!in) throw NetworkError(path + ": cannot open the trace file");
   std::string line;
@@ -99,10 +99,13 @@ Trace ReadTraceCsv(const std::string& path, const std::string& channel) {
       if (!(*d <= kMaxTraceDelayS)) fail("delay_s must be at most " + FormatNumber(kMaxTraceDelayS) + " s, got " + d_text);
       e.delay_ns = SecondsToTicks(*d);
     }
-    if (!trace.emplace(*k, e).second) fail("packet k = " + std::to_string(*k) + " appears twice");
+    if (*k <= last_k && !trace.emplace(*k, e).second) fail("packet k = " + std::to_string(*k) + " appears twice");
   }
   if (line_no == 0) throw NetworkError(path + ": the trace file is empty");
-  if (trace.empty()) throw NetworkError(path + ": no rows for channel '" + channel + "'");
+  if (trace.empty()) {
+    throw NetworkError(path + ": no rows for channel '" + channel + "'" +
+                       (last_k < std::numeric_limits<std::int64_t>::max() ? " up to k = " + std::to_string(last_k) : ""));
+  }
   return trace;
 }
 

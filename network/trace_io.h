@@ -8,6 +8,8 @@
 // with a single channel (header `k,delay_s`).
 #pragma once
 
+#include <cstdint>
+#include <limits>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -37,9 +39,11 @@ class TraceCsvWriter {
 
 void WriteTraceCsv(std::ostream& out, const std::vector<NamedTrace>& traces);
 
-// Reads the rows of `channel` (all rows when the file has no channel column).
-// Throws NetworkError "file:line: what" for malformed rows, negative delays,
-// duplicate k, or a file without rows for the channel.
-Trace ReadTraceCsv(const std::string& path, const std::string& channel);
+// Reads the rows of `channel` (all rows when the file has no channel column); rows of
+// k beyond `last_k` are checked but not kept (a run holds what it replays, however long
+// the file). Throws NetworkError "file:line: what" for malformed rows, negative
+// delays, duplicate k, or a file without rows for the channel.
+Trace ReadTraceCsv(const std::string& path, const std::string& channel,
+                   std::int64_t last_k = std::numeric_limits<std::int64_t>::max());
 
 }  // namespace twin::network

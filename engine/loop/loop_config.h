@@ -69,8 +69,7 @@ struct SensingConfig {
     v.Field("velocity_cutoff_hz", velocity_cutoff_hz, core::Positive(), "filtered: the low-pass cut-off f_c, Hz");
   }
   std::optional<core::Problem> Validate() {
-    if (auto p = network::LoadReplay(processing_delay, "processing"))
-      return core::Problem{"processing_delay." + p->key, p->message};
+    network::NameReplay(processing_delay, "processing");
     return std::nullopt;
   }
 };
@@ -101,7 +100,7 @@ struct ModelCompute {
     v.Required("delay", delay, "the compute time per frame (a delay model)");
   }
   std::optional<core::Problem> Validate() {
-    if (auto p = network::LoadReplay(delay, kComputeChannel)) return core::Problem{"delay." + p->key, p->message};
+    network::NameReplay(delay, kComputeChannel);
     return std::nullopt;
   }
   static constexpr const char* kComputeChannel = "vision_compute";
@@ -117,9 +116,10 @@ struct ReplayCompute {
   void Fields(V& v) {
     v.Path("file", file, "compute_times.csv of an earlier run, relative to the scene's folder");
   }
-  std::optional<core::Problem> Validate() {
+  // reads the trace's rows up to frame `last_k` (once the scene knows its run)
+  std::optional<core::Problem> Read(std::int64_t last_k) {
     try {
-      trace = std::make_shared<network::Trace>(network::ReadTraceCsv(file, ModelCompute::kComputeChannel));
+      trace = std::make_shared<network::Trace>(network::ReadTraceCsv(file, ModelCompute::kComputeChannel, last_k));
     } catch (const network::NetworkError& e) {
       return core::Problem{"file", e.what()};
     }

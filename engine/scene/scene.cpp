@@ -204,48 +204,46 @@ void ResolveRun(Scene& s, const SceneNode& root) {
   }
 }
 
-// a replayed trace must cover every packet the run sends: k = 0 .. last
-struct Replayed {
-  const network::Trace* trace = nullptr;
-  std::string file;
-};
-
-void CheckTrace(const SceneNode& root, const std::string& key, const Replayed& r, std::int64_t last) {
-  if (!r.trace || last < 0) return;
-  const auto begin = r.trace->lower_bound(0), end = r.trace->upper_bound(last);
+// A replayed trace is read once the run's last packet is known, only its rows up to
+// it kept (`read`: the reading's problem), and must cover every packet the run sends:
+// k = 0 .. last
+void CheckTrace(const SceneNode& root, const std::string& key, const std::string& file,
+                const std::optional<core::Problem>& read, const network::Trace* trace, std::int64_t last) {
+  if (read) Fail(root, key, read->message);
+  if (!trace || last < 0) return;
+  const auto begin = trace->lower_bound(0), end = trace->upper_bound(last);
   if (std::distance(begin, end) == last + 1) return;
   std::int64_t missing = 0;
   for (auto it = begin; it != end && it->first == missing; ++it) ++missing;
   Fail(root, key,
-       r.file + ": the trace has no row for k = " + std::to_string(missing) + "; the run needs k = 0.." +
+       file + ": the trace has no row for k = " + std::to_string(missing) + "; the run needs k = 0.." +
            std::to_string(last));
 }
 
-void CheckReplayCoverage(const Scene& s, const SceneNode& root, std::optional<std::int64_t> packets) {
+void ReadReplays(Scene& s, const SceneNode& root, std::optional<std::int64_t> packets) {
   const std::int64_t last =
       packets ? *packets - 1
               : static_cast<std::int64_t>(std::floor(s.simulation.duration_s / s.design.sampling.period_s + 1e-9));
-  auto replayed = [](const network::DelayModelConfig& d) {
-    const auto* r = std::get_if<network::ReplayDelay>(&d);
-    return r ? Replayed{r->trace.get(), r->file} : Replayed{};
+  // a trace the run does not use (the other sensing's) is read, not held to cover it
+  auto replay = [&](const std::string& key, network::DelayModelConfig& d, std::int64_t up_to, bool used = true) {
+    if (auto* r = std::get_if<network::ReplayDelay>(&d)) {
+      const auto problem = r->Read(std::max<std::int64_t>(up_to, 0));
+      CheckTrace(root, key + ".file", r->file, problem, r->trace.get(), used ? up_to : -1);
+    }
   };
-  const std::pair<const char*, const network::ChannelConfig*> links[] = {
-      {"network.sensor_to_controller", &s.network.sensor_to_controller.channel},
-      {"network.controller_to_actuator", &s.network.controller_to_actuator.channel}};
-  for (const auto& [name, c] : links) {
-    CheckTrace(root, std::string(name) + ".delay.file", replayed(c->delay), last);
-    if (c->jitter) CheckTrace(root, std::string(name) + ".jitter.file", replayed(*c->jitter), last);
+  for (auto [name, c] : {std::pair{"network.sensor_to_controller", &s.network.sensor_to_controller.channel},
+                         std::pair{"network.controller_to_actuator", &s.network.controller_to_actuator.channel}}) {
+    replay(std::string(name) + ".delay", c->delay, last);
+    if (c->jitter) replay(std::string(name) + ".jitter", *c->jitter, last);
   }
-  if (!s.vision_sensing()) {
-    CheckTrace(root, "sensing.processing_delay.file", replayed(s.sensing.processing_delay), last);
-    return;
-  }
+  const bool vision = s.vision_sensing();
+  replay("sensing.processing_delay", s.sensing.processing_delay, last, !vision);
   // frames k = 0 .. last-1 are taken (the exposure after the last trigger ends after the run)
-  if (const auto* m = std::get_if<ModelCompute>(&s.vision.compute_time)) {
-    CheckTrace(root, "vision.compute_time.delay.file", replayed(m->delay), last - 1);
-  }
-  if (const auto* r = std::get_if<ReplayCompute>(&s.vision.compute_time)) {
-    CheckTrace(root, "vision.compute_time.file", Replayed{r->trace.get(), r->file}, last - 1);
+  if (auto* m = std::get_if<ModelCompute>(&s.vision.compute_time))
+    replay("vision.compute_time.delay", m->delay, last - 1, vision);
+  if (auto* r = std::get_if<ReplayCompute>(&s.vision.compute_time)) {
+    const auto problem = r->Read(std::max<std::int64_t>(last - 1, 0));
+    CheckTrace(root, "vision.compute_time.file", r->file, problem, r->trace.get(), vision ? last - 1 : -1);
   }
 }
 
@@ -271,13 +269,13 @@ void CheckDesign(const Scene& s, const SceneNode& root) {
 
 void ResolveScene(Scene& s, const SceneNode& root, std::optional<std::int64_t> packets) {
   ResolveBodies(s, root);
+  ReadReplays(s, root, packets);
   s.design.plant = DesignModel(s.plant);
   ResolveController(s, root);
   ResolveBaseline(s, root);
   CheckSensingAndCamera(s, root);
   CheckDisturbance(s, root);
   ResolveRun(s, root);
-  CheckReplayCoverage(s, root, packets);
   CheckDesign(s, root);
 }
 

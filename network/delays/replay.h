@@ -1,7 +1,8 @@
 // replay {file[, channel]}: the delays (and losses) of a recorded trace (trace_io.h),
-// packet by packet; a packet the trace does not cover is an error. The file is read
-// when the configuration is validated (LoadReplay), relative paths from the scene's
-// folder; `channel` defaults to the link the delay belongs to.
+// packet by packet; a packet the trace does not cover is an error. Relative paths from
+// the scene's folder; `channel` defaults to the link the delay belongs to (NameReplay,
+// when validated). The file is read (Read) once the scene knows its run's last packet,
+// and only the rows up to it are kept.
 #pragma once
 
 #include <algorithm>
@@ -26,11 +27,10 @@ struct ReplayDelay {
     v.Path("file", file, "a trace CSV (channel,k,delay_s), relative to the scene's folder");
     v.Field("channel", channel, "the trace's channel to replay (default: the link's own name)");
   }
-  // reads the trace; `default_channel` names the channel when none is given
-  std::optional<core::Problem> Load(const std::string& default_channel) {
-    if (channel.empty()) channel = default_channel;
+  // reads the trace's rows up to packet `last_k`
+  std::optional<core::Problem> Read(std::int64_t last_k) {
     try {
-      trace = std::make_shared<Trace>(ReadTraceCsv(file, channel));
+      trace = std::make_shared<Trace>(ReadTraceCsv(file, channel, last_k));
     } catch (const NetworkError& e) {
       return core::Problem{"file", e.what()};
     }

@@ -114,5 +114,30 @@ TEST(TraceIo, MalformedRowsNameTheirLine) {
   std::filesystem::remove(path);
 }
 
+// a run holds the rows it replays, however long the file: the rows beyond are checked
+TEST(TraceIo, RowsBeyondTheLastPacketAreCheckedNotKept) {
+  const auto path = (std::filesystem::temp_directory_path() / "twin-long-trace.csv").string();
+  {
+    std::ofstream out(path);
+    out << "k,delay_s\n";
+    for (int k = 10000; k-- > 0;) out << k << ",0.00" << k % 10 << "\n";  // newest first
+  }
+  const Trace first = ReadTraceCsv(path, "sc", 49);
+  ASSERT_EQ(first.size(), 50u);
+  EXPECT_EQ(first.rbegin()->first, 49);
+  EXPECT_EQ(first.at(7).delay_ns, 7'000'000);
+  EXPECT_EQ(ReadTraceCsv(path, "sc").size(), 10000u);
+  std::ofstream(path, std::ios::app) << "12000,soon\n";
+  EXPECT_THROW(ReadTraceCsv(path, "sc", 49), NetworkError);
+  std::ofstream(path) << "k,delay_s\n60,0.1\n";
+  try {
+    ReadTraceCsv(path, "sc", 49);
+    ADD_FAILURE() << "read";
+  } catch (const NetworkError& e) {
+    EXPECT_NE(std::string(e.what()).find("no rows for channel 'sc' up to k = 49"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace twin::network

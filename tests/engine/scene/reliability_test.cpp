@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <regex>
 
+#include "engine/scene/scene.h"
 #include "scene_test_util.h"
 
 namespace twin {
@@ -124,6 +125,19 @@ TEST(Reliability, ReplayedTracesMustCoverTheRun) {
   const std::string trace = dir.Write("short.csv", "k,delay_s\n0,0.001\n1,0.002\n");
   ExpectRejected(Shipped("paper_section6.yaml"), "the trace has no row for k = 2; the run needs k = 0..50",
                  " --set 'network.sensor_to_controller.delay={model: replay, file: " + trace + "}'", false);
+}
+
+// was: a run held every row of the file (10^7 rows: 750 MB), not just the ones it replays
+TEST(Reliability, AReplayHoldsOnlyTheRowsItsRunReplays) {
+  TempDir dir;
+  std::string text = "k,delay_s\n";
+  for (int k = 0; k < 100000; ++k) text += std::to_string(k) + ",0.001\n";
+  const std::string trace = dir.Write("long.csv", text);
+  const engine::Scene s = engine::LoadScene(SourcePath("scenes/nipvss.yaml"),
+                            {"simulation.duration_s=1", "network.sensor_to_controller.delay={model: replay, file: " +
+                                                            trace + "}"});
+  const auto& replay = std::get<network::ReplayDelay>(s.network.sensor_to_controller.channel.delay);
+  EXPECT_EQ(replay.trace->size(), 51u);  // k = 0 .. 50 at Δ = 20 ms
 }
 
 TEST(Reliability, LtiPlantsAreBounded) {
