@@ -356,12 +356,19 @@ TEST(PngFile, ReadsAndWritesTheSamePixelsAsOpenCv) {
   // not a PNG, and a PNG cut short
   { std::ofstream(file) << "P5 2 2 255\n...."; }
   EXPECT_TRUE(ReadPngGray(file, &error).empty());
-  EXPECT_EQ(error, "no PNG signature");
+  EXPECT_EQ(error, "not a PNG image (no PNG signature)");
   const std::vector<unsigned char> png = EncodePng(random_image(CV_8UC1));
   { std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(png.data()), 60); }
   error.clear();
   EXPECT_TRUE(ReadPngGray(file, &error).empty());
-  EXPECT_FALSE(error.empty());
+  EXPECT_NE(error.find("not a PNG image libpng can read ("), std::string::npos) << error;
+  // one bound on the sides, read before the pixels are
+  for (const auto& [rows, cols, expect] : {std::tuple{2, 8193, "got 8193 × 2"}, {1, 5, "got 5 × 1"}}) {
+    const std::vector<unsigned char> bytes = EncodePng(cv::Mat(rows, cols, CV_8UC1, cv::Scalar(9)));
+    std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    EXPECT_TRUE(ReadPngGray(file, &error).empty());
+    EXPECT_EQ(error, std::string("the image must be 2 to 8192 pixels on a side, ") + expect);
+  }
   std::filesystem::remove(file);
 }
 

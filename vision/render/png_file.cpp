@@ -19,7 +19,7 @@ struct File {
 // libpng reports errors by longjmp; its message is kept here
 void OnError(png_structp png, png_const_charp message) {
   auto* error = static_cast<std::string*>(png_get_error_ptr(png));
-  if (error) *error = message;
+  if (error) *error = std::string("not a PNG image libpng can read (") + message + ")";
   png_longjmp(png, 1);
 }
 void OnWarning(png_structp, png_const_charp) {}
@@ -34,7 +34,7 @@ cv::Mat ReadPngGray(const std::string& file, std::string* error) {
   }
   unsigned char signature[8] = {0};
   if (std::fread(signature, 1, 8, in.f) != 8 || png_sig_cmp(signature, 0, 8) != 0) {
-    *error = "no PNG signature";
+    *error = "not a PNG image (no PNG signature)";
     return {};
   }
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, error, OnError, OnWarning);
@@ -56,7 +56,12 @@ cv::Mat ReadPngGray(const std::string& file, std::string* error) {
   png_read_info(png, info);
   const png_uint_32 width = png_get_image_width(png, info), height = png_get_image_height(png, info);
   const int color = png_get_color_type(png, info), depth = png_get_bit_depth(png, info);
-  if (width > 16384 || height > 16384) png_error(png, "larger than 16384 pixels on a side");
+  if (width < kMinPngSidePx || height < kMinPngSidePx || width > kMaxPngSidePx || height > kMaxPngSidePx) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    *error = "the image must be " + std::to_string(kMinPngSidePx) + " to " + std::to_string(kMaxPngSidePx) +
+             " pixels on a side, got " + std::to_string(width) + " × " + std::to_string(height);
+    return {};
+  }
   // the transformations of OpenCV's PNG decoder for a grey 8-bit result
   if (depth == 16) png_set_strip_16(png);
   if (color == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);

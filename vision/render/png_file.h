@@ -11,7 +11,9 @@ namespace twin::vision {
 // The PNG `file` as 8-bit grey, converted as cv::imread(file, cv::IMREAD_GRAYSCALE)
 // does: 16-bit samples cut to their high byte, a palette expanded, alpha dropped and
 // colour weighted 0.299 R + 0.587 G + 0.114 B. An empty matrix, with `error` set, when
-// the file is not a PNG that libpng can read.
+// the file is not a PNG that libpng can read or is not kMinPngSidePx to kMaxPngSidePx
+// pixels on a side (checked before its pixels are read: a 8192² image is 64 MB).
+inline constexpr unsigned kMinPngSidePx = 2, kMaxPngSidePx = 8192;
 cv::Mat ReadPngGray(const std::string& file, std::string* error);
 
 // `image` (8-bit grey, 8-bit BGR as OpenCV keeps colour, or 16-bit grey) encoded as a

@@ -27,9 +27,7 @@ cv::Mat ReadReflectanceImage(const std::string& file) {
   if (!std::filesystem::is_regular_file(file, ec)) throw RenderError(file + ": cannot open the file");
   std::string error;
   const cv::Mat image = ReadPngGray(file, &error);
-  if (image.empty()) throw RenderError(file + ": not a PNG image (" + error + ")");
-  if (image.cols < 2 || image.rows < 2 || image.cols > 8192 || image.rows > 8192)
-    throw RenderError(file + ": the image must be 2 to 8192 pixels on a side");
+  if (image.empty()) throw RenderError(file + ": " + error);
   return image;
 }
 
