@@ -193,6 +193,73 @@ TEST(Calibrate, TheFileReadsBackAndBadFilesAreNamed) {
   std::filesystem::remove_all(dir);
 }
 
+// was: each of these validated and ran with every frame "without a detection"
+TEST(Calibrate, WhatCannotBeThisCameraIsRefusedAtItsKey) {
+  const auto dir = std::filesystem::temp_directory_path() / "twin-calibration-camera-test";
+  std::filesystem::create_directories(dir);
+  const std::string file = (dir / "calib.yaml").string();
+  auto error = [&](const Calibration& c) {
+    CalibrationResult r;
+    r.calibration = c;
+    std::ofstream(file) << CalibrationYaml(r, CalibrationOptions{});
+    try {
+      ReadCalibration(file);
+    } catch (const CalibrationError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const Calibration good = Calibration::Ideal(CameraConfig{});
+  EXPECT_EQ(error(good), "no error");
+  auto with = [&](auto change) {
+    Calibration c = good;
+    change(c);
+    return error(c);
+  };
+  auto rotated = [](double deg) {  // the camera turned about its x axis
+    const double a = deg * M_PI / 180;
+    return cv::Matx33d(1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a));
+  };
+  for (const auto& [what, expect] : std::vector<std::pair<std::string, std::string>>{
+           {with([](Calibration& c) { c.K(0, 0) = 1e300; }), "camera_matrix: fx and fy must lie in [178.571, 17857.1]"},
+           {with([](Calibration& c) { c.K(1, 1) = 1e-300; }), "camera_matrix: fx and fy must lie in"},
+           {with([](Calibration& c) { c.K(1, 1) *= 1.2; }), "camera_matrix: fx and fy differ by more than 5 %"},
+           {with([](Calibration& c) { c.K(0, 2) = 700; }), "camera_matrix: the principal point (cx, cy) must lie on the sensor"},
+           {with([](Calibration& c) { c.D[0] = 1e6; }), "distortion_coefficients: each must lie in [-10, 10]"},
+           {with([](Calibration& c) { c.R = c.R * -1.0; }), "plane_rotation: not a rotation matrix"},
+           // 1 cm in front of the cart's face, the rail plane 10 cm ahead of it
+           {with([&](Calibration& c) { c.t = cv::Vec3d(0, 0.2, 0.01); }), "plane_translation: the camera must be at least 0.05 m in front"},
+           {with([&](Calibration& c) { c.R = rotated(85) * c.R, c.t = rotated(85) * c.t; }),
+            "plane_rotation: the rail plane is seen 85° from face-on; at most 80°"},
+       }) {
+    EXPECT_NE(what.find(file + ": " + expect), std::string::npos) << what << "\nexpected: " << expect;
+  }
+  EXPECT_EQ(with([&](Calibration& c) { c.R = rotated(60) * c.R, c.t = rotated(60) * c.t; }), "no error");
+  // a matrix's shape, said as it is
+  CalibrationResult r;
+  r.calibration = good;
+  std::string text = CalibrationYaml(r, CalibrationOptions{});
+  const size_t at = text.find("camera_matrix:");
+  const size_t end = text.find("distortion_coefficients:");
+  std::ofstream(file) << text.substr(0, at) + "camera_matrix: 5\n" + text.substr(end);
+  try {
+    ReadCalibration(file);
+    ADD_FAILURE() << "read";
+  } catch (const CalibrationError& e) {
+    EXPECT_NE(std::string(e.what()).find("camera_matrix: expected a 3×3 !!opencv-matrix (rows, cols, dt, data), got a number"),
+              std::string::npos) << e.what();
+  }
+  const size_t data = text.find("data:", at);
+  std::ofstream(file) << text.substr(0, data) + "data: [ 700., 0., 329. ]\n" + text.substr(end);
+  try {
+    ReadCalibration(file);
+    ADD_FAILURE() << "read";
+  } catch (const CalibrationError& e) {
+    EXPECT_NE(std::string(e.what()).find("camera_matrix: expected 9 values in data, got 3"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Calibrate, TheEstimatorWithTheCalibrationFindsTheBench) {
   const CameraConfig cam;
   const CalibrationResult r = CalibrateWithCheckerboard(cam, LightConfig{}, rig::Bodies{}, CalibrationOptions{});

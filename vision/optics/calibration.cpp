@@ -1,6 +1,8 @@
 #include "vision/optics/calibration.h"
 
 #include <cmath>
+#include <cstdio>
+#include <opencv2/core/utils/logger.hpp>
 
 namespace twin::vision {
 
@@ -62,45 +64,105 @@ bool Calibration::NormalizedToPlane(const std::vector<cv::Point2d>& n, std::vect
   return all;
 }
 
+namespace {
+
+std::string Number(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", x);
+  return text;
+}
+
+std::string Describe(const cv::FileNode& n) {
+  if (n.isInt() || n.isReal()) return "a number";
+  if (n.isString()) return "a text";
+  if (n.isSeq()) return "a list";
+  return "a map without rows, cols and data";
+}
+
+// an !!opencv-matrix of exactly rows × cols finite values
+cv::Mat ReadMatrix(const cv::FileStorage& fs, const std::string& file, const std::string& key, int rows, int cols) {
+  const cv::FileNode n = fs[key];
+  auto fail = [&](const std::string& what) { throw CalibrationError(file + ": " + key + ": " + what); };
+  const std::string shape = std::to_string(rows) + "×" + std::to_string(cols);
+  if (n.empty() || n.isNone()) fail("missing");
+  if (!n.isMap() || n["rows"].empty() || n["cols"].empty() || !n["data"].isSeq())
+    fail("expected a " + shape + " !!opencv-matrix (rows, cols, dt, data), got " + Describe(n));
+  if (static_cast<int>(n["rows"]) != rows || static_cast<int>(n["cols"]) != cols)
+    fail("expected a " + shape + " matrix, got " + std::to_string(static_cast<int>(n["rows"])) + "×" +
+         std::to_string(static_cast<int>(n["cols"])));
+  if (n["data"].size() != static_cast<size_t>(rows * cols))
+    fail("expected " + std::to_string(rows * cols) + " values in data, got " + std::to_string(n["data"].size()));
+  cv::Mat m;
+  try {
+    n >> m;
+  } catch (const cv::Exception& e) {
+    fail("not a matrix OpenCV can read (" + e.err + ")");
+  }
+  m.convertTo(m, CV_64F);
+  m = m.reshape(1, rows);
+  for (double v : cv::Mat_<double>(m))
+    if (!std::isfinite(v)) fail("values must be finite");
+  return m;
+}
+
+// what a camera of this model can be: its lens (camera_model.h's 1 to 100 mm on 5.6 µm
+// square pixels), its principal point on the sensor, its distortion within the scene's
+// bounds, and the rail plane in front of it and not seen edge-on
+void CheckCamera(const Calibration& c, const std::string& file) {
+  auto fail = [&](const std::string& key, const std::string& what) {
+    throw CalibrationError(file + ": " + key + ": " + what);
+  };
+  const double f_lo = 1e-3 / CameraConfig::kPixelSizeM, f_hi = 100e-3 / CameraConfig::kPixelSizeM;
+  const double fx = c.K(0, 0), fy = c.K(1, 1);
+  if (!(fx >= f_lo && fx <= f_hi && fy >= f_lo && fy <= f_hi))
+    fail("camera_matrix", "fx and fy must lie in [" + Number(f_lo) + ", " + Number(f_hi) +
+                              "] px (a 1 to 100 mm lens on 5.6 µm pixels), got " + Number(fx) + ", " +
+                              Number(fy));
+  if (std::abs(fx / fy - 1) > 0.05) fail("camera_matrix", "fx and fy differ by more than 5 % (the pixels are square)");
+  if (c.K(0, 1) != 0 || c.K(1, 0) != 0 || c.K(2, 0) != 0 || c.K(2, 1) != 0 || c.K(2, 2) != 1)
+    fail("camera_matrix", "expected [fx 0 cx; 0 fy cy; 0 0 1]");
+  if (!(c.K(0, 2) >= 0 && c.K(0, 2) <= c.width_px - 1 && c.K(1, 2) >= 0 && c.K(1, 2) <= c.height_px - 1))
+    fail("camera_matrix", "the principal point (cx, cy) must lie on the sensor");
+  for (int i = 0; i < 5; ++i)
+    if (!(std::abs(c.D[i]) <= 10)) fail("distortion_coefficients", "each must lie in [-10, 10] as camera.distortion's");
+  if (cv::norm(c.R * c.R.t() - cv::Matx33d::eye()) > 1e-6 || cv::determinant(c.R) < 0)
+    fail("plane_rotation", "not a rotation matrix");
+  if (!(c.t[2] > 0)) fail("plane_translation", "the plane must lie in front of the camera");
+  if (!(c.Centre()[2] >= 0.05))
+    fail("plane_translation", "the camera must be at least 0.05 m in front of the rail plane (the nearest a lens "
+                              "focuses), got " + Number(c.Centre()[2]) + " m");
+  // the plane's normal against the optical axis: beyond 80° the rail's image is a line
+  const double tilt_deg = std::acos(std::min(1.0, std::abs(c.R(2, 2)))) * 180 / M_PI;
+  if (tilt_deg > 80) fail("plane_rotation", "the rail plane is seen " + Number(tilt_deg) + "° from face-on; at most 80°");
+}
+
+}  // namespace
+
 Calibration ReadCalibration(const std::string& file) {
   cv::FileStorage fs;
+  // OpenCV would print its own parse errors: they are in the message
+  const cv::utils::logging::LogLevel level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   try {
-    if (!fs.open(file, cv::FileStorage::READ)) throw CalibrationError(file + ": cannot open the calibration file");
+    const bool opened = fs.open(file, cv::FileStorage::READ);
+    cv::utils::logging::setLogLevel(level);
+    if (!opened) throw CalibrationError(file + ": cannot open the calibration file");
   } catch (const cv::Exception& e) {
+    cv::utils::logging::setLogLevel(level);
     throw CalibrationError(file + ": not an OpenCV FileStorage file (" + e.err + ")");
   }
-  auto matrix = [&](const char* key, int rows, int cols) {
-    cv::Mat m;
-    try {
-      fs[key] >> m;
-    } catch (const cv::Exception&) {
-    }
-    if (m.empty()) throw CalibrationError(file + ": " + key + ": missing");
-    if (m.total() != static_cast<size_t>(rows * cols))
-      throw CalibrationError(file + ": " + key + ": expected " + std::to_string(rows * cols) + " values, got " +
-                             std::to_string(m.total()));
-    m.convertTo(m, CV_64F);
-    m = m.reshape(1, rows);
-    for (double v : cv::Mat_<double>(m))
-      if (!std::isfinite(v)) throw CalibrationError(file + ": " + key + ": values must be finite");
-    return m;
-  };
   Calibration c;
-  cv::Mat K = matrix("camera_matrix", 3, 3), D = matrix("distortion_coefficients", 1, 5);
-  cv::Mat R = matrix("plane_rotation", 3, 3), t = matrix("plane_translation", 3, 1);
-  c.K = cv::Matx33d(K);
+  c.K = cv::Matx33d(ReadMatrix(fs, file, "camera_matrix", 3, 3));
+  const cv::Mat D = ReadMatrix(fs, file, "distortion_coefficients", 1, 5);
   for (int i = 0; i < 5; ++i) c.D[i] = D.at<double>(0, i);
-  c.R = cv::Matx33d(R);
+  c.R = cv::Matx33d(ReadMatrix(fs, file, "plane_rotation", 3, 3));
+  const cv::Mat t = ReadMatrix(fs, file, "plane_translation", 3, 1);
   c.t = cv::Vec3d(t.at<double>(0), t.at<double>(1), t.at<double>(2));
   c.width_px = static_cast<int>(fs["image_width"].real());
   c.height_px = static_cast<int>(fs["image_height"].real());
   if (c.width_px != CameraConfig::kWidthPx || c.height_px != CameraConfig::kHeightPx)
     throw CalibrationError(file + ": image_width, image_height: " + std::to_string(c.width_px) + "×" +
                            std::to_string(c.height_px) + " is not the camera's 659×494");
-  if (!(c.K(0, 0) > 0 && c.K(1, 1) > 0)) throw CalibrationError(file + ": camera_matrix: fx and fy must be > 0");
-  if (cv::norm(c.R * c.R.t() - cv::Matx33d::eye()) > 1e-6)
-    throw CalibrationError(file + ": plane_rotation: not a rotation matrix");
-  if (!(c.t[2] > 0)) throw CalibrationError(file + ": plane_translation: the plane must lie in front of the camera");
+  CheckCamera(c, file);
   return c;
 }
 
