@@ -4,7 +4,7 @@
 #include <cassert>
 #include <chrono>
 
-#include "engine/loop/delay_bounds.h"
+#include "engine/loop/run_warnings.h"
 #include "engine/loop/loop_state.h"
 #include "engine/loop/metrics.h"
 #include "engine/loop/sensing.h"
@@ -248,7 +248,7 @@ void OnImpulse(LoopState& loop, const Event& e) {
 }  // namespace
 
 void Start(LoopState& loop) {
-  loop.result.warnings = DelayBoundWarnings(loop.config);
+  loop.result.warnings = RunWarnings(loop.config);
   loop.queue.Push(0, EventType::kSample, 0);
   loop.queue.Push(0, EventType::kControl, 0);
   loop.queue.Push(loop.end_ns, EventType::kEnd, 0);

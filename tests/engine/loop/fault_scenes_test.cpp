@@ -2,11 +2,13 @@
 // counter of the run agrees with its samples.csv row by row.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
 
 #include "engine/loop/closed_loop.h"
+#include "engine/loop/run_warnings.h"
 #include "engine/outputs/run_files.h"
 #include "engine/scene/scene.h"
 #include "scene_test_util.h"
@@ -95,11 +97,35 @@ TEST(FaultScenes, StatusAndCountersAgreeWithSamples) {
     if (c.scene == "dark_exposure") {
       EXPECT_EQ(r.frames_without_detection, r.frames);
     }
+    // the bench out of view is warned of where it is out of view, and only there
+    const bool warned = std::any_of(r.warnings.begin(), r.warnings.end(), [](const std::string& w) {
+      return w.find("the bench is not all in the camera's 659×494 view") != std::string::npos;
+    });
+    EXPECT_EQ(warned, c.scene == "leaving_view");
     if (c.scene == "leaving_view") {
       EXPECT_GT(r.frames_without_detection, 0);
       EXPECT_LT(r.frames_without_detection, r.frames);
+      EXPECT_NE(r.warnings.back().find("the pivot at the travel's right end (x = 0.5 m, y = 0 m) at (865, 389) px"),
+                std::string::npos) << r.warnings.back();
     }
   }
+}
+
+// the pinhole's image decides: the camera turned away sees nothing of the bench, or
+// has it behind; ground truth has no view to warn of
+TEST(FaultScenes, ABenchOutOfViewIsWarnedOfPointByPoint) {
+  const std::string nipvss = SourcePath("scenes/nipvss.yaml");
+  EXPECT_TRUE(BenchViewWarnings(LoadScene(nipvss)).empty());
+  const auto away = BenchViewWarnings(LoadScene(nipvss, {"camera.look_at_m=[3, 0.2, 0]"}));
+  ASSERT_EQ(away.size(), 1u);
+  for (const char* point : {"left end", "centre", "right end", "rod's tip"})
+    EXPECT_NE(away[0].find(point), std::string::npos) << away[0];
+  const auto behind =
+      BenchViewWarnings(LoadScene(nipvss, {"camera.position_m=[0, 0.2, 1.45]", "camera.look_at_m=[0, 0.2, 3]"}));
+  ASSERT_EQ(behind.size(), 1u);
+  EXPECT_NE(behind[0].find("the pivot at the travel's centre (x = 0 m, y = 0 m) behind the camera"), std::string::npos)
+      << behind[0];
+  EXPECT_TRUE(BenchViewWarnings(LoadScene(nipvss, {"camera.look_at_m=[3, 0.2, 0]", "sensing.source=ground_truth"})).empty());
 }
 
 }  // namespace
