@@ -260,6 +260,19 @@ TEST(Calibrate, WhatCannotBeThisCameraIsRefusedAtItsKey) {
   std::filesystem::remove_all(dir);
 }
 
+// was: "found in 0 of 0 views"
+TEST(Calibrate, ABoardThatCannotFitTheViewIsSaidToBeTooLarge) {
+  CalibrationOptions options;
+  options.board.square_m = 1.0;
+  try {
+    CalibrateWithCheckerboard(CameraConfig{}, LightConfig{}, rig::Bodies{}, options);
+    ADD_FAILURE() << "calibrated";
+  } catch (const CalibrationError& e) {
+    EXPECT_NE(std::string(e.what()).find("the board (10 × 7 m) fits in the view in 0 of the"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Calibrate, TheEstimatorWithTheCalibrationFindsTheBench) {
   const CameraConfig cam;
   const CalibrationResult r = CalibrateWithCheckerboard(cam, LightConfig{}, rig::Bodies{}, CalibrationOptions{});

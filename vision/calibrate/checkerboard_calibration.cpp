@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
@@ -127,6 +128,16 @@ CalibrationResult CalibrateWithCheckerboard(const CameraConfig& camera, const Li
   CameraSensor sensor(camera, light, bench, NormalTable(noise));
   const Calibration truth = Calibration::Ideal(camera);  // only to keep the board in view
   const Views views = TakeViews(sensor, truth, o, noise);
+  if (views.rendered < 10) {
+    // 50 poses tried for each view asked for
+    const double w_m = (o.board.cols + 1) * o.board.square_m, h_m = (o.board.rows + 1) * o.board.square_m;
+    char what[256];
+    std::snprintf(what, sizeof what,
+                  "the board (%.3g × %.3g m) fits in the view in %d of the %d poses tried at 0.75 to 1.4 m from the "
+                  "camera: too few to calibrate; use a smaller board (checkerboard.square_m, cols, rows)",
+                  w_m, h_m, views.rendered, 50 * o.views);
+    throw CalibrationError(what);
+  }
   CalibrationResult r;
   r.views_rendered = views.rendered;
   r.views_used = static_cast<int>(views.image_points.size());
