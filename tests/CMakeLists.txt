@@ -37,6 +37,7 @@ twin_test(engine_tests
   engine/scene/scene_test.cpp
   engine/scene/scene_roundtrip_test.cpp
   engine/scene/scene_fuzz_test.cpp
+  engine/scene/asset_fuzz_test.cpp
   engine/scene/reliability_test.cpp
   engine/outputs/samples_csv_test.cpp
   engine/outputs/video_test.cpp

@@ -51,6 +51,12 @@ cv::Mat ReadPngGray(const std::string& file, std::string* error) {
     png_destroy_read_struct(&png, &info, nullptr);
     return {};
   }
+  // a chunk's length is the file's word, and libpng holds an ancillary chunk (text, a
+  // colour profile) whole, warning only when it is too large: the ancillary chunks,
+  // which the grey image does not use, are skipped unread (unknown ones are by default)
+  static const png_byte kSkipped[] = "tEXt\0zTXt\0iTXt\0iCCP\0sPLT\0eXIf\0tIME\0pHYs\0gAMA\0cHRM\0sRGB\0bKGD\0"
+                                     "hIST\0sBIT\0sCAL\0oFFs\0pCAL\0tRNS";
+  png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, kSkipped, static_cast<int>(sizeof kSkipped / 5));
   png_init_io(png, in.f);
   png_set_sig_bytes(png, 8);
   png_read_info(png, info);
