@@ -42,6 +42,7 @@ twin_test(engine_tests
   engine/outputs/samples_csv_test.cpp
   engine/outputs/video_test.cpp
   engine/bench/bench_test.cpp
+  engine/bench/bench_scene_test.cpp
   engine/serve/serve_test.cpp
   engine/cli/cli_test.cpp
   engine/cli/cli_run_test.cpp
@@ -99,6 +100,15 @@ add_test(NAME Interrupt.SignalsLeaveNoPartialFiles
 # twin serve and twin control on loopback: lockstep equals twin run, a killed peer, refusals
 add_test(NAME Serve.LockstepCommandLineOnLoopback
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/serve_cli_test.sh $<TARGET_FILE:twin> ${PROJECT_SOURCE_DIR}/scenes)
+
+# shards from two copies of the project at different paths merge anywhere; bad sets refused
+add_test(NAME Bench.ShardsFromTwoCopiesMergeAnywhere
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shards_test.sh $<TARGET_FILE:twin> ${PROJECT_SOURCE_DIR})
+
+# scripts/slurm on a one-node cluster of this machine's own daemons: equal to one run,
+# a failed shard named and retried
+add_test(NAME Slurm.SubmitMergeAndRetryOnOneNode
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:twin> ${PROJECT_SOURCE_DIR})
 
 # the Python module (tests/python): one test per file, so that CTest runs them side by
 # side; pytest's exit code 5 (no test collected) fails as any other

@@ -24,9 +24,11 @@
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "engine/bench/bench_scene.h"
 #include "engine/loop/closed_loop.h"
 #include "engine/scene/scene.h"
 
@@ -71,7 +73,7 @@ struct BenchRun {
 // The points of a sweep, each the settings of its axes.
 std::vector<std::vector<Setting>> SweepPoints(const SweepConfig& sweep);
 
-std::vector<BenchJob> BenchJobs(const Scene& scene);
+std::vector<BenchJob> BenchJobs(const BenchConfig& bench);
 
 // The camera of one seed under bench.randomize_camera (scene.h), drawn from the seed's
 // "bench/randomize" stream.
@@ -88,6 +90,8 @@ void SearchMargin(const MarginConfig& m, const std::function<bool(double)>& surv
 struct Shard {
   int index = 0, count = 1;
 };
+// "i/N" with 0 ≤ i < N; none for anything else
+std::optional<Shard> ParseShard(const std::string& text);
 
 // One job's run(s): a nominal or sweep run, or a margin's bisection. `csv`, when not
 // null, receives the nominal run's samples.csv. `law`, when set, is the job's
@@ -117,12 +121,12 @@ std::vector<BenchRun> RunBench(const Scene& scene, const Shard& shard, int worke
 
 // Aggregates over all runs (every job of the scene once). Throws std::runtime_error
 // when runs are missing or duplicated.
-nlohmann::json BenchResults(const Scene& scene, const std::vector<BenchRun>& runs);
+nlohmann::json BenchResults(const BenchScene& scene, const std::vector<BenchRun>& runs);
 
 nlohmann::json RunsToJson(const std::vector<BenchRun>& runs);
 std::vector<BenchRun> RunsFromJson(const nlohmann::json& j);
 
-std::string BenchReport(const Scene& scene, const nlohmann::json& results, const std::vector<BenchRun>& runs);
+std::string BenchReport(const BenchScene& scene, const nlohmann::json& results, const std::vector<BenchRun>& runs);
 
 // mean and half-width of the 95% confidence interval (Student t), for tests too
 struct Interval {

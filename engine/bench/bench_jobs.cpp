@@ -2,6 +2,7 @@
 // margins, the scene each runs, and one job's run (bench.h).
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "engine/bench/bench.h"
@@ -58,9 +59,18 @@ std::vector<std::vector<Setting>> SweepPoints(const SweepConfig& sweep) {
   return points;
 }
 
-std::vector<BenchJob> BenchJobs(const Scene& scene) {
+std::optional<Shard> ParseShard(const std::string& text) {
+  Shard s;
+  char slash = 0;
+  std::istringstream in(text);
+  if (!(in >> s.index >> slash >> s.count) || slash != '/' || !in.eof() || s.count < 1 || s.index < 0 ||
+      s.index >= s.count)
+    return std::nullopt;
+  return s;
+}
+
+std::vector<BenchJob> BenchJobs(const BenchConfig& b) {
   std::vector<BenchJob> jobs;
-  const BenchConfig& b = scene.bench;
   auto add = [&](const std::string& kind, int point, const std::vector<Setting>& settings) {
     for (const std::string& c : b.controllers)
       for (int i = 0; i < b.seeds; ++i) {

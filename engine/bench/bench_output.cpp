@@ -34,7 +34,8 @@ void Plots(const std::string& out_dir) {
   }
 }
 
-void WriteAggregates(const Scene& scene, const std::vector<BenchRun>& runs, const std::string& out_dir, bool plots) {
+void WriteAggregates(const BenchScene& scene, const std::vector<BenchRun>& runs, const std::string& out_dir,
+                     bool plots) {
   nlohmann::json results;
   try {
     results = BenchResults(scene, runs);
@@ -46,10 +47,11 @@ void WriteAggregates(const Scene& scene, const std::vector<BenchRun>& runs, cons
   if (plots) Plots(out_dir);
 }
 
-nlohmann::json MetaToJson(const BenchMeta& m) {
-  return {{"scene_file", fs::absolute(m.scene_file).string()},
-          {"overrides", m.overrides},
-          {"shard", std::to_string(m.shard.index) + "/" + std::to_string(m.shard.count)}};
+std::string ShardText(const Shard& s) { return std::to_string(s.index) + "/" + std::to_string(s.count); }
+
+nlohmann::ordered_json MetaToJson(const BenchScene& scene, const std::vector<std::string>& overrides,
+                                  const Shard& shard) {
+  return {{"shard", ShardText(shard)}, {"overrides", overrides}, {"scene", BenchSceneToJson(scene)}};
 }
 
 // what `twin bench` and `twin merge` write in their folder
@@ -67,9 +69,75 @@ OutputDir MakeDirs(const std::string& dir, bool force) {
   return out;
 }
 
+// one shard's folder as the merge reads it
+struct ShardFiles {
+  std::string dir;
+  Shard shard;
+  std::vector<std::string> overrides;
+  BenchScene scene;
+  std::vector<BenchRun> runs;
+};
+
+// a shard's file that is not what a bench writes is the user's to mend, named
+template <class Use>
+void ReadJson(const std::string& file, const Use& use) {
+  std::ifstream in(file);
+  if (!in) throw OutputError(file + ": not a bench output (missing)");
+  try {
+    use(nlohmann::json::parse(in));
+  } catch (const nlohmann::json::exception& e) {
+    throw OutputError(file + ": not a bench output file of this version (" + e.what() + ")");
+  }
+}
+
+ShardFiles ReadShard(const std::string& dir) {
+  ShardFiles s;
+  s.dir = dir;
+  const std::string meta = dir + "/bench_meta.json";
+  ReadJson(meta, [&](const nlohmann::json& j) {
+    const std::string text = j.at("shard").get<std::string>();
+    const std::optional<Shard> shard = ParseShard(text);
+    if (!shard) throw OutputError(meta + ": shard \"" + text + "\" is not i/N");
+    s.shard = *shard;
+    s.overrides = j.at("overrides").get<std::vector<std::string>>();
+    s.scene = BenchSceneFromJson(j.at("scene"), meta);
+  });
+  ReadJson(dir + "/runs.json", [&](const nlohmann::json& j) { s.runs = RunsFromJson(j); });
+  return s;
+}
+
+// the shards are one complete set of one scene: each i/N of one N exactly once
+void CheckShardSet(const std::vector<ShardFiles>& shards) {
+  const ShardFiles& first = shards.front();
+  const int n = first.shard.count;
+  std::vector<const ShardFiles*> by_index(static_cast<size_t>(n), nullptr);
+  for (const ShardFiles& s : shards) {
+    if (s.scene.sha256 != first.scene.sha256) {
+      std::string what;
+      for (const std::string& d : IdentityDifferences(s.scene.identity, first.scene.identity))
+        what += "\n  " + d;
+      throw OutputError(s.dir + ": this shard ran another scene than " + first.dir + " (" + s.scene.name + " " +
+                        s.scene.sha256.substr(0, 12) + " here, " + first.scene.name + " " +
+                        first.scene.sha256.substr(0, 12) + " there):" + what);
+    }
+    if (s.shard.count != n)
+      throw OutputError(s.dir + ": shard " + ShardText(s.shard) + " of another split than " + first.dir +
+                        " (shard " + ShardText(first.shard) + ")");
+    const ShardFiles*& slot = by_index[static_cast<size_t>(s.shard.index)];
+    if (slot) throw OutputError(s.dir + " and " + slot->dir + " are both shard " + ShardText(s.shard));
+    slot = &s;
+  }
+  std::string missing;
+  for (int i = 0; i < n; ++i)
+    if (!by_index[static_cast<size_t>(i)]) missing += (missing.empty() ? "" : ", ") + ShardText({i, n});
+  if (!missing.empty())
+    throw OutputError("the shards are incomplete: " + missing + " missing (" + std::to_string(shards.size()) +
+                      " of " + std::to_string(n) + " given)");
+}
+
 }  // namespace
 
-BenchPool BenchToDirectory(const Scene& scene, const BenchMeta& meta, const std::string& out_dir, int workers,
+BenchPool BenchToDirectory(const Scene& scene, const Shard& shard, const std::string& out_dir, int workers,
                            bool plots, bool show_progress, bool force) {
   const OutputDir out = MakeDirs(out_dir, force);
   auto progress = [&](int done, int total) {
@@ -80,52 +148,28 @@ BenchPool BenchToDirectory(const Scene& scene, const BenchMeta& meta, const std:
   BenchPool pool;
   try {
     runs = RunBench(
-        scene, meta.shard, workers, progress,
+        scene, shard, workers, progress,
         [&](const BenchJob& j, const std::string& csv) { series.emplace_back(j.controller, csv); }, &pool);
   } catch (const core::Interrupted&) {
     out.Abandon();
     throw;
   }
   if (show_progress) std::fprintf(stderr, "\n");
+  const BenchScene described = DescribeBenchScene(scene);
   for (const auto& [name, csv] : series) WriteFileAtomically(out_dir + "/timeseries/" + name + ".csv", csv);
   WriteFileAtomically(out_dir + "/runs.json", RunsToJson(runs).dump(1) + "\n");
-  WriteFileAtomically(out_dir + "/bench_meta.json", MetaToJson(meta).dump(2) + "\n");
-  if (meta.shard.count == 1) WriteAggregates(scene, runs, out_dir, plots);
+  WriteFileAtomically(out_dir + "/bench_meta.json", MetaToJson(described, scene.overrides, shard).dump(2) + "\n");
+  if (shard.count == 1) WriteAggregates(described, runs, out_dir, plots);
   return pool;
 }
 
 void MergeBenchDirectories(const std::vector<std::string>& shard_dirs, const std::string& out_dir, bool plots,
                            bool force) {
+  std::vector<ShardFiles> shards;
+  for (const std::string& dir : shard_dirs) shards.push_back(ReadShard(dir));
+  CheckShardSet(shards);
   std::vector<BenchRun> runs;
-  nlohmann::json first_meta;
-  // a shard's file that is not what a bench writes is the user's to mend, named
-  auto read_json = [](const std::string& file, const auto& use) {
-    std::ifstream in(file);
-    if (!in) throw OutputError(file + ": not a bench output (missing)");
-    try {
-      use(nlohmann::json::parse(in));
-    } catch (const nlohmann::json::exception& e) {
-      throw OutputError(file + ": not a bench output file of this version (" + e.what() + ")");
-    }
-  };
-  for (const std::string& dir : shard_dirs) {
-    nlohmann::json meta;
-    read_json(dir + "/bench_meta.json", [&](const nlohmann::json& j) {
-      meta = j;
-      (void)meta.at("scene_file").get<std::string>();
-      (void)meta.at("overrides").get<std::vector<std::string>>();
-    });
-    if (first_meta.is_null()) {
-      first_meta = meta;
-    } else if (meta["scene_file"] != first_meta["scene_file"] || meta["overrides"] != first_meta["overrides"]) {
-      throw OutputError(dir + ": this shard ran another scene or other overrides than " + shard_dirs.front());
-    }
-    read_json(dir + "/runs.json", [&](const nlohmann::json& j) {
-      for (const BenchRun& r : RunsFromJson(j)) runs.push_back(r);
-    });
-  }
-  const Scene scene =
-      LoadScene(first_meta["scene_file"].get<std::string>(), first_meta["overrides"].get<std::vector<std::string>>());
+  for (const ShardFiles& s : shards) runs.insert(runs.end(), s.runs.begin(), s.runs.end());
   MakeDirs(out_dir, force);
   for (const std::string& dir : shard_dirs) {
     if (!fs::exists(fs::path(dir) / "timeseries")) continue;
@@ -135,12 +179,10 @@ void MergeBenchDirectories(const std::vector<std::string>& shard_dirs, const std
     }
   }
   std::sort(runs.begin(), runs.end(), [](const BenchRun& a, const BenchRun& b) { return a.job.index < b.job.index; });
+  const ShardFiles& first = shards.front();
   WriteFileAtomically(out_dir + "/runs.json", RunsToJson(runs).dump(1) + "\n");
-  BenchMeta merged;
-  merged.scene_file = first_meta["scene_file"].get<std::string>();
-  merged.overrides = first_meta["overrides"].get<std::vector<std::string>>();
-  WriteFileAtomically(out_dir + "/bench_meta.json", MetaToJson(merged).dump(2) + "\n");
-  WriteAggregates(scene, runs, out_dir, plots);
+  WriteFileAtomically(out_dir + "/bench_meta.json", MetaToJson(first.scene, first.overrides, Shard{}).dump(2) + "\n");
+  WriteAggregates(first.scene, runs, out_dir, plots);
 }
 
 std::string BenchVideo(const Scene& scene, const std::string& path, double speed) {

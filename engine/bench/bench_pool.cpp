@@ -259,7 +259,7 @@ std::vector<BenchRun> RunBench(const Scene& scene, const Shard& shard, int worke
                                const std::function<void(const BenchJob&, const std::string&)>& samples_of,
                                BenchPool* pool) {
   std::vector<BenchJob> mine;
-  for (const BenchJob& j : BenchJobs(scene))
+  for (const BenchJob& j : BenchJobs(scene.bench))
     if (j.index % shard.count == shard.index) mine.push_back(j);
   // handed out seed by seed, so that a worker's runs of one seed follow one another and
   // share the camera's noise table (VisionPipeline); each run's result is its job's alone

@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <map>
 #include <opencv2/core/version.hpp>
 #include <sstream>
@@ -57,8 +56,8 @@ std::vector<BenchRun> RunsFromJson(const nlohmann::json& j) { return j.get<std::
 namespace {
 
 // runs sorted by job, checked to be exactly this scene's jobs
-std::vector<BenchRun> MatchedRuns(const Scene& scene, const std::vector<BenchRun>& runs_in) {
-  const std::vector<BenchJob> jobs = BenchJobs(scene);
+std::vector<BenchRun> MatchedRuns(const BenchScene& scene, const std::vector<BenchRun>& runs_in) {
+  const std::vector<BenchJob> jobs = BenchJobs(scene.bench);
   std::vector<BenchRun> runs = runs_in;
   std::sort(runs.begin(), runs.end(), [](const BenchRun& a, const BenchRun& b) { return a.job.index < b.job.index; });
   if (runs.size() != jobs.size()) {
@@ -100,7 +99,7 @@ nlohmann::json SurvivalJson(const std::vector<const BenchRun*>& runs) {
 
 // the sweep of one controller: metrics and survival per point; the delay margin is
 // the last scale of the delay_scale axis (alone) that every seed survives
-void SweepResults(const Scene& scene, const std::vector<BenchRun>& runs, const std::string& c, nlohmann::json& jc,
+void SweepResults(const BenchScene& scene, const std::vector<BenchRun>& runs, const std::string& c, nlohmann::json& jc,
                   std::vector<std::vector<double>>& point_means) {
   if (!scene.bench.sweep) return;
   const std::vector<std::vector<Setting>> points = SweepPoints(*scene.bench.sweep);
@@ -121,6 +120,11 @@ void SweepResults(const Scene& scene, const std::vector<BenchRun>& runs, const s
                         {"survival", mine.empty() ? 0.0 : static_cast<double>(ok) / mine.size()}};
     point_means.emplace_back();
     e["metrics"] = MetricsJson(mine, &point_means.back());
+    // a fall's indices measure the fall: the precision of the seeds that stayed up
+    std::vector<const BenchRun*> up;
+    for (const BenchRun* r : mine)
+      if (r->survived()) up.push_back(r);
+    e["metrics_of_survivors"] = up.empty() ? nlohmann::json(nullptr) : MetricsJson(up, nullptr);
     sweep.push_back(e);
     if (points[p].size() == 1 && points[p][0].key == kDelayScaleKey)
       delay_points.emplace_back(std::stod(points[p][0].value), p);
@@ -141,7 +145,7 @@ void SweepResults(const Scene& scene, const std::vector<BenchRun>& runs, const s
 // the margins of one controller over seeds: median and minimum (a censored seed
 // counts as hi, a seed below lo as lo) and the survival curve: at each seed's margin,
 // the fraction of seeds whose margin reaches it
-nlohmann::json MarginResults(const Scene& scene, const std::vector<BenchRun>& runs, const std::string& c, int point) {
+nlohmann::json MarginResults(const BenchScene& scene, const std::vector<BenchRun>& runs, const std::string& c, int point) {
   std::vector<double> margins;
   int censored = 0, below = 0;
   nlohmann::json per_seed = nlohmann::json::array();
@@ -192,13 +196,14 @@ nlohmann::json Normalized(const std::vector<double>& m, const std::vector<double
 
 }  // namespace
 
-nlohmann::json BenchResults(const Scene& scene, const std::vector<BenchRun>& runs_in) {
+nlohmann::json BenchResults(const BenchScene& scene, const std::vector<BenchRun>& runs_in) {
   const std::vector<BenchRun> runs = MatchedRuns(scene, runs_in);
   nlohmann::json out;
-  out["scene"] = std::filesystem::absolute(scene.file).string();
+  out["scene"] = {{"name", scene.name}, {"sha256", scene.sha256}};
   out["seeds"] = scene.bench.seeds;
   out["first_seed"] = scene.bench.first_seed;
-  out["duration_s"] = scene.simulation.duration_s;
+  out["duration_s"] = scene.duration_s;
+  out["order"] = scene.bench.controllers;  // the scene's order of "controllers"
   std::map<std::string, std::vector<double>> means;                     // controller → metric means
   std::map<std::string, std::vector<std::vector<double>>> point_means;  // controller → point → means
   for (const std::string& name : scene.bench.controllers) {
@@ -240,7 +245,7 @@ namespace {
 const char* const kFig8[] = {"MCP_m", "SCP_m", "MPA_rad", "SPA_rad"};
 
 // the controllers in the scene's order (bench.controllers), each with its results
-std::vector<std::pair<std::string, const nlohmann::json*>> InSceneOrder(const Scene& scene,
+std::vector<std::pair<std::string, const nlohmann::json*>> InSceneOrder(const BenchScene& scene,
                                                                         const nlohmann::json& results) {
   std::vector<std::pair<std::string, const nlohmann::json*>> out;
   for (const std::string& name : scene.bench.controllers)
@@ -261,9 +266,9 @@ std::string Ratio(const nlohmann::json& v) {
   return v.is_null() ? std::string("–") : std::to_string(v.get<double>()).substr(0, 6);
 }
 
-void ReportMetrics(std::ostringstream& o, const Scene& scene, const nlohmann::json& results) {
-  o << "# twin bench: " << scene.file << "\n\n"
-    << results["seeds"] << " seeds from " << results["first_seed"] << ", " << scene.simulation.duration_s
+void ReportMetrics(std::ostringstream& o, const BenchScene& scene, const nlohmann::json& results) {
+  o << "# twin bench: " << scene.name << "\n\nScene by content: SHA-256 " << scene.sha256 << "\n\n"
+    << results["seeds"] << " seeds from " << results["first_seed"] << ", " << scene.duration_s
     << " s each; common random numbers (one seed fixes every delay, loss and noise draw for all controllers).\n\n"
     << "## Metrics (mean ± 95% CI over seeds)\n\n| controller | survival |";
   for (const char* m : kMetricNames) o << " " << m << " |";
@@ -281,7 +286,7 @@ void ReportMetrics(std::ostringstream& o, const Scene& scene, const nlohmann::js
 
 // Fig. 8's indices normalized to bench.normalize_to, and where each controller does
 // better than it (a ratio below 1)
-void ReportNormalized(std::ostringstream& o, const Scene& scene, const nlohmann::json& results) {
+void ReportNormalized(std::ostringstream& o, const BenchScene& scene, const nlohmann::json& results) {
   const std::string& base = scene.bench.normalize_to;
   if (!results["controllers"].contains(base)) return;
   const std::string key = NormalizedKey(base);
@@ -321,7 +326,7 @@ void ReportSweepRow(std::ostringstream& o, const std::string& name, const nlohma
   o << "\n";
 }
 
-void ReportSweep(std::ostringstream& o, const Scene& scene, const nlohmann::json& results) {
+void ReportSweep(std::ostringstream& o, const BenchScene& scene, const nlohmann::json& results) {
   if (!scene.bench.sweep) return;
   const std::string& base = scene.bench.normalize_to;
   o << "\n## Sweep (" << (scene.bench.sweep->mode == SweepMode::kGrid ? "grid" : "one key at a time") << ", "
@@ -343,7 +348,7 @@ void ReportSweep(std::ostringstream& o, const Scene& scene, const nlohmann::json
   }
 }
 
-void ReportMargin(std::ostringstream& o, const Scene& scene, const nlohmann::json& results) {
+void ReportMargin(std::ostringstream& o, const BenchScene& scene, const nlohmann::json& results) {
   const auto& m = scene.bench.margin;
   if (!m) return;
   o << "\n## Margin of " << m->key << " (bisection in [" << m->lo << ", " << m->hi << "] to " << m->tolerance << ", "
@@ -355,7 +360,7 @@ void ReportMargin(std::ostringstream& o, const Scene& scene, const nlohmann::jso
   }
 }
 
-void ReportMachine(std::ostringstream& o, const Scene& scene, const std::vector<BenchRun>& runs) {
+void ReportMachine(std::ostringstream& o, const BenchScene& scene, const std::vector<BenchRun>& runs) {
   double wall = 0;
   for (const BenchRun& r : runs) wall += r.wall_s;
   utsname u{};
@@ -365,12 +370,12 @@ void ReportMachine(std::ostringstream& o, const Scene& scene, const std::vector<
     << " (double), OpenCV " << CV_VERSION << ", Eigen " << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION << "."
     << EIGEN_MINOR_VERSION << "\n- " << runs.size() << " runs, " << wall << " s of run wall time in all\n"
     << "\n## Scene (resolved)\n\n```json\n"
-    << SceneToJson(scene).dump(2) << "\n```\n";
+    << scene.resolved.dump(2) << "\n```\n";
 }
 
 }  // namespace
 
-std::string BenchReport(const Scene& scene, const nlohmann::json& results, const std::vector<BenchRun>& runs) {
+std::string BenchReport(const BenchScene& scene, const nlohmann::json& results, const std::vector<BenchRun>& runs) {
   std::ostringstream o;
   o.precision(4);
   ReportMetrics(o, scene, results);

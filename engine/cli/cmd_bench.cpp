@@ -2,7 +2,6 @@
 // (bench.h, bench_output.h).
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <thread>
 
 #include "engine/bench/bench_output.h"
@@ -13,15 +12,10 @@
 namespace twin::cli {
 namespace {
 
-engine::Shard ParseShard(const std::string& text) {
-  engine::Shard s;
-  char slash = 0;
-  std::istringstream in(text);
-  if (!(in >> s.index >> slash >> s.count) || slash != '/' || !in.eof() || s.count < 1 || s.index < 0 ||
-      s.index >= s.count) {
-    throw engine::OutputError("--shard " + text + ": expected i/N with 0 ≤ i < N");
-  }
-  return s;
+engine::Shard ParseShardOption(const std::string& text) {
+  const std::optional<engine::Shard> s = engine::ParseShard(text);
+  if (!s) throw engine::OutputError("--shard " + text + ": expected i/N with 0 ≤ i < N");
+  return *s;
 }
 
 }  // namespace
@@ -52,23 +46,21 @@ Command AddBench(CLI::App& app) {
   cmd->add_flag("--force", args->force, "Use a non-empty --out: clear what twin bench writes there first");
   return {
       cmd, [args] {
-        engine::BenchMeta meta;
-        meta.scene_file = args->file;
-        meta.overrides = args->overrides;
-        if (args->seeds > 0) meta.overrides.push_back("bench.seeds=" + std::to_string(args->seeds));
-        // as overrides, so that a shard's merge reads the same scene
-        if (args->no_sweep) meta.overrides.push_back("bench.sweep=null");
-        if (args->no_margin) meta.overrides.push_back("bench.margin=null");
-        meta.shard = ParseShard(args->shard);
-        const engine::Scene scene = engine::LoadScene(meta.scene_file, meta.overrides);
+        std::vector<std::string> overrides = args->overrides;
+        if (args->seeds > 0) overrides.push_back("bench.seeds=" + std::to_string(args->seeds));
+        // as overrides, so that the sweep's points, each loaded anew, leave them out too
+        if (args->no_sweep) overrides.push_back("bench.sweep=null");
+        if (args->no_margin) overrides.push_back("bench.margin=null");
+        const engine::Shard shard = ParseShardOption(args->shard);
+        const engine::Scene scene = engine::LoadScene(args->file, overrides);
         if (!args->video.empty()) {
           RequireCartPendulum(scene, "a video");
           engine::CheckVideoPath(args->video, args->out);
         }
-        const engine::BenchPool pool = engine::BenchToDirectory(scene, meta, args->out, args->jobs,
+        const engine::BenchPool pool = engine::BenchToDirectory(scene, shard, args->out, args->jobs,
                                                                 !args->no_plots, StderrIsTerminal(), args->force);
         std::cout << "wrote " << args->out
-                  << (meta.shard.count == 1 ? "/results.json and report.md" : "/runs.json (shard " + args->shard + ")")
+                  << (shard.count == 1 ? "/results.json and report.md" : "/runs.json (shard " + args->shard + ")")
                   << " (" << pool.Describe() << ")\n";
         if (!args->video.empty())
           std::cout << "wrote " << engine::BenchVideo(scene, args->video, args->video_speed) << "\n";

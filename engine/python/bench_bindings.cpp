@@ -15,7 +15,7 @@ void BindBench(py::module_& m) {
       "bench_jobs",
       [](const ScenePtr& scene) {
         std::vector<py::tuple> out;
-        for (const engine::BenchJob& j : engine::BenchJobs(*scene))
+        for (const engine::BenchJob& j : engine::BenchJobs(scene->bench))
           out.push_back(py::make_tuple(j.index, j.kind, j.controller, j.seed));
         return out;
       },
@@ -35,7 +35,7 @@ void BindBench(py::module_& m) {
   m.def(
       "run_bench_job",
       [](const ScenePtr& scene, std::int64_t index, const py::object& factory) {
-        const std::vector<engine::BenchJob> jobs = engine::BenchJobs(*scene);
+        const std::vector<engine::BenchJob> jobs = engine::BenchJobs(scene->bench);
         if (index < 0 || index >= static_cast<std::int64_t>(jobs.size()))
           throw py::index_error("the bench has jobs 0 to " + std::to_string(jobs.size() - 1));
         const engine::BenchJob& job = jobs[static_cast<size_t>(index)];
@@ -59,7 +59,7 @@ void BindBench(py::module_& m) {
         nlohmann::json all = nlohmann::json::array();
         for (const std::string& r : runs) all.push_back(nlohmann::json::parse(r));
         py::gil_scoped_release free;
-        return engine::BenchResults(*scene, engine::RunsFromJson(all)).dump(2) + "\n";
+        return engine::BenchResults(engine::DescribeBenchScene(*scene), engine::RunsFromJson(all)).dump(2) + "\n";
       },
       py::arg("scene"), py::arg("runs"),
       "results.json's text from every job's run (run_bench_job's texts, in any order).");

@@ -45,7 +45,7 @@ TEST(Bench, RandomizedCamerasArePerSeedAndWithinTheirRanges) {
        "light.flicker={mains_hz: 50, depth: 0.3}"});
   std::map<std::uint64_t, Scene> by_seed;
   std::set<double> irradiances;
-  for (const BenchJob& j : BenchJobs(scene)) {
+  for (const BenchJob& j : BenchJobs(scene.bench)) {
     const Scene s = SceneForJob(scene, j, nullptr, nullptr);
     const auto [it, first] = by_seed.emplace(j.seed, s);
     if (!first) {  // the other controller of this seed: the same camera
@@ -91,7 +91,7 @@ TEST(Bench, IndicesNormalizeToTheControllerTheSceneNames) {
   EXPECT_THROW(LoadScene(file, {"bench.controllers=[predictor, lqr]", "bench.normalize_to=nonpredictive"}),
                SceneError);
   std::vector<BenchRun> runs;
-  for (const BenchJob& j : BenchJobs(scene)) {
+  for (const BenchJob& j : BenchJobs(scene.bench)) {
     BenchRun r;
     r.job = j;
     r.status = "ok";
@@ -99,13 +99,13 @@ TEST(Bench, IndicesNormalizeToTheControllerTheSceneNames) {
     r.metrics.SPA_rad = j.controller == "predictor" ? 0.02 : 0.01;
     runs.push_back(r);
   }
-  const nlohmann::json res = BenchResults(scene, runs);
+  const nlohmann::json res = BenchResults(DescribeBenchScene(scene), runs);
   const auto& l = res["controllers"]["lqr"];
   EXPECT_FALSE(l.contains("normalized_to_lqr"));
   EXPECT_DOUBLE_EQ(l["normalized_to_predictor"]["SCP_m"].get<double>(), 2.0);
   EXPECT_DOUBLE_EQ(l["normalized_to_predictor"]["SPA_rad"].get<double>(), 0.5);
   EXPECT_DOUBLE_EQ(res["controllers"]["predictor"]["normalized_to_predictor"]["SCP_m"].get<double>(), 1.0);
-  const std::string report = BenchReport(scene, res, runs);
+  const std::string report = BenchReport(DescribeBenchScene(scene), res, runs);
   EXPECT_NE(report.find("Normalized to predictor"), std::string::npos) << report;
   EXPECT_NE(report.find("- lqr does better than predictor on: SPA_rad"), std::string::npos) << report;
 }
@@ -121,7 +121,7 @@ TEST(Bench, TheSweepAndTheMarginCanBeSwitchedOff) {
   const Scene off = LoadScene(file, {margin, "bench.sweep=null", "bench.margin=~"});
   EXPECT_FALSE(off.bench.sweep.has_value());
   EXPECT_FALSE(off.bench.margin.has_value());
-  for (const BenchJob& j : BenchJobs(off)) EXPECT_EQ(j.kind, "nominal");
+  for (const BenchJob& j : BenchJobs(off.bench)) EXPECT_EQ(j.kind, "nominal");
   twin::testing::TempDir dir;
   const std::string out = (dir.path() / "nominal").string();
   const auto r = RunCommand(kTwin + " bench " + file + " --seeds 1 --no-plots --no-sweep --no-margin " +
@@ -138,7 +138,7 @@ TEST(Bench, ResultsNormalizeToLqrAndFindTheDelayMargin) {
                           {"bench.seeds=2", "bench.controllers=[predictor, lqr]",
                            "bench.sweep={axes: [{key: delay_scale, values: [1, 2, 3]}]}"});
   std::vector<BenchRun> runs;
-  for (const BenchJob& j : BenchJobs(scene)) {
+  for (const BenchJob& j : BenchJobs(scene.bench)) {
     BenchRun r;
     r.job = j;
     r.tau_sc_bound_s = 0.023 * j.scale();
@@ -151,7 +151,7 @@ TEST(Bench, ResultsNormalizeToLqrAndFindTheDelayMargin) {
     r.metrics.MPA_rad = 0.001;
     runs.push_back(r);
   }
-  const nlohmann::json res = BenchResults(scene, runs);
+  const nlohmann::json res = BenchResults(DescribeBenchScene(scene), runs);
   const auto& p = res["controllers"]["predictor"];
   const auto& l = res["controllers"]["lqr"];
   EXPECT_DOUBLE_EQ(p["normalized_to_lqr"]["SCP_m"].get<double>(), 0.5);
@@ -166,7 +166,7 @@ TEST(Bench, ResultsNormalizeToLqrAndFindTheDelayMargin) {
   EXPECT_TRUE(p["sweep"][1]["normalized_to_lqr"]["SCP_m"].is_null());
   EXPECT_TRUE(l["sweep"][2]["normalized_to_lqr"]["SPA_rad"].is_null());
   runs.pop_back();
-  EXPECT_THROW(BenchResults(scene, runs), std::runtime_error);
+  EXPECT_THROW(BenchResults(DescribeBenchScene(scene), runs), std::runtime_error);
 }
 
 TEST(Bench, SweepRedesignsThePredictorForTheLongerDelay) {
@@ -215,7 +215,7 @@ TEST(Bench, BisectionMarginEqualsAFineGridSearch) {
     EXPECT_LE(r.margin, grid + 0.01);  // the bisection's answer survives
   }
   EXPECT_EQ(searched, 2);
-  const nlohmann::json res = BenchResults(scene, runs);
+  const nlohmann::json res = BenchResults(DescribeBenchScene(scene), runs);
   const auto& m = res["controllers"]["predictor"]["margin"];
   EXPECT_EQ(m["censored"].get<int>(), 0);
   EXPECT_DOUBLE_EQ(m["min"].get<double>(), std::min(runs[2].margin, runs[3].margin));
@@ -358,7 +358,8 @@ TEST(Bench, MergedShardsEqualTheUnshardedRun) {
   const auto missing =
       RunCommand(kTwin + " merge " + (dir.path() / "shard0").string() + " --out " + (dir.path() / "bad").string());
   EXPECT_EQ(missing.exit_code, 2) << missing.output;
-  EXPECT_NE(missing.output.find("runs were given"), std::string::npos) << missing.output;
+  EXPECT_NE(missing.output.find("the shards are incomplete: 1/3, 2/3 missing (1 of 3 given)"), std::string::npos)
+      << missing.output;
 }
 
 }  // namespace
