@@ -96,6 +96,8 @@ configure_file(scripts/plot_bench.py ${PROJECT_BINARY_DIR}/share/twin/scripts/pl
 # `cmake --install build --prefix DIR`: a relocatable DIR/bin/twin with its scripts and scenes
 install(TARGETS twin RUNTIME DESTINATION bin)
 install(PROGRAMS scripts/plot_bench.py DESTINATION share/twin/scripts)
+install(PROGRAMS scripts/slurm/submit.sh scripts/slurm/bench.sbatch scripts/slurm/merge.sbatch
+        DESTINATION share/twin/scripts/slurm)
 install(DIRECTORY scenes/ DESTINATION share/twin/scenes)
 install(DIRECTORY assets/ DESTINATION share/twin/assets)
 

@@ -7,10 +7,11 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libboost-math-dev
   libbullet-dev libopencv-dev libosmesa6-dev libpng-dev libassimp-dev
-  libavcodec-dev libavformat-dev libavutil-dev
+  libavcodec-dev libavformat-dev libavutil-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-matplotlib
   python3-dev pybind11-dev python3-numpy python3-pytest python3-distributed
+  slurm-wlm munge
 )
 
 missing=()
