@@ -20,7 +20,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 def main(out_dir):
     with open(os.path.join(out_dir, "results.json")) as f:
         results = json.load(f)
-    controllers = list(results["controllers"].keys())
+    # the scene's order (bench.controllers)
+    controllers = [c for c in results.get("order", []) if c in results["controllers"]] or list(results["controllers"])
 
     # Fig. 7: cart position and pendulum angle of the first seed
     fig, (ax_a, ax_t) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
@@ -52,24 +53,9 @@ def main(out_dir):
     # r·√((h_c/m_c)² + (h_b/m_b)²), h the 95% half-widths
     indices = ["MCP_m", "SCP_m", "MPA_rad", "SPA_rad"]
     base = normalized_to(results)
-    key = "normalized_to_" + base if base else None
+    norm_key = "normalized_to_" + base if base else None
     if base:
-        to = results["controllers"][base]["metrics"]
-        fig, ax = plt.subplots(figsize=(7, 4))
-        width = 0.8 / len(controllers)
-        for i, name in enumerate(controllers):
-            c = results["controllers"][name]
-            values = [c[key][k] or 0 for k in indices]
-            errors = [ratio_error(v, c["metrics"][k], to[k]) for v, k in zip(values, indices)]
-            ax.bar([j + i * width for j in range(4)], values, width, yerr=errors, capsize=3, label=name)
-        ax.set_xticks([j + width * (len(controllers) - 1) / 2 for j in range(4)])
-        ax.set_xticklabels(["MCP", "SCP", "MPA", "SPA"])
-        ax.axhline(1.0, color="k", linewidth=0.8)
-        ax.set_ylabel("normalized to " + base + " (smaller is better)")
-        ax.legend()
-        fig.tight_layout()
-        fig.savefig(os.path.join(out_dir, "fig8_normalized.png"), dpi=120)
-        plt.close(fig)
+        fig8(results, controllers, base, indices, os.path.join(out_dir, "fig8_normalized.png"))
 
     sweeps = {c: results["controllers"][c].get("sweep", []) for c in controllers}
     first = sweeps[controllers[0]]
@@ -94,16 +80,25 @@ def main(out_dir):
         labels = [first[i]["settings"][key] for i in idx]
         xs = numeric(labels)
         fig, axes = plt.subplots(1, 5, figsize=(17, 3.6))
-        for name in controllers:
+        for n, name in enumerate(controllers):
             pts = [sweeps[name][i] for i in idx]
+            color = "C%d" % n  # one colour per controller in every panel
             for ax, m in zip(axes, indices):
-                mean = [abs(p["metrics"][m]["mean"]) for p in pts]
-                half = [p["metrics"][m]["ci95"] for p in pts]
-                ax.plot(xs, mean, marker="o", label=name)
-                ax.fill_between(xs, [a - h for a, h in zip(mean, half)], [a + h for a, h in zip(mean, half)], alpha=0.2)
-            axes[4].plot(xs, [p["survival"] for p in pts], marker="o", label=name)
+                # over the seeds that survived (a fall's indices measure the fall); none
+                # where all fell, and a hollow marker where some did
+                survivors = [p.get("metrics_of_survivors") for p in pts]
+                mean = [abs(g[m]["mean"]) if g else math.nan for g in survivors]
+                half = [g[m]["ci95"] if g else math.nan for g in survivors]
+                ax.plot(xs, mean, marker="o", color=color, label=name)
+                ax.fill_between(xs, [a - h for a, h in zip(mean, half)], [a + h for a, h in zip(mean, half)],
+                                color=color, alpha=0.2)
+                some = [(x, y) for x, y, p in zip(xs, mean, pts) if 0 < p["survival"] < 1]
+                if some:
+                    ax.plot(*zip(*some), linestyle="none", marker="o", markersize=9, markerfacecolor="white",
+                            markeredgecolor=color)
+            axes[4].plot(xs, [p["survival"] for p in pts], marker="o", color=color, label=name)
         for ax, m in zip(axes, indices + ["survival"]):
-            ax.set_title(m)
+            ax.set_title(m + (" (seeds that survived; ○: some fell)" if m != "survival" else ""), fontsize=9)
             ax.set_xlabel(key)
             ax.grid(alpha=0.3)
             if not all(is_number(v) for v in labels):
@@ -127,7 +122,7 @@ def main(out_dir):
             for row, m in enumerate(["SCP_m", "SPA_rad"]):
                 grid = [[math.nan] * len(v2) for _ in v1]
                 for p in sweeps[name]:
-                    r = p.get(key, {}).get(m)
+                    r = p.get(norm_key, {}).get(m)
                     grid[v1.index(p["settings"][k1])][v2.index(p["settings"][k2])] = r if r is not None else math.nan
                 ax = axes[row][col]
                 im = ax.imshow(grid, origin="lower", aspect="auto", cmap="coolwarm", vmin=0, vmax=2)
@@ -153,6 +148,45 @@ def main(out_dir):
             ax.step(xs, ys, where="post", marker="o", label=name + (" (censored: %d)" % g["censored"] if g["censored"] else ""))
         save_fraction_plot(fig, ax, results["controllers"][controllers[0]]["margin"]["key"],
                            "fraction of seeds whose margin reaches it", os.path.join(out_dir, "margin_survival.png"))
+
+
+def fig8(results, controllers, base, indices, path):
+    """Fig. 8: MCP, SCP, MPA, SPA normalized to `base`, with 95% intervals. The axis
+    keeps to the bars: an interval that reaches beyond it is clipped, its half-width
+    written at the top; a ratio that is null (the base fell) is marked "–"."""
+    to = results["controllers"][base]["metrics"]
+    key = "normalized_to_" + base
+    bars = []
+    for name in controllers:
+        c = results["controllers"][name]
+        values = [c[key][k] for k in indices]
+        errors = [ratio_error(v, c["metrics"][k], to[k]) if v is not None else 0.0 for v, k in zip(values, indices)]
+        bars.append((name, values, errors))
+    tops = [v for _, values, _ in bars for v in values if v is not None]
+    top = 1.35 * max(tops + [1.0])
+    fig, ax = plt.subplots(figsize=(7, 4))
+    width = 0.8 / len(controllers)
+    for i, (name, values, errors) in enumerate(bars):
+        xs = [j + i * width for j in range(4)]
+        heights = [v if v is not None else 0.0 for v in values]
+        upper = [min(e, max(top - h, 0.0)) for h, e in zip(heights, errors)]
+        lower = [min(e, h) for h, e in zip(heights, errors)]
+        ax.bar(xs, heights, width, yerr=[lower, upper], capsize=3, label=name)
+        for x, v, h, e in zip(xs, values, heights, errors):
+            if v is None:
+                ax.text(x, 0.02 * top, "–", ha="center", va="bottom")
+            elif h + e > top:
+                ax.text(x, 0.98 * top, "±%.3g" % e, ha="center", va="top", fontsize=7, rotation=90,
+                        bbox={"boxstyle": "round,pad=0.15", "facecolor": "white", "edgecolor": "none"})
+    ax.set_ylim(0, top)
+    ax.set_xticks([j + width * (len(controllers) - 1) / 2 for j in range(4)])
+    ax.set_xticklabels(["MCP", "SCP", "MPA", "SPA"])
+    ax.axhline(1.0, color="k", linewidth=0.8)
+    ax.set_ylabel("normalized to " + base + " (smaller is better)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
 
 
 def save_fraction_plot(fig, ax, xlabel, ylabel, path):
