@@ -52,7 +52,7 @@ const std::map<std::string, Layer>& Layers() {
       {"engine/bench",
        {{"engine/bench", "engine/outputs", "engine/loop", "engine/plant", "engine/scene", "engine/rig", "engine/core",
          "control", "network", "vision"},
-        with({"Eigen", "opencv2", "nlohmann", "boost"}, posix)}},
+        with({"Eigen", "opencv2", "nlohmann", "boost", "openssl"}, posix)}},
       // the UDP plant and its peer (`twin serve`, `twin control`), on the loop
       {"engine/serve",
        {{"engine/serve", "engine/loop", "engine/plant", "engine/rig", "engine/core", "control", "network", "vision"},
