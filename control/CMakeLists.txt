@@ -3,6 +3,7 @@
 add_library(twin_control
   discretize.cpp
   extended_system.cpp
+  linalg.cpp
   lyapunov.cpp
   pole_placement.cpp
   riccati.cpp
@@ -18,3 +19,4 @@ add_library(twin_control
 )
 target_include_directories(twin_control PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(twin_control PUBLIC twin_core Eigen3::Eigen PRIVATE twin_warnings)
+twin_pch(twin_control <Eigen/Dense>)

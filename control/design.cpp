@@ -1,8 +1,8 @@
 #include "control/design.h"
 
-#include <Eigen/Eigenvalues>
 #include <string>
 
+#include "control/linalg.h"
 #include "control/reduced_design.h"
 #include "control/riccati.h"
 
@@ -75,7 +75,7 @@ void DesignBaseline(const DesignSpec& spec, Design& out) {
         DesignError::Part::kBaseline);
   }
   out.lqr_closed_loop_eigenvalues =
-      Eigen::ComplexEigenSolver<Matrix>(model.A + model.B * out.K_lqr, false).eigenvalues();
+      Eigenvalues(model.A + model.B * out.K_lqr);
 }
 
 }  // namespace
@@ -101,7 +101,7 @@ Design DesignController(const DesignSpec& spec) {
   }
   DesignGain(spec.controller, Bbar, out);
   for (int d = 0; d <= s.N1; ++d) out.K_d.push_back(DStepGain(out.disc, out.ext, out.K, d));
-  out.closed_loop_eigenvalues = Eigen::ComplexEigenSolver<Matrix>(out.ext.A + out.ext.B * out.K, false).eigenvalues();
+  out.closed_loop_eigenvalues = Eigenvalues(out.ext.A + out.ext.B * out.K);
   if (spec.baseline.enabled) DesignBaseline(spec, out);
 
   try {

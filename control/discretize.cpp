@@ -2,7 +2,8 @@
 
 #include <cmath>
 #include <sstream>
-#include <unsupported/Eigen/MatrixFunctions>
+
+#include "control/linalg.h"
 
 namespace twin::control {
 
@@ -12,7 +13,7 @@ Matrix InputIntegral(const MatrixRef& A, const MatrixRef& B, double t_s) {
   Matrix M = Matrix::Zero(n + m, n + m);
   M.topLeftCorner(n, n) = A * t_s;
   M.topRightCorner(n, m) = B * t_s;
-  const Matrix E = M.exp();
+  const Matrix E = Expm(M);
   return E.topRightCorner(n, m);
 }
 
@@ -40,7 +41,7 @@ Discretization Discretize(const MatrixRef& A, const MatrixRef& B, double period_
   }
   const double late_s = N2 * period_s - tau_ca_nominal_s;  // length of the B1 part
   Discretization d;
-  d.Abar = (A * period_s).exp();
+  d.Abar = Expm(A * period_s);
   d.B1 = InputIntegral(A, B, late_s);
   d.B2 = InputIntegral(A, B, period_s) - d.B1;
   return d;

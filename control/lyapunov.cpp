@@ -1,14 +1,14 @@
 #include "control/lyapunov.h"
 
-#include <Eigen/Eigenvalues>
 #include <sstream>
+
+#include "control/linalg.h"
 
 namespace twin::control {
 
 double SpectralRadius(const MatrixRef& F) {
   if (F.rows() == 0) return 0.0;
-  Eigen::ComplexEigenSolver<Matrix> eig(F, false);
-  return eig.eigenvalues().cwiseAbs().maxCoeff();
+  return Eigenvalues(F).cwiseAbs().maxCoeff();
 }
 
 Matrix SolveDiscreteLyapunov(const MatrixRef& F, const MatrixRef& Q) {

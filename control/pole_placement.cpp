@@ -5,6 +5,8 @@
 #include <cmath>
 #include <string>
 
+#include "control/linalg.h"
+
 namespace twin::control {
 namespace {
 
@@ -76,11 +78,11 @@ Matrix PlaceSingleInput(const MatrixRef& A, const Eigen::Ref<const Vector>& b, c
 bool IsControllable(const MatrixRef& A, const MatrixRef& B, double rel_tol) {
   const Eigen::Index n = A.rows();
   if (n == 0) return true;
-  Eigen::ComplexEigenSolver<Matrix> eig(A, false);
+  const Eigen::VectorXcd eig = Eigenvalues(A);
   const double scale = std::max({A.norm(), B.norm(), 1.0});
   for (Eigen::Index i = 0; i < n; ++i) {
     Eigen::MatrixXcd M(n, n + B.cols());
-    M.leftCols(n) = A.cast<std::complex<double>>() - eig.eigenvalues()(i) * Eigen::MatrixXcd::Identity(n, n);
+    M.leftCols(n) = A.cast<std::complex<double>>() - eig(i) * Eigen::MatrixXcd::Identity(n, n);
     M.rightCols(B.cols()) = B.cast<std::complex<double>>();
     Eigen::JacobiSVD<Eigen::MatrixXcd> svd(M);
     if (svd.singularValues()(n - 1) <= rel_tol * scale) return false;

@@ -3,6 +3,8 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
+#include "control/linalg.h"
+
 namespace twin::control {
 namespace {
 
@@ -53,7 +55,7 @@ Matrix SolveCare(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, con
   lhs << Z.topRightCorner(n, n), Z.bottomRightCorner(n, n) + Matrix::Identity(n, n);
   rhs << Z.topLeftCorner(n, n) + Matrix::Identity(n, n), Z.bottomLeftCorner(n, n);
   const Matrix X = Symmetric(lhs.colPivHouseholderQr().solve(-rhs));
-  const Eigen::VectorXcd closed = Eigen::ComplexEigenSolver<Matrix>(A - G * X, false).eigenvalues();
+  const Eigen::VectorXcd closed = Eigenvalues(A - G * X);
   if (!X.allFinite() || closed.real().maxCoeff() >= 0.0 || CareResidual(A, B, Q, R, X) > 1e-8) {
     throw DesignError("CARE: no stabilizing solution (pair not stabilizable or not detectable)");
   }
@@ -79,8 +81,7 @@ Matrix SolveDare(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, con
     if (!Hk.allFinite()) break;
     if (change <= 1e-14 * std::max(1.0, Hk.norm())) {
       const Matrix K = -(R + B.transpose() * Hk * B).llt().solve(B.transpose() * Hk * A);
-      Eigen::ComplexEigenSolver<Matrix> closed(A + B * K, false);
-      if (closed.eigenvalues().cwiseAbs().maxCoeff() < 1.0 && DareResidual(A, B, Q, R, Hk) < 1e-8) return Hk;
+      if (Eigenvalues(A + B * K).cwiseAbs().maxCoeff() < 1.0 && DareResidual(A, B, Q, R, Hk) < 1e-8) return Hk;
       break;
     }
   }

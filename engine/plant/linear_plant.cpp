@@ -2,7 +2,8 @@
 
 #include <cmath>
 #include <cstdint>
-#include <unsupported/Eigen/MatrixFunctions>
+
+#include "control/linalg.h"
 
 namespace twin::engine {
 LinearPlant::LinearPlant(const control::PlantModel& model, const SineDisturbanceConfig* w_or_null,
@@ -31,7 +32,7 @@ void LinearPlant::AdvanceTo(Tick t_ns) {
     now_ = std::max(now_, t_ns);
     return;
   }
-  const Eigen::VectorXd next = (M_ * core::TicksToSeconds(t_ns - now_)).exp() * xi_;
+  const Eigen::VectorXd next = control::Expm(M_ * core::TicksToSeconds(t_ns - now_)) * xi_;
   xi_ = next;
   now_ = t_ns;
   const auto x = xi_.head(n_);

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <random>
 
+#include "control/linalg.h"
+
 namespace twin::control {
 namespace {
 
@@ -42,7 +44,7 @@ TEST_P(RandomPlacement, AssignsRequestedEigenvalues) {
     while (static_cast<int>(poles.size()) < n) poles.emplace_back(radius(gen) * (poles.size() % 2 ? 1 : -1), 0);
     ASSERT_TRUE(IsControllable(A, B));
     const Matrix K = PlacePoles(A, B, poles);
-    const Eigen::VectorXcd eig = Eigen::ComplexEigenSolver<Matrix>(A + B * K, false).eigenvalues();
+    const Eigen::VectorXcd eig = Eigenvalues(A + B * K);
     EXPECT_LT(PoleSetDistance(eig, poles), 1e-6) << "n = " << n << ", trial " << trial;
   }
 }
@@ -58,7 +60,7 @@ TEST(PolePlacement, MultiInputAssignsEigenvalues) {
   const Poles poles{{0.1, 0}, {0.2, 0}, {-0.3, 0}, {0.4, 0.2}, {0.4, -0.2}};
   const Matrix K = PlacePoles(A, B, poles);
   EXPECT_EQ(K.rows(), 2);
-  const Eigen::VectorXcd eig = Eigen::ComplexEigenSolver<Matrix>(A + B * K, false).eigenvalues();
+  const Eigen::VectorXcd eig = Eigenvalues(A + B * K);
   EXPECT_LT(PoleSetDistance(eig, poles), 1e-8);
 }
 

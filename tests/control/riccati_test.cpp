@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <random>
 
+#include "control/linalg.h"
 #include "control/lyapunov.h"
 #include "paper_test_data.h"
 
@@ -28,7 +29,7 @@ TEST(Riccati, CareResidualAndStabilityOnRandomSystems) {
     const Matrix R = Matrix::Identity(2, 2) * 0.5;
     const LqrResult lqr = ContinuousLqr(A, B, Q, R);
     EXPECT_LT(CareResidual(A, B, Q, R, lqr.X), 1e-10) << "n = " << n;
-    const auto eig = Eigen::ComplexEigenSolver<Matrix>(A + B * lqr.K, false).eigenvalues();
+    const auto eig = Eigenvalues(A + B * lqr.K);
     EXPECT_LT(eig.real().maxCoeff(), 0.0);
   }
 }
