@@ -14,6 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(TWIN_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(TWIN_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TWIN_BUILD_PYTHON "Build the Python module (engine/python)" ON)
+option(TWIN_BUILD_BENCHMARKS "Build the Google Benchmark timings (tests/benchmarks), run by hand" ON)
 
 # every library also goes into the Python module, a shared object: position-independent
 # code, whose calls within a library are still bound (and inlined) at build time
@@ -77,6 +78,26 @@ function(twin_levels target source)
     target_link_libraries(${object} PRIVATE twin_warnings)
     target_sources(${target} PRIVATE $<TARGET_OBJECTS:${object}>)
   endforeach()
+endfunction()
+
+# Precompiled headers: the sources of a target with six or more of them parse the heavy
+# third-party headers they share (Eigen, nlohmann::json, yaml-cpp, OpenCV, GoogleTest,
+# pybind11) once, not once each (1-2 s of a 4-10 s source); -DTWIN_PCH=OFF builds without.
+option(TWIN_PCH "Precompile the third-party headers each target's sources share" ON)
+set(TWIN_PCH_SCENE <Eigen/Dense> <nlohmann/json.hpp> <yaml-cpp/yaml.h> <opencv2/core.hpp>)
+function(twin_pch target)
+  if(TWIN_PCH)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
+# Unity builds where many small sources instantiate the same header-only code (CLI11,
+# nlohmann::json): BATCH sources compiled as one (the command line's 13: 196 s of compiler
+# time in the sanitizer build, 57 s in two batches); -DTWIN_UNITY=OFF builds each alone.
+option(TWIN_UNITY "Compile the command line's sources in batches (unity build)" ON)
+function(twin_unity target batch)
+  if(TWIN_UNITY)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${batch})
+  endif()
 endfunction()
 
 # dependencies point one way: engine's layers -> {control, network, vision} -> engine/rig -> engine/core

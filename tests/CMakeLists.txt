@@ -3,6 +3,9 @@ include(GoogleTest)
 function(twin_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest_main twin_warnings ${TWIN_TEST_LIBS})
+  if(DEFINED TWIN_TEST_PCH)
+    twin_pch(${name} <gtest/gtest.h> ${TWIN_TEST_PCH})
+  endif()
   target_compile_definitions(${name} PRIVATE TWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -15,6 +18,7 @@ twin_test(layers_tests layers_test.cpp)
 find_package(OpenCV REQUIRED COMPONENTS imgcodecs videoio)
 
 set(TWIN_TEST_LIBS twin_control)
+set(TWIN_TEST_PCH <Eigen/Dense>)
 twin_test(control_tests
   control/discretize_test.cpp
   control/extended_system_test.cpp
@@ -25,6 +29,7 @@ twin_test(control_tests
 )
 
 set(TWIN_TEST_LIBS twin_engine)
+set(TWIN_TEST_PCH ${TWIN_PCH_SCENE})
 # one folder per engine layer (engine/LAYER), one binary for them all
 twin_test(engine_tests
   engine/rig/rig_bodies_test.cpp
@@ -54,6 +59,7 @@ target_compile_definitions(engine_tests PRIVATE TWIN_BINARY="$<TARGET_FILE:twin>
 add_dependencies(engine_tests twin)
 
 set(TWIN_TEST_LIBS twin_network)
+unset(TWIN_TEST_PCH)
 twin_test(network_tests
   network/delay_model_test.cpp
   network/channel_test.cpp
@@ -61,19 +67,23 @@ twin_test(network_tests
 )
 
 set(TWIN_TEST_LIBS twin_vision)
+set(TWIN_TEST_PCH <opencv2/core.hpp> <opencv2/imgproc.hpp>)
 twin_test(vision_tests vision/estimator_test.cpp vision/renderer_test.cpp vision/camera_sensor_test.cpp
           vision/sensor_model_test.cpp vision/calibration_test.cpp
           vision/hough_near_test.cpp vision/pixel_loops_test.cpp vision/render_process_test.cpp
           vision/rig_meshes_test.cpp)
 # the formulas one pixel at a time, each product and sum rounded alone as in the loops
-set_source_files_properties(vision/pixel_loops_test.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(vision/pixel_loops_test.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off
+                            SKIP_PRECOMPILE_HEADERS ON)
 target_link_libraries(vision_tests PRIVATE opencv_imgcodecs)
 
-# benchmarks: built with the tests, run by hand (see README)
-find_package(benchmark REQUIRED)
-add_executable(twin_benchmarks benchmarks/vision_benchmark.cpp benchmarks/loop_benchmark.cpp)
-target_link_libraries(twin_benchmarks PRIVATE twin_engine benchmark::benchmark twin_warnings twin_bullet)
-target_compile_definitions(twin_benchmarks PRIVATE TWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# benchmarks: built with the tests, run by hand (docs/performance.md)
+if(TWIN_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(twin_benchmarks benchmarks/vision_benchmark.cpp benchmarks/loop_benchmark.cpp)
+  target_link_libraries(twin_benchmarks PRIVATE twin_engine benchmark::benchmark twin_warnings twin_bullet)
+  target_compile_definitions(twin_benchmarks PRIVATE TWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 
 # the shipped meshes are what their script makes, and the bench that uses them loads
 add_test(NAME Assets.MeshesAreWhatTheirScriptMakesAndLoad

@@ -39,13 +39,15 @@ target_include_directories(twin_vision PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(twin_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(twin_vision PUBLIC twin_rig opencv_core opencv_imgproc opencv_calib3d PRIVATE PNG::PNG ${CMAKE_DL_LIBS}
                       twin_warnings)
+twin_pch(twin_vision <opencv2/core.hpp> <opencv2/imgproc.hpp>)
 # The per-pixel loops (pixels/pixel_loops.h), built once per x86-64 level, each in a namespace
 # of its own: products and sums never fused, so that every level gives the same bits,
 # and sqrt without errno, so that the square root vectorizes
 twin_levels(twin_vision pixels/pixel_loops.cpp DEFINE TWIN_PIXEL_LEVEL WIDE_DEFINE TWIN_PIXEL_WIDE_LEVELS
             WIDE x86-64-v3 x86-64-v4 OPTIONS -fno-math-errno)
 # the Hough votes as OpenCV's baseline build computes them: a product and a sum, never fused
-set_source_files_properties(estimate/hough_near.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(estimate/hough_near.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off
+                            SKIP_PRECOMPILE_HEADERS ON)
 
 add_library(twin_gl MODULE render/renderer_gl.cpp render/gl_bodies.cpp)
 target_include_directories(twin_gl PRIVATE ${PROJECT_SOURCE_DIR})

@@ -3,4 +3,5 @@ add_executable(twin main.cpp common.cpp cmd_validate.cpp cmd_design.cpp cmd_netw
 # the version is project(VERSION)'s
 target_compile_definitions(twin PRIVATE TWIN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(twin PRIVATE twin_bench twin_serve CLI11::CLI11 twin_warnings)
+twin_unity(twin 7)
 set_target_properties(twin PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -19,6 +19,8 @@ pybind11_add_module(twin_python NO_EXTRAS module.cpp scene_bindings.cpp run_bind
                     bench_bindings.cpp)
 target_include_directories(twin_python PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(twin_python PRIVATE twin_bench twin_warnings)
+# pybind11 (Python.h) first, as it asks
+twin_pch(twin_python <pybind11/pybind11.h> <pybind11/numpy.h> ${TWIN_PCH_SCENE})
 target_compile_definitions(twin_python PRIVATE TWIN_VERSION="${PROJECT_VERSION}")
 set_target_properties(twin_python PROPERTIES OUTPUT_NAME _twin LIBRARY_OUTPUT_DIRECTORY ${TWIN_PYTHON_DIR})
 
