@@ -66,8 +66,18 @@ ControlUpdate SampledController::Update(std::int64_t k, const Measurement* newes
     log_.Push(out.u);
     return out;
   }
-  assert(newest->k < k && newest->k >= newest_j_);
-  newest_j_ = newest->k;
+  assert(newest->k < k);
+  // older than the inputs held (out of order, and not retained): the newest used instead
+  const std::int64_t first_read = std::max<std::int64_t>(0, std::min(k, newest->k) - lookback_);
+  if (newest->k < newest_j_ && first_read < log_.size() - log_.stored()) {
+    ++too_old_;
+    newest = &newest_used_;
+  }
+  if (newest->k >= newest_j_) {
+    newest_j_ = newest->k;
+    if (newest != &newest_used_) newest_used_ = *newest;
+  }
+  out.used = newest;
   out.d = static_cast<int>(k - 1 - newest->k);
   out.beyond_N1 = out.d > N1_ - 1;
   if (out.beyond_N1) ++beyond_N1_;
@@ -75,8 +85,10 @@ ControlUpdate SampledController::Update(std::int64_t k, const Measurement* newes
   out.u = std::move(law.u);
   out.x_used = std::move(law.x_used);
   log_.Push(out.u);
-  // the next update reads from min(k + 1, j') - lookback on, with j' ≥ j
-  log_.ForgetBefore(std::min(k + 1, newest_j_) - lookback_);
+  // the next update reads from min(k + 1, j') - lookback on, with j' this j again, one
+  // newer, or one as old as Retain's
+  const std::int64_t oldest = retain_j_ >= 0 ? std::min(newest->k, retain_j_) : newest->k;
+  log_.ForgetBefore(std::min(k + 1, oldest) - lookback_);
   return out;
 }
 

@@ -29,6 +29,9 @@ struct ControlUpdate {
   int d = -1;              // k-1-j, -1 without a measurement
   Vector x_used;           // the state the gain acted on; empty without a measurement
   bool beyond_N1 = false;  // d > N1 - 1: older than (3) allows
+  // the measurement acted on: the one given, or the newest used where the one given was
+  // older than the inputs held; null without; valid until the next update
+  const Measurement* used = nullptr;
 };
 
 // What a law sees at s_k: the newest accepted x(s_j) with d = k-1-j, and the log.
@@ -105,21 +108,29 @@ class SampledController {
   // `lookback`: Lookback(the design's extended system)
   SampledController(std::unique_ptr<ControllerLaw> law, int m, int N1, std::int64_t lookback);
 
-  // At s_k, k = 0, 1, 2, ... in order; `newest` is the newest accepted measurement
-  // (k' < k) or null.
+  // At s_k, k = 0, 1, 2, ... in order; `newest` is the measurement accepted last
+  // (k' < k) or null. It may be older than one used before where the receiver accepts
+  // packets out of order; Retain keeps the inputs it needs.
   ControlUpdate Update(std::int64_t k, const Measurement* newest);
+  // a measurement as old as x(s_j) may still be given to Update: the inputs it needs
+  // are kept until Retain is called with a later j
+  void Retain(std::int64_t j) { retain_j_ = j; }
 
   std::int64_t updates_beyond_N1() const { return beyond_N1_; }
   std::int64_t updates_without_measurement() const { return without_measurement_; }
+  // updates given a measurement older than the inputs held, which acted on the newest used
+  std::int64_t updates_too_old() const { return too_old_; }
   const InputLog& log() const { return log_; }
 
  private:
   std::unique_ptr<ControllerLaw> law_;
   int m_, N1_;
   std::int64_t lookback_;
-  std::int64_t newest_j_ = -1;  // the newest accepted measurement's index, -1 before the first
+  std::int64_t newest_j_ = -1;  // the newest measurement's index used, -1 before the first
+  std::int64_t retain_j_ = -1;  // Retain's j, -1 before the first
+  Measurement newest_used_;     // the measurement of newest_j_
   InputLog log_;
-  std::int64_t beyond_N1_ = 0, without_measurement_ = 0;
+  std::int64_t beyond_N1_ = 0, without_measurement_ = 0, too_old_ = 0;
 };
 
 struct ControllerInfo {

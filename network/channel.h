@@ -90,7 +90,8 @@ struct SensorLinkConfig {
     channel.Fields(v);
     v.Enum("receiver", receiver,
            {{ReceiverPolicy::kRejectStale, "reject_stale"}, {ReceiverPolicy::kAcceptAll, "accept_all"}},
-           "reject_stale drops a measurement older than the newest accepted one (Fig. 2)");
+           "reject_stale drops a measurement older than the newest accepted one (Fig. 2); with "
+           "accept_all the controller acts on the one accepted last, older or not");
   }
   std::optional<core::Problem> Validate() { return channel.Load(kName); }
 };
@@ -174,6 +175,7 @@ class Receiver {
   // every packet below `k` has arrived or is lost: an arrival below it is a duplicate
   void Forget(std::int64_t k);
   std::optional<std::int64_t> newest() const { return newest_; }
+  ReceiverPolicy policy() const { return policy_; }
   std::int64_t accepted() const { return accepted_; }
   std::int64_t rejected() const { return rejected_; }
   std::int64_t duplicates() const { return duplicates_; }

@@ -142,7 +142,9 @@ Command AddControl(CLI::App& app) {
             try {
               const engine::PeerResult r = engine::RunControlPeer(scene, o, &core::StopFlag());
               std::cout << "twin control: " << r.commands << " commands (" << o.controller << "), "
-                        << r.measurements << " measurements; the twin's run ended at k = " << r.last_k << " ("
+                        << r.measurements << " measurements";
+              if (r.too_old_measurements > 0) std::cout << " (" << r.too_old_measurements << " too old to use)";
+              std::cout << "; the twin's run ended at k = " << r.last_k << " ("
                         << engine::ToString(static_cast<engine::RunStatus>(r.status)) << ")\n";
               PrintPath(r.measurement_path_s);
             } catch (const engine::PeerError& e) {

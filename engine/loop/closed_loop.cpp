@@ -154,15 +154,34 @@ void OnSample(LoopState& loop, const Event& e) {
 
 }  // namespace
 
+namespace {
+
+// the measurements taken before s_k into the filter; one taken at s_k itself (τsc = 0)
+// waits for the next update
+void FuseArrived(LoopState& loop, std::int64_t k) {
+  auto& in = loop.to_fuse;
+  const auto now = std::stable_partition(in.begin(), in.end(), [k](const control::Measurement& m) { return m.k < k; });
+  if (now == in.begin()) return;
+  for (auto it = in.begin(); it != now; ++it) loop.kalman->Fuse(it->k, it->x, loop.controller.log());
+  in.erase(in.begin(), now);
+  loop.filtered = control::Measurement{loop.kalman->j(), loop.kalman->estimate()};
+}
+
+}  // namespace
+
 void OnControl(LoopState& loop, const Event& e) {
   const std::optional<control::Measurement>& received =
       loop.newest && loop.newest->k >= e.index ? loop.previous : loop.newest;
-  // sensing.velocity: kalman: the controller acts on the filter's x̂(s_j)
-  if (loop.kalman && received) {
-    const Eigen::VectorXd& x = loop.kalman->Update(received->k, received->x, loop.controller.log());
-    loop.filtered = control::Measurement{loop.kalman->j(), x};
+  // accept_all: a measurement still in flight may come older than the newest (one not
+  // sent yet is newer than any sent)
+  if (loop.sc_rx.policy() == network::ReceiverPolicy::kAcceptAll) {
+    const auto& flying = loop.measurements_in_flight;
+    loop.controller.Retain(flying.empty() ? e.index : flying.front());
   }
-  const std::optional<control::Measurement>& usable = loop.kalman && received ? loop.filtered : received;
+  // sensing.velocity: kalman: the controller fuses what has come before s_k and acts on
+  // the filter's x̂ at the newest s_j
+  if (loop.kalman) FuseArrived(loop, e.index);
+  const std::optional<control::Measurement>& usable = loop.kalman ? loop.filtered : received;
   if (loop.options.pacer) return OnPacedControl(loop, e, usable);
   const bool timed = loop.config.simulation.controller_compute_time == ControllerComputeTime::kMeasured;
   const Clock::time_point start = timed ? Clock::now() : Clock::time_point();
@@ -173,9 +192,9 @@ void OnControl(LoopState& loop, const Event& e) {
   s.d = upd.d;
   s.beyond_N1 = upd.beyond_N1;
   s.x_gain = upd.x_used;
-  if (usable) {
-    s.used_k = usable->k;
-    s.x_used = usable->x;
+  if (upd.used) {
+    s.used_k = upd.used->k;
+    s.x_used = upd.used->x;
   }
   loop.SendCommand(s, e.time_ns, e.time_ns, compute_ns);
   loop.sensing->AfterControl(loop, s);
@@ -290,6 +309,7 @@ void End(LoopState& loop, Ran ran) {
   r.sensor_to_controller_effects = loop.sc_effects.counts();
   r.controller_to_actuator_effects = loop.ca_effects.counts();
   if (loop.config.network.sensor_to_controller.channel.effects.replay) r.replay = loop.replay_counts;
+  if (loop.kalman) r.kalman = loop.kalman->counts();
   r.tau_sc = loop.metrics.TauSc();
   r.tau_ca = loop.metrics.TauCa();
 }

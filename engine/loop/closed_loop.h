@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "control/controller.h"
+#include "engine/loop/kalman_velocity.h"
 #include "engine/loop/loop_config.h"
 #include "engine/plant/plant.h"
 #include "network/delay_model.h"
@@ -119,6 +120,7 @@ struct RunResult {
   // what each link's effects did (network/channel_effects.h); empty without effects
   std::vector<network::EffectCounts> sensor_to_controller_effects, controller_to_actuator_effects;
   std::optional<network::ReplayCounts> replay;  // where the scene has network.sensor_to_controller.replay
+  std::optional<KalmanCounts> kalman;          // sensing.velocity: kalman: what the filter fused
   DelayStats tau_sc, tau_ca;                    // ξ_k - s_k and t_k - s_k as realized
   std::int64_t updates_beyond_N1 = 0, updates_without_measurement = 0;
   std::int64_t frames = 0, frames_without_detection = 0;

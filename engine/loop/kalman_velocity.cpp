@@ -1,6 +1,8 @@
 #include "engine/loop/kalman_velocity.h"
 
+#include <algorithm>
 #include <stdexcept>
+#include <vector>
 
 #include "control/discretize.h"
 #include "control/riccati.h"
@@ -27,43 +29,90 @@ Eigen::Matrix<double, 4, 2> SteadyKalmanGain(const Eigen::Matrix4d& Abar, const 
 
 KalmanVelocity::KalmanVelocity(const control::Discretization& disc, const control::ExtendedSystem& ext,
                                const Eigen::Matrix4d& Qd, const Eigen::Vector2d& position_std)
-    : disc_(disc), ext_(ext), Qd_(Qd), P_(Eigen::Matrix4d::Zero()), R_(position_std.cwiseAbs2().asDiagonal()) {}
+    : disc_(disc), ext_(ext), Qd_(Qd), R_(position_std.cwiseAbs2().asDiagonal()) {}
 
-void KalmanVelocity::Restart(std::int64_t j, const Eigen::VectorXd& measured) {
-  x_ = Eigen::VectorXd::Zero(4);
-  x_.head<2>() = measured.head<2>();
+KalmanVelocity::Fused KalmanVelocity::Start(std::int64_t j, const Eigen::Vector2d& y) const {
+  Fused f;
+  f.j = j;
+  f.y = y;
   // positions as measured, velocities unknown: 1 m/s and 1 rad/s
-  P_ = Eigen::Vector4d(R_(0, 0), R_(1, 1), 1.0, 1.0).asDiagonal();
-  K_.setZero();
-  j_ = j;
+  f.x << y, 0, 0;
+  f.P = Eigen::Vector4d(R_(0, 0), R_(1, 1), 1.0, 1.0).asDiagonal();
+  return f;
 }
 
-const Eigen::VectorXd& KalmanVelocity::Update(std::int64_t j, const Eigen::VectorXd& measured,
+KalmanVelocity::Fused KalmanVelocity::Advance(const Fused& from, std::int64_t j, const Eigen::Vector2d& y,
                                               const control::InputLog& log) {
-  if (j <= j_) return x_;
-  if (j_ < 0) {
-    Restart(j, measured);
-    return x_;
-  }
   const int need = ext_.N2 + 2;  // PredictState's inputs for one step
-  try {
-    for (std::int64_t i = j_; i < j; ++i) {
-      x_ = control::PredictState(disc_, ext_, 1, x_, log.Stacked(i + 2, need));
-      P_ = disc_.Abar * P_ * disc_.Abar.transpose() + Qd_;
-    }
-  } catch (const std::out_of_range&) {
-    ++restarts_;
-    Restart(j, measured);
-    return x_;
+  Fused f;
+  f.j = j;
+  f.y = y;
+  Eigen::VectorXd x = from.x;
+  f.P = from.P;
+  for (std::int64_t i = from.j; i < j; ++i) {
+    x = control::PredictState(disc_, ext_, 1, x, log.Stacked(i + 2, need));
+    f.P = disc_.Abar * f.P * disc_.Abar.transpose() + Qd_;
   }
-  const Eigen::Matrix2d S = P_.topLeftCorner<2, 2>() + R_;
-  K_ = P_.leftCols<2>() * S.inverse();
-  x_ += K_ * (measured.head<2>() - x_.head<2>());
+  const Eigen::Matrix2d S = f.P.topLeftCorner<2, 2>() + R_;
+  K_ = f.P.leftCols<2>() * S.inverse();
+  f.x = x + K_ * (y - x.head<2>());
   Eigen::Matrix4d IKH = Eigen::Matrix4d::Identity();
   IKH.leftCols<2>() -= K_;
-  P_ = IKH * P_ * IKH.transpose() + K_ * R_ * K_.transpose();
-  j_ = j;
-  return x_;
+  f.P = IKH * f.P * IKH.transpose() + K_ * R_ * K_.transpose();
+  return f;
+}
+
+void KalmanVelocity::FuseOutOfOrder(std::int64_t j, const Eigen::Vector2d& y, const control::InputLog& log) {
+  // the first kept measurement newer than s_j; the one before it is where the filter goes back to
+  const auto later =
+      std::upper_bound(history_.begin(), history_.end(), j, [](std::int64_t v, const Fused& f) { return v < f.j; });
+  if (later != history_.begin() && std::prev(later)->j == j) return;  // fused already
+  // older than every one kept: the filter starts at it, unless older ones have gone
+  if (later == history_.begin() && trimmed_) {
+    ++counts_.too_old;
+    return;
+  }
+  std::vector<Fused> again;
+  const Eigen::Matrix<double, 4, 2> gain = K_;
+  try {
+    again.push_back(later == history_.begin() ? Start(j, y) : Advance(*std::prev(later), j, y, log));
+    for (auto it = later; it != history_.end(); ++it) again.push_back(Advance(again.back(), it->j, it->y, log));
+  } catch (const std::out_of_range&) {
+    K_ = gain;
+    ++counts_.too_old;
+    return;
+  }
+  const auto at = history_.erase(later, history_.end()) - history_.begin();
+  history_.insert(history_.begin() + at, again.begin(), again.end());
+  ++counts_.out_of_order;
+  ++counts_.fused;
+}
+
+void KalmanVelocity::Fuse(std::int64_t j, const Eigen::VectorXd& measured, const control::InputLog& log) {
+  const Eigen::Vector2d y = measured.head<2>();
+  if (!history_.empty() && j <= history_.back().j) {
+    FuseOutOfOrder(j, y, log);
+  } else {
+    ++counts_.fused;
+    if (history_.empty()) {
+      history_.push_back(Start(j, y));
+    } else {
+      try {
+        history_.push_back(Advance(history_.back(), j, y, log));
+      } catch (const std::out_of_range&) {
+        ++counts_.restarts;
+        K_.setZero();
+        history_.clear();
+        trimmed_ = true;
+        history_.push_back(Start(j, y));
+      }
+    }
+  }
+  while (history_.front().j < history_.back().j - kHistoryPeriods) {
+    history_.pop_front();
+    trimmed_ = true;
+  }
+  estimate_ = history_.back().x;
 }
 
 }  // namespace twin::engine

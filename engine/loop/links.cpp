@@ -43,10 +43,7 @@ void OnReplayedArrival(LoopState& loop, std::int64_t slot) {
   switch (loop.sc_rx.OnArrival(p.k)) {
     case network::Verdict::kAccepted:
       ++c.accepted;
-      std::swap(loop.previous, loop.newest);
-      if (!loop.newest) loop.newest.emplace();
-      loop.newest->k = p.k;
-      loop.newest->x = p.x;
+      loop.Accept(p.k, p.x);
       break;
     case network::Verdict::kRejectedStale: ++c.stale; break;
     case network::Verdict::kDuplicate: ++c.duplicates; break;
@@ -54,6 +51,15 @@ void OnReplayedArrival(LoopState& loop, std::int64_t slot) {
 }
 
 }  // namespace
+
+void LoopState::Accept(std::int64_t k, const Eigen::VectorXd& x) {
+  // the newest becomes the previous, and the previous's storage takes the arrival
+  std::swap(previous, newest);
+  if (!newest) newest.emplace();
+  newest->k = k;
+  newest->x = x;
+  if (kalman) to_fuse.push_back(control::Measurement{k, x});
+}
 
 void LoopState::SendMeasurement(SampleRecord& s, Tick sent_ns, Tick sender_delay_ns, bool lost_before) {
   const network::Transmission t = sc.Send(s.k, sent_ns, sender_delay_ns);
@@ -114,11 +120,7 @@ void OnMeasurementArrival(LoopState& loop, const Event& e) {
   if (loop.sc_rx.OnArrival(e.index) == network::Verdict::kAccepted) {
     ++loop.result.sensor_to_controller.accepted;
     if (loop.options.measurement_sink) loop.options.measurement_sink(s, e.time_ns);
-    // the newest becomes the previous, and the previous's storage takes the arrival
-    std::swap(loop.previous, loop.newest);
-    if (!loop.newest) loop.newest.emplace();
-    loop.newest->k = e.index;
-    loop.newest->x = s.x_delivered();
+    loop.Accept(e.index, s.x_delivered());
   } else {
     ++loop.result.sensor_to_controller.rejected;
     s.sc_rejected = true;

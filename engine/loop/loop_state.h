@@ -53,8 +53,10 @@ struct LoopState {
   // the newest accepted measurement, and the one before it: a measurement that
   // arrives at its own sampling instant (τsc = 0) is used from the next update on
   std::optional<control::Measurement> newest, previous;
-  // sensing.velocity: kalman: the controller's filter and its estimate of the newest
+  // sensing.velocity: kalman: the controller's filter, the accepted measurements it has
+  // not fused yet (in arrival order) and its estimate of the newest fused
   std::optional<KalmanVelocity> kalman;
+  std::vector<control::Measurement> to_fuse;
   std::optional<control::Measurement> filtered;
   // the control update a stepped loop (SteppedLoop) paused at
   std::optional<Event> paused;
@@ -76,6 +78,8 @@ struct LoopState {
   void Settle(bool all);
   // vision: frame k's compute time, to the compute sink and, when kept, the result
   void RecordCompute(std::int64_t k, const network::TraceEntry& e);
+  // the receiver accepted x(s_k): the newest measurement, and one for the filter
+  void Accept(std::int64_t k, const Eigen::VectorXd& x);
   // the sensor's packet for sample s: on the channel at sent_ns with the sender's delay
   void SendMeasurement(SampleRecord& s, Tick sent_ns, Tick sender_delay_ns, bool lost_before);
   // u_k on the controller→actuator channel at sent_ns (≥ s_k = s_ns) with the sender's delay

@@ -15,9 +15,9 @@ void OnPacedControl(LoopState& loop, const Event& e, const std::optional<control
   SampleRecord& s = loop.Record(e.index);
   s.d = upd.d;
   s.beyond_N1 = upd.beyond_N1;
-  if (usable) {
-    s.used_k = usable->k;
-    s.x_used = usable->x;
+  if (upd.used) {
+    s.used_k = upd.used->k;
+    s.x_used = upd.used->x;
   }
   loop.options.pacer->OnUpdate(e.index, e.time_ns);
   const std::int64_t given_up = e.index - loop.config.design.sampling.N2 - 1;

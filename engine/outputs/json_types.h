@@ -18,5 +18,6 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ReplayCounts, recorded, blocked, replayed, ac
 }  // namespace twin::network
 namespace twin::engine {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(DelayStats, packets, min_s, median_s, p90_s, p99_s, max_s)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(KalmanCounts, fused, out_of_order, too_old, restarts)
 
 }  // namespace twin::engine

@@ -313,6 +313,7 @@ std::string SummaryJson(const Scene& scene, const RunResult& r, const std::strin
                                       std::pair{network::ActuatorLinkConfig::kName, &r.controller_to_actuator_effects}})
     if (!effects->empty()) j["network"][name]["effects"] = *effects;
   if (r.replay) j["network"][network::SensorLinkConfig::kName]["replay"] = *r.replay;
+  if (r.kalman) j["kalman"] = *r.kalman;
   return j.dump(2) + "\n";
 }
 

@@ -47,6 +47,7 @@ class Peer {
         case wire::MessageType::kMeasurement: Keep(reject_stale); break;
         case wire::MessageType::kTick: Answer(controller); break;
         case wire::MessageType::kBye:
+          result_.too_old_measurements = controller.updates_too_old();
           result_.status = msg_.bye.status;
           result_.last_k = msg_.bye.last_k;
           return result_;

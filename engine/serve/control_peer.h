@@ -25,13 +25,16 @@ class PeerError : public std::runtime_error {
 
 struct PeerOptions {
   network::Endpoint twin;
-  std::string controller;       // a registered controller's name
-  double timeout_s = 10;        // the twin silent this long (the handshake included): PeerError
+  std::string controller;  // a registered controller's name
+  double timeout_s = 10;   // the twin silent this long (the handshake included): PeerError
 };
 
 struct PeerResult {
   std::int64_t commands = 0;  // ticks answered (repeats not counted)
   std::int64_t measurements = 0, stale_measurements = 0, dropped = 0;
+  // receiver: accept_all: updates whose measurement came older than the inputs the
+  // controller holds, which acted on the newest it had used instead
+  std::int64_t too_old_measurements = 0;
   std::uint32_t status = 0;  // the twin's RunStatus from its bye
   std::int64_t last_k = -1;
   bool realtime = false;

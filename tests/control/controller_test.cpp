@@ -78,5 +78,49 @@ TEST(SampledController, ForgettingInputsChangesNoInput) {
   ExpectSameInputsAsAFullLog(testing::Section6Spec());
 }
 
+// A receiver that accepts packets out of order (accept_all) gives measurements older
+// than one used before: with Retain told the oldest that may still come, the inputs are
+// the full log's; without it, one older than the inputs held is answered with the newest
+// used, and counted.
+TEST(SampledController, MeasurementsOutOfOrderAreUsedWhileRetained) {
+  const Design design = DesignController(testing::NipvssSpec());
+  const Eigen::Index n = design.ext.n;
+  const int N1 = testing::NipvssSpec().sampling.N1;
+  const std::unique_ptr<ControllerLaw> law = Controllers().front().make(design);
+  SampledController retained = MakeController(Controllers().front().name, design, N1);
+  SampledController forgetting = MakeController(Controllers().front().name, design, N1);
+  InputLog full(static_cast<int>(design.ext.m)), full_forgetting(static_cast<int>(design.ext.m));
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal;
+  constexpr std::int64_t kAge = 12;  // up to 12 periods old, in any order
+  std::optional<Measurement> newest_used;
+  full.Push(retained.Update(0, nullptr).u);
+  full_forgetting.Push(forgetting.Update(0, nullptr).u);
+  for (std::int64_t k = 1; k < 5000; ++k) {
+    const std::int64_t j = std::max<std::int64_t>(0, k - 1 - static_cast<std::int64_t>(rng() % kAge));
+    const Measurement m{j, Vector::NullaryExpr(n, [&] { return normal(rng); })};
+    retained.Retain(std::max<std::int64_t>(0, k - kAge));
+    const ControlUpdate got = retained.Update(k, &m);
+    const Vector want = law->Compute(k, static_cast<int>(k - 1 - j), m.x, full).u;
+    full.Push(want);
+    ASSERT_EQ(got.u, want) << "at k = " << k;
+    // without Retain: a measurement too old for the inputs held gives the newest used's u
+    const std::int64_t too_old = forgetting.updates_too_old();
+    const ControlUpdate other = forgetting.Update(k, &m);
+    const bool replaced = forgetting.updates_too_old() > too_old;
+    if (replaced) {
+      EXPECT_LT(j, newest_used->k);
+    }
+    const Measurement& used = replaced ? *newest_used : m;
+    const Vector want_other = law->Compute(k, static_cast<int>(k - 1 - used.k), used.x, full_forgetting).u;
+    full_forgetting.Push(want_other);
+    ASSERT_EQ(other.u, want_other) << "at k = " << k;
+    if (!newest_used || j >= newest_used->k) newest_used = m;
+  }
+  EXPECT_LE(retained.log().stored(), 2 * (kAge + 1 + Lookback(design.ext)));
+  EXPECT_GT(forgetting.updates_too_old(), 100);
+  EXPECT_EQ(retained.updates_too_old(), 0);
+}
+
 }  // namespace
 }  // namespace twin::control

@@ -228,6 +228,34 @@ TEST(ClosedLoop, LostMeasurementsAreCountedAndPredictedAcross) {
   EXPECT_GT(r.updates_beyond_N1, 0);  // runs of losses push d past N1 - 1
 }
 
+// receiver: accept_all with delays of up to 10 periods: the controller acts on each
+// measurement as it comes, older than the one before or not, and keeps the inputs that
+// those still in flight need
+TEST(ClosedLoop, AReceiverThatAcceptsAllActsOnMeasurementsOutOfOrder) {
+  for (const char* seed : {"simulation.seed=1", "simulation.seed=2", "simulation.seed=3"}) {
+    const RunResult r = RunScene("scenes/bench_nipvss.yaml",
+                                 {"simulation.duration_s=30", "sensing.source=ground_truth", seed,
+                                  "network.sensor_to_controller.receiver=accept_all",
+                                  "network.sensor_to_controller.delay={model: uniform, min_s: 0, max_s: 0.2}"});
+    ASSERT_EQ(r.status, RunStatus::kOk) << seed;
+    std::vector<std::pair<double, std::int64_t>> arrivals;  // (ξ_j, j) of the accepted
+    for (const SampleRecord& s : r.samples)
+      if (!s.sc_lost && !s.sc_rejected) arrivals.emplace_back(s.t_s + s.tau_sc_s, s.k);
+    std::sort(arrivals.begin(), arrivals.end());
+    // u_k acts on the measurement accepted last before s_k
+    std::int64_t back = 0, newest = -1;
+    size_t next = 0;
+    std::int64_t last = -1;
+    for (const SampleRecord& s : r.samples) {
+      while (next < arrivals.size() && arrivals[next].first < s.t_s) last = arrivals[next++].second;
+      ASSERT_EQ(s.used_k, last) << seed << " at k = " << s.k;
+      if (s.used_k >= 0 && s.used_k < newest) ++back;
+      newest = std::max(newest, s.used_k);
+    }
+    EXPECT_GT(back, 100) << seed;
+  }
+}
+
 TEST(ClosedLoop, MetricsOnAKnownSignal) {
   std::vector<SampleRecord> s(4);
   const double alpha[] = {0.0, 0.2, 0.0, 0.2}, theta[] = {0.1, -0.1, 0.1, -0.1};
