@@ -120,7 +120,7 @@ void ScaleDelays(Scene& s, double f, bool actuator, double* tau_sc_bound_s, int*
       const int m = static_cast<int>(d.plant.B.cols());
       if (d.controller.method == control::GainMethod::kPoles)
         d.controller.poles.resize(d.controller.poles.size() + added * m, 0.0);
-      if (d.controller.method == control::GainMethod::kDlqr) {
+      if (d.controller.method == control::GainMethod::kDlqr || d.controller.method == control::GainMethod::kHinf) {
         const Eigen::Index dim = d.controller.Q.rows() + added * m;
         control::Matrix Q = control::Matrix::Zero(dim, dim);
         Q.topLeftCorner(d.controller.Q.rows(), d.controller.Q.cols()) = d.controller.Q;

@@ -185,6 +185,16 @@ TEST(Bench, SweepRedesignsThePredictorForTheLongerDelay) {
   EXPECT_EQ(s.design.controller.poles.size(), 10u);
   EXPECT_NO_THROW(control::DesignController(s.design));
   EXPECT_DOUBLE_EQ(s.simulation.duration_s, scene.bench.sweep->duration_s);
+  // the weights of DLQR and H∞ on z_k grow with it, zero on the inputs added
+  for (const char* design : {"dlqr", "hinf"}) {
+    const Scene w = LoadScene(SourcePath("scenes/bench_nipvss_fast.yaml"),
+                              {std::string("controller={design: ") + design + ", Q: [1, 10, 0, 0, 0, 0, 0, 0], R: [1]}"});
+    const Scene ws = SceneForJob(w, j, nullptr, nullptr);
+    ASSERT_EQ(ws.design.controller.Q.rows(), 10) << design;
+    EXPECT_EQ(ws.design.controller.Q.topLeftCorner(8, 8), w.design.controller.Q) << design;
+    EXPECT_EQ(ws.design.controller.Q.bottomRows(2).norm() + ws.design.controller.Q.rightCols(2).norm(), 0) << design;
+    EXPECT_NO_THROW(control::DesignController(ws.design)) << design;
+  }
 }
 
 // A margin search on the linear plant of Section VI, along the amplitude of w(t): the
