@@ -4,7 +4,7 @@
 # (c) the predictor's gain by DLQR and H∞ on the extended state in place of (42)'s
 # poles, (d) jamming, deception and replay on the sensor-to-controller link at two
 # strengths or forms each, and its values quantized to 8, 10 and 12 bits. 4 seeds of common random
-# numbers; the indices normalized to LQR at each point.
+# numbers; the indices normalized to LQR at each point, and each point's delay margin.
 # `twin bench scenes/studies/beyond.yaml --out study_beyond` (scenes/studies/README.md
 # reports it).
 plant:
@@ -149,3 +149,5 @@ bench:
           - "{type: uniform, bits: 10, min: [-0.5, -0.8, -3, -10], max: [0.5, 0.8, 3, 10]}"
           - "{type: uniform, bits: 12, min: [-0.5, -0.8, -3, -10], max: [0.5, 0.8, 3, 10]}"
     duration_s: 10
+  # each point's delay margin: the largest scale of τsc a seed survives for 10 s
+  margin: {key: delay_scale, lo: 1, hi: 16, tolerance: 0.25, duration_s: 10, at_sweep_points: true}
