@@ -97,6 +97,10 @@ Command AddServe(CLI::App& app) {
   cmd->add_option("--overrun-s", args->serve.overrun_s, "Real time: an event later than this counts as an overrun")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option("--spin-s", args->serve.spin_s,
+                  "Real time: the last stretch before each event, polled without sleeping (0: sleep to the instant)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_flag("--allow-remote", args->serve.allow_remote, "Allow --listen on an address other than loopback");
   cmd->add_option("--connect-timeout-s", args->serve.connect_timeout_s, "How long to wait for the controller's hello")
       ->check(CLI::PositiveNumber)

@@ -209,9 +209,12 @@ bool ServeSession::WaitUntil(Tick t_ns, Pacer::Command& c) {
     }
     const Clock::time_point now = Clock::now();
     CheckPeer(last_update_k_ + 1, now);
-    // a late event still takes what has come before it
-    const Clock::duration wait = std::max(Clock::duration::zero(),
-        std::min({due, last_heard_ + Seconds(options_.silence_timeout_s), now + std::chrono::milliseconds(100)}) - now);
+    // a late event still takes what has come before it; over the last stretch before
+    // the instant the socket is polled without sleeping
+    const Clock::time_point until = std::min({due - Seconds(options_.spin_s),
+                                              last_heard_ + Seconds(options_.silence_timeout_s),
+                                              now + std::chrono::milliseconds(100)});
+    const Clock::duration wait = std::max(Clock::duration::zero(), until - now);
     if (!Receive(wait, msg_)) {
       if (Clock::now() < due) continue;
       return Due(due);

@@ -9,10 +9,10 @@
 // with the built-in controller as the peer (`twin control`), samples.csv is twin run's.
 //
 // Real time: the run goes at wall-clock pace (closed_loop.h: Pacer), each event at its
-// instant of CLOCK_MONOTONIC since the run's start (absolute waits in ppoll). The tick k
-// leaves at s_k; the command k, whenever it comes, enters the emulated
-// controller→actuator channel then, so the real path (tick, the peer's computation,
-// command) adds to τca. A command later than s_{k+N2+1} is given up. Measurements
+// instant of CLOCK_MONOTONIC since the run's start (absolute waits in ppoll, the last
+// spin_s polled without sleeping). The tick k leaves at s_k; the command k, whenever it
+// comes, enters the emulated controller→actuator channel then, so the real path (tick,
+// the peer's computation, command) adds to τca. A command later than s_{k+N2+1} is given up. Measurements
 // carry their sending instant on the host's CLOCK_MONOTONIC, so that a peer on the same
 // host measures the real sensor→controller path.
 //
@@ -40,6 +40,7 @@ struct ServeOptions {
   network::Endpoint listen;
   network::wire::Pace pace = network::wire::Pace::kLockstep;
   double overrun_s = 1e-3;          // real time: an event later than this is an overrun
+  double spin_s = 5e-4;             // real time: the last stretch before an event, polled without sleeping
   bool allow_remote = false;        // without it, only a loopback address may be listened on
   double connect_timeout_s = 60;    // the wait for the peer's hello
   double silence_timeout_s = 10;    // a peer silent this long is lost
