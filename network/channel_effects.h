@@ -39,7 +39,6 @@ struct ChannelEffectsConfig {
     v.Field("replay", replay,
             "sensor_to_controller: recorded packets sent again later with their original time stamps");
   }
-  bool empty() const { return !quantizer && !jamming && !deception && !replay; }
 };
 
 class ChannelEffects {

@@ -31,7 +31,7 @@ class JammingEffect : public ChannelEffect {
   explicit JammingEffect(const JammingConfig& c) : c_(c) {}
   EffectResult Apply(double t_s, std::vector<double>&) override {
     EffectResult r;
-    if (t_s < c_.start_s || (c_.end_s >= 0 && t_s >= c_.end_s)) return r;
+    if (!Window{c_.start_s, c_.end_s}.Contains(t_s)) return r;
     const double phase = std::fmod(t_s - c_.start_s, c_.period_s);
     r.dropped = phase < c_.duty * c_.period_s;
     return r;

@@ -49,9 +49,31 @@ struct UniformQuantizer {
   std::unique_ptr<ChannelEffect> Make() const;
 };
 
-class UniformQuantizerEffect : public ChannelEffect {
+struct LogarithmicQuantizer {
+  static constexpr const char* kTag = "type";
+  static constexpr const char* kName = "logarithmic";
+  double rho = 0.9, u0 = 1.0;
+
+  template <class V>
+  void Fields(V& v) {
+    v.Required("rho", rho, core::Range{0, 1, true, true}, "the ratio of successive levels ρ, in (0, 1)");
+    v.Field("u0", u0, core::Positive(), "the level of j = 0");
+  }
+  double delta() const { return (1 - rho) / (1 + rho); }
+  // the value's level (nothing is clipped)
+  double Level(size_t, double v, bool&) const {
+    if (v == 0 || !std::isfinite(v)) return v;
+    const double j = std::floor(std::log(std::abs(v) * (1 - delta()) / u0) / std::log(rho));
+    return std::copysign(u0 * std::pow(rho, j), v);
+  }
+  std::unique_ptr<ChannelEffect> Make() const;
+};
+
+// either quantizer on every value of a packet
+template <class Quantizer>
+class QuantizerEffect : public ChannelEffect {
  public:
-  explicit UniformQuantizerEffect(const UniformQuantizer& c) : c_(c) {}
+  explicit QuantizerEffect(const Quantizer& c) : c_(c) {}
   EffectResult Apply(double, std::vector<double>& values) override {
     EffectResult r;
     for (size_t i = 0; i < values.size(); ++i) {
@@ -65,51 +87,14 @@ class UniformQuantizerEffect : public ChannelEffect {
   }
 
  private:
-  UniformQuantizer c_;
+  Quantizer c_;
 };
 
 inline std::unique_ptr<ChannelEffect> UniformQuantizer::Make() const {
-  return std::make_unique<UniformQuantizerEffect>(*this);
+  return std::make_unique<QuantizerEffect<UniformQuantizer>>(*this);
 }
-
-struct LogarithmicQuantizer {
-  static constexpr const char* kTag = "type";
-  static constexpr const char* kName = "logarithmic";
-  double rho = 0.9, u0 = 1.0;
-
-  template <class V>
-  void Fields(V& v) {
-    v.Required("rho", rho, core::Range{0, 1, true, true}, "the ratio of successive levels ρ, in (0, 1)");
-    v.Field("u0", u0, core::Positive(), "the level of j = 0");
-  }
-  double delta() const { return (1 - rho) / (1 + rho); }
-  double Level(double v) const {
-    if (v == 0 || !std::isfinite(v)) return v;
-    const double j = std::floor(std::log(std::abs(v) * (1 - delta()) / u0) / std::log(rho));
-    return std::copysign(u0 * std::pow(rho, j), v);
-  }
-  std::unique_ptr<ChannelEffect> Make() const;
-};
-
-class LogarithmicQuantizerEffect : public ChannelEffect {
- public:
-  explicit LogarithmicQuantizerEffect(const LogarithmicQuantizer& c) : c_(c) {}
-  EffectResult Apply(double, std::vector<double>& values) override {
-    EffectResult r;
-    for (double& v : values) {
-      const double level = c_.Level(v);
-      r.changed |= level != v;
-      v = level;
-    }
-    return r;
-  }
-
- private:
-  LogarithmicQuantizer c_;
-};
-
 inline std::unique_ptr<ChannelEffect> LogarithmicQuantizer::Make() const {
-  return std::make_unique<LogarithmicQuantizerEffect>(*this);
+  return std::make_unique<QuantizerEffect<LogarithmicQuantizer>>(*this);
 }
 
 using QuantizerConfig = std::variant<UniformQuantizer, LogarithmicQuantizer>;

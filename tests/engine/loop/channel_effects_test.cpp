@@ -156,10 +156,16 @@ TEST(ChannelEffects, TheQuantizersErrorsAreThoseOfTheirDefinition) {
   g.rho = 0.8;
   g.u0 = 0.5;
   const double delta = (1 - g.rho) / (1 + g.rho);
+  auto level = [&g](double v) {
+    bool clipped = false;
+    const double l = g.Level(0, v, clipped);
+    EXPECT_FALSE(clipped);
+    return l;
+  };
   double worst = 0;
   for (int i = 0; i < n; ++i) {
     const double v = std::pow(10.0, -4 + 6.0 * i / n) * (i % 2 ? -1 : 1);
-    const double l = g.Level(v);
+    const double l = level(v);
     worst = std::max(worst, std::abs(l - v) / std::abs(v));
     const double j = std::log(std::abs(l) / g.u0) / std::log(g.rho);
     EXPECT_NEAR(j, std::round(j), 1e-9) << v;
@@ -167,7 +173,7 @@ TEST(ChannelEffects, TheQuantizersErrorsAreThoseOfTheirDefinition) {
   }
   EXPECT_LE(worst, delta * (1 + 1e-12));
   EXPECT_GT(worst, 0.999 * delta);
-  EXPECT_EQ(g.Level(0.0), 0.0);
+  EXPECT_EQ(level(0.0), 0.0);
 }
 
 }  // namespace
