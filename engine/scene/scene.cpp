@@ -42,30 +42,46 @@ control::Poles ZPlanePoles(const SceneNode& root, const PolesDesign& d, double p
   return out;
 }
 
-void ResolveController(Scene& s, const SceneNode& root) {
-  control::ControllerSpec& c = s.design.controller;
-  const double period_s = s.design.sampling.period_s;
-  if (const auto* d = std::get_if<ReducedDesign>(&s.controller)) {
+// the controller section's design into the ControllerSpec, one overload a kind (a kind
+// added to ControllerSection without one does not compile)
+struct ResolveDesign {
+  const SceneNode& root;
+  const control::DesignSpec& design;
+  control::ControllerSpec& c;
+
+  void operator()(const ReducedDesign& d) const {
     c.method = control::GainMethod::kReduced;
-    c.poles = ZPlanePoles(root, *d, period_s);
-  } else if (const auto* d = std::get_if<PolesDesign>(&s.controller)) {
+    c.poles = ZPlanePoles(root, d, design.sampling.period_s);
+  }
+  void operator()(const PolesDesign& d) const {
     c.method = control::GainMethod::kPoles;
-    c.poles = ZPlanePoles(root, *d, period_s);
-  } else if (const auto* d = std::get_if<GainDesign>(&s.controller)) {
+    c.poles = ZPlanePoles(root, d, design.sampling.period_s);
+  }
+  void operator()(const GainDesign& d) const {
     c.method = control::GainMethod::kGain;
-    c.gain = d->gain;
-  } else {
-    const control::SamplingSpec& sp = s.design.sampling;
-    const Eigen::Index m = s.design.plant.B.cols();
-    const Eigen::Index dim = s.design.plant.A.rows() + m * control::HistoryLength(sp.N1, sp.N2, sp.short_tail);
-    const auto* h = std::get_if<HinfDesign>(&s.controller);
-    const Eigen::MatrixXd& Q = h ? h->Q : std::get<DlqrDesign>(s.controller).Q;
-    const Eigen::MatrixXd& R = h ? h->R : std::get<DlqrDesign>(s.controller).R;
-    c.method = h ? control::GainMethod::kHinf : control::GainMethod::kDlqr;
-    if (h) c.gamma_factor = h->gamma_factor;
+    c.gain = d.gain;
+  }
+  void operator()(const DlqrDesign& d) const {
+    c.method = control::GainMethod::kDlqr;
+    Weights(d.Q, d.R);
+  }
+  void operator()(const HinfDesign& d) const {
+    c.method = control::GainMethod::kHinf;
+    c.gamma_factor = d.gamma_factor;
+    Weights(d.Q, d.R);
+  }
+  // Q on z_k, R on u
+  void Weights(const Matrix& Q, const Matrix& R) const {
+    const control::SamplingSpec& sp = design.sampling;
+    const Eigen::Index m = design.plant.B.cols();
+    const Eigen::Index dim = design.plant.A.rows() + m * control::HistoryLength(sp.N1, sp.N2, sp.short_tail);
     c.Q = Weight(root, "controller.Q", Q, dim);
     c.R = Weight(root, "controller.R", R, m);
   }
+};
+
+void ResolveController(Scene& s, const SceneNode& root) {
+  std::visit(ResolveDesign{root, s.design, s.design.controller}, s.controller);
 }
 
 void ResolveBaseline(Scene& s, const SceneNode& root) {
