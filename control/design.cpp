@@ -88,8 +88,7 @@ void DesignBaseline(const DesignSpec& spec, Design& out) {
         "the baseline gain must be " + std::to_string(spec.plant.B.cols()) + "×" + std::to_string(spec.plant.A.rows()),
         DesignError::Part::kBaseline);
   }
-  out.lqr_closed_loop_eigenvalues =
-      Eigenvalues(model.A + model.B * out.K_lqr);
+  out.lqr_closed_loop_eigenvalues = Eigenvalues(model.A + model.B * out.K_lqr);
 }
 
 }  // namespace
@@ -126,6 +125,27 @@ Design DesignController(const DesignSpec& spec) {
     out.bounds_error = e.what();
   }
   return out;
+}
+
+bool LengthenDelayBound(DesignSpec& spec, int N1) {
+  const int added = N1 - spec.sampling.N1;
+  if (added <= 0 || spec.controller.method == GainMethod::kGain) return false;
+  spec.sampling.N1 = N1;
+  ControllerSpec& c = spec.controller;
+  const Eigen::Index inputs = added * spec.plant.B.cols();
+  switch (c.method) {
+    case GainMethod::kPoles: c.poles.resize(c.poles.size() + inputs, 0.0); break;
+    case GainMethod::kDlqr:
+    case GainMethod::kHinf: {
+      Matrix Q = Matrix::Zero(c.Q.rows() + inputs, c.Q.cols() + inputs);
+      Q.topLeftCorner(c.Q.rows(), c.Q.cols()) = c.Q;
+      c.Q = Q;
+      break;
+    }
+    case GainMethod::kReduced:  // Remark 4: n poles whatever N1
+    case GainMethod::kGain: break;
+  }
+  return true;
 }
 
 }  // namespace twin::control

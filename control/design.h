@@ -110,4 +110,9 @@ struct Design {
 // wrong pole count, a gain of the wrong size, a delay outside (5).
 Design DesignController(const DesignSpec& spec);
 
+// Raises the τsc bound to N1 periods (5) when it is below, for a redesign at a longer delay: z_k (10)
+// gains m inputs a period, so poles are padded with zeros (as deadbeat input states) and Q with zero
+// rows and columns. A fixed gain (kGain) fits one N1 only and is left as it is; returns whether N1 changed.
+bool LengthenDelayBound(DesignSpec& spec, int N1);
+
 }  // namespace twin::control

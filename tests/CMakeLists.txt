@@ -27,6 +27,7 @@ twin_test(control_tests
   control/hinf_test.cpp
   control/paper_gains_test.cpp
   control/controller_test.cpp
+  control/design_test.cpp
 )
 
 set(TWIN_TEST_LIBS twin_engine)

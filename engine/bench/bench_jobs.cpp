@@ -32,7 +32,6 @@ double TauScBound(const Scene& scene) {
   return net.max_s / scene.network.sensor_to_controller.channel.scale + extra;
 }
 
-
 }  // namespace
 
 std::vector<std::vector<Setting>> SweepPoints(const SweepConfig& sweep) {
@@ -113,20 +112,7 @@ void ScaleDelays(Scene& s, double f, bool actuator, double* tau_sc_bound_s, int*
     s.network.sensor_to_controller.channel.scale *= f;
     if (actuator) s.network.controller_to_actuator.channel.scale *= f;
     control::DesignSpec& d = s.design;
-    const int needed = std::max(d.sampling.N1, static_cast<int>(std::ceil(bound / d.sampling.period_s - 1e-9)));
-    const int added = needed - d.sampling.N1;
-    if (added > 0 && d.controller.method != control::GainMethod::kGain) {
-      d.sampling.N1 = needed;
-      const int m = static_cast<int>(d.plant.B.cols());
-      if (d.controller.method == control::GainMethod::kPoles)
-        d.controller.poles.resize(d.controller.poles.size() + added * m, 0.0);
-      if (d.controller.method == control::GainMethod::kDlqr || d.controller.method == control::GainMethod::kHinf) {
-        const Eigen::Index dim = d.controller.Q.rows() + added * m;
-        control::Matrix Q = control::Matrix::Zero(dim, dim);
-        Q.topLeftCorner(d.controller.Q.rows(), d.controller.Q.cols()) = d.controller.Q;
-        d.controller.Q = Q;
-      }
-    }
+    control::LengthenDelayBound(d, static_cast<int>(std::ceil(bound / d.sampling.period_s - 1e-9)));
   }
   if (tau_sc_bound_s) *tau_sc_bound_s = bound;
   if (N1) *N1 = s.design.sampling.N1;
