@@ -18,10 +18,6 @@ namespace {
 
 using control::Matrix;
 
-[[noreturn]] void Fail(const SceneNode& root, const std::string& key, const std::string& message) {
-  YamlReader::FailAt(root, key, message);
-}
-
 // the links' effects name values their packets have: n states measured, m inputs commanded
 void CheckLinkEffects(const Scene& s, const SceneNode& root) {
   const Eigen::Index n = s.design.plant.A.rows(), m = s.design.plant.B.cols();
@@ -32,33 +28,36 @@ void CheckLinkEffects(const Scene& s, const SceneNode& root) {
     if (effects->deception)
       for (double e : effects->deception->entries)
         if (e >= static_cast<double>(size))
-          Fail(root, std::string(key) + ".deception.entries",
-               "entry " + std::to_string(static_cast<int>(e)) + " is beyond the packet's " + values);
+          YamlReader::FailAt(root, std::string(key) + ".deception.entries",
+                             "entry " + std::to_string(static_cast<int>(e)) + " is beyond the packet's " + values);
     if (effects->replay && size == m && effects == &s.network.controller_to_actuator.channel.effects)
-      Fail(root, std::string(key) + ".replay", "a replay is of measurements: sensor_to_controller only");
+      YamlReader::FailAt(root, std::string(key) + ".replay", "a replay is of measurements: sensor_to_controller only");
     if (effects->quantizer)
       if (const auto* u = std::get_if<network::UniformQuantizer>(&*effects->quantizer);
           u && u->min.size() != 1 && static_cast<Eigen::Index>(u->min.size()) != size)
-        Fail(root, std::string(key) + ".quantizer.min", "one range for all values or one per value (" + values + ")");
+        YamlReader::FailAt(root, std::string(key) + ".quantizer.min",
+                           "one range for all values or one per value (" + values + ")");
   }
 }
 
 void CheckSensingAndCamera(Scene& s, const SceneNode& root) {
   const Eigen::Index n = s.design.plant.A.rows();
   if (s.sensing_needs_cart_pendulum() && !s.cart_pendulum()) {
-    Fail(root, "sensing.source",
-         std::string(s.sensing_name()) + " sensing needs the cart-pendulum plant (it reads the bench's bodies)");
+    YamlReader::FailAt(
+        root, "sensing.source",
+        std::string(s.sensing_name()) + " sensing needs the cart-pendulum plant (it reads the bench's bodies)");
   }
   const std::vector<double>& noise = s.sensing.noise_std;
   if (!noise.empty() && static_cast<Eigen::Index>(noise.size()) != n) {
-    Fail(root, "sensing.noise_std", "expected " + std::to_string(n) + " values, one per plant state");
+    YamlReader::FailAt(root, "sensing.noise_std", "expected " + std::to_string(n) + " values, one per plant state");
   }
   if (s.sensing.velocity != VelocityEstimate::kSource && !s.cart_pendulum())
-    Fail(root, "sensing.velocity", "a velocity estimate needs the cart-pendulum's state [α, θ, α', θ']");
+    YamlReader::FailAt(root, "sensing.velocity", "a velocity estimate needs the cart-pendulum's state [α, θ, α', θ']");
   if (s.vision_sensing() && s.camera.exposure_s >= s.design.sampling.period_s) {
-    Fail(root, "camera.exposure_s",
-         "the exposure (" + std::to_string(s.camera.exposure_s) +
-             " s) must end before the next trigger, Δ = " + std::to_string(s.design.sampling.period_s) + " s");
+    YamlReader::FailAt(root, "camera.exposure_s",
+                       "the exposure (" + std::to_string(s.camera.exposure_s) +
+                           " s) must end before the next trigger, Δ = " + std::to_string(s.design.sampling.period_s) +
+                           " s");
   }
 }
 
@@ -77,15 +76,15 @@ void ResolveBodies(Scene& s, const SceneNode& root) {
       try {
         vision::ReadRigMeshes(p->rig_bodies, vision::RenderView::Native(s.camera), vision::LookAt(s.camera));
       } catch (const vision::MeshError& e) {
-        if (e.clutter_index < 0) Fail(asset, "cart.mesh.file", e.what());
-        Fail(asset.Child("clutter").At(static_cast<size_t>(e.clutter_index)), "mesh.file", e.what());
+        if (e.clutter_index < 0) YamlReader::FailAt(asset, "cart.mesh.file", e.what());
+        YamlReader::FailAt(asset.Child("clutter").At(static_cast<size_t>(e.clutter_index)), "mesh.file", e.what());
       }
     } catch (const SceneError& e) {
-      Fail(root, "plant.bodies.file", e.what());
+      YamlReader::FailAt(root, "plant.bodies.file", e.what());
     } catch (const vision::RenderError& e) {
-      Fail(root, "plant.bodies.file", file + ": wall.texture.file: " + e.what());
+      YamlReader::FailAt(root, "plant.bodies.file", file + ": wall.texture.file: " + e.what());
     } catch (const YAML::Exception& e) {
-      Fail(root, "plant.bodies.file", file + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+      YamlReader::FailAt(root, "plant.bodies.file", file + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
     }
   }
   // the camera films the bodies the physics moves; the rail reaches beyond the travel
@@ -98,17 +97,18 @@ void CheckDisturbance(const Scene& s, const SceneNode& root) {
   const DisturbanceConfig& d = s.disturbance;
   const bool pendulum = s.cart_pendulum() != nullptr;
   if (!pendulum && !d.impulses.empty())
-    Fail(root, "disturbance.impulses", "impulses act on the cart-pendulum plant only");
+    YamlReader::FailAt(root, "disturbance.impulses", "impulses act on the cart-pendulum plant only");
   if (!pendulum && !std::holds_alternative<NoForce>(d.force)) {
-    Fail(root, "disturbance.force", "a force disturbance acts on the cart-pendulum plant only");
+    YamlReader::FailAt(root, "disturbance.force", "a force disturbance acts on the cart-pendulum plant only");
   }
   if (const SineDisturbanceConfig* w = d.sine_w()) {
     if (pendulum)
-      Fail(root, "disturbance.w", "w(t) enters through D of an LTI plant; use 'force' for the cart-pendulum");
+      YamlReader::FailAt(root, "disturbance.w",
+                         "w(t) enters through D of an LTI plant; use 'force' for the cart-pendulum");
     const Matrix& D = s.design.plant.D;
-    if (D.size() == 0) Fail(root, "disturbance.w", "w(t) needs the plant's disturbance matrix D");
+    if (D.size() == 0) YamlReader::FailAt(root, "disturbance.w", "w(t) needs the plant's disturbance matrix D");
     if (w->amplitude.size() != 1 && static_cast<Eigen::Index>(w->amplitude.size()) != D.cols()) {
-      Fail(root, "disturbance.w.amplitude", "expected one amplitude per column of D");
+      YamlReader::FailAt(root, "disturbance.w.amplitude", "expected one amplitude per column of D");
     }
   }
 }
@@ -116,9 +116,9 @@ void CheckDisturbance(const Scene& s, const SceneNode& root) {
 // a registered controller the scene can run
 void CheckController(const Scene& s, const SceneNode& root, const std::string& key, const std::string& name) {
   const control::ControllerInfo* info = control::FindController(name);
-  if (!info) Fail(root, key, "'" + name + "' is not one of: " + control::ControllerNames());
+  if (!info) YamlReader::FailAt(root, key, "'" + name + "' is not one of: " + control::ControllerNames());
   if (info->needs_baseline && !s.design.baseline.enabled)
-    Fail(root, key, "the " + name + " controller needs a 'baseline' section of type lqr");
+    YamlReader::FailAt(root, key, "the " + name + " controller needs a 'baseline' section of type lqr");
 }
 
 void ResolveRun(Scene& s, const SceneNode& root) {
@@ -126,7 +126,8 @@ void ResolveRun(Scene& s, const SceneNode& root) {
   std::vector<double>& x0 = s.simulation.initial_state;
   if (x0.empty()) x0.assign(static_cast<size_t>(n), 0.0);
   if (static_cast<Eigen::Index>(x0.size()) != n)
-    Fail(root, "simulation.initial_state", "expected " + std::to_string(n) + " values, one per plant state");
+    YamlReader::FailAt(root, "simulation.initial_state",
+                       "expected " + std::to_string(n) + " values, one per plant state");
   CheckController(s, root, "simulation.controller", s.simulation.controller);
   std::vector<std::string>& list = s.bench.controllers;
   if (list.empty()) {
@@ -137,14 +138,14 @@ void ResolveRun(Scene& s, const SceneNode& root) {
   for (size_t i = 0; i < list.size(); ++i) {
     CheckController(s, root, "bench.controllers", list[i]);
     for (size_t j = 0; j < i; ++j)
-      if (list[j] == list[i]) Fail(root, "bench.controllers", "'" + list[i] + "' is listed twice");
+      if (list[j] == list[i]) YamlReader::FailAt(root, "bench.controllers", "'" + list[i] + "' is listed twice");
   }
   std::string& base = s.bench.normalize_to;
   if (base.empty()) {
     const control::ControllerInfo* baseline = control::BaselineController();
     if (baseline && std::find(list.begin(), list.end(), baseline->name) != list.end()) base = baseline->name;
   } else if (std::find(list.begin(), list.end(), base) == list.end()) {
-    Fail(root, "bench.normalize_to", "'" + base + "' is not among bench.controllers");
+    YamlReader::FailAt(root, "bench.normalize_to", "'" + base + "' is not among bench.controllers");
   }
 }
 
@@ -153,15 +154,15 @@ void ResolveRun(Scene& s, const SceneNode& root) {
 // k = 0 .. last
 void CheckTrace(const SceneNode& root, const std::string& key, const std::string& file,
                 const std::optional<core::Problem>& read, const network::Trace* trace, std::int64_t last) {
-  if (read) Fail(root, key, read->message);
+  if (read) YamlReader::FailAt(root, key, read->message);
   if (!trace || last < 0) return;
   const auto begin = trace->lower_bound(0), end = trace->upper_bound(last);
   if (std::distance(begin, end) == last + 1) return;
   std::int64_t missing = 0;
   for (auto it = begin; it != end && it->first == missing; ++it) ++missing;
-  Fail(root, key,
-       file + ": the trace has no row for k = " + std::to_string(missing) + "; the run needs k = 0.." +
-           std::to_string(last));
+  YamlReader::FailAt(root, key,
+                     file + ": the trace has no row for k = " + std::to_string(missing) + "; the run needs k = 0.." +
+                         std::to_string(last));
 }
 
 void ReadReplays(Scene& s, const SceneNode& root, std::optional<std::int64_t> packets) {
@@ -257,7 +258,8 @@ void CheckBenchKeys(const Scene& s, const SceneNode& root) {
     if (key == kDelayScaleKey) {
       char* end = nullptr;
       const double f = std::strtod(value.c_str(), &end);
-      if (end == value.c_str() || *end != '\0' || !(f > 0)) Fail(root, at, "a delay scale must be a number > 0");
+      if (end == value.c_str() || *end != '\0' || !(f > 0))
+        YamlReader::FailAt(root, at, "a delay scale must be a number > 0");
       return;
     }
     std::vector<std::string> o = s.overrides;
@@ -265,12 +267,12 @@ void CheckBenchKeys(const Scene& s, const SceneNode& root) {
     try {
       LoadOne(s.file, o, std::nullopt, nullptr);
     } catch (const core::UserError& e) {
-      Fail(root, at, "with " + Setting(key, value) + ": " + e.what());
+      YamlReader::FailAt(root, at, "with " + Setting(key, value) + ": " + e.what());
     }
     if (numeric) {
       char* end = nullptr;
       std::strtod(value.c_str(), &end);
-      if (end == value.c_str()) Fail(root, at, "'" + key + "' is not a numeric key");
+      if (end == value.c_str()) YamlReader::FailAt(root, at, "'" + key + "' is not a numeric key");
     }
   };
   if (s.bench.sweep) {
@@ -282,7 +284,7 @@ void CheckBenchKeys(const Scene& s, const SceneNode& root) {
   if (const auto& m = s.bench.margin) {
     if (m->at_sweep_points && s.bench.sweep)
       for (const SweepAxis& a : s.bench.sweep->axes)
-        if (a.key == m->key) Fail(root, "bench.margin.key", "'" + m->key + "' is also a sweep axis");
+        if (a.key == m->key) YamlReader::FailAt(root, "bench.margin.key", "'" + m->key + "' is also a sweep axis");
     check("bench.margin.lo", m->key, OverrideNumber(m->lo), true);
     check("bench.margin.hi", m->key, OverrideNumber(m->hi), true);
   }

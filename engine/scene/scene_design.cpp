@@ -11,16 +11,12 @@ namespace {
 
 using control::Matrix;
 
-[[noreturn]] void Fail(const SceneNode& root, const std::string& key, const std::string& message) {
-  YamlReader::FailAt(root, key, message);
-}
-
 // a square weight from a full matrix or the list of its diagonal
 Matrix Weight(const SceneNode& root, const std::string& key, const Matrix& M, Eigen::Index size) {
   if (M.rows() == 1 && M.cols() == size && size > 1) return Matrix(M.row(0).transpose().asDiagonal());
   if (M.rows() == size && M.cols() == size) return M;
   const std::string n = std::to_string(size);
-  Fail(root, key, "expected a " + n + "×" + n + " matrix or a list of its " + n + " diagonal entries");
+  YamlReader::FailAt(root, key, "expected a " + n + "×" + n + " matrix or a list of its " + n + " diagonal entries");
 }
 
 control::Poles ZPlanePoles(const SceneNode& root, const PolesDesign& d, double period_s) {
@@ -29,8 +25,8 @@ control::Poles ZPlanePoles(const SceneNode& root, const PolesDesign& d, double p
   for (std::complex<double> p : continuous ? d.poles_s : d.poles) {
     if (continuous) p = std::exp(p * period_s);
     if (!(std::abs(p) < 1.0)) {
-      Fail(root, continuous ? "controller.poles_s" : "controller.poles",
-           "a discrete-time pole must lie inside the unit circle (|z| < 1)");
+      YamlReader::FailAt(root, continuous ? "controller.poles_s" : "controller.poles",
+                         "a discrete-time pole must lie inside the unit circle (|z| < 1)");
     }
     out.push_back(p);
   }
@@ -91,24 +87,25 @@ void ResolveBaseline(Scene& s, const SceneNode& root) {
     const BaselineModel& m = *lqr->model;
     if (s.cart_pendulum()) {
       if (m.A.size() > 0 || m.B.size() > 0)
-        Fail(root, "baseline.model", "the cart-pendulum's baseline model is {lmg_over_J, ml_over_J}");
-      if (!m.lmg_over_J) Fail(root, "baseline.model", "missing required key 'lmg_over_J'");
-      if (!m.ml_over_J) Fail(root, "baseline.model", "missing required key 'ml_over_J'");
+        YamlReader::FailAt(root, "baseline.model", "the cart-pendulum's baseline model is {lmg_over_J, ml_over_J}");
+      if (!m.lmg_over_J) YamlReader::FailAt(root, "baseline.model", "missing required key 'lmg_over_J'");
+      if (!m.ml_over_J) YamlReader::FailAt(root, "baseline.model", "missing required key 'ml_over_J'");
       // the design-model error applies to the baseline's own model too
       const CartPendulumParams& p = *s.cart_pendulum();
       b.model = control::CartPendulumModel(*m.lmg_over_J * p.design_lmg_over_J_factor,
                                            *m.ml_over_J * p.design_ml_over_J_factor);
     } else {
-      if (m.lmg_over_J || m.ml_over_J) Fail(root, "baseline.model", "an LTI plant's baseline model is {A, B}");
-      if (m.A.rows() != m.A.cols() || m.A.rows() == 0) Fail(root, "baseline.model.A", "A must be square");
-      if (m.B.rows() != m.A.rows()) Fail(root, "baseline.model.B", "B must have as many rows as A");
+      if (m.lmg_over_J || m.ml_over_J)
+        YamlReader::FailAt(root, "baseline.model", "an LTI plant's baseline model is {A, B}");
+      if (m.A.rows() != m.A.cols() || m.A.rows() == 0) YamlReader::FailAt(root, "baseline.model.A", "A must be square");
+      if (m.B.rows() != m.A.rows()) YamlReader::FailAt(root, "baseline.model.B", "B must have as many rows as A");
       b.model = {m.A, m.B, Matrix()};
     }
   }
   const Eigen::Index n = s.design.plant.A.rows(), m = s.design.plant.B.cols();
   if (lqr->gain.size() > 0) {
     if (lqr->gain.rows() != m || lqr->gain.cols() != n) {
-      Fail(root, "baseline.gain", "expected a " + std::to_string(m) + "×" + std::to_string(n) + " gain");
+      YamlReader::FailAt(root, "baseline.gain", "expected a " + std::to_string(m) + "×" + std::to_string(n) + " gain");
     }
     b.gain = lqr->gain;
     return;
