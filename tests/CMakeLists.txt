@@ -54,6 +54,7 @@ twin_test(engine_tests
   engine/bench/bench_test.cpp
   engine/bench/bench_scene_test.cpp
   engine/serve/serve_test.cpp
+  engine/serve/real_time_thread_test.cpp
   engine/cli/cli_test.cpp
   engine/cli/cli_run_test.cpp
   engine/cli/cli_vision_test.cpp

@@ -68,6 +68,8 @@ void Serve(const engine::Scene& scene, const RunOutputArgs& args, engine::ServeO
     std::cout << "; lateness p50 " << s["lateness_s"]["median"].get<double>() * 1e6 << " µs, p99 "
               << s["lateness_s"]["p99"].get<double>() * 1e6 << " µs, max " << s["lateness_s"]["max"].get<double>() * 1e6
               << " µs, " << s["overruns"] << " overruns";
+    if (s.contains("scheduler") && s["scheduler"].contains("refused"))
+      std::cout << " (warning: " << s["scheduler"]["refused"].get<std::string>() << ")";
   }
   if (!s["lost"].is_null()) {
     std::cout << "; the controller " << s["lost"].get<std::string>() << ", last heard at k = " << s["last_command_k"];
@@ -100,6 +102,11 @@ Command AddServe(CLI::App& app) {
   cmd->add_option("--spin-s", args->serve.spin_s,
                   "Real time: the last stretch before each event, polled without sleeping (0: sleep to the instant)")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--rt-priority", args->serve.rt_priority,
+                  "Real time: the pacing thread's SCHED_FIFO priority, so that it preempts the camera and the peer "
+                  "when its wait ends (0: the default scheduler)")
+      ->check(CLI::Range(0, 99))
       ->capture_default_str();
   cmd->add_flag("--allow-remote", args->serve.allow_remote, "Allow --listen on an address other than loopback");
   cmd->add_option("--connect-timeout-s", args->serve.connect_timeout_s, "How long to wait for the controller's hello")

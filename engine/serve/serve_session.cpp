@@ -195,6 +195,9 @@ bool ServeSession::WaitUntil(Tick t_ns, Pacer::Command& c) {
   if (!started_) {
     // the kernel's default 50 µs of slack on every wait would be lateness of its own
     prctl(PR_SET_TIMERSLACK, 1000UL);
+    pacing_thread_.emplace(options_.rt_priority);
+    scheduler_ = {{"policy", pacing_thread_->raised() ? "fifo" : "default"}, {"priority", pacing_thread_->priority()}};
+    if (!pacing_thread_->why().empty()) scheduler_["refused"] = pacing_thread_->why();
     start_ = Clock::now(), started_ = true;
   }
   const Clock::time_point due = start_ + std::chrono::nanoseconds(t_ns);
@@ -312,6 +315,7 @@ void ServeSession::Bye(RunStatus status) {
   // twice: a lost bye costs the peer its timeout only
   Send(bye);
   Send(bye);
+  pacing_thread_.reset();
 }
 
 nlohmann::json ServeSession::Summary() const {
@@ -337,6 +341,7 @@ nlohmann::json ServeSession::Summary() const {
     j["overruns"] = overruns_;
     j["overrun_bound_s"] = options_.overrun_s;
     j["command_path_s"] = Quantiles(command_path_s_);
+    j["scheduler"] = scheduler_;
   }
   return j;
 }

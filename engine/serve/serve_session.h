@@ -10,11 +10,12 @@
 //
 // Real time: the run goes at wall-clock pace (closed_loop.h: Pacer), each event at its
 // instant of CLOCK_MONOTONIC since the run's start (absolute waits in ppoll, the last
-// spin_s polled without sleeping). The tick k leaves at s_k; the command k, whenever it
-// comes, enters the emulated controller→actuator channel then, so the real path (tick,
-// the peer's computation, command) adds to τca. A command later than s_{k+N2+1} is given up. Measurements
-// carry their sending instant on the host's CLOCK_MONOTONIC, so that a peer on the same
-// host measures the real sensor→controller path.
+// spin_s polled without sleeping, the thread under SCHED_FIFO at rt_priority). The tick k
+// leaves at s_k; the command k, whenever it comes, enters the emulated controller→actuator
+// channel then, so the real path (tick, the peer's computation, command) adds to τca. A
+// command later than s_{k+N2+1} is given up. Measurements carry their sending instant on
+// the host's CLOCK_MONOTONIC, so that a peer on the same host measures the real
+// sensor→controller path.
 //
 // Safety: the handshake pins the peer's address and port; every other datagram is
 // dropped and counted by its reason (wire::Reject, another address, a command for
@@ -27,10 +28,12 @@
 #include <chrono>
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/loop/closed_loop.h"
+#include "engine/serve/real_time_thread.h"
 #include "network/udp_socket.h"
 #include "network/wire.h"
 
@@ -41,6 +44,7 @@ struct ServeOptions {
   network::wire::Pace pace = network::wire::Pace::kLockstep;
   double overrun_s = 1e-3;          // real time: an event later than this is an overrun
   double spin_s = 5e-4;             // real time: the last stretch before an event, polled without sleeping
+  int rt_priority = 10;             // real time: the pacing thread's SCHED_FIFO priority (real_time_thread.h), 0 off
   bool allow_remote = false;        // without it, only a loopback address may be listened on
   double connect_timeout_s = 60;    // the wait for the peer's hello
   double silence_timeout_s = 10;    // a peer silent this long is lost
@@ -119,6 +123,8 @@ class ServeSession : public Pacer {
   // each event's lateness, and each command's path when the peer's clock is this host's
   Clock::time_point start_;
   bool started_ = false;
+  std::optional<RealTimeThread> pacing_thread_;  // from the first wait to the bye
+  nlohmann::json scheduler_;                     // the pacing thread's policy
   std::int64_t last_update_k_ = -1;
   std::vector<Clock::time_point> tick_sent_;
   std::vector<std::int64_t> taken_;  // the k whose command came, by k mod the window

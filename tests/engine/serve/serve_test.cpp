@@ -318,6 +318,7 @@ TEST(Serve, RealTimeKeepsPaceAndTakesEachCommandAsItComes) {
   ASSERT_EQ(twin.result.samples.size(), 100u);
   const nlohmann::json s = twin.session.Summary();
   EXPECT_EQ(s["pace"], "realtime");
+  EXPECT_TRUE(s["scheduler"].contains("policy")) << s["scheduler"];
   EXPECT_GT(s["lateness_s"]["count"].get<int>(), 300) << "every event waited for its instant";
   EXPECT_EQ(s["command_path_s"]["count"].get<int>(), 100) << "twin control's clock is this host's";
   for (const SampleRecord& r : twin.result.samples) {
