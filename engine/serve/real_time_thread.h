@@ -1,11 +1,11 @@
 // The calling thread under SCHED_FIFO (sched(7)) for the life of the object, for `twin serve
 // --pace realtime`: the pacing thread then preempts the camera's thread and the peer at once
 // when its sleep ends, instead of waiting out their slice under the default scheduler
-// (EEVDF's base slice is 3 ms on a 2-CPU host, more than the 1 ms overrun bound). Threads it
-// starts (the camera's) get the default policy back (SCHED_RESET_ON_FORK), so only the pacing
-// thread is raised. Raising needs CAP_SYS_NICE or an RLIMIT_RTPRIO of at least the priority;
-// without either the thread stays as it was and why() says so. The destructor, on whichever
-// thread it runs, gives the raised thread its policy back.
+// (EEVDF's base slice is 0.75 ms scaled up with the CPUs, of the order of the 1 ms overrun
+// bound). Threads it starts (the camera's) get the default policy back (SCHED_RESET_ON_FORK),
+// so only the pacing thread is raised. Raising needs CAP_SYS_NICE or an RLIMIT_RTPRIO of at
+// least the priority; without either the thread stays as it was and why() says so. The
+// destructor, on whichever thread it runs, gives the raised thread its policy back.
 #pragma once
 
 #include <sys/types.h>
