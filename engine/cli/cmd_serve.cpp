@@ -67,7 +67,7 @@ void Serve(const engine::Scene& scene, const RunOutputArgs& args, engine::ServeO
   if (realtime && !s["lateness_s"].is_null()) {
     std::cout << "; lateness p50 " << s["lateness_s"]["median"].get<double>() * 1e6 << " µs, p99 "
               << s["lateness_s"]["p99"].get<double>() * 1e6 << " µs, max " << s["lateness_s"]["max"].get<double>() * 1e6
-              << " µs, " << s["overruns"] << " overruns";
+              << " µs, " << s["overruns"] << " overruns in " << s["overrun_bursts"] << " bursts";
     if (s.contains("scheduler") && s["scheduler"].contains("refused"))
       std::cout << " (warning: " << s["scheduler"]["refused"].get<std::string>() << ")";
   }

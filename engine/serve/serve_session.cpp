@@ -229,7 +229,10 @@ bool ServeSession::WaitUntil(Tick t_ns, Pacer::Command& c) {
 bool ServeSession::Due(Clock::time_point due) {
   const double late_s = std::chrono::duration<double>(Clock::now() - due).count();
   lateness_s_.push_back(late_s);
-  overruns_ += late_s > options_.overrun_s;
+  const bool overrun = late_s > options_.overrun_s;
+  overruns_ += overrun;
+  overrun_bursts_ += overrun && !last_was_overrun_;
+  last_was_overrun_ = overrun;
   return false;
 }
 
@@ -339,6 +342,7 @@ nlohmann::json ServeSession::Summary() const {
   if (options_.pace == wire::Pace::kRealtime) {
     j["lateness_s"] = Quantiles(lateness_s_);
     j["overruns"] = overruns_;
+    j["overrun_bursts"] = overrun_bursts_;
     j["overrun_bound_s"] = options_.overrun_s;
     j["command_path_s"] = Quantiles(command_path_s_);
     j["scheduler"] = scheduler_;

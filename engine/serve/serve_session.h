@@ -135,6 +135,9 @@ class ServeSession : public Pacer {
   std::int64_t held_peer_sent_ns_ = 0;
   std::vector<double> lateness_s_, command_path_s_;
   std::int64_t overruns_ = 0;
+  // runs of consecutive overruns: one late wake-up makes the events queued behind it late too
+  std::int64_t overrun_bursts_ = 0;
+  bool last_was_overrun_ = false;
 };
 
 }  // namespace twin::engine

@@ -321,6 +321,8 @@ TEST(Serve, RealTimeKeepsPaceAndTakesEachCommandAsItComes) {
   EXPECT_TRUE(s["scheduler"].contains("policy")) << s["scheduler"];
   EXPECT_GT(s["lateness_s"]["count"].get<int>(), 300) << "every event waited for its instant";
   EXPECT_EQ(s["command_path_s"]["count"].get<int>(), 100) << "twin control's clock is this host's";
+  EXPECT_LE(s["overrun_bursts"], s["overruns"]);
+  EXPECT_EQ(s["overrun_bursts"] > 0, s["overruns"] > 0);
   for (const SampleRecord& r : twin.result.samples) {
     ASSERT_EQ(r.u.size(), 1) << "k = " << r.k << ": its command came on loopback";
     // the LQR's gain acts on the measurement it used, which the twin recorded as its own
@@ -328,6 +330,25 @@ TEST(Serve, RealTimeKeepsPaceAndTakesEachCommandAsItComes) {
       EXPECT_EQ(r.x_gain, r.x_used) << "k = " << r.k;
     }
   }
+}
+
+TEST(Serve, OverrunsThatFollowEachOtherAreOneBurst) {
+  const Scene scene = Reordering("lqr", 1);
+  ServeOptions o = RealTime();
+  o.overrun_s = 1e-12;  // every event is later than this
+  Twin twin(scene, o);
+  PeerOptions p;
+  p.twin = twin.session.local();
+  p.controller = "lqr";
+  RunControlPeer(scene, p, nullptr);
+  twin.Join();
+  ASSERT_EQ(twin.result.status, RunStatus::kOk);
+  const nlohmann::json s = twin.session.Summary();
+  const std::int64_t events = s["lateness_s"]["count"], overruns = s["overruns"], bursts = s["overrun_bursts"];
+  EXPECT_GE(overruns, events - 2) << s.dump();
+  // a burst ends only at an event on time
+  EXPECT_GE(bursts, 1);
+  EXPECT_LE(bursts, events - overruns + 1) << s.dump();
 }
 
 TEST(Serve, RealTimeCountsEveryMalformedDatagramToo) {
